@@ -1,0 +1,103 @@
+//! Global planners and what they return.
+//!
+//! Every planner implements [`GlobalPlanner`] and returns a [`Plan`]; path quality is measured by
+//! the functions of [`metrics`], the same for every planner.
+
+pub mod metrics;
+
+use crate::grid::{Cell, OccupancyGrid};
+use std::time::Duration;
+
+pub use metrics::{polyline_length_cells, PathMetrics};
+
+/// Work done by one search, filled as it runs.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct SearchStats {
+    /// Nodes taken off the open list and expanded (each counted once).
+    pub expanded: usize,
+    /// Successors pushed onto the open list.
+    pub pushed: usize,
+    /// Wall-clock time of the whole `plan` call, smoothing included.
+    pub planning_time: Duration,
+    /// True when a pruned search found nothing and the full eight-neighbour search was run.
+    pub fallback_used: bool,
+}
+
+/// A planned path.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// Every cell the path passes, start and goal included, each consecutive pair 8-adjacent
+    /// for grid searches (for smoothed paths: every cell the polyline's segments touch).
+    pub cells: Vec<Cell>,
+    /// The polyline's vertices: start, every turning point, goal.
+    pub waypoints: Vec<Cell>,
+    /// Work done.
+    pub stats: SearchStats,
+}
+
+impl Plan {
+    /// A plan whose polyline is a cell path: waypoints are its turning points.
+    pub fn from_cells(cells: Vec<Cell>, stats: SearchStats) -> Self {
+        let waypoints = metrics::turning_points(&cells);
+        Self {
+            cells,
+            waypoints,
+            stats,
+        }
+    }
+
+    /// Path metrics of the waypoint polyline, in metres at the grid's resolution.
+    pub fn metrics(&self, resolution: f64) -> PathMetrics {
+        PathMetrics::of_cells(&self.waypoints, resolution)
+    }
+}
+
+/// Why a planner returned no plan.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum PlanError {
+    /// The start cell is outside the grid.
+    #[error("start cell {0} is outside the map")]
+    StartOutside(Cell),
+    /// The goal cell is outside the grid.
+    #[error("goal cell {0} is outside the map")]
+    GoalOutside(Cell),
+    /// The start cell is an obstacle (or unknown, when unknown cells are blocked).
+    #[error("start cell {0} is blocked")]
+    StartBlocked(Cell),
+    /// The goal cell is an obstacle (or unknown, when unknown cells are blocked).
+    #[error("goal cell {0} is blocked")]
+    GoalBlocked(Cell),
+    /// The search exhausted every reachable cell without reaching the goal: an answer, not a fault.
+    #[error("no path from the start to the goal ({} nodes expanded)", .0.expanded)]
+    NoPath(SearchStats),
+}
+
+/// A planner from one cell to another on an occupancy grid.
+pub trait GlobalPlanner {
+    /// Short name as the CLI spells it (`astar`, `dijkstra`, `improved`).
+    fn name(&self) -> &'static str;
+
+    /// Plans from `start` to `goal` on `grid`.
+    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError>;
+
+    /// Cells expanded by the last `plan` call, in expansion order (for pictures).
+    fn explored(&self) -> Vec<Cell>;
+}
+
+/// Checks that start and goal lie inside the grid and are passable.
+pub fn check_endpoints(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<(), PlanError> {
+    let inside = |c: Cell| c.x < grid.width() && c.y < grid.height();
+    if !inside(start) {
+        return Err(PlanError::StartOutside(start));
+    }
+    if !inside(goal) {
+        return Err(PlanError::GoalOutside(goal));
+    }
+    if grid.is_blocked(start) {
+        return Err(PlanError::StartBlocked(start));
+    }
+    if grid.is_blocked(goal) {
+        return Err(PlanError::GoalBlocked(goal));
+    }
+    Ok(())
+}

@@ -1,0 +1,15 @@
+//! The grid model: cells, directions, the occupancy grid, inflation, the distance field and the
+//! summed-area table of obstacles.
+
+mod cell;
+mod diagonal;
+mod distance_field;
+mod inflation;
+mod occupancy;
+mod summed_area;
+
+pub use cell::{Cell, CellState, Direction};
+pub use diagonal::DiagonalRule;
+pub use distance_field::DistanceField;
+pub use occupancy::{CellCounts, GridError, OccupancyGrid, Origin, UnknownPolicy};
+pub use summed_area::ObstacleCounts;

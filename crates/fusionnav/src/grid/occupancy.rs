@@ -1,0 +1,354 @@
+//! The occupancy grid: the one map model every planner reads.
+
+use super::{Cell, CellState, DiagonalRule, Direction};
+use serde::{Deserialize, Serialize};
+
+/// Pose of the grid's lower-left corner in the world frame, as in a ROS map YAML `origin`:
+/// `x`, `y` in metres, `yaw` in radians counter-clockwise.
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+pub struct Origin {
+    /// World x of the lower-left corner of cell (0, 0), metres.
+    pub x: f64,
+    /// World y of the lower-left corner of cell (0, 0), metres.
+    pub y: f64,
+    /// Rotation of the grid about that corner, radians counter-clockwise.
+    pub yaw: f64,
+}
+
+/// How planners treat [`CellState::Unknown`] cells.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum UnknownPolicy {
+    /// Unknown cells are obstacles (the safe default, and Nav2's `allow_unknown: false`).
+    #[default]
+    Blocked,
+    /// Unknown cells may be traversed.
+    Free,
+}
+
+/// Why a grid could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum GridError {
+    /// Width or height is zero, or the cell count overflows.
+    #[error("grid size {width} x {height} is not allowed (both must be at least 1 and the product below 2^31)")]
+    BadSize {
+        /// Requested width.
+        width: u32,
+        /// Requested height.
+        height: u32,
+    },
+    /// Resolution is not a positive finite number.
+    #[error("resolution {0} m/cell is not a positive finite number")]
+    BadResolution(f64),
+    /// The number of cells given does not match width x height.
+    #[error("expected {expected} cells for the grid, got {got}")]
+    CellCount {
+        /// width x height.
+        expected: usize,
+        /// Cells given.
+        got: usize,
+    },
+}
+
+/// An occupancy grid of `width` x `height` square cells of `resolution` metres.
+///
+/// **The one internal convention:** cell (x, y) is column x from the left and row y from the
+/// *bottom* (y up, as ROS's `nav_msgs/OccupancyGrid` and the world frame); cells are stored
+/// row-major from (0, 0), index `y * width + x`. Readers of formats with y down (Moving AI, text
+/// grids) flip rows on the way in and out. The world position of a cell centre is
+/// `origin + R(yaw) * ((x + 0.5) * resolution, (y + 0.5) * resolution)`.
+///
+/// `Debug` draws the grid as text, top row first: `.` free, `#` occupied, `?` unknown.
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// let mut grid = OccupancyGrid::new(4, 2, 0.5).unwrap();
+/// grid.set(Cell::new(1, 0), CellState::Occupied);
+/// grid.set(Cell::new(3, 1), CellState::Unknown);
+/// assert_eq!(format!("{grid:?}"), "...?\n.#..\n");
+/// assert!(grid.is_blocked(Cell::new(3, 1))); // unknown is blocked by default
+/// assert_eq!(grid.cell_center(Cell::new(1, 0)), (0.75, 0.25));
+/// ```
+#[derive(Clone, PartialEq)]
+pub struct OccupancyGrid {
+    width: u32,
+    height: u32,
+    resolution: f64,
+    origin: Origin,
+    unknown: UnknownPolicy,
+    states: Vec<CellState>,
+}
+
+impl OccupancyGrid {
+    /// An all-free grid.
+    pub fn new(width: u32, height: u32, resolution: f64) -> Result<Self, GridError> {
+        let n = checked_len(width, height)?;
+        Self::from_states(width, height, resolution, vec![CellState::Free; n])
+    }
+
+    /// A grid from its cell states, row-major from the bottom-left cell.
+    pub fn from_states(
+        width: u32,
+        height: u32,
+        resolution: f64,
+        states: Vec<CellState>,
+    ) -> Result<Self, GridError> {
+        let n = checked_len(width, height)?;
+        if !(resolution.is_finite() && resolution > 0.0) {
+            return Err(GridError::BadResolution(resolution));
+        }
+        if states.len() != n {
+            return Err(GridError::CellCount {
+                expected: n,
+                got: states.len(),
+            });
+        }
+        Ok(Self {
+            width,
+            height,
+            resolution,
+            origin: Origin::default(),
+            unknown: UnknownPolicy::default(),
+            states,
+        })
+    }
+
+    /// The same grid with another origin.
+    pub fn with_origin(mut self, origin: Origin) -> Self {
+        self.origin = origin;
+        self
+    }
+
+    /// The same grid with another policy for unknown cells.
+    pub fn with_unknown_policy(mut self, policy: UnknownPolicy) -> Self {
+        self.unknown = policy;
+        self
+    }
+
+    /// Sets the policy for unknown cells.
+    pub fn set_unknown_policy(&mut self, policy: UnknownPolicy) {
+        self.unknown = policy;
+    }
+
+    /// Columns.
+    pub fn width(&self) -> u32 {
+        self.width
+    }
+    /// Rows.
+    pub fn height(&self) -> u32 {
+        self.height
+    }
+    /// Number of cells.
+    pub fn len(&self) -> usize {
+        self.states.len()
+    }
+    /// Never true: a grid has at least one cell.
+    pub fn is_empty(&self) -> bool {
+        self.states.is_empty()
+    }
+    /// Metres per cell.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+    /// Pose of the lower-left corner.
+    pub fn origin(&self) -> Origin {
+        self.origin
+    }
+    /// Policy for unknown cells.
+    pub fn unknown_policy(&self) -> UnknownPolicy {
+        self.unknown
+    }
+    /// All cell states, row-major from the bottom-left cell.
+    pub fn states(&self) -> &[CellState] {
+        &self.states
+    }
+
+    /// Whether (x, y) lies in the grid (signed, so neighbours of edge cells can be asked).
+    #[inline]
+    pub fn contains(&self, x: i64, y: i64) -> bool {
+        x >= 0 && y >= 0 && x < self.width as i64 && y < self.height as i64
+    }
+
+    /// The cell at signed (x, y), if inside.
+    #[inline]
+    pub fn cell(&self, x: i64, y: i64) -> Option<Cell> {
+        self.contains(x, y).then(|| Cell::new(x as u32, y as u32))
+    }
+
+    /// Index of a cell in [`states`](Self::states). The cell must be inside the grid.
+    #[inline]
+    pub fn index(&self, cell: Cell) -> usize {
+        debug_assert!(cell.x < self.width && cell.y < self.height);
+        cell.y as usize * self.width as usize + cell.x as usize
+    }
+
+    /// The cell with a given index.
+    #[inline]
+    pub fn cell_of(&self, index: usize) -> Cell {
+        let w = self.width as usize;
+        Cell::new((index % w) as u32, (index / w) as u32)
+    }
+
+    /// State of a cell inside the grid.
+    #[inline]
+    pub fn state(&self, cell: Cell) -> CellState {
+        self.states[self.index(cell)]
+    }
+
+    /// Sets the state of a cell inside the grid.
+    #[inline]
+    pub fn set(&mut self, cell: Cell, state: CellState) {
+        let i = self.index(cell);
+        self.states[i] = state;
+    }
+
+    /// Whether a state blocks motion under this grid's unknown policy.
+    #[inline]
+    pub fn blocks(&self, state: CellState) -> bool {
+        match state {
+            CellState::Free => false,
+            CellState::Occupied => true,
+            CellState::Unknown => self.unknown == UnknownPolicy::Blocked,
+        }
+    }
+
+    /// Whether the cell with this index blocks motion.
+    #[inline]
+    pub fn is_blocked_index(&self, index: usize) -> bool {
+        self.blocks(self.states[index])
+    }
+
+    /// Whether a cell inside the grid blocks motion.
+    #[inline]
+    pub fn is_blocked(&self, cell: Cell) -> bool {
+        self.is_blocked_index(self.index(cell))
+    }
+
+    /// Whether signed (x, y) is inside and passable.
+    #[inline]
+    pub fn is_passable(&self, x: i64, y: i64) -> bool {
+        self.contains(x, y) && !self.is_blocked_index(y as usize * self.width as usize + x as usize)
+    }
+
+    /// One bool per cell, true where motion is blocked.
+    pub fn blocked_mask(&self) -> Vec<bool> {
+        self.states.iter().map(|&s| self.blocks(s)).collect()
+    }
+
+    /// The neighbour of `cell` in direction `dir` if it is inside, passable, and the step obeys
+    /// `rule` for diagonals.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, CellState, DiagonalRule, Direction, OccupancyGrid};
+    /// let mut grid = OccupancyGrid::new(2, 2, 1.0).unwrap();
+    /// grid.set(Cell::new(1, 0), CellState::Occupied);
+    /// let from = Cell::new(0, 0);
+    /// assert_eq!(grid.step(from, Direction::NE, DiagonalRule::NoCornerCutting), None);
+    /// assert_eq!(grid.step(from, Direction::NE, DiagonalRule::OneFree), Some(Cell::new(1, 1)));
+    /// ```
+    #[inline]
+    pub fn step(&self, cell: Cell, dir: Direction, rule: DiagonalRule) -> Option<Cell> {
+        let (dx, dy) = dir.delta();
+        let (x, y) = (cell.x as i64 + dx as i64, cell.y as i64 + dy as i64);
+        if !self.is_passable(x, y) {
+            return None;
+        }
+        if dir.is_diagonal() {
+            let a = self.is_passable(x, cell.y as i64);
+            let b = self.is_passable(cell.x as i64, y);
+            if !rule.allows(a, b) {
+                return None;
+            }
+        }
+        Some(Cell::new(x as u32, y as u32))
+    }
+
+    /// Counts of free, occupied and unknown cells (by state, whatever the policy).
+    pub fn counts(&self) -> CellCounts {
+        let mut c = CellCounts::default();
+        for s in &self.states {
+            match s {
+                CellState::Free => c.free += 1,
+                CellState::Occupied => c.occupied += 1,
+                CellState::Unknown => c.unknown += 1,
+            }
+        }
+        c
+    }
+
+    /// World coordinates (metres) of a cell's centre.
+    pub fn cell_center(&self, cell: Cell) -> (f64, f64) {
+        self.grid_to_world(cell.x as f64 + 0.5, cell.y as f64 + 0.5)
+    }
+
+    /// World coordinates of a point given in (fractional) cell units from the lower-left corner.
+    pub fn grid_to_world(&self, gx: f64, gy: f64) -> (f64, f64) {
+        let (s, c) = self.origin.yaw.sin_cos();
+        let (lx, ly) = (gx * self.resolution, gy * self.resolution);
+        (
+            self.origin.x + c * lx - s * ly,
+            self.origin.y + s * lx + c * ly,
+        )
+    }
+
+    /// A world point in fractional cell units from the lower-left corner.
+    pub fn world_to_grid(&self, wx: f64, wy: f64) -> (f64, f64) {
+        let (s, c) = self.origin.yaw.sin_cos();
+        let (dx, dy) = (wx - self.origin.x, wy - self.origin.y);
+        (
+            (c * dx + s * dy) / self.resolution,
+            (-s * dx + c * dy) / self.resolution,
+        )
+    }
+
+    /// The cell containing a world point, if inside the grid.
+    pub fn world_to_cell(&self, wx: f64, wy: f64) -> Option<Cell> {
+        let (gx, gy) = self.world_to_grid(wx, wy);
+        if !(gx.is_finite() && gy.is_finite()) {
+            return None;
+        }
+        self.cell(gx.floor() as i64, gy.floor() as i64)
+    }
+
+    /// Fraction of cells that block motion.
+    pub fn obstacle_ratio(&self) -> f64 {
+        self.states.iter().filter(|&&s| self.blocks(s)).count() as f64 / self.len() as f64
+    }
+}
+
+impl std::fmt::Debug for OccupancyGrid {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let w = self.width as usize;
+        for row in self.states.chunks(w).rev() {
+            let line: String = row
+                .iter()
+                .map(|s| match s {
+                    CellState::Free => '.',
+                    CellState::Occupied => '#',
+                    CellState::Unknown => '?',
+                })
+                .collect();
+            writeln!(f, "{line}")?;
+        }
+        Ok(())
+    }
+}
+
+/// Numbers of cells by state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default, Serialize)]
+pub struct CellCounts {
+    /// Free cells.
+    pub free: usize,
+    /// Occupied cells.
+    pub occupied: usize,
+    /// Unknown cells.
+    pub unknown: usize,
+}
+
+fn checked_len(width: u32, height: u32) -> Result<usize, GridError> {
+    let n = width as u64 * height as u64;
+    if width == 0 || height == 0 || n >= 1 << 31 {
+        return Err(GridError::BadSize { width, height });
+    }
+    Ok(n as usize)
+}

@@ -1,0 +1,8 @@
+//! fusionnav: a navigation stack for mobile robots on occupancy grids.
+//!
+//! Data flows one way: map file -> [`io`] -> [`grid::OccupancyGrid`] -> [`global`] planners ->
+//! path metrics.
+
+pub mod global;
+pub mod grid;
+pub mod io;

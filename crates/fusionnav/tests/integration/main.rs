@@ -1,0 +1,5 @@
+//! Integration tests of the fusionnav library (one binary; one module per stage).
+
+mod astar;
+mod improved;
+mod io;
