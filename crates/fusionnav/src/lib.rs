@@ -6,3 +6,4 @@
 pub mod global;
 pub mod grid;
 pub mod io;
+pub mod local;

@@ -3,12 +3,21 @@
 //! Every planner implements [`GlobalPlanner`] and returns a [`Plan`]; path quality is measured by
 //! the functions of [`metrics`], the same for every planner.
 
+pub mod astar;
+pub mod improved;
 pub mod metrics;
+pub mod pruning;
+pub mod search;
+pub mod smoothing;
 
 use crate::grid::{Cell, OccupancyGrid};
 use std::time::Duration;
 
+pub use astar::{AStar, AStarConfig, Heuristic};
+pub use improved::{ImprovedAStar, ImprovedConfig, ImprovedConfigError};
 pub use metrics::{polyline_length_cells, PathMetrics};
+pub use search::SearchWorkspace;
+pub use smoothing::Smoothing;
 
 /// Work done by one search, filled as it runs.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]

@@ -2,7 +2,19 @@
 
 /// A cell of an [`OccupancyGrid`](super::OccupancyGrid): column `x`, row `y`, with row 0 at the
 /// bottom (y grows upwards, as in ROS and in world coordinates).
-#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
+#[derive(
+    Clone,
+    Copy,
+    Debug,
+    PartialEq,
+    Eq,
+    PartialOrd,
+    Ord,
+    Hash,
+    Default,
+    serde::Serialize,
+    serde::Deserialize,
+)]
 pub struct Cell {
     /// Column, 0 at the left edge.
     pub x: u32,

@@ -21,7 +21,7 @@ impl OccupancyGrid {
     /// [`inflate`](Self::inflate) with a distance field of this grid already at hand.
     pub fn inflate_with(&self, field: &DistanceField, radius_m: f64) -> OccupancyGrid {
         let mut out = self.clone();
-        if !(radius_m > 0.0) {
+        if radius_m.is_nan() || radius_m <= 0.0 {
             return out;
         }
         let r_cells = radius_m / self.resolution();

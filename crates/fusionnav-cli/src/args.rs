@@ -1,0 +1,210 @@
+//! The raw command line, as typed; `cmd` validates it into library configurations.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// Navigation for mobile robots on occupancy-grid maps: the paper's improved A*, DWA and their
+/// fusion, with the baselines, on ROS map_server maps, Moving AI maps and text grids.
+#[derive(Parser, Debug)]
+#[command(name = "fusionnav", version, about, propagate_version = true)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Subcommands.
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Size, resolution, origin and cell counts of a map.
+    Info(InfoArgs),
+    /// Plan a path between two cells.
+    Plan(PlanArgs),
+    /// Run every query of a Moving AI scenario file and compare with the optimal lengths.
+    Scen(ScenArgs),
+    /// Show what fusionnav does on maps built into the binary.
+    Demo(DemoArgs),
+}
+
+/// How to read a map file.
+#[derive(Args, Debug, Clone)]
+pub struct MapArgs {
+    /// Map format, instead of guessing it from the extension (.map, .yaml/.yml, .txt/.grid).
+    #[arg(long, value_enum)]
+    pub format: Option<FormatArg>,
+    /// How unknown cells are treated.
+    #[arg(long, value_enum, default_value_t = UnknownArg::Blocked)]
+    pub unknown: UnknownArg,
+}
+
+/// Map formats.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum FormatArg {
+    /// Moving AI `.map`.
+    Movingai,
+    /// ROS map_server YAML + PGM/PNG.
+    Ros,
+    /// Plain text grid.
+    Ascii,
+}
+
+/// Unknown-cell policies.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum UnknownArg {
+    /// Unknown cells are obstacles.
+    Blocked,
+    /// Unknown cells may be crossed.
+    Free,
+}
+
+/// `fusionnav info`.
+#[derive(Args, Debug)]
+pub struct InfoArgs {
+    /// The map file.
+    pub map: PathBuf,
+    /// Map options.
+    #[command(flatten)]
+    pub map_args: MapArgs,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// Global planners.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum PlannerArg {
+    /// Conventional A* (8-connected, octile heuristic).
+    Astar,
+    /// Dijkstra's algorithm (A* with a zero heuristic): the reference.
+    Dijkstra,
+    /// The paper's improved A*.
+    Improved,
+}
+
+/// Diagonal rules.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum DiagonalArg {
+    /// Both cardinal neighbours free (Moving AI rule).
+    NoCornerCutting,
+    /// At least one cardinal neighbour free.
+    OneFree,
+    /// Any diagonal between free cells.
+    Any,
+}
+
+/// Heuristics of the conventional A*.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum HeuristicArg {
+    /// Octile distance (exact on an empty 8-connected grid).
+    Octile,
+    /// Euclidean distance.
+    Euclidean,
+}
+
+/// Planner choice and its options.
+#[derive(Args, Debug, Clone)]
+pub struct PlannerArgs {
+    /// Which planner.
+    #[arg(long, value_enum, default_value_t = PlannerArg::Astar)]
+    pub planner: PlannerArg,
+    /// Diagonal rule (default: no-corner-cutting).
+    #[arg(long, value_enum)]
+    pub diagonal: Option<DiagonalArg>,
+    /// Heuristic (default: octile for astar, euclidean for improved, as the paper's eq. 2).
+    #[arg(long, value_enum)]
+    pub heuristic: Option<HeuristicArg>,
+    /// Improved A*: settings from a TOML file (the keys of `ImprovedConfig`); flags override it.
+    #[arg(long, value_name = "FILE.toml")]
+    pub config: Option<PathBuf>,
+    /// Improved A*: keep all eight neighbours (no Table 1 pruning).
+    #[arg(long)]
+    pub no_prune: bool,
+    /// Improved A*: plain heuristic instead of exp(-P(n)) h(n) (eq. 15).
+    #[arg(long)]
+    pub no_adaptive_heuristic: bool,
+    /// Improved A*: no turn count in g (eq. 16).
+    #[arg(long)]
+    pub no_turn_cost: bool,
+    /// Improved A*: search (cell, heading) states so length + w * turns is minimised exactly.
+    #[arg(long)]
+    pub heading_states: bool,
+    /// Improved A*: weight w of a turn in g' = g + w M (default 1).
+    #[arg(long, value_name = "W")]
+    pub turn_weight: Option<f64>,
+    /// Improved A*: no eight-neighbour fallback when the pruned search fails (the paper's behaviour).
+    #[arg(long)]
+    pub no_fallback: bool,
+    /// Improved A*: path smoothing.
+    #[arg(long, value_enum)]
+    pub smooth: Option<SmoothArg>,
+    /// Improved A*: obstacle inflation in metres for the smoothing checks (robot radius + margin).
+    #[arg(long, value_name = "METRES")]
+    pub inflate: Option<f64>,
+}
+
+/// Smoothing of the improved A*'s path.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum SmoothArg {
+    /// The paper's turning-point folding (eq. 18-22).
+    Fold,
+    /// Line-of-sight shortcuts (Theta*-like post-processing).
+    LineOfSight,
+    /// No smoothing.
+    None,
+}
+
+/// `fusionnav plan`.
+#[derive(Args, Debug)]
+pub struct PlanArgs {
+    /// The map file.
+    #[arg(long)]
+    pub map: PathBuf,
+    /// Start cell `X,Y` in the map file's convention (Moving AI and text: from the top-left,
+    /// y down; ROS: from the lower-left, y up), or metres with `--world`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub start: String,
+    /// Goal cell `X,Y`, as `--start`.
+    #[arg(long, allow_hyphen_values = true)]
+    pub goal: String,
+    /// Take `--start` and `--goal` in world metres (ROS maps: through resolution and origin).
+    #[arg(long)]
+    pub world: bool,
+    /// Planner options.
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+    /// Map options.
+    #[command(flatten)]
+    pub map_args: MapArgs,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw the map, the explored cells and the path into this SVG file.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// Draw the same figure into this PNG file.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Overwrite figure files that exist.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `fusionnav scen`.
+#[derive(Args, Debug)]
+pub struct ScenArgs {
+    /// The Moving AI scenario file.
+    pub scen: PathBuf,
+    /// The map; by default the file named by the scenario's map field, beside the scenario.
+    #[arg(long)]
+    pub map: Option<PathBuf>,
+    /// Planner options.
+    #[command(flatten)]
+    pub planner: PlannerArgs,
+    /// Print one JSON line per query.
+    #[arg(long)]
+    pub jsonl: bool,
+}
+
+/// `fusionnav demo`.
+#[derive(Args, Debug)]
+pub struct DemoArgs {}

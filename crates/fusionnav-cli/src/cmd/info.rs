@@ -1,0 +1,37 @@
+//! `fusionnav info MAP`.
+
+use super::load_map;
+use crate::args::InfoArgs;
+use anyhow::Result;
+use std::process::ExitCode;
+
+pub fn run(args: &InfoArgs) -> Result<ExitCode> {
+    let map = load_map(&args.map, &args.map_args)?;
+    let g = &map.grid;
+    let c = g.counts();
+    let o = g.origin();
+    if args.json {
+        let v = serde_json::json!({
+            "file": args.map.display().to_string(),
+            "format": map.format.name(),
+            "width": g.width(),
+            "height": g.height(),
+            "resolution": g.resolution(),
+            "origin": [o.x, o.y, o.yaw],
+            "free": c.free,
+            "occupied": c.occupied,
+            "unknown": c.unknown,
+        });
+        println!("{v}");
+    } else {
+        println!("file        {}", args.map.display());
+        println!("format      {}", map.format.name());
+        println!("size        {} x {} cells", g.width(), g.height());
+        println!("resolution  {} m/cell", g.resolution());
+        println!("origin      [{}, {}, {}]", o.x, o.y, o.yaw);
+        println!("free        {}", c.free);
+        println!("occupied    {}", c.occupied);
+        println!("unknown     {}", c.unknown);
+    }
+    Ok(ExitCode::SUCCESS)
+}

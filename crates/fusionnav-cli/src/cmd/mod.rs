@@ -1,0 +1,166 @@
+//! Subcommands: each turns validated arguments into library calls and prints the results.
+
+mod demo;
+mod info;
+mod plan;
+mod scen;
+
+use crate::args::{
+    Cli, Command, DiagonalArg, FormatArg, HeuristicArg, MapArgs, PlannerArg, PlannerArgs,
+    SmoothArg, UnknownArg,
+};
+use anyhow::{bail, Context, Result};
+use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
+use fusionnav::global::{GlobalPlanner, ImprovedAStar, ImprovedConfig, Smoothing};
+use fusionnav::grid::{DiagonalRule, UnknownPolicy};
+use fusionnav::io::{self, LoadedMap, MapFormat};
+use std::path::Path;
+use std::process::ExitCode;
+
+/// Runs a parsed command line.
+pub fn run(cli: Cli) -> Result<ExitCode> {
+    match cli.command {
+        Command::Info(a) => info::run(&a),
+        Command::Plan(a) => plan::run(&a),
+        Command::Scen(a) => scen::run(&a),
+        Command::Demo(a) => demo::run(&a),
+    }
+}
+
+/// Loads a map with the format and unknown policy the user asked for.
+pub fn load_map(path: &Path, args: &MapArgs) -> Result<LoadedMap> {
+    let format = args.format.map(|f| match f {
+        FormatArg::Movingai => MapFormat::MovingAi,
+        FormatArg::Ros => MapFormat::Ros,
+        FormatArg::Ascii => MapFormat::Ascii,
+    });
+    let mut map = io::read_map(path, format)?;
+    map.grid.set_unknown_policy(match args.unknown {
+        UnknownArg::Blocked => UnknownPolicy::Blocked,
+        UnknownArg::Free => UnknownPolicy::Free,
+    });
+    Ok(map)
+}
+
+/// Parses `X,Y` (integers, or reals when `real` is set).
+pub fn parse_pair(flag: &str, text: &str) -> Result<(f64, f64)> {
+    let parts: Vec<&str> = text.split(',').map(str::trim).collect();
+    if parts.len() != 2 {
+        bail!("{flag} `{text}`: expected X,Y");
+    }
+    let num = |s: &str| -> Result<f64> {
+        let v: f64 = s
+            .parse()
+            .with_context(|| format!("{flag} `{text}`: `{s}` is not a number"))?;
+        if !v.is_finite() {
+            bail!("{flag} `{text}`: `{s}` is not finite");
+        }
+        Ok(v)
+    };
+    Ok((num(parts[0])?, num(parts[1])?))
+}
+
+/// Parses `X,Y` as integer cell coordinates.
+pub fn parse_cell_pair(flag: &str, text: &str) -> Result<(i64, i64)> {
+    let (x, y) = parse_pair(flag, text)?;
+    if x.fract() != 0.0 || y.fract() != 0.0 || x.abs() > 1e12 || y.abs() > 1e12 {
+        bail!("{flag} `{text}`: cell coordinates must be integers (use --world for metres)");
+    }
+    Ok((x as i64, y as i64))
+}
+
+/// The diagonal rule chosen, or the default.
+pub fn diagonal_rule(arg: Option<DiagonalArg>) -> DiagonalRule {
+    match arg {
+        None | Some(DiagonalArg::NoCornerCutting) => DiagonalRule::NoCornerCutting,
+        Some(DiagonalArg::OneFree) => DiagonalRule::OneFree,
+        Some(DiagonalArg::Any) => DiagonalRule::Any,
+    }
+}
+
+/// The conventional heuristic chosen.
+pub fn heuristic(arg: Option<HeuristicArg>, default: Heuristic) -> Heuristic {
+    match arg {
+        None => default,
+        Some(HeuristicArg::Octile) => Heuristic::Octile,
+        Some(HeuristicArg::Euclidean) => Heuristic::Euclidean,
+    }
+}
+
+/// Builds the planner the arguments ask for.
+pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
+    let diagonal = diagonal_rule(args.diagonal);
+    if args.planner != PlannerArg::Improved && has_improved_options(args) {
+        bail!("--config, --no-prune, --no-adaptive-heuristic, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only");
+    }
+    Ok(match args.planner {
+        PlannerArg::Astar => Box::new(AStar::new(AStarConfig {
+            heuristic: heuristic(args.heuristic, Heuristic::Octile),
+            diagonal,
+        })),
+        PlannerArg::Dijkstra => {
+            if args.heuristic.is_some() {
+                bail!("--heuristic does not apply to dijkstra");
+            }
+            Box::new(AStar::dijkstra(diagonal))
+        }
+        PlannerArg::Improved => Box::new(ImprovedAStar::new(improved_config(args)?)),
+    })
+}
+
+/// The improved A*'s configuration: defaults, then `--config`, then the flags.
+pub fn improved_config(args: &PlannerArgs) -> Result<ImprovedConfig> {
+    let mut c = match &args.config {
+        Some(path) => {
+            let text = std::fs::read_to_string(path)
+                .with_context(|| format!("cannot read {}", path.display()))?;
+            ImprovedConfig::from_toml_str(&text).with_context(|| format!("{}", path.display()))?
+        }
+        None => ImprovedConfig::default(),
+    };
+    if args.diagonal.is_some() {
+        c.diagonal = diagonal_rule(args.diagonal);
+    }
+    c.heuristic = heuristic(args.heuristic, c.heuristic);
+    c.prune &= !args.no_prune;
+    c.adaptive_heuristic &= !args.no_adaptive_heuristic;
+    c.turn_cost &= !args.no_turn_cost;
+    c.heading_states |= args.heading_states;
+    c.fallback &= !args.no_fallback;
+    if let Some(w) = args.turn_weight {
+        c.turn_weight = w;
+    }
+    if let Some(r) = args.inflate {
+        c.inflation_radius_m = r;
+    }
+    if let Some(s) = args.smooth {
+        c.smoothing = match s {
+            SmoothArg::Fold => Smoothing::Fold,
+            SmoothArg::LineOfSight => Smoothing::LineOfSight,
+            SmoothArg::None => Smoothing::None,
+        };
+    }
+    c.validate()?;
+    Ok(c)
+}
+
+/// Whether any improved-A* option was given.
+pub fn has_improved_options(a: &PlannerArgs) -> bool {
+    a.config.is_some()
+        || a.no_prune
+        || a.no_adaptive_heuristic
+        || a.no_turn_cost
+        || a.heading_states
+        || a.no_fallback
+        || a.turn_weight.is_some()
+        || a.smooth.is_some()
+        || a.inflate.is_some()
+}
+
+/// Refuses to overwrite an existing file unless `force` is set.
+pub fn check_writable(path: &Path, force: bool) -> Result<()> {
+    if path.exists() && !force {
+        bail!("{} exists; pass --force to overwrite it", path.display());
+    }
+    Ok(())
+}

@@ -1,0 +1,145 @@
+//! `fusionnav plan`.
+
+use super::{build_planner, check_writable, load_map, parse_cell_pair, parse_pair};
+use crate::args::PlanArgs;
+use crate::EXIT_NO_PATH;
+use anyhow::{bail, Result};
+use fusionnav::global::{Plan, PlanError};
+use fusionnav::grid::Cell;
+use fusionnav::io::{LoadedMap, MapFormat};
+use fusionnav_viz::{palette, Figure};
+use std::process::ExitCode;
+
+/// Resolves a `--start`/`--goal` value to an internal cell.
+fn endpoint(map: &LoadedMap, flag: &str, text: &str, world: bool) -> Result<Cell> {
+    if world {
+        if map.format != MapFormat::Ros {
+            bail!("{flag}: --world needs a ROS map (a map with a resolution and an origin)");
+        }
+        let (x, y) = parse_pair(flag, text)?;
+        return map
+            .grid
+            .world_to_cell(x, y)
+            .ok_or_else(|| anyhow::anyhow!("{flag} ({x}, {y}) m lies outside the map"));
+    }
+    let (x, y) = parse_cell_pair(flag, text)?;
+    map.to_cell(x, y).ok_or_else(|| {
+        anyhow::anyhow!(
+            "{flag} cell ({x}, {y}) is outside the map ({} x {} cells)",
+            map.grid.width(),
+            map.grid.height()
+        )
+    })
+}
+
+/// Cells as `[[x, y], ...]` in the map file's convention.
+pub fn cells_json(map: &LoadedMap, cells: &[Cell]) -> serde_json::Value {
+    cells
+        .iter()
+        .map(|&c| {
+            let (x, y) = map.from_cell(c);
+            serde_json::json!([x, y])
+        })
+        .collect()
+}
+
+pub fn run(args: &PlanArgs) -> Result<ExitCode> {
+    let map = load_map(&args.map, &args.map_args)?;
+    let start = endpoint(&map, "--start", &args.start, args.world)?;
+    let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
+    for p in [&args.svg, &args.png].into_iter().flatten() {
+        check_writable(p, args.force)?;
+    }
+    let mut planner = build_planner(&args.planner)?;
+    let result = planner.plan(&map.grid, start, goal);
+    let file_cell = |c: Cell| map.from_cell(c);
+    let (plan, stats) = match result {
+        Ok(plan) => {
+            let stats = plan.stats;
+            (Some(plan), stats)
+        }
+        Err(PlanError::NoPath(stats)) => (None, stats),
+        Err(e) => {
+            let (sx, sy) = file_cell(start);
+            let (gx, gy) = file_cell(goal);
+            bail!("{e} (start given as ({sx}, {sy}), goal as ({gx}, {gy}) in the map file's convention)")
+        }
+    };
+    let metrics = plan.as_ref().map(|p| p.metrics(map.grid.resolution()));
+    if args.json {
+        let v = serde_json::json!({
+            "planner": planner.name(),
+            "found": plan.is_some(),
+            "length": metrics.map(|m| m.length),
+            "turns": metrics.map(|m| m.turns),
+            "turning_angle_deg": metrics.map(|m| m.turning_angle_deg),
+            "expanded": stats.expanded,
+            "planning_ms": stats.planning_time.as_secs_f64() * 1e3,
+            "fallback_used": stats.fallback_used,
+            "cells": plan.as_ref().map(|p| cells_json(&map, &p.cells)),
+            "waypoints": plan.as_ref().map(|p| cells_json(&map, &p.waypoints)),
+        });
+        println!("{v}");
+    } else if let (Some(p), Some(m)) = (&plan, metrics) {
+        println!("planner            {}", planner.name());
+        println!("length             {:.4} m", m.length);
+        println!("turns              {}", m.turns);
+        println!("turning angle      {:.2} deg", m.turning_angle_deg);
+        println!("expanded           {}", stats.expanded);
+        println!(
+            "planning time      {:.3} ms",
+            stats.planning_time.as_secs_f64() * 1e3
+        );
+        if stats.fallback_used {
+            println!("fallback           eight-neighbour search was needed");
+        }
+        let wp: Vec<String> = p
+            .waypoints
+            .iter()
+            .map(|&c| {
+                let (x, y) = file_cell(c);
+                format!("({x},{y})")
+            })
+            .collect();
+        println!("waypoints          {}", wp.join(" "));
+    } else {
+        println!("no path ({} nodes expanded)", stats.expanded);
+    }
+    if args.svg.is_some() || args.png.is_some() {
+        let fig = search_figure(
+            &map,
+            planner.explored(),
+            plan.as_ref(),
+            start,
+            goal,
+            planner.name(),
+        );
+        for p in [&args.svg, &args.png].into_iter().flatten() {
+            fig.save(p)?;
+        }
+    }
+    Ok(if plan.is_some() {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::from(EXIT_NO_PATH)
+    })
+}
+
+/// The map, the explored cells, the path, start and goal: the paper's Figures 7-10 (a)/(b).
+pub fn search_figure(
+    map: &LoadedMap,
+    explored: Vec<Cell>,
+    plan: Option<&Plan>,
+    start: Cell,
+    goal: Cell,
+    title: &str,
+) -> Figure {
+    let mut fig = Figure::map(&map.grid);
+    fig.title(title);
+    fig.cells(explored, palette::EXPLORED, "explored");
+    if let Some(p) = plan {
+        fig.path(&p.waypoints, palette::PATH, "path");
+    }
+    fig.start_goal(start, goal);
+    fig
+}

@@ -1,0 +1,208 @@
+//! `fusionnav scen FILE.scen`: every query of a Moving AI scenario against its optimal length.
+
+use super::{build_planner, diagonal_rule, load_map};
+use crate::args::{MapArgs, PlannerArg, ScenArgs, UnknownArg};
+use anyhow::{Context, Result};
+use fusionnav::global::astar::{AStar, AStarConfig};
+use fusionnav::global::{polyline_length_cells, PlanError};
+use fusionnav::global::{GlobalPlanner, SearchStats};
+use fusionnav::io::movingai;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+pub fn run(args: &ScenArgs) -> Result<ExitCode> {
+    let scen = movingai::read_scen(&args.scen)?;
+    let map_path = match &args.map {
+        Some(p) => p.clone(),
+        None => default_map_path(&args.scen, &scen)?,
+    };
+    let map = load_map(
+        &map_path,
+        &MapArgs {
+            format: None,
+            unknown: UnknownArg::Blocked,
+        },
+    )?;
+    scen.check_map(&map.grid)?;
+    let mut planner = build_planner(&args.planner)?;
+    let optimal_planner = args.planner.planner != PlannerArg::Improved;
+    let mut reference = AStar::new(AStarConfig {
+        diagonal: diagonal_rule(args.planner.diagonal),
+        ..AStarConfig::default()
+    });
+    let mut report = SuboptimalReport::default();
+    let (mut passed, mut failed) = (0usize, 0usize);
+    let (mut expanded_total, mut micros_total) = (0usize, 0f64);
+    for (index, q) in scen.queries.iter().enumerate() {
+        let start = movingai::cell_of(&map.grid, q.start.0, q.start.1).with_context(|| {
+            format!("{}:{}: start outside the map", args.scen.display(), q.line)
+        })?;
+        let goal = movingai::cell_of(&map.grid, q.goal.0, q.goal.1)
+            .with_context(|| format!("{}:{}: goal outside the map", args.scen.display(), q.line))?;
+        let (length, stats) = match planner.plan(&map.grid, start, goal) {
+            Ok(p) => (Some(polyline_length_cells(&p.waypoints)), p.stats),
+            Err(PlanError::NoPath(s)) => (None, s),
+            Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
+        };
+        let ok = match length {
+            Some(l) => !q.unreachable() && scen.matches(l, q.optimal),
+            None => q.unreachable(),
+        };
+        if !optimal_planner {
+            let conventional = match reference.plan(&map.grid, start, goal) {
+                Ok(p) => p.stats.expanded,
+                Err(PlanError::NoPath(s)) => s.expanded,
+                Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
+            };
+            report.add(q.unreachable(), q.optimal, length, stats, conventional);
+        }
+        if ok {
+            passed += 1;
+        } else {
+            failed += 1;
+        }
+        let micros = stats.planning_time.as_secs_f64() * 1e6;
+        expanded_total += stats.expanded;
+        micros_total += micros;
+        if args.jsonl {
+            let v = serde_json::json!({
+                "index": index,
+                "start": [q.start.0, q.start.1],
+                "goal": [q.goal.0, q.goal.1],
+                "optimal": if q.unreachable() { None } else { Some(q.optimal) },
+                "length": length,
+                "expanded": stats.expanded,
+                "micros": micros,
+                "ok": ok,
+            });
+            println!("{v}");
+        } else if !ok && optimal_planner {
+            println!(
+                "line {}: start ({}, {}) goal ({}, {}): optimal {} got {}",
+                q.line,
+                q.start.0,
+                q.start.1,
+                q.goal.0,
+                q.goal.1,
+                if q.unreachable() {
+                    "no path".to_string()
+                } else {
+                    q.optimal.to_string()
+                },
+                length.map_or("no path".to_string(), |l| format!("{l:.8}"))
+            );
+        }
+    }
+    let n = scen.queries.len();
+    eprintln!(
+        "{}: {} queries with {} on {}; {:.1} ms planning in all, {:.1} us per query, {:.2} M expansions/s",
+        args.scen.display(),
+        n,
+        planner.name(),
+        map_path.display(),
+        micros_total / 1e3,
+        micros_total / n.max(1) as f64,
+        expanded_total as f64 / micros_total.max(1e-9)
+    );
+    if !optimal_planner {
+        report.print(planner.name());
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!("{passed} passed, {failed} failed");
+    Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+/// The map named in the scenario's first query, looked for beside the scenario file.
+fn default_map_path(scen_path: &std::path::Path, scen: &movingai::Scenario) -> Result<PathBuf> {
+    let first = scen
+        .queries
+        .first()
+        .with_context(|| format!("{} holds no queries; pass --map", scen_path.display()))?;
+    let name = std::path::Path::new(&first.map)
+        .file_name()
+        .with_context(|| format!("{}:{}: empty map name", scen_path.display(), first.line))?;
+    let dir = scen_path
+        .parent()
+        .unwrap_or_else(|| std::path::Path::new("."));
+    let p = dir.join(name);
+    if !p.exists() {
+        anyhow::bail!(
+            "{}: the map {} named by line {} is not beside it; pass --map",
+            scen_path.display(),
+            p.display(),
+            first.line
+        );
+    }
+    Ok(p)
+}
+
+/// What a planner that need not be optimal did over a scenario file.
+#[derive(Default)]
+struct SuboptimalReport {
+    ratios: Vec<f64>,
+    expanded_ratios: Vec<f64>,
+    fallbacks: usize,
+    missed: usize,
+    false_paths: usize,
+    queries: usize,
+}
+
+impl SuboptimalReport {
+    fn add(
+        &mut self,
+        unreachable: bool,
+        optimal: f64,
+        length: Option<f64>,
+        stats: SearchStats,
+        conventional: usize,
+    ) {
+        self.queries += 1;
+        self.fallbacks += stats.fallback_used as usize;
+        match (unreachable, length) {
+            (true, Some(_)) => self.false_paths += 1,
+            (false, None) => self.missed += 1,
+            (false, Some(l)) if optimal > 0.0 => self.ratios.push(l / optimal),
+            _ => {}
+        }
+        if conventional > 0 {
+            self.expanded_ratios
+                .push(stats.expanded as f64 / conventional as f64);
+        }
+    }
+
+    fn print(&self, name: &str) {
+        let median = |v: &[f64]| -> f64 {
+            let mut s = v.to_vec();
+            s.sort_by(f64::total_cmp);
+            if s.is_empty() {
+                f64::NAN
+            } else if s.len() % 2 == 1 {
+                s[s.len() / 2]
+            } else {
+                (s[s.len() / 2 - 1] + s[s.len() / 2]) / 2.0
+            }
+        };
+        let worst = self.ratios.iter().copied().fold(f64::NAN, f64::max);
+        let mean_exp =
+            self.expanded_ratios.iter().sum::<f64>() / self.expanded_ratios.len().max(1) as f64;
+        println!("planner                      {name}");
+        println!("queries                      {}", self.queries);
+        println!(
+            "length / optimal             median {:.4}, worst {:.4}",
+            median(&self.ratios),
+            worst
+        );
+        println!(
+            "expanded / conventional A*   median {:.3}, mean {:.3}",
+            median(&self.expanded_ratios),
+            mean_exp
+        );
+        println!("fallback to 8 neighbours     {}", self.fallbacks);
+        println!("no path found (path exists)  {}", self.missed);
+        println!("path where none exists       {}", self.false_paths);
+    }
+}

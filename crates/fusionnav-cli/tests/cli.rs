@@ -1,0 +1,289 @@
+//! End-to-end tests of the `fusionnav` binary.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn data(rel: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../fusionnav/tests/data")
+        .join(rel)
+}
+
+fn run(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fusionnav"))
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    serde_json::from_str(stdout(o).trim()).expect("stdout is one JSON object")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("fusionnav-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir.join(name)
+}
+
+#[test]
+fn info_json_has_the_documented_keys() {
+    let o = run(&[
+        "info",
+        data("ros/tb3_sandbox.yaml").to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["width"], 384);
+    assert_eq!(v["height"], 384);
+    assert_eq!(v["resolution"], 0.05);
+    assert_eq!(v["origin"], serde_json::json!([-10.0, -10.0, 0.0]));
+    let total = v["free"].as_u64().unwrap()
+        + v["occupied"].as_u64().unwrap()
+        + v["unknown"].as_u64().unwrap();
+    assert_eq!(total, 384 * 384);
+}
+
+#[test]
+fn plan_json_reports_a_connected_path_in_file_coordinates() {
+    let map = data("movingai/arena.map");
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1,11",
+        "--goal",
+        "1,12",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["planner"], "astar");
+    assert_eq!(v["found"], true);
+    assert_eq!(v["length"], 1.0);
+    assert_eq!(v["cells"], serde_json::json!([[1, 11], [1, 12]]));
+    assert_eq!(v["waypoints"], serde_json::json!([[1, 11], [1, 12]]));
+    for key in ["turns", "turning_angle_deg", "expanded", "planning_ms"] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+}
+
+#[test]
+fn plan_matches_a_scenario_optimal_length() {
+    // arena.map.scen line 4: 1 13 -> 4 12, optimal 3.41421.
+    let map = data("movingai/arena.map");
+    for planner in ["astar", "dijkstra"] {
+        let o = run(&[
+            "plan",
+            "--map",
+            map.to_str().unwrap(),
+            "--start",
+            "1,13",
+            "--goal",
+            "4,12",
+            "--planner",
+            planner,
+            "--json",
+        ]);
+        let v = json(&o);
+        assert!(
+            (v["length"].as_f64().unwrap() - 3.41421).abs() < 1e-5,
+            "{planner}"
+        );
+    }
+}
+
+#[test]
+fn no_path_has_its_own_exit_code() {
+    // den200d.map.scen, bucket 0: 100 176 -> 107 312 is written with length 0: unreachable.
+    let map = data("movingai/den200d.map");
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "100,176",
+        "--goal",
+        "107,312",
+        "--json",
+    ]);
+    assert_eq!(o.status.code(), Some(3), "{}", stderr(&o));
+    assert_eq!(json(&o)["found"], false);
+}
+
+#[test]
+fn blocked_or_outside_endpoints_name_the_cell() {
+    let map = data("movingai/arena.map");
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "0,0",
+        "--goal",
+        "1,12",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("(0, 0)"), "{}", stderr(&o));
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1,11",
+        "--goal",
+        "49,3",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("(49, 3)"), "{}", stderr(&o));
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1;11",
+        "--goal",
+        "1,12",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--start"), "{}", stderr(&o));
+}
+
+#[test]
+fn ros_maps_take_world_coordinates() {
+    let map = data("ros/tb3_sandbox.yaml");
+    let o = run(&["info", map.to_str().unwrap(), "--json"]);
+    assert!(o.status.success());
+    // Two free points near the map centre (origin -10, -10; 0.05 m cells).
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--world",
+        "--start=-0.5,-0.5",
+        "--goal=0.5,0.5",
+        "--json",
+    ]);
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(3),
+        "{}",
+        stderr(&o)
+    );
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/arena.map").to_str().unwrap(),
+        "--world",
+        "--start=1,1",
+        "--goal=2,2",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--world"));
+}
+
+#[test]
+fn scen_checks_every_query_and_ends_with_the_plain_line() {
+    let o = run(&[
+        "scen",
+        data("movingai/random-32-32-20-random-1.scen")
+            .to_str()
+            .unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(stdout(&o).lines().last(), Some("409 passed, 0 failed"));
+    let o = run(&[
+        "scen",
+        data("movingai/den312d.map.scen").to_str().unwrap(),
+        "--jsonl",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let first: serde_json::Value = serde_json::from_str(out.lines().next().unwrap()).unwrap();
+    for key in [
+        "index", "start", "goal", "optimal", "length", "expanded", "micros",
+    ] {
+        assert!(first.get(key).is_some(), "missing {key}");
+    }
+}
+
+#[test]
+fn scen_fails_when_the_planner_is_not_optimal_enough() {
+    // With corner cutting allowed, paths get shorter than the benchmark's optimal lengths.
+    let o = run(&[
+        "scen",
+        data("movingai/random-32-32-20-random-1.scen")
+            .to_str()
+            .unwrap(),
+        "--diagonal",
+        "any",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let last = stdout(&o).lines().last().unwrap().to_string();
+    assert!(
+        last.ends_with("failed") && !last.ends_with(" 0 failed"),
+        "{last}"
+    );
+}
+
+#[test]
+fn figures_are_written_and_never_overwritten_without_force() {
+    let svg = tmp("plan.svg");
+    let png = tmp("plan.png");
+    let _ = std::fs::remove_file(&svg);
+    let _ = std::fs::remove_file(&png);
+    let map = data("movingai/arena.map");
+    let args = [
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "1,13",
+        "--goal",
+        "4,12",
+        "--svg",
+        svg.to_str().unwrap(),
+        "--png",
+        png.to_str().unwrap(),
+    ];
+    let o = run(&args);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
+    assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--force"));
+    let mut forced = args.to_vec();
+    forced.push("--force");
+    assert!(run(&forced).status.success());
+}
+
+#[test]
+fn malformed_maps_name_the_file_and_line() {
+    let bad = tmp("bad.map");
+    std::fs::write(&bad, "type octile\nheight 2\nwidth 3\nmap\n...\n..\n").unwrap();
+    let o = run(&["info", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    let err = stderr(&o);
+    assert!(err.contains("bad.map") && err.contains(":6"), "{err}");
+}
+
+#[test]
+fn demo_runs_from_any_folder() {
+    let o = Command::new(env!("CARGO_BIN_EXE_fusionnav"))
+        .arg("demo")
+        .current_dir(std::env::temp_dir())
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(stdout(&o).contains('S') && stdout(&o).contains('G'));
+}

@@ -1,0 +1,737 @@
+//! The paper's improved A* (section 3.1): directional six-neighbour pruning (eq. 12-13,
+//! Table 1), the obstacle-aware adaptive heuristic (eq. 14-15), the turn cost (eq. 16-17) and
+//! turning-point smoothing (eq. 18-22), each switchable.
+//!
+//! # The search
+//! - **Pruning** ([`pruning`](mod@super::pruning)): a node `n` is expanded only in the six
+//!   directions of Table 1's row for the sector of the angle from `n` to the goal; the two
+//!   pointing away from the goal are dropped. The search stops when the goal is taken off the
+//!   open list (counted as expanded, as in the conventional A*), so the goal needs no sector.
+//! - **Adaptive heuristic**: `h'(n) = exp(-P(n)) * h(n)` (eq. 15) with `P(n)` the fraction of
+//!   blocked cells in the rectangle spanned by `n` and the goal, both included (eq. 14,
+//!   [`ObstacleCounts::ratio`]) and `h` the Euclidean distance (eq. 2) or the octile distance.
+//! - **Turn cost**: `g'(n) = g(n) + w * M(n)` (eq. 16), `g` the length in cells (1 per straight
+//!   step, `sqrt(2)` per diagonal), `M(n)` the number of direction changes from the start and
+//!   `w` = [`ImprovedConfig::turn_weight`] (the paper: `w = 1`). `M` depends on how a cell was
+//!   entered, so with the turn cost on, the search runs over *(cell, incoming direction)* states,
+//!   numbered `cell * 8 + direction`, plus one start state without a direction; a cell may then be
+//!   expanded once per heading. With the turn cost off the states are the cells; with
+//!   [`ImprovedConfig::heading_states`] false they are the cells too, and `M` is counted along
+//!   each cell's current parent chain (textbook bookkeeping; no optimality for `g'`).
+//!
+//! # What holds
+//! Costs are exact fixed point as in [`astar`](super::astar) ([`UNIT`] per cell). A state whose
+//! cost improves after it was expanded is re-opened, so the search returns a path that
+//! **minimises `g' = length + w * turns` (just the length when the turn cost is off) among the
+//! paths of the search graph** (with heading states on): the 8-connected grid under
+//! the diagonal rule, restricted to the Table 1 directions when pruning is on. This holds
+//! because `0 <= h' <= h <=` the remaining length `<=` the remaining `g'` on every graph
+//! considered, i.e. the heuristic is admissible;
+//! `exp(-P)` can make it *inconsistent* (a neighbour in a denser rectangle has a much smaller
+//! estimate), which is what the re-opening is for. Precisely:
+//! - all switches off with the octile heuristic: exactly the conventional A*: a shortest path;
+//! - the adaptive heuristic alone never changes the cost of the result, only which of the
+//!   equally short paths is found and how many nodes are expanded (a smaller estimate is a
+//!   weaker guide, so usually more);
+//! - pruning can make the result longer than the shortest 8-connected path, or find none even
+//!   though a path exists (a goal reachable only by first moving away from it): then the
+//!   [fallback](ImprovedConfig::fallback) reruns the search with all eight directions;
+//! - the turn cost trades length for turns: for any path `Q` of the same graph,
+//!   `length(result) - length(Q) <= w * (turns(Q) - turns(result))`, so the result may be longer
+//!   than the shortest path by at most `w` cells per turn it saves;
+//! - smoothing ([`smoothing`](super::smoothing)) never lengthens the searched path.
+//!
+//! [`SearchStats::expanded`] counts state expansions (re-expansions and the fallback search
+//! included); [`GlobalPlanner::explored`] lists the distinct cells expanded, in order.
+//!
+//! ```
+//! use fusionnav::global::improved::{ImprovedAStar, ImprovedConfig};
+//! use fusionnav::global::GlobalPlanner;
+//! use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+//! let mut grid = OccupancyGrid::new(10, 10, 1.0).unwrap();
+//! for y in 0..7 {
+//!     grid.set(Cell::new(5, y), CellState::Occupied);
+//! }
+//! let mut planner = ImprovedAStar::new(ImprovedConfig::default());
+//! let plan = planner.plan(&grid, Cell::new(0, 0), Cell::new(9, 0)).unwrap();
+//! assert_eq!(planner.name(), "improved");
+//! assert_eq!(plan.waypoints.first(), Some(&Cell::new(0, 0)));
+//! assert_eq!(plan.waypoints.last(), Some(&Cell::new(9, 0)));
+//! assert!(plan.waypoints.len() <= 5); // up, over the wall's end, down: few turns
+//! assert!(!plan.stats.fallback_used);
+//! ```
+
+use super::astar::{Heuristic, DIAG_UNITS, UNIT};
+use super::search::{SearchWorkspace, NO_PARENT};
+use super::smoothing::Smoothing;
+use super::{check_endpoints, pruning, GlobalPlanner, Plan, PlanError, SearchStats};
+use crate::grid::{Cell, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid};
+use serde::{Deserialize, Serialize};
+use std::time::Instant;
+
+/// Configuration of the [`ImprovedAStar`]. `Default` is the paper's method; every switch can be
+/// turned off to measure its effect (with all of them off and [`Heuristic::Octile`] it is the
+/// conventional A*).
+///
+/// In TOML every field is optional (missing ones take the default) and unknown fields are
+/// rejected:
+///
+/// ```
+/// use fusionnav::global::improved::ImprovedConfig;
+/// use fusionnav::global::smoothing::Smoothing;
+/// let c = ImprovedConfig::from_toml_str("prune = false\nsmoothing = \"line-of-sight\"").unwrap();
+/// assert!(!c.prune && c.adaptive_heuristic && c.turn_cost);
+/// assert_eq!(c.smoothing, Smoothing::LineOfSight);
+/// assert_eq!(ImprovedConfig::from_toml_str("").unwrap(), ImprovedConfig::default());
+/// assert!(ImprovedConfig::from_toml_str("weight = 2").is_err());
+/// assert!(ImprovedConfig::from_toml_str("turn_weight = -1.0").is_err());
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(default, deny_unknown_fields)]
+pub struct ImprovedConfig {
+    /// Directional six-neighbour pruning (eq. 12-13, Table 1). Default: true.
+    pub prune: bool,
+    /// Obstacle-aware adaptive heuristic `h' = exp(-P) h` (eq. 14-15). Default: true.
+    pub adaptive_heuristic: bool,
+    /// Turn cost `g' = g + w M` (eq. 16-17). Default: true.
+    pub turn_cost: bool,
+    /// With the turn cost on: search over (cell, incoming direction) states, so that the result
+    /// minimises `length + w * turns` exactly (see the [module docs](self)), at the price of
+    /// 5-40 times more expansions on the Moving AI maps. Default: false, the bookkeeping of a
+    /// textbook cell-based A*, and likely the paper's (it reports *fewer* nodes): one state per
+    /// cell, `M(n)` counted along the cell's current parent chain; each cell is expanded about
+    /// once, but a cell keeps only its cheapest arrival whatever its heading, so the result need
+    /// not minimise `g'`. Grids of more than 2^29 cells always use false.
+    pub heading_states: bool,
+    /// `w`, the cost of one direction change in cell lengths (on the paper's 1 m grids: metres).
+    /// Eq. 16 adds `M(n)` unweighted: default 1.0. Must be finite and `>= 0`.
+    pub turn_weight: f64,
+    /// The base heuristic `h` that eq. 15 scales. Default: [`Heuristic::Euclidean`] (eq. 2).
+    pub heuristic: Heuristic,
+    /// Which diagonal steps are allowed. Default: [`DiagonalRule::NoCornerCutting`]: the paper's
+    /// improved paths keep clear of obstacle corners (section 4.1, Figure 7: the conventional A*
+    /// "may pass through obstacle vertices", the improved one does not).
+    pub diagonal: DiagonalRule,
+    /// Post-processing of the searched path. Default: [`Smoothing::Fold`] (section 3.1 (3)).
+    pub smoothing: Smoothing,
+    /// Radius in metres (robot radius plus safety margin) by which obstacles are inflated for
+    /// the smoothing checks only; the search runs on the grid given (inflate it beforehand to
+    /// search in configuration space). Default: 0.0, the grid as given. The paper inflates for
+    /// smoothing but gives no radius; its only robot size is the DWA's 0.65 m collision radius
+    /// (Table 8), and on its 1 m cells inflating by any radius below 1 m changes nothing
+    /// (inflation compares cell-centre distances, and the nearest centres are 1 m apart), so 0.0
+    /// is the paper's behaviour. Must be finite and `>= 0`.
+    pub inflation_radius_m: f64,
+    /// When the pruned search exhausts without reaching the goal, search again with all eight
+    /// directions (and set [`SearchStats::fallback_used`]). Default: true; false is the paper's
+    /// exact behaviour (it reports no path).
+    pub fallback: bool,
+}
+
+impl Default for ImprovedConfig {
+    fn default() -> Self {
+        Self {
+            prune: true,
+            adaptive_heuristic: true,
+            turn_cost: true,
+            heading_states: false,
+            turn_weight: 1.0,
+            heuristic: Heuristic::Euclidean,
+            diagonal: DiagonalRule::NoCornerCutting,
+            smoothing: Smoothing::Fold,
+            inflation_radius_m: 0.0,
+            fallback: true,
+        }
+    }
+}
+
+/// Why an [`ImprovedConfig`] was rejected.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum ImprovedConfigError {
+    /// The TOML text did not parse or has an unknown or mistyped key (the message names it and
+    /// its line).
+    #[error("improved A* config: {0}")]
+    Toml(String),
+    /// A numeric field is out of range.
+    #[error("improved A* config: `{key}` = {value} is not allowed: {reason}")]
+    Invalid {
+        /// The field's name as in TOML.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+        /// What is allowed.
+        reason: &'static str,
+    },
+}
+
+impl ImprovedConfig {
+    /// Every switch off, octile heuristic, no smoothing: the conventional A* (same path length),
+    /// under the given diagonal rule.
+    ///
+    /// ```
+    /// use fusionnav::global::improved::ImprovedConfig;
+    /// let c = ImprovedConfig::conventional(Default::default());
+    /// assert!(!c.prune && !c.adaptive_heuristic && !c.turn_cost);
+    /// ```
+    pub fn conventional(diagonal: DiagonalRule) -> Self {
+        Self {
+            prune: false,
+            adaptive_heuristic: false,
+            turn_cost: false,
+            heuristic: Heuristic::Octile,
+            diagonal,
+            smoothing: Smoothing::None,
+            ..Self::default()
+        }
+    }
+
+    /// Checks the numeric fields: `turn_weight` and `inflation_radius_m` finite and `>= 0`.
+    pub fn validate(&self) -> Result<(), ImprovedConfigError> {
+        let check = |key: &'static str, value: f64| {
+            if value.is_finite() && value >= 0.0 {
+                Ok(())
+            } else {
+                Err(ImprovedConfigError::Invalid {
+                    key,
+                    value,
+                    reason: "must be a finite number >= 0",
+                })
+            }
+        };
+        check("turn_weight", self.turn_weight)?;
+        check("inflation_radius_m", self.inflation_radius_m)
+    }
+
+    /// Parses a TOML table of these fields (all optional) and [validates](Self::validate) it.
+    pub fn from_toml_str(text: &str) -> Result<Self, ImprovedConfigError> {
+        let c: Self = toml::from_str(text).map_err(|e| ImprovedConfigError::Toml(e.to_string()))?;
+        c.validate()?;
+        Ok(c)
+    }
+}
+
+/// The start state of a heading-aware search: `states - 1`.
+#[inline]
+fn start_state(cells: usize) -> u32 {
+    (cells * 8) as u32
+}
+
+/// Largest grid (cells) whose `cells * 8 + 1` heading states are numbered in a `u32`.
+const MAX_HEADING_CELLS: usize = (u32::MAX as usize - 1) / 8;
+
+/// Obstacle counts of the last grid planned on, and its inflated copy, kept while the grid is
+/// the same.
+#[derive(Clone, Debug)]
+struct GridCache {
+    grid: OccupancyGrid,
+    counts: ObstacleCounts,
+    inflated: Option<(f64, OccupancyGrid)>,
+}
+
+/// The paper's improved A* (see the [module docs](self)), a [`GlobalPlanner`] named
+/// `improved`. Holds a reusable [`SearchWorkspace`], and the obstacle counts and inflated map of
+/// the last grid (rebuilt only when the grid changes).
+#[derive(Clone, Debug, Default)]
+pub struct ImprovedAStar {
+    config: ImprovedConfig,
+    workspace: SearchWorkspace,
+    cache: Option<GridCache>,
+    /// Distinct cell indices expanded by the last call, in order of first expansion.
+    explored: Vec<u32>,
+    /// Per cell: `seen_stamp` when it is in `explored`.
+    seen: Vec<u32>,
+    seen_stamp: u32,
+    width: u32,
+    /// Scratch: the path's states.
+    path: Vec<u32>,
+}
+
+/// Outcome of one search pass.
+struct Found {
+    goal_state: u32,
+}
+
+impl ImprovedAStar {
+    /// A planner with this configuration. Out-of-range numbers (see
+    /// [`ImprovedConfig::validate`]) are treated as 0 by [`plan`](GlobalPlanner::plan).
+    pub fn new(config: ImprovedConfig) -> Self {
+        Self {
+            config,
+            ..Self::default()
+        }
+    }
+
+    /// The configuration.
+    pub fn config(&self) -> &ImprovedConfig {
+        &self.config
+    }
+
+    /// Indices (`y * width + x`) of the distinct cells expanded by the last call, in order of
+    /// first expansion (both searches when the fallback ran).
+    pub fn explored_indices(&self) -> &[u32] {
+        &self.explored
+    }
+
+    /// Takes the cache out of `self`, brought up to date with `grid` (put it back after use).
+    fn take_cache(&mut self, grid: &OccupancyGrid) -> GridCache {
+        match self.cache.take() {
+            Some(c) if c.grid == *grid => c,
+            _ => GridCache {
+                grid: grid.clone(),
+                counts: ObstacleCounts::new(grid),
+                inflated: None,
+            },
+        }
+    }
+
+    /// Marks a cell expanded for [`explored`](GlobalPlanner::explored).
+    #[inline]
+    fn note_expanded(&mut self, cell: u32) {
+        let s = &mut self.seen[cell as usize];
+        if *s != self.seen_stamp {
+            *s = self.seen_stamp;
+            self.explored.push(cell);
+        }
+    }
+
+    /// One search pass; `heading` selects (cell, direction) states. Adds to `stats`.
+    #[allow(clippy::too_many_arguments)]
+    fn search(
+        &mut self,
+        grid: &OccupancyGrid,
+        counts: &ObstacleCounts,
+        start: Cell,
+        goal: Cell,
+        prune: bool,
+        heading: bool,
+        stats: &mut SearchStats,
+    ) -> Option<Found> {
+        let cfg = self.config;
+        let n = grid.len();
+        let turn_units = if cfg.turn_cost && cfg.turn_weight.is_finite() && cfg.turn_weight > 0.0 {
+            cfg.turn_weight * UNIT
+        } else {
+            0.0
+        };
+        let h = |c: Cell| -> f64 {
+            let (dx, dy) = (c.x.abs_diff(goal.x), c.y.abs_diff(goal.y));
+            let base = match cfg.heuristic {
+                // Fixed point as the conventional A* computes it, so octile is exactly consistent.
+                Heuristic::Octile => {
+                    let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
+                    hi as f64 * UNIT + lo as f64 * (DIAG_UNITS - UNIT)
+                }
+                other => other.estimate(dx, dy) * UNIT,
+            };
+            if cfg.adaptive_heuristic && base > 0.0 {
+                (-counts.ratio(c, goal)).exp() * base
+            } else {
+                base
+            }
+        };
+        let cell_of_state = |s: u32| -> Cell {
+            if heading {
+                if s == start_state(n) {
+                    start
+                } else {
+                    grid.cell_of(s as usize / 8)
+                }
+            } else {
+                grid.cell_of(s as usize)
+            }
+        };
+        let states = if heading { n * 8 + 1 } else { n };
+        let root = if heading {
+            start_state(n)
+        } else {
+            grid.index(start) as u32
+        };
+        let goal_index = grid.index(goal) as u32;
+
+        let mut ws = std::mem::take(&mut self.workspace);
+        ws.begin_query(states);
+        ws.set(root, 0.0, NO_PARENT);
+        ws.push(root, 0.0, h(start));
+        let mut found = None;
+        while let Some(e) = ws.pop() {
+            let s = e.state;
+            ws.close(s);
+            stats.expanded += 1;
+            let cell = cell_of_state(s);
+            let ci = grid.index(cell) as u32;
+            self.note_expanded(ci);
+            if ci == goal_index {
+                found = Some(Found { goal_state: s });
+                break;
+            }
+            // The direction this state was entered with (None at the start): part of the state,
+            // or, with one state per cell, the step from the cell's current parent.
+            let incoming: Option<usize> = if heading {
+                (s != root).then_some(s as usize % 8)
+            } else if turn_units > 0.0 {
+                ws.parent(s).and_then(|p| {
+                    let pc = grid.cell_of(p as usize);
+                    let (dx, dy) = (cell.x as i32 - pc.x as i32, cell.y as i32 - pc.y as i32);
+                    Direction::from_delta(dx, dy).map(Direction::index)
+                })
+            } else {
+                None
+            };
+            let mask = if prune {
+                pruning::kept_mask(pruning::sector(cell, goal))
+            } else {
+                0xff
+            };
+            for dir in Direction::ALL {
+                if mask & (1 << dir.index()) == 0 {
+                    continue;
+                }
+                let Some(next) = grid.step(cell, dir, cfg.diagonal) else {
+                    continue;
+                };
+                let step = if dir.is_diagonal() { DIAG_UNITS } else { UNIT };
+                let turn = match incoming {
+                    Some(d) if d != dir.index() => turn_units,
+                    _ => 0.0,
+                };
+                let g = e.g + step + turn;
+                let ns = if heading {
+                    (grid.index(next) * 8 + dir.index()) as u32
+                } else {
+                    grid.index(next) as u32
+                };
+                // Re-open closed states too: h' may be inconsistent (module docs).
+                if g < ws.g(ns) {
+                    ws.set(ns, g, s);
+                    ws.push(ns, g, g + h(next));
+                    stats.pushed += 1;
+                }
+            }
+        }
+        if let Some(f) = &found {
+            ws.path_to(f.goal_state, &mut self.path);
+        }
+        self.workspace = ws;
+        found
+    }
+}
+
+impl GlobalPlanner for ImprovedAStar {
+    fn name(&self) -> &'static str {
+        "improved"
+    }
+
+    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        let t0 = Instant::now();
+        self.explored.clear();
+        self.width = grid.width();
+        check_endpoints(grid, start, goal)?;
+        if self.seen.len() < grid.len() {
+            self.seen.resize(grid.len(), 0);
+        }
+        self.seen_stamp = self.seen_stamp.wrapping_add(1);
+        if self.seen_stamp == 0 {
+            self.seen.iter_mut().for_each(|s| *s = 0);
+            self.seen_stamp = 1;
+        }
+        let mut cache = self.take_cache(grid);
+        let result = self.plan_with(grid, &mut cache, start, goal);
+        self.cache = Some(cache);
+        result
+            .map(|mut plan| {
+                plan.stats.planning_time = t0.elapsed();
+                plan
+            })
+            .map_err(|e| match e {
+                PlanError::NoPath(mut stats) => {
+                    stats.planning_time = t0.elapsed();
+                    PlanError::NoPath(stats)
+                }
+                other => other,
+            })
+    }
+
+    fn explored(&self) -> Vec<Cell> {
+        let w = self.width.max(1);
+        self.explored
+            .iter()
+            .map(|&i| Cell::new(i % w, i / w))
+            .collect()
+    }
+}
+
+impl ImprovedAStar {
+    /// Search (with fallback) and smoothing on checked endpoints; `planning_time` is left to the
+    /// caller.
+    fn plan_with(
+        &mut self,
+        grid: &OccupancyGrid,
+        cache: &mut GridCache,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        let cfg = self.config;
+        let counts = &cache.counts;
+        let heading = cfg.turn_cost && cfg.heading_states && grid.len() <= MAX_HEADING_CELLS;
+        let mut stats = SearchStats::default();
+        let mut found = self.search(grid, counts, start, goal, cfg.prune, heading, &mut stats);
+        if found.is_none() && cfg.prune && cfg.fallback {
+            stats.fallback_used = true;
+            found = self.search(grid, counts, start, goal, false, heading, &mut stats);
+        }
+        if found.is_none() {
+            return Err(PlanError::NoPath(stats));
+        }
+        let n = grid.len();
+        let cells: Vec<Cell> = self
+            .path
+            .iter()
+            .map(|&s| {
+                if heading {
+                    if s == start_state(n) {
+                        start
+                    } else {
+                        grid.cell_of(s as usize / 8)
+                    }
+                } else {
+                    grid.cell_of(s as usize)
+                }
+            })
+            .collect();
+        let plan = if cfg.smoothing == Smoothing::None {
+            Plan::from_cells(cells, stats)
+        } else {
+            let radius = cfg.inflation_radius_m;
+            let smoothed = if radius.is_finite() && radius > 0.0 {
+                let inflated = match cache.inflated.take() {
+                    Some((r, g)) if r == radius => g,
+                    _ => grid.inflate(radius),
+                };
+                let smoothed = cfg.smoothing.apply_inflated(grid, &inflated, &cells);
+                cache.inflated = Some((radius, inflated));
+                smoothed
+            } else {
+                cfg.smoothing.apply_inflated(grid, grid, &cells)
+            };
+            Plan {
+                cells: smoothed.cells,
+                waypoints: smoothed.waypoints,
+                stats,
+            }
+        };
+        Ok(plan)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::global::astar::{AStar, AStarConfig};
+    use crate::global::polyline_length_cells;
+    use crate::grid::CellState;
+
+    /// A grid from text rows, top row first: `#` occupied, anything else free.
+    fn grid(rows: &[&str]) -> OccupancyGrid {
+        let h = rows.len() as u32;
+        let w = rows[0].len() as u32;
+        let mut g = OccupancyGrid::new(w, h, 1.0).unwrap();
+        for (r, row) in rows.iter().enumerate() {
+            for (x, ch) in row.chars().enumerate() {
+                if ch == '#' {
+                    g.set(Cell::new(x as u32, h - 1 - r as u32), CellState::Occupied);
+                }
+            }
+        }
+        g
+    }
+
+    fn turns(cells: &[Cell]) -> usize {
+        crate::global::metrics::turning_points(cells)
+            .len()
+            .saturating_sub(2)
+    }
+
+    fn unsmoothed(mut c: ImprovedConfig) -> ImprovedConfig {
+        c.smoothing = Smoothing::None;
+        c
+    }
+
+    #[test]
+    fn default_is_the_papers_method() {
+        let c = ImprovedConfig::default();
+        assert!(c.prune && c.adaptive_heuristic && c.turn_cost && c.fallback);
+        assert_eq!(c.turn_weight, 1.0);
+        assert_eq!(c.heuristic, Heuristic::Euclidean);
+        assert_eq!(c.diagonal, DiagonalRule::NoCornerCutting);
+        assert_eq!(c.smoothing, Smoothing::Fold);
+        assert_eq!(c.inflation_radius_m, 0.0);
+        assert!(c.validate().is_ok());
+        let bad = ImprovedConfig {
+            inflation_radius_m: f64::NAN,
+            ..c
+        };
+        assert!(matches!(
+            bad.validate(),
+            Err(ImprovedConfigError::Invalid {
+                key: "inflation_radius_m",
+                ..
+            })
+        ));
+        let e = ImprovedConfig::from_toml_str("prune = 3").unwrap_err();
+        assert!(e.to_string().contains("prune"), "{e}");
+    }
+
+    #[test]
+    fn start_equals_goal() {
+        let g = grid(&["...", "..."]);
+        let mut p = ImprovedAStar::default();
+        let plan = p.plan(&g, Cell::new(1, 1), Cell::new(1, 1)).unwrap();
+        assert_eq!(plan.cells, vec![Cell::new(1, 1)]);
+        assert_eq!(plan.waypoints, vec![Cell::new(1, 1)]);
+        assert_eq!(plan.stats.expanded, 1);
+    }
+
+    #[test]
+    fn conventional_config_matches_astar() {
+        let g = grid(&[
+            "..........",
+            "..####....",
+            ".....#..#.",
+            ".##..#..#.",
+            "......#...",
+        ]);
+        let mut imp =
+            ImprovedAStar::new(ImprovedConfig::conventional(DiagonalRule::NoCornerCutting));
+        let mut a = AStar::new(AStarConfig::default());
+        for (s, t) in [((0, 0), (9, 4)), ((9, 0), (0, 4)), ((4, 2), (7, 1))] {
+            let (s, t) = (Cell::new(s.0, s.1), Cell::new(t.0, t.1));
+            let pi = imp.plan(&g, s, t).unwrap();
+            a.plan(&g, s, t).unwrap();
+            let li = polyline_length_cells(&pi.cells);
+            assert!((li - a.last_cost().unwrap()).abs() < 1e-9, "{s} -> {t}");
+        }
+    }
+
+    #[test]
+    fn turn_cost_trades_length_for_turns() {
+        // Open field, goal off the axes: the shortest paths can have one turn (diagonal then
+        // straight), but tie-breaking may produce a staircase; with turn cost exactly 1 turn.
+        let g = OccupancyGrid::new(12, 8, 1.0).unwrap();
+        let (s, t) = (Cell::new(0, 0), Cell::new(11, 5));
+        let base = ImprovedConfig::conventional(DiagonalRule::NoCornerCutting);
+        let mut p = ImprovedAStar::new(ImprovedConfig {
+            turn_cost: true,
+            ..base
+        });
+        let plan = p.plan(&g, s, t).unwrap();
+        assert_eq!(turns(&plan.cells), 1);
+        let len = polyline_length_cells(&plan.cells);
+        assert!((len - (6.0 + 5.0 * 2f64.sqrt())).abs() < 1e-9);
+    }
+
+    #[test]
+    fn heading_states_count_turns_exactly() {
+        // A corridor that forces two turns.
+        let g = grid(&["#####...", "#####.##", "......##"]);
+        let mut p = ImprovedAStar::new(unsmoothed(ImprovedConfig {
+            prune: false,
+            ..ImprovedConfig::default()
+        }));
+        let plan = p.plan(&g, Cell::new(0, 0), Cell::new(7, 2)).unwrap();
+        assert_eq!(turns(&plan.cells), 2);
+        assert_eq!(
+            plan.waypoints,
+            vec![
+                Cell::new(0, 0),
+                Cell::new(5, 0),
+                Cell::new(5, 2),
+                Cell::new(7, 2)
+            ]
+        );
+    }
+
+    #[test]
+    fn cell_states_count_turns_along_the_parent_chain() {
+        let g = grid(&["#####...", "#####.##", "......##"]);
+        let mut p = ImprovedAStar::new(unsmoothed(ImprovedConfig {
+            heading_states: false,
+            ..ImprovedConfig::default()
+        }));
+        let plan = p.plan(&g, Cell::new(0, 0), Cell::new(7, 2)).unwrap();
+        assert_eq!(turns(&plan.cells), 2);
+        // One state per cell: no cell is expanded twice here.
+        assert_eq!(plan.stats.expanded, p.explored().len());
+        // An open field: the turn cost still straightens the path.
+        let open = OccupancyGrid::new(12, 8, 1.0).unwrap();
+        let plan = p.plan(&open, Cell::new(0, 0), Cell::new(11, 5)).unwrap();
+        assert!(turns(&plan.cells) <= 2, "{:?}", plan.waypoints);
+    }
+
+    #[test]
+    fn fallback_rescues_a_goal_behind_the_start() {
+        // The goal (right) is reachable only by going left around a wall: in sector 0 the
+        // pruned search may not step W or SW, so it is stuck in the pocket.
+        let g = grid(&[".......", ".#####.", "..S#.G.", ".####.."]);
+        let s = Cell::new(2, 1);
+        let t = Cell::new(5, 1);
+        let mut exact = ImprovedAStar::new(ImprovedConfig {
+            fallback: false,
+            ..ImprovedConfig::default()
+        });
+        match exact.plan(&g, s, t) {
+            Err(PlanError::NoPath(stats)) => assert!(!stats.fallback_used),
+            other => panic!("expected no path, got {other:?}"),
+        }
+        let mut p = ImprovedAStar::default();
+        let plan = p.plan(&g, s, t).unwrap();
+        assert!(plan.stats.fallback_used);
+        assert_eq!(plan.cells.first(), Some(&s));
+        assert_eq!(plan.cells.last(), Some(&t));
+    }
+
+    #[test]
+    fn explored_lists_distinct_cells() {
+        let g = grid(&["....", ".##.", "...."]);
+        let mut p = ImprovedAStar::default();
+        p.plan(&g, Cell::new(0, 0), Cell::new(3, 2)).unwrap();
+        let e = p.explored();
+        let mut d = e.clone();
+        d.sort();
+        d.dedup();
+        assert_eq!(d.len(), e.len());
+        assert_eq!(e.first(), Some(&Cell::new(0, 0)));
+        assert_eq!(p.explored_indices().len(), e.len());
+    }
+
+    #[test]
+    fn endpoint_errors() {
+        let g = grid(&["#.", ".."]);
+        let mut p = ImprovedAStar::default();
+        assert_eq!(
+            p.plan(&g, Cell::new(0, 1), Cell::new(1, 0)),
+            Err(PlanError::StartBlocked(Cell::new(0, 1)))
+        );
+        assert_eq!(
+            p.plan(&g, Cell::new(0, 0), Cell::new(9, 0)),
+            Err(PlanError::GoalOutside(Cell::new(9, 0)))
+        );
+    }
+
+    #[test]
+    fn invalid_numbers_do_not_panic() {
+        let g = grid(&["....", ".##.", "...."]);
+        for (w, r) in [
+            (f64::NAN, f64::INFINITY),
+            (-5.0, -1.0),
+            (f64::INFINITY, f64::NAN),
+        ] {
+            let mut p = ImprovedAStar::new(ImprovedConfig {
+                turn_weight: w,
+                inflation_radius_m: r,
+                ..ImprovedConfig::default()
+            });
+            let plan = p.plan(&g, Cell::new(0, 0), Cell::new(3, 2)).unwrap();
+            assert_eq!(plan.waypoints.last(), Some(&Cell::new(3, 2)));
+        }
+    }
+}

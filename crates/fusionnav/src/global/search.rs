@@ -1,0 +1,657 @@
+//! The reusable search workspace and open list shared by the grid planners.
+//!
+//! A [`SearchWorkspace`] holds, for every search *state* (a cell for the conventional A*, a
+//! `(cell, incoming direction)` pair for a direction-aware search, or anything else numbered
+//! `0..states`), its best cost `g`, its parent state and a generation stamp, in one flat array
+//! sized to the largest query seen so far. Each query bumps a `u32` generation counter instead of
+//! clearing the array, so starting a query costs O(1) (amortised), and no node ever allocates or
+//! hashes.
+//!
+//! The open list inside it is a 4-ary min-heap whose 16-byte entries carry their own key
+//! (`f`, then the larger `g` first, then the smaller state index: a total, deterministic order,
+//! compared as one integer). Decrease-key is done by *lazy deletion*: an improved state is pushed
+//! again, and [`SearchWorkspace::pop`] drops the entries of states that are closed by then.
+//!
+//! **Why entries carry their keys.** A heap whose comparisons read `g[state]` from the mutable
+//! cost array breaks its own invariant the moment a queued state's `g` decreases: the entry sits
+//! where its *old* key put it, so the heap can hand out a state that is not the minimum. The
+//! search still finds *a* path, but not always the shortest: on Moving AI maze maps about 1% of the
+//! queries come back `2 - sqrt(2)` cells too long (one straight-straight detour instead of a
+//! diagonal). Entries that own their keys never move under the heap's feet.
+//!
+//! ```
+//! use fusionnav::global::search::{SearchWorkspace, NO_PARENT};
+//! // A tiny line graph 0 - 1 - 2 with unit edges, searched with Dijkstra's order.
+//! let mut ws = SearchWorkspace::new(3);
+//! ws.set(0, 0.0, NO_PARENT);
+//! ws.push(0, 0.0, 0.0);
+//! while let Some(e) = ws.pop() {
+//!     ws.close(e.state);
+//!     if e.state == 2 {
+//!         break;
+//!     }
+//!     for next in [e.state.wrapping_sub(1), e.state + 1] {
+//!         if next < 3 {
+//!             ws.relax(next, e.g + 1.0, e.state, || 0.0);
+//!         }
+//!     }
+//! }
+//! let mut path = Vec::new();
+//! ws.path_to(2, &mut path);
+//! assert_eq!(path, vec![0, 1, 2]);
+//! assert_eq!(ws.g(2), 2.0);
+//!
+//! // The next query reuses the arrays: nothing from the last one is visible.
+//! ws.begin_query(5);
+//! assert_eq!(ws.g(2), f64::INFINITY);
+//! assert!(!ws.is_closed(2));
+//! ```
+
+/// The parent of a root state (the start).
+pub const NO_PARENT: u32 = u32::MAX;
+
+/// What the workspace keeps per state: 16 bytes, so one cache line holds four.
+#[derive(Clone, Copy, Debug, Default)]
+struct Record {
+    /// Best cost found so far, valid when `stamp >= generation`.
+    g: f64,
+    /// Parent state of that best cost.
+    parent: u32,
+    /// `< generation`: untouched this query; `== generation`: reached (open);
+    /// `== generation + 1`: closed.
+    stamp: u32,
+}
+
+/// Search state of every node, reused across queries (see the [module docs](self)).
+#[derive(Clone, Debug)]
+pub struct SearchWorkspace {
+    records: Vec<Record>,
+    /// States in use by the current query.
+    states: usize,
+    /// Even; bumped by 2 per query.
+    generation: u32,
+    open: OpenList,
+}
+
+impl Default for SearchWorkspace {
+    fn default() -> Self {
+        Self::new(0)
+    }
+}
+
+impl SearchWorkspace {
+    /// A workspace for `states` states, ready for a first query (no need to call
+    /// [`begin_query`](Self::begin_query) before it).
+    pub fn new(states: usize) -> Self {
+        Self {
+            records: vec![Record::default(); states],
+            states,
+            generation: 2,
+            open: OpenList::default(),
+        }
+    }
+
+    /// Starts a new query over states `0..states`: forgets every cost, parent and closed mark of
+    /// the last query and empties the open list, in O(1) unless the arrays must grow (or, once
+    /// every four billion queries, when the generation counter wraps and the stamps are reset).
+    pub fn begin_query(&mut self, states: usize) {
+        if self.records.len() < states {
+            self.records.resize(states, Record::default());
+        }
+        self.states = states;
+        self.open.clear();
+        if self.generation >= u32::MAX - 3 {
+            for r in &mut self.records {
+                r.stamp = 0;
+            }
+            self.generation = 2;
+        } else {
+            self.generation += 2;
+        }
+    }
+
+    /// Number of states of the current query.
+    pub fn states(&self) -> usize {
+        self.states
+    }
+
+    /// Best cost found so far for `state` in this query, `f64::INFINITY` if not reached.
+    ///
+    /// States are indices below [`states`](Self::states); larger ones panic.
+    #[inline]
+    pub fn g(&self, state: u32) -> f64 {
+        let r = &self.records[state as usize];
+        if r.stamp >= self.generation {
+            r.g
+        } else {
+            f64::INFINITY
+        }
+    }
+
+    /// Parent of `state` on its best known path, `None` for a root or an unreached state.
+    #[inline]
+    pub fn parent(&self, state: u32) -> Option<u32> {
+        let r = &self.records[state as usize];
+        (r.stamp >= self.generation && r.parent != NO_PARENT).then_some(r.parent)
+    }
+
+    /// Whether `state` has been reached (given a cost) in this query.
+    #[inline]
+    pub fn is_reached(&self, state: u32) -> bool {
+        self.records[state as usize].stamp >= self.generation
+    }
+
+    /// Records cost `g` and `parent` ([`NO_PARENT`] for a root) for `state` and marks it open,
+    /// re-opening it if it was closed. Does not touch the open list: follow with
+    /// [`push`](Self::push).
+    #[inline]
+    pub fn set(&mut self, state: u32, g: f64, parent: u32) {
+        self.records[state as usize] = Record {
+            g,
+            parent,
+            stamp: self.generation,
+        };
+    }
+
+    /// Marks `state` closed (expanded). It keeps its cost and parent.
+    #[inline]
+    pub fn close(&mut self, state: u32) {
+        self.records[state as usize].stamp = self.generation + 1;
+    }
+
+    /// Whether `state` has been closed in this query.
+    #[inline]
+    pub fn is_closed(&self, state: u32) -> bool {
+        self.records[state as usize].stamp == self.generation + 1
+    }
+
+    /// Records `g` and `parent` for `state` if it is not closed and `g` beats its best cost;
+    /// returns whether it did. The caller then pushes the state (onto this open list with
+    /// [`push`](Self::push), or onto a queue of its own). For searches whose heuristic is
+    /// consistent, so that closed states are final.
+    #[inline]
+    pub fn improve(&mut self, state: u32, g: f64, parent: u32) -> bool {
+        let generation = self.generation;
+        let r = &mut self.records[state as usize];
+        let better = r.stamp < generation || (r.stamp == generation && g < r.g);
+        if better {
+            *r = Record {
+                g,
+                parent,
+                stamp: generation,
+            };
+        }
+        better
+    }
+
+    /// [`improve`](Self::improve), then on success [`push`](Self::push) with key `g + h()`;
+    /// returns whether it pushed. `h` is only called when the push happens.
+    #[inline]
+    pub fn relax(&mut self, state: u32, g: f64, parent: u32, h: impl FnOnce() -> f64) -> bool {
+        let better = self.improve(state, g, parent);
+        if better {
+            self.push(state, g, g + h());
+        }
+        better
+    }
+
+    /// Pushes `state` onto the open list with cost `g` and key `f`. `g` must be the cost just
+    /// recorded with [`set`](Self::set), or the entry is stale at once and [`pop`](Self::pop)
+    /// skips it.
+    #[inline]
+    pub fn push(&mut self, state: u32, g: f64, f: f64) {
+        self.open.push(f, g, state);
+    }
+
+    /// Takes the open entry that comes first (smallest `f`, then larger `g`, then smaller
+    /// state) whose state is not closed, dropping entries of closed states on the way; the
+    /// returned `g` is the state's best cost now. Does not close the state.
+    ///
+    /// An entry whose state has since been improved is *stale*. When the estimate `f - g`
+    /// depends on the state alone (as for every heuristic here), the improved entry has a
+    /// smaller `f` and comes off first, and closing the state then drops the stale one. (Were a
+    /// stale entry served first, its state would be expanded with its current, better cost: the
+    /// search stays correct.)
+    #[inline]
+    pub fn pop(&mut self) -> Option<OpenEntry> {
+        while let Some((f, state)) = self.open.pop() {
+            let r = &self.records[state as usize];
+            if r.stamp == self.generation {
+                return Some(OpenEntry { f, g: r.g, state });
+            }
+        }
+        None
+    }
+
+    /// Entries on the open list, stale ones included.
+    pub fn open_len(&self) -> usize {
+        self.open.len()
+    }
+
+    /// Writes the states from the root to `state` (both included) into `out`, replacing its
+    /// contents. Empty if `state` was not reached. Stops after [`states`](Self::states) steps, so
+    /// a parent cycle (impossible when costs are positive) cannot hang it.
+    pub fn path_to(&self, state: u32, out: &mut Vec<u32>) {
+        out.clear();
+        if !self.is_reached(state) {
+            return;
+        }
+        let mut s = state;
+        out.push(s);
+        while let Some(p) = self.parent(s) {
+            if out.len() > self.states {
+                break;
+            }
+            out.push(p);
+            s = p;
+        }
+        out.reverse();
+    }
+}
+
+/// An entry taken off the open list by [`SearchWorkspace::pop`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct OpenEntry {
+    /// The priority it was pushed with: `g + h` for A*, `g` for Dijkstra.
+    pub f: f64,
+    /// The state's best cost at the time of the pop.
+    pub g: f64,
+    /// The state.
+    pub state: u32,
+}
+
+/// A heap entry in 16 bytes: the bits of a non-negative `f64` order as the numbers do, so the
+/// whole key `(f, larger g first, smaller state)` compares as one `u128`: two instructions, no
+/// branch (a mispredicted branch per heap level would be most of the cost of a pop).
+#[derive(Clone, Copy, Debug)]
+struct Slot {
+    /// `f.to_bits()`.
+    f: u64,
+    /// High half: `!(g as f32).to_bits()`, so larger `g` sorts first (to `f32` precision: this
+    /// is only the tie-break); low half: the state.
+    tie: u64,
+}
+
+impl Slot {
+    #[inline]
+    fn new(f: f64, g: f64, state: u32) -> Self {
+        // `+ 0.0` turns -0.0 into 0.0, whose bits are the smallest.
+        let g32 = (g + 0.0) as f32;
+        Self {
+            f: (f + 0.0).to_bits(),
+            tie: (!g32.to_bits() as u64) << 32 | state as u64,
+        }
+    }
+
+    #[inline]
+    fn key(&self) -> u128 {
+        (self.f as u128) << 64 | self.tie as u128
+    }
+
+    #[inline]
+    fn precedes(&self, other: &Slot) -> bool {
+        self.key() < other.key()
+    }
+}
+
+/// Children per heap node: a 4-ary heap is half as deep as a binary one, and a node's four
+/// 16-byte children fill one or two cache lines.
+const ARITY: usize = 4;
+
+/// The open list: a 4-ary min-heap of slots that carry their own keys (see the
+/// [module docs](self)). Nothing here knows about staleness.
+#[derive(Clone, Debug, Default)]
+struct OpenList {
+    heap: Vec<Slot>,
+}
+
+impl OpenList {
+    fn len(&self) -> usize {
+        self.heap.len()
+    }
+
+    fn clear(&mut self) {
+        self.heap.clear();
+    }
+
+    #[inline]
+    fn push(&mut self, f: f64, g: f64, state: u32) {
+        let slot = Slot::new(f, g, state);
+        let mut hole = self.heap.len();
+        self.heap.push(slot);
+        // Sift up, moving parents down into the hole.
+        while hole > 0 {
+            let parent = (hole - 1) / ARITY;
+            let p = self.heap[parent];
+            if !slot.precedes(&p) {
+                break;
+            }
+            self.heap[hole] = p;
+            hole = parent;
+        }
+        self.heap[hole] = slot;
+    }
+
+    /// Removes the first slot; returns its `f` and state.
+    ///
+    /// Moves the hole from the root down to a leaf along the preceding children, then sifts the
+    /// last slot up from there: the last slot usually belongs near the bottom, so this does
+    /// fewer comparisons than the textbook sift-down.
+    #[inline]
+    fn pop(&mut self) -> Option<(f64, u32)> {
+        let last = self.heap.pop()?;
+        let top = match self.heap.first() {
+            Some(&top) => top,
+            None => last,
+        };
+        let heap = &mut self.heap[..];
+        let len = heap.len();
+        if len > 0 {
+            let mut hole = 0;
+            loop {
+                let first = ARITY * hole + 1;
+                if first + ARITY > len {
+                    break;
+                }
+                let best = first + best_of_four(&heap[first..first + ARITY]);
+                heap[hole] = heap[best];
+                hole = best;
+            }
+            let first = ARITY * hole + 1;
+            if first < len {
+                let mut best = first;
+                for i in first + 1..len {
+                    if heap[i].precedes(&heap[best]) {
+                        best = i;
+                    }
+                }
+                heap[hole] = heap[best];
+                hole = best;
+            }
+            while hole > 0 {
+                let parent = (hole - 1) / ARITY;
+                let p = heap[parent];
+                if !last.precedes(&p) {
+                    break;
+                }
+                heap[hole] = p;
+                hole = parent;
+            }
+            heap[hole] = last;
+        }
+        Some((f64::from_bits(top.f), top.tie as u32))
+    }
+}
+
+/// Index of the slot that precedes the other three, without branches.
+#[inline]
+fn best_of_four(c: &[Slot]) -> usize {
+    let a = c[1].precedes(&c[0]) as usize;
+    let b = 2 + c[3].precedes(&c[2]) as usize;
+    if c[b].precedes(&c[a]) {
+        b
+    } else {
+        a
+    }
+}
+
+/// A monotone priority queue (a radix heap) for integer keys that never fall below the last key
+/// popped: true of `f` in an A* with a consistent heuristic and exact integer costs (such as the
+/// conventional A*'s fixed-point octile search). Push is an append; pop moves entries down at most
+/// once per bit of the key range, with sequential memory access. Entries with equal keys come off
+/// last-in first-out (the most recently reached, usually the deepest, first). Stale entries are
+/// the caller's business, as with the heap.
+///
+/// ```
+/// use fusionnav::global::search::RadixQueue;
+/// let mut q = RadixQueue::default();
+/// q.push(5, 1);
+/// q.push(3, 2);
+/// q.push(5, 3);
+/// assert_eq!(q.pop(), Some((3, 2)));
+/// q.push(4, 4); // not below 3, the last key popped
+/// let rest: Vec<(u64, u32)> = std::iter::from_fn(|| q.pop()).collect();
+/// assert_eq!(rest, vec![(4, 4), (5, 3), (5, 1)]);
+/// ```
+#[derive(Clone, Debug)]
+pub struct RadixQueue {
+    /// Bucket `b > 0` holds keys whose highest bit differing from `last` is bit `b - 1`;
+    /// bucket 0 holds keys equal to `last`.
+    buckets: Vec<Vec<(u64, u32)>>,
+    last: u64,
+    len: usize,
+}
+
+impl Default for RadixQueue {
+    fn default() -> Self {
+        Self {
+            buckets: vec![Vec::new(); 65],
+            last: 0,
+            len: 0,
+        }
+    }
+}
+
+impl RadixQueue {
+    /// Removes every entry (keeping the allocations) and resets the last key to 0.
+    pub fn clear(&mut self) {
+        for b in &mut self.buckets {
+            b.clear();
+        }
+        self.last = 0;
+        self.len = 0;
+    }
+
+    /// Number of entries.
+    pub fn len(&self) -> usize {
+        self.len
+    }
+
+    /// Whether the queue is empty.
+    pub fn is_empty(&self) -> bool {
+        self.len == 0
+    }
+
+    #[inline]
+    fn bucket(last: u64, key: u64) -> usize {
+        (64 - (key ^ last).leading_zeros()) as usize
+    }
+
+    /// Adds `state` with `key`. A key below the last key popped breaks monotonicity and is
+    /// raised to it (so the queue stays valid; the entry then comes off early).
+    #[inline]
+    pub fn push(&mut self, key: u64, state: u32) {
+        let key = key.max(self.last);
+        self.buckets[Self::bucket(self.last, key)].push((key, state));
+        self.len += 1;
+    }
+
+    /// Removes an entry of least key.
+    #[inline]
+    pub fn pop(&mut self) -> Option<(u64, u32)> {
+        if self.buckets[0].is_empty() {
+            let i = self.buckets.iter().position(|b| !b.is_empty())?;
+            let mut moved = std::mem::take(&mut self.buckets[i]);
+            let min = moved.iter().map(|e| e.0).min().unwrap_or(self.last);
+            self.last = min;
+            // Every entry of bucket i lands in a lower bucket relative to the new `last`.
+            for &e in &moved {
+                self.buckets[Self::bucket(min, e.0)].push(e);
+            }
+            moved.clear();
+            self.buckets[i] = moved;
+        }
+        let e = self.buckets[0].pop()?;
+        self.len -= 1;
+        Some(e)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn heap_pops_in_key_order_with_deterministic_ties() {
+        let mut open = OpenList::default();
+        let mut entries = Vec::new();
+        // A scrambled but fixed sequence of keys with many ties.
+        for k in 0..500u32 {
+            let f = ((k * 37) % 11) as f64 * 0.5;
+            let g = ((k * 13) % 5) as f64;
+            entries.push((f, g, k));
+            open.push(f, g, k);
+        }
+        assert_eq!(open.len(), 500);
+        // Smaller f, then larger g, then smaller state.
+        entries.sort_by(|a, b| {
+            a.0.total_cmp(&b.0)
+                .then(b.1.total_cmp(&a.1))
+                .then(a.2.cmp(&b.2))
+        });
+        let popped: Vec<(f64, u32)> = std::iter::from_fn(|| open.pop()).collect();
+        let expected: Vec<(f64, u32)> = entries.iter().map(|e| (e.0, e.2)).collect();
+        assert_eq!(popped, expected);
+        assert_eq!(open.len(), 0);
+    }
+
+    #[test]
+    fn radix_queue_pops_in_key_order() {
+        let mut q = RadixQueue::default();
+        let mut popped = Vec::new();
+        let mut k: u64 = 7;
+        // Keys pushed never below the last popped: push a few above, pop one, repeat.
+        for round in 0..300u32 {
+            for j in 0..3u32 {
+                k = k
+                    .wrapping_mul(6364136223846793005)
+                    .wrapping_add(1442695040888963407);
+                let last = popped.last().map(|e: &(u64, u32)| e.0).unwrap_or(0);
+                q.push(last + (k >> 40), round * 3 + j);
+            }
+            popped.push(q.pop().unwrap());
+        }
+        popped.extend(std::iter::from_fn(|| q.pop()));
+        assert_eq!(popped.len(), 900);
+        assert!(popped.windows(2).all(|w| w[0].0 <= w[1].0));
+        assert!(q.is_empty());
+        q.push(3, 1);
+        q.clear();
+        assert_eq!(q.pop(), None);
+        assert_eq!(q.len(), 0);
+    }
+
+    #[test]
+    fn entries_of_closed_states_are_dropped() {
+        let mut ws = SearchWorkspace::new(4);
+        ws.set(1, 5.0, NO_PARENT);
+        ws.push(1, 5.0, 6.0);
+        // Improve state 1: the first entry is now stale, the new one comes first.
+        ws.set(1, 2.0, NO_PARENT);
+        ws.push(1, 2.0, 3.0);
+        ws.set(2, 1.0, NO_PARENT);
+        ws.push(2, 1.0, 5.5);
+        assert_eq!(ws.open_len(), 3);
+        let e = ws.pop().unwrap();
+        assert_eq!(
+            e,
+            OpenEntry {
+                f: 3.0,
+                g: 2.0,
+                state: 1
+            }
+        );
+        ws.close(1);
+        let e = ws.pop().unwrap();
+        assert_eq!(e.state, 2);
+        ws.close(2);
+        assert_eq!(ws.pop(), None);
+        assert_eq!(ws.open_len(), 0);
+    }
+
+    #[test]
+    fn a_stale_entry_served_first_carries_the_current_cost() {
+        let mut ws = SearchWorkspace::new(2);
+        ws.set(0, 5.0, NO_PARENT);
+        ws.push(0, 5.0, 1.0);
+        ws.set(0, 4.0, NO_PARENT);
+        ws.push(0, 4.0, 2.0);
+        assert_eq!(
+            ws.pop(),
+            Some(OpenEntry {
+                f: 1.0,
+                g: 4.0,
+                state: 0
+            })
+        );
+    }
+
+    #[test]
+    fn negative_zero_keys_sort_first() {
+        let mut open = OpenList::default();
+        open.push(1.0, 0.0, 1);
+        open.push(-0.0, -0.0, 2);
+        assert_eq!(open.pop(), Some((0.0, 2)));
+    }
+
+    #[test]
+    fn relax_skips_closed_and_worse() {
+        let mut ws = SearchWorkspace::new(3);
+        assert!(ws.relax(0, 1.0, NO_PARENT, || 0.0));
+        assert!(!ws.relax(0, 1.0, NO_PARENT, || 0.0));
+        assert!(ws.relax(0, 0.5, NO_PARENT, || 0.0));
+        ws.close(0);
+        assert!(!ws.relax(0, 0.1, NO_PARENT, || 0.0));
+        assert_eq!(ws.g(0), 0.5);
+    }
+
+    #[test]
+    fn set_reopens_a_closed_state() {
+        let mut ws = SearchWorkspace::new(2);
+        ws.set(0, 3.0, NO_PARENT);
+        ws.push(0, 3.0, 3.0);
+        ws.close(0);
+        assert_eq!(ws.pop(), None);
+        assert!(ws.is_closed(0));
+        ws.set(0, 1.0, NO_PARENT);
+        ws.push(0, 1.0, 1.0);
+        assert!(!ws.is_closed(0));
+        assert_eq!(ws.pop().map(|e| e.state), Some(0));
+    }
+
+    #[test]
+    fn queries_do_not_leak_and_grow() {
+        let mut ws = SearchWorkspace::new(2);
+        ws.set(1, 1.0, 0);
+        ws.close(1);
+        ws.push(1, 1.0, 1.0);
+        ws.begin_query(10);
+        assert_eq!(ws.states(), 10);
+        assert!(!ws.is_reached(1));
+        assert_eq!(ws.parent(1), None);
+        assert_eq!(ws.pop(), None);
+        ws.set(9, 4.0, 1);
+        assert_eq!(ws.parent(9), Some(1));
+        let mut out = vec![42];
+        ws.path_to(9, &mut out);
+        // State 1 is not reached this query, so the path stops at it.
+        assert_eq!(out, vec![1, 9]);
+        ws.path_to(3, &mut out);
+        assert!(out.is_empty());
+    }
+
+    #[test]
+    fn generation_wrap_resets_stamps() {
+        let mut ws = SearchWorkspace::new(2);
+        ws.generation = u32::MAX - 5;
+        ws.set(0, 1.0, NO_PARENT);
+        ws.close(0);
+        ws.begin_query(2);
+        ws.set(1, 1.0, NO_PARENT);
+        ws.begin_query(2);
+        assert_eq!(ws.generation, 2);
+        assert!(!ws.is_reached(0));
+        assert!(!ws.is_reached(1));
+        assert!(!ws.is_closed(0));
+    }
+}

@@ -1,0 +1,325 @@
+//! Post-processing of a grid path into a shorter polyline: the paper's turning-point folding
+//! ([`fold`](mod@fold), section 3.1 (3), eq. 18-22, Figures 3-5) and line-of-sight shortcutting
+//! ([`line_of_sight`](mod@line_of_sight), the Theta*-like post-processing of Table 2).
+//!
+//! # Collision model
+//! Both smoothers check *new* segments on the **clearance grid** ([`clearance_grid`]): the map
+//! inflated by the robot radius plus safety margin (the paper smooths "on the inflated obstacle
+//! map"), in which the cells of the input path itself are passable again. A new segment is
+//! accepted only when every cell it touches ([`supercover::supercover`], which includes both side
+//! cells of any corner the segment passes exactly through) is passable there. Segments of the
+//! input path are never re-checked: they are always acceptable, because the robot has to pass
+//! there anyway (the search ran on the grid given, not on the inflated one, so inflation may
+//! cover the path's own cells, and always covers its start and goal when they lie near a wall).
+//!
+//! Consequences, for a path whose cells are free on the grid given:
+//! - every cell a smoothed segment touches is free on the grid given, and is either free on the
+//!   inflated grid or a cell of the input path (or a free side cell of one of its diagonal steps);
+//! - when the input path is free on the inflated grid (e.g. inflation 0), the smoothed path is
+//!   free on the inflated grid;
+//! - start and goal are kept, and the smoothed polyline is never longer than the input.
+//!
+//! ```
+//! use fusionnav::global::smoothing::Smoothing;
+//! use fusionnav::grid::{Cell, OccupancyGrid};
+//! let grid = OccupancyGrid::new(6, 6, 1.0).unwrap();
+//! let c = |x, y| Cell::new(x, y);
+//! // An L-shaped path along two sides of an empty map: both smoothers pull it straight.
+//! let cells: Vec<Cell> = (0..6).map(|y| c(0, 5 - y)).chain((1..6).map(|x| c(x, 0))).collect();
+//! for method in [Smoothing::Fold, Smoothing::LineOfSight] {
+//!     let s = method.apply(&grid, 0.0, &cells);
+//!     assert_eq!(s.waypoints, vec![c(0, 5), c(5, 0)]);
+//! }
+//! let none = Smoothing::None.apply(&grid, 0.0, &cells);
+//! assert_eq!(none.waypoints, vec![c(0, 5), c(0, 0), c(5, 0)]);
+//! assert_eq!(none.cells, cells);
+//! ```
+
+pub mod fold;
+pub mod line_of_sight;
+pub mod supercover;
+
+use crate::global::metrics::turning_points;
+use crate::grid::{Cell, CellState, OccupancyGrid};
+use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
+
+pub use fold::fold;
+pub use line_of_sight::line_of_sight;
+pub use supercover::{segment_is_free, supercover};
+
+/// Which post-processing turns the searched cell path into the final polyline.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Smoothing {
+    /// The paper's turning-point folding (section 3.1 (3), eq. 18-22): see [`fold`](mod@fold).
+    #[default]
+    Fold,
+    /// Line-of-sight shortcutting ("string pulling", Table 2's Theta*-like post-processing):
+    /// see [`line_of_sight`](mod@line_of_sight).
+    LineOfSight,
+    /// No smoothing: the polyline is the searched path's turning points.
+    None,
+}
+
+impl Smoothing {
+    /// Names as the CLI and config files spell them.
+    pub const NAMES: [&'static str; 3] = ["fold", "line-of-sight", "none"];
+
+    /// The name as the CLI spells it.
+    ///
+    /// ```
+    /// use fusionnav::global::smoothing::Smoothing;
+    /// assert_eq!(Smoothing::LineOfSight.name(), "line-of-sight");
+    /// assert_eq!("fold".parse::<Smoothing>(), Ok(Smoothing::Fold));
+    /// assert!("spline".parse::<Smoothing>().is_err());
+    /// ```
+    pub const fn name(self) -> &'static str {
+        Self::NAMES[self as usize]
+    }
+
+    /// Smooths a cell path (consecutive cells 8-adjacent, start first) on `grid`, the grid the
+    /// path was searched on, with new segments checked on `grid` inflated by `inflation_radius_m`
+    /// metres (see the [module docs](self) for the collision model). A radius that is not a
+    /// finite positive number checks on `grid` itself.
+    pub fn apply(
+        self,
+        grid: &OccupancyGrid,
+        inflation_radius_m: f64,
+        cells: &[Cell],
+    ) -> SmoothedPath {
+        let inflate = inflation_radius_m.is_finite() && inflation_radius_m > 0.0;
+        if self == Smoothing::None || !inflate {
+            return self.apply_inflated(grid, grid, cells);
+        }
+        self.apply_inflated(grid, &grid.inflate(inflation_radius_m), cells)
+    }
+
+    /// [`apply`](Self::apply) with the inflated grid already at hand (`inflated` must have the
+    /// size of `grid`; pass `grid` itself for no inflation).
+    pub fn apply_inflated(
+        self,
+        grid: &OccupancyGrid,
+        inflated: &OccupancyGrid,
+        cells: &[Cell],
+    ) -> SmoothedPath {
+        let waypoints = match self {
+            Smoothing::None => {
+                return SmoothedPath {
+                    waypoints: turning_points(cells),
+                    cells: cells.to_vec(),
+                }
+            }
+            Smoothing::Fold => {
+                let clear = clearance_grid(grid, inflated, cells);
+                fold(&clear, &turning_points(cells))
+            }
+            Smoothing::LineOfSight => {
+                let clear = clearance_grid(grid, inflated, cells);
+                line_of_sight(&clear, cells)
+            }
+        };
+        SmoothedPath {
+            cells: polyline_cells(grid, &waypoints),
+            waypoints,
+        }
+    }
+}
+
+impl std::fmt::Display for Smoothing {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Smoothing {
+    type Err = String;
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "fold" => Ok(Self::Fold),
+            "line-of-sight" => Ok(Self::LineOfSight),
+            "none" => Ok(Self::None),
+            _ => Err(format!(
+                "unknown smoothing `{s}` (expected one of: {})",
+                Self::NAMES.join(", ")
+            )),
+        }
+    }
+}
+
+/// A smoothed path.
+#[derive(Clone, Debug, PartialEq, Eq, Default)]
+pub struct SmoothedPath {
+    /// The polyline's vertices: start, every remaining turning point, goal.
+    pub waypoints: Vec<Cell>,
+    /// Every cell the polyline's segments touch, in order, consecutive duplicates removed (see
+    /// [`polyline_cells`]); consecutive cells are 8-adjacent.
+    pub cells: Vec<Cell>,
+}
+
+/// The grid on which smoothers check new segments: `inflated`, with the cells of `path` made
+/// passable again, and the side cells of the path's diagonal steps too; but only cells that are
+/// passable on `grid` (the grid the path was searched on), so a real obstacle never becomes
+/// passable. Borrows `inflated` when nothing needs clearing.
+///
+/// ```
+/// use fusionnav::global::smoothing::clearance_grid;
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// let mut grid = OccupancyGrid::new(4, 3, 1.0).unwrap();
+/// grid.set(Cell::new(3, 2), CellState::Occupied);
+/// let inflated = grid.inflate(1.0);
+/// let path = [Cell::new(0, 1), Cell::new(1, 1), Cell::new(2, 1), Cell::new(3, 1)];
+/// let clear = clearance_grid(&grid, &inflated, &path);
+/// assert_eq!(format!("{inflated:?}"), "..##\n...#\n....\n");
+/// assert_eq!(format!("{clear:?}"), "..##\n....\n....\n");
+/// ```
+pub fn clearance_grid<'a>(
+    grid: &OccupancyGrid,
+    inflated: &'a OccupancyGrid,
+    path: &[Cell],
+) -> Cow<'a, OccupancyGrid> {
+    let same_size = grid.width() == inflated.width() && grid.height() == inflated.height();
+    let inside = |c: Cell| c.x < grid.width() && c.y < grid.height();
+    // The cells to clear: path cells and the side cells of diagonal steps, free on `grid`.
+    let mut needs = Vec::new();
+    let mut consider = |c: Cell| {
+        if same_size && inside(c) && !grid.is_blocked(c) && inflated.is_blocked(c) {
+            needs.push(c);
+        }
+    };
+    for (i, &c) in path.iter().enumerate() {
+        consider(c);
+        if let Some(&n) = path.get(i + 1) {
+            if c.x != n.x && c.y != n.y && c.x.abs_diff(n.x) == 1 && c.y.abs_diff(n.y) == 1 {
+                consider(Cell::new(n.x, c.y));
+                consider(Cell::new(c.x, n.y));
+            }
+        }
+    }
+    if needs.is_empty() {
+        return Cow::Borrowed(inflated);
+    }
+    let mut out = inflated.clone();
+    for c in needs {
+        out.set(c, CellState::Free);
+    }
+    Cow::Owned(out)
+}
+
+/// The cells of a polyline through cell centres: the [`supercover`](fn@supercover) of each
+/// segment in order, consecutive duplicates removed (the vertex shared by two segments appears
+/// once), so consecutive cells are 8-adjacent. A side cell that a segment only touches at a
+/// corner and that is blocked on `grid` is left out (that happens only on diagonal steps of an
+/// input path the diagonal rule let touch an obstacle's corner; the two cells around it stay
+/// 8-adjacent); every other cell is kept. A cell touched by two segments near a sharp vertex may
+/// appear twice, non-consecutively.
+///
+/// ```
+/// use fusionnav::global::smoothing::polyline_cells;
+/// use fusionnav::grid::{Cell, OccupancyGrid};
+/// let grid = OccupancyGrid::new(4, 4, 1.0).unwrap();
+/// let c = |x, y| Cell::new(x, y);
+/// assert_eq!(
+///     polyline_cells(&grid, &[c(0, 0), c(2, 0), c(2, 1)]),
+///     vec![c(0, 0), c(1, 0), c(2, 0), c(2, 1)]
+/// );
+/// ```
+pub fn polyline_cells(grid: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
+    let mut out: Vec<Cell> = Vec::new();
+    let inside = |c: Cell| c.x < grid.width() && c.y < grid.height();
+    let mut push = |c: Cell| {
+        if out.last() != Some(&c) {
+            out.push(c);
+        }
+    };
+    match waypoints {
+        [] => {}
+        [only] => push(*only),
+        _ => {
+            for w in waypoints.windows(2) {
+                supercover::walk(w[0], w[1], |c, side| {
+                    if !(side && inside(c) && grid.is_blocked(c)) {
+                        push(c);
+                    }
+                    true
+                });
+            }
+        }
+    }
+    out
+}
+
+/// Length of a polyline through cell centres, in cells.
+pub(crate) fn length(points: &[Cell]) -> f64 {
+    points.windows(2).map(|w| dist(w[0], w[1])).sum()
+}
+
+/// Distance between two cell centres, in cells.
+#[inline]
+pub(crate) fn dist(a: Cell, b: Cell) -> f64 {
+    let dx = a.x as f64 - b.x as f64;
+    let dy = a.y as f64 - b.y as f64;
+    dx.hypot(dy)
+}
+
+/// Consecutive duplicates removed.
+pub(crate) fn dedup(cells: &[Cell]) -> Vec<Cell> {
+    let mut out: Vec<Cell> = Vec::with_capacity(cells.len());
+    for &c in cells {
+        if out.last() != Some(&c) {
+            out.push(c);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn c(x: u32, y: u32) -> Cell {
+        Cell::new(x, y)
+    }
+
+    #[test]
+    fn names_round_trip() {
+        for s in [Smoothing::Fold, Smoothing::LineOfSight, Smoothing::None] {
+            assert_eq!(s.name().parse::<Smoothing>(), Ok(s));
+            assert_eq!(s.to_string(), s.name());
+        }
+        #[derive(Deserialize)]
+        struct T {
+            s: Smoothing,
+        }
+        let t: T = toml::from_str("s = \"line-of-sight\"").unwrap();
+        assert_eq!(t.s, Smoothing::LineOfSight);
+        assert!(toml::from_str::<T>("s = \"LineOfSight\"").is_err());
+    }
+
+    #[test]
+    fn polyline_cells_skip_blocked_corner_sides() {
+        let mut grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        grid.set(c(1, 0), CellState::Occupied);
+        assert_eq!(
+            polyline_cells(&grid, &[c(0, 0), c(1, 1)]),
+            vec![c(0, 0), c(0, 1), c(1, 1)]
+        );
+        assert_eq!(polyline_cells(&grid, &[c(2, 2)]), vec![c(2, 2)]);
+        assert!(polyline_cells(&grid, &[]).is_empty());
+    }
+
+    #[test]
+    fn clearance_never_frees_real_obstacles() {
+        let mut grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        grid.set(c(1, 0), CellState::Occupied);
+        let inflated = grid.inflate(1.0);
+        let path = [c(0, 0), c(1, 1), c(2, 2)];
+        let clear = clearance_grid(&grid, &inflated, &path);
+        assert!(clear.is_blocked(c(1, 0)));
+        assert!(!clear.is_blocked(c(0, 0)) && !clear.is_blocked(c(1, 1)));
+        assert!(
+            !clear.is_blocked(c(0, 1)),
+            "free side cell of a diagonal step"
+        );
+    }
+}
