@@ -24,6 +24,41 @@ pub enum Command {
     Scen(ScenArgs),
     /// Show what fusionnav does on maps built into the binary.
     Demo(DemoArgs),
+    /// Rerun the paper's experiments.
+    Experiment(ExperimentArgs),
+}
+
+/// `fusionnav experiment`.
+#[derive(Args, Debug)]
+pub struct ExperimentArgs {
+    /// Which experiment.
+    #[command(subcommand)]
+    pub which: ExperimentKind,
+}
+
+/// The experiments.
+#[derive(Subcommand, Debug)]
+pub enum ExperimentKind {
+    /// Conventional vs improved A* on the paper's four maps (Tables 3-7), the ablation, and the
+    /// same comparison over Moving AI scenario files.
+    Global(GlobalExperimentArgs),
+}
+
+/// `fusionnav experiment global`.
+#[derive(Args, Debug)]
+pub struct GlobalExperimentArgs {
+    /// Folder with the paper's maps and `paper-maps.toml` (default: the copies built into the binary).
+    #[arg(long, value_name = "DIR")]
+    pub maps: Option<PathBuf>,
+    /// Timed runs per method and map.
+    #[arg(long, default_value_t = 30, value_parser = clap::value_parser!(u32).range(2..=100_000))]
+    pub repeats: u32,
+    /// Moving AI scenario files (or folders of them) to aggregate over.
+    #[arg(long, value_name = "FILES|DIR", num_args = 1..)]
+    pub scen: Vec<PathBuf>,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// How to read a map file.

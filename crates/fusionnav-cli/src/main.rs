@@ -5,6 +5,7 @@
 
 mod args;
 mod cmd;
+mod output;
 
 use clap::Parser;
 use std::process::ExitCode;

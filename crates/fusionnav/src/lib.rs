@@ -3,7 +3,10 @@
 //! Data flows one way: map file -> [`io`] -> [`grid::OccupancyGrid`] -> [`global`] planners ->
 //! path metrics.
 
+pub mod experiment;
 pub mod global;
 pub mod grid;
 pub mod io;
 pub mod local;
+pub mod nav;
+pub mod sim;

@@ -1,6 +1,7 @@
 //! Subcommands: each turns validated arguments into library calls and prints the results.
 
 mod demo;
+mod experiment;
 mod info;
 mod plan;
 mod scen;
@@ -24,6 +25,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Plan(a) => plan::run(&a),
         Command::Scen(a) => scen::run(&a),
         Command::Demo(a) => demo::run(&a),
+        Command::Experiment(a) => experiment::run(&a),
     }
 }
 

@@ -3,3 +3,4 @@
 mod astar;
 mod improved;
 mod io;
+mod sim;

@@ -1,0 +1,201 @@
+//! `fusionnav experiment global`: the paper's Tables 3-7, the ablation, and a Moving AI aggregate.
+
+use crate::args::{ExperimentArgs, ExperimentKind, GlobalExperimentArgs};
+use crate::output::Table;
+use anyhow::{Context, Result};
+use fusionnav::experiment::global::{
+    global_report, paper_maps, paper_maps_embedded, MapReport, MethodRow, PaperRow,
+};
+use fusionnav::experiment::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
+use fusionnav::experiment::stats::PairedTTest;
+use std::path::PathBuf;
+use std::process::ExitCode;
+
+pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
+    match &args.which {
+        ExperimentKind::Global(a) => global(a),
+    }
+}
+
+/// Scenario files named directly or found (sorted) in the folders named.
+pub fn scen_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .with_context(|| format!("cannot read the folder {}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|e| e == "scen"))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                anyhow::bail!("{} holds no .scen files", p.display());
+            }
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
+    let maps = match &args.maps {
+        Some(dir) => paper_maps(dir)?,
+        None => paper_maps_embedded()?,
+    };
+    let repeats = args.repeats as usize;
+    let reports: Vec<MapReport> = maps.iter().map(|m| global_report(m, repeats)).collect();
+    let files = scen_files(&args.scen)?;
+    let aggregate = if files.is_empty() {
+        Vec::new()
+    } else {
+        movingai_aggregate_files(&files, &movingai_methods())?
+    };
+    if args.json {
+        let v = serde_json::json!({
+            "repeats": repeats,
+            "maps": reports,
+            "movingai": { "files": files, "rows": aggregate },
+        });
+        println!("{v}");
+        return Ok(ExitCode::SUCCESS);
+    }
+    for r in &reports {
+        print_map_report(r);
+    }
+    if !aggregate.is_empty() {
+        print_aggregate(&files, &aggregate);
+    }
+    Ok(ExitCode::SUCCESS)
+}
+
+fn paper_row(t: &mut Table, name: &str, p: &PaperRow) {
+    t.row(vec![
+        name.to_string(),
+        format!("{:.1} ± {:.1}", p.time_mean_s * 1e3, p.time_sd_s * 1e3),
+        format!("{:.2}", p.turning_angle_deg),
+        p.turns.to_string(),
+        format!("{:.2}", p.length_m),
+        p.nodes.to_string(),
+    ]);
+}
+
+fn method_row(t: &mut Table, r: &MethodRow) {
+    t.row(vec![
+        r.method.clone(),
+        format!("{:.4} ± {:.4}", r.planning_ms_mean, r.planning_ms_sd),
+        format!("{:.2}", r.turning_angle_deg),
+        r.turns.to_string(),
+        if r.found {
+            format!("{:.2}", r.length)
+        } else {
+            "no path".into()
+        },
+        format!(
+            "{}{}",
+            r.expanded,
+            if r.fallback_used { " (fallback)" } else { "" }
+        ),
+    ]);
+}
+
+const HEADER: [&str; 6] = [
+    "method",
+    "planning time/ms",
+    "turning angle/°",
+    "turns",
+    "length/m",
+    "expanded",
+];
+
+fn p_text(t: &Option<PairedTTest>) -> String {
+    t.map_or("n/a".into(), |t| {
+        format!(
+            "t = {:.2}, dof {}, p = {:.3e} ({})",
+            t.t,
+            t.dof,
+            t.p_value,
+            if t.p_value < 0.05 {
+                "significant at 0.05"
+            } else {
+                "not significant at 0.05"
+            }
+        )
+    })
+}
+
+fn print_map_report(r: &MapReport) {
+    let m = &r.map;
+    println!(
+        "== {} ({} x {}, {:.2}% obstacles), start {:?} goal {:?} (paper coordinates), {} timed runs",
+        m.name,
+        r.width,
+        r.height,
+        m.obstacle_ratio * 100.0,
+        m.paper_start,
+        m.paper_goal,
+        r.repeats
+    );
+    let mut t = Table::new(&HEADER);
+    paper_row(&mut t, "paper: conventional A*", &m.paper.conventional);
+    paper_row(&mut t, "paper: improved A*", &m.paper.improved);
+    for row in &r.methods {
+        method_row(&mut t, row);
+    }
+    print!("{t}");
+    println!(
+        "paired t-test of planning times (Table 7; paper p = {}):",
+        m.paper.p_value
+    );
+    println!(
+        "  improved vs conventional (paper's rules): {}",
+        p_text(&r.t_test)
+    );
+    println!(
+        "  improved vs conventional (same rule):     {}",
+        p_text(&r.t_test_same_rule)
+    );
+    println!("ablation (improved A* modules; 'none' is the conventional A* with the improved one's heuristic and rule):");
+    let mut a = Table::new(&HEADER);
+    for row in &r.ablation {
+        method_row(&mut a, row);
+    }
+    print!("{a}");
+    println!();
+}
+
+fn print_aggregate(files: &[PathBuf], rows: &[AggregateRow]) {
+    println!(
+        "== Moving AI aggregate over {} scenario files:",
+        files.len()
+    );
+    for f in files {
+        println!("   {}", f.display());
+    }
+    let mut t = Table::new(&[
+        "method",
+        "queries",
+        "length/optimal median",
+        "worst",
+        "expanded/A* median",
+        "mean",
+        "fallback",
+        "no path",
+        "time/ms",
+    ]);
+    for r in rows {
+        t.row(vec![
+            r.method.clone(),
+            r.queries.to_string(),
+            format!("{:.4}", r.length_ratio_median),
+            format!("{:.4}", r.length_ratio_worst),
+            format!("{:.3}", r.expanded_ratio_median),
+            format!("{:.3}", r.expanded_ratio_mean),
+            r.fallback_used.to_string(),
+            r.no_path.to_string(),
+            format!("{:.1}", r.total_ms),
+        ]);
+    }
+    print!("{t}");
+}

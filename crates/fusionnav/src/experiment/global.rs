@@ -1,0 +1,735 @@
+//! The paper's global-planning experiment (section 4.1, Tables 3-7) on our versions of its four
+//! maps, with an ablation of the improved A*'s modules.
+//!
+//! **Maps.** The paper does not publish its maps; `experiments/maps/` holds four built to its
+//! description and frozen, listed in `paper-maps.toml` ([`paper_maps`]; [`paper_maps_embedded`]
+//! carries the same files inside the library). Starts and goals there are the paper's: 1-based
+//! (x, y) with (1, 1) the **bottom-left** cell and y up, i.e. internal `Cell::new(x - 1, y - 1)`
+//! ([`paper_cell`]).
+//!
+//! **Methods** ([`paper_methods`]). The paper's conventional A* uses the Euclidean heuristic
+//! (eq. 2) and its Figure 7 path touches obstacle corners: [`DiagonalRule::Any`]. Its improved A*
+//! keeps clear of corners ([`ImprovedConfig::default`]: no corner cutting). That pairing mixes
+//! the modules' effect with the diagonal rule's, so two more rows compare each planner under the
+//! other's rule.
+//!
+//! **Timing.** [`compare_global`] times every method `repeats` times, interleaved (run 1 of
+//! every method, then run 2 of every method, ...) so that drift in the machine's speed hits all
+//! alike, after one untimed warm-up run of each. Every timed run builds a fresh planner and times
+//! its `plan` call, so the time includes what a one-off query pays (workspace allocation and, for
+//! the improved A*, the obstacle-count table), as a MATLAB script planning once per run would.
+//! The other columns are deterministic; they are taken from the first run.
+//!
+//! ```
+//! use fusionnav::experiment::global::{compare_global, paper_maps_embedded, paper_methods};
+//! let maps = paper_maps_embedded().unwrap();
+//! assert_eq!(maps.len(), 4);
+//! let rows = compare_global(&maps[0], 3, &paper_methods());
+//! assert_eq!(rows.len(), paper_methods().len());
+//! assert!(rows.iter().all(|r| r.found));
+//! assert_eq!(rows[0].turns, 4); // the 10x10 map: 4 turns, like the paper's Table 3
+//! ```
+
+use super::stats::{mean, paired_t_test, sample_sd, PairedTTest};
+use super::{ExperimentError, PlannerSpec};
+use crate::global::astar::{AStarConfig, Heuristic};
+use crate::global::improved::ImprovedConfig;
+use crate::global::smoothing::Smoothing;
+use crate::global::PlanError;
+use crate::grid::{Cell, DiagonalRule, OccupancyGrid};
+use crate::io::ascii;
+use serde::{Deserialize, Serialize};
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// One row of the paper's Tables 3-6.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PaperRow {
+    /// Planning time, mean over the paper's repeated runs, seconds.
+    pub time_mean_s: f64,
+    /// Planning time, standard deviation, seconds.
+    pub time_sd_s: f64,
+    /// Total turning angle, degrees.
+    pub turning_angle_deg: f64,
+    /// Number of turns.
+    pub turns: usize,
+    /// Path length, metres (1 m cells).
+    pub length_m: f64,
+    /// Expanded nodes.
+    pub nodes: usize,
+}
+
+/// The paper's published numbers for one map.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct PaperRows {
+    /// Conventional A* (Tables 3-6).
+    pub conventional: PaperRow,
+    /// Improved A* (Tables 3-6).
+    pub improved: PaperRow,
+    /// Table 7's p-value of the paired t-test of planning times; where the paper prints
+    /// "<0.001" this holds the bound 0.001.
+    pub p_value: f64,
+}
+
+/// One of the paper's maps, loaded.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PaperMap {
+    /// Name as the paper's tables print it (`10x10`, `50x50 extreme`, ...).
+    pub name: String,
+    /// The map file, relative to the manifest's folder.
+    pub file: String,
+    /// The grid (internal convention, row 0 at the bottom).
+    #[serde(skip)]
+    pub grid: OccupancyGrid,
+    /// Start, internal cell.
+    #[serde(skip)]
+    pub start: Cell,
+    /// Goal, internal cell.
+    #[serde(skip)]
+    pub goal: Cell,
+    /// Start in the paper's coordinates (1-based, (1,1) bottom-left, y up).
+    pub paper_start: [u32; 2],
+    /// Goal in the paper's coordinates.
+    pub paper_goal: [u32; 2],
+    /// The obstacle ratio the paper states (or, for the 30x30 map, ours).
+    pub obstacle_ratio: f64,
+    /// Obstacle cells in the file (checked on loading).
+    pub obstacle_cells: usize,
+    /// The paper's numbers for this map.
+    pub paper: PaperRows,
+}
+
+/// `paper-maps.toml`.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct Manifest {
+    #[allow(dead_code)]
+    coordinates: Option<String>,
+    map: Vec<ManifestEntry>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct ManifestEntry {
+    name: String,
+    file: String,
+    paper_start: [u32; 2],
+    paper_goal: [u32; 2],
+    obstacle_ratio: f64,
+    obstacle_cells: usize,
+    paper_conventional: PaperRow,
+    paper_improved: PaperRow,
+    paper_p_value: f64,
+}
+
+/// The internal cell of the paper's 1-based cell (x, y) ((1, 1) the bottom-left, y up), `None`
+/// outside the grid.
+///
+/// ```
+/// use fusionnav::experiment::global::paper_cell;
+/// use fusionnav::grid::{Cell, OccupancyGrid};
+/// let grid = OccupancyGrid::new(30, 30, 1.0).unwrap();
+/// assert_eq!(paper_cell(&grid, 1, 30), Some(Cell::new(0, 29))); // top-left
+/// assert_eq!(paper_cell(&grid, 24, 5), Some(Cell::new(23, 4)));
+/// assert_eq!(paper_cell(&grid, 0, 5), None);
+/// assert_eq!(paper_cell(&grid, 31, 5), None);
+/// ```
+pub fn paper_cell(grid: &OccupancyGrid, x: u32, y: u32) -> Option<Cell> {
+    let (x, y) = (x.checked_sub(1)?, y.checked_sub(1)?);
+    (x < grid.width() && y < grid.height()).then(|| Cell::new(x, y))
+}
+
+/// Name of the manifest in the maps folder.
+pub const MANIFEST: &str = "paper-maps.toml";
+
+/// Reads `paper-maps.toml` in `dir` and the four map files it names (text grids, relative to
+/// `dir`). Checks that each file holds the stated number of obstacle cells and that start and
+/// goal are inside and free.
+pub fn paper_maps(dir: &Path) -> Result<Vec<PaperMap>, ExperimentError> {
+    let manifest = dir.join(MANIFEST);
+    let text = read(&manifest)?;
+    load(&text, &manifest, |file| {
+        let path = dir.join(file);
+        Ok((read(&path)?, path))
+    })
+}
+
+/// The same maps as [`paper_maps`] on `experiments/maps/`, compiled into the library, so that a
+/// binary runs from any folder.
+pub fn paper_maps_embedded() -> Result<Vec<PaperMap>, ExperimentError> {
+    const DIR: &str = "experiments/maps";
+    const FILES: [(&str, &str); 4] = [
+        (
+            "paper-10x10.txt",
+            include_str!("../../../../experiments/maps/paper-10x10.txt"),
+        ),
+        (
+            "paper-30x30.txt",
+            include_str!("../../../../experiments/maps/paper-30x30.txt"),
+        ),
+        (
+            "paper-50x50.txt",
+            include_str!("../../../../experiments/maps/paper-50x50.txt"),
+        ),
+        (
+            "paper-50x50-extreme.txt",
+            include_str!("../../../../experiments/maps/paper-50x50-extreme.txt"),
+        ),
+    ];
+    let manifest = include_str!("../../../../experiments/maps/paper-maps.toml");
+    let dir = Path::new(DIR);
+    load(manifest, &dir.join(MANIFEST), |file| {
+        let path = dir.join(file);
+        match FILES.iter().find(|(name, _)| *name == file) {
+            Some((_, text)) => Ok(((*text).to_string(), path)),
+            None => Err(ExperimentError::Io {
+                path,
+                source: std::io::Error::new(
+                    std::io::ErrorKind::NotFound,
+                    "not among the embedded paper maps",
+                ),
+            }),
+        }
+    })
+}
+
+fn read(path: &Path) -> Result<String, ExperimentError> {
+    std::fs::read_to_string(path).map_err(|source| ExperimentError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}
+
+fn load(
+    manifest_text: &str,
+    manifest: &Path,
+    mut open: impl FnMut(&str) -> Result<(String, PathBuf), ExperimentError>,
+) -> Result<Vec<PaperMap>, ExperimentError> {
+    let m: Manifest = toml::from_str(manifest_text).map_err(|e| ExperimentError::Manifest {
+        path: manifest.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    let mut out = Vec::with_capacity(m.map.len());
+    for e in m.map {
+        let (text, path) = open(&e.file)?;
+        let grid = ascii::parse(&text, &path)?;
+        let got = grid.counts().occupied;
+        let ratio_ok =
+            (got as f64 / grid.len() as f64 - e.obstacle_ratio).abs() <= 0.5 / grid.len() as f64;
+        if got != e.obstacle_cells || !ratio_ok {
+            return Err(ExperimentError::ObstacleCount {
+                path,
+                map: e.name,
+                expected: e.obstacle_cells,
+                ratio: e.obstacle_ratio,
+                got,
+            });
+        }
+        let cell = |what: &'static str, [x, y]: [u32; 2]| match paper_cell(&grid, x, y) {
+            None => Err(("outside the map", what, x, y)),
+            Some(c) if grid.is_blocked(c) => Err(("an obstacle", what, x, y)),
+            Some(c) => Ok(c),
+        };
+        let endpoints = cell("paper_start", e.paper_start)
+            .and_then(|s| cell("paper_goal", e.paper_goal).map(|g| (s, g)));
+        let (start, goal) = match endpoints {
+            Ok(sg) => sg,
+            Err((reason, what, x, y)) => {
+                return Err(ExperimentError::BadCell {
+                    path: manifest.to_path_buf(),
+                    map: e.name,
+                    what,
+                    x,
+                    y,
+                    reason,
+                })
+            }
+        };
+        out.push(PaperMap {
+            name: e.name,
+            file: e.file,
+            grid,
+            start,
+            goal,
+            paper_start: e.paper_start,
+            paper_goal: e.paper_goal,
+            obstacle_ratio: e.obstacle_ratio,
+            obstacle_cells: got,
+            paper: PaperRows {
+                conventional: e.paper_conventional,
+                improved: e.paper_improved,
+                p_value: e.paper_p_value,
+            },
+        });
+    }
+    Ok(out)
+}
+
+/// Method name of the paper's conventional A* in [`paper_methods`].
+pub const CONVENTIONAL_PAPER: &str = "conventional A* (paper: Euclidean, any diagonal)";
+/// Method name of the paper's improved A* in [`paper_methods`].
+pub const IMPROVED_PAPER: &str = "improved A* (paper)";
+/// Method name of the conventional A* under the improved one's diagonal rule.
+pub const CONVENTIONAL_SAME_RULE: &str = "conventional A* (Euclidean, no corner cutting)";
+/// Method name of the improved A* under the paper's conventional diagonal rule.
+pub const IMPROVED_ANY: &str = "improved A* (any diagonal)";
+
+/// The methods of Tables 3-6, in this order:
+/// 1. [`CONVENTIONAL_PAPER`]: A* with the Euclidean heuristic (eq. 2) and [`DiagonalRule::Any`]
+///    (the paper's Figure 7 path touches obstacle corners);
+/// 2. [`IMPROVED_PAPER`]: [`ImprovedConfig::default`] (every module on, no corner cutting);
+/// 3. [`CONVENTIONAL_SAME_RULE`]: the conventional A* under the improved one's rule;
+/// 4. [`IMPROVED_ANY`]: the improved A* under the conventional one's rule.
+///
+/// Rows 1-2 are the paper's comparison; 2 vs 3 and 1 vs 4 separate the modules' effect from
+/// the diagonal rule's.
+pub fn paper_methods() -> Vec<(String, PlannerSpec)> {
+    let conv = |diagonal| {
+        PlannerSpec::Astar(AStarConfig {
+            heuristic: Heuristic::Euclidean,
+            diagonal,
+        })
+    };
+    vec![
+        (CONVENTIONAL_PAPER.into(), conv(DiagonalRule::Any)),
+        (
+            IMPROVED_PAPER.into(),
+            PlannerSpec::Improved(ImprovedConfig::default()),
+        ),
+        (
+            CONVENTIONAL_SAME_RULE.into(),
+            conv(DiagonalRule::NoCornerCutting),
+        ),
+        (
+            IMPROVED_ANY.into(),
+            PlannerSpec::Improved(ImprovedConfig {
+                diagonal: DiagonalRule::Any,
+                ..ImprovedConfig::default()
+            }),
+        ),
+    ]
+}
+
+/// The improved A*'s four modules, in the order the ablation names them.
+pub const MODULES: [&str; 4] = ["prune", "adaptive heuristic", "turn cost", "smoothing"];
+
+/// The ablation of the improved A*: `base` with no module (the conventional A* with `base`'s
+/// heuristic and diagonal rule), each module alone, all but one, and all: 1 + 4 + 4 + 1 = 10
+/// configurations, named `none`, `prune only`, ..., `all but smoothing`, `all`. Smoothing "on"
+/// is `base.smoothing`, or [`Smoothing::Fold`] when that is `None`; the other fields (turn
+/// weight, fallback, inflation) are `base`'s.
+///
+/// ```
+/// use fusionnav::experiment::global::ablation_configs;
+/// use fusionnav::global::improved::ImprovedConfig;
+/// let a = ablation_configs(&ImprovedConfig::default());
+/// assert_eq!(a.len(), 10);
+/// assert_eq!(a[0].0, "none");
+/// assert_eq!(a[1].0, "prune only");
+/// assert_eq!(a[5].0, "all but prune");
+/// assert_eq!(a[9].0, "all");
+/// ```
+pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(String, PlannerSpec)> {
+    let smoothing = match base.smoothing {
+        Smoothing::None => Smoothing::Fold,
+        s => s,
+    };
+    let with = |on: [bool; 4]| {
+        PlannerSpec::Improved(ImprovedConfig {
+            prune: on[0],
+            adaptive_heuristic: on[1],
+            turn_cost: on[2],
+            smoothing: if on[3] { smoothing } else { Smoothing::None },
+            ..*base
+        })
+    };
+    let mut out = vec![("none".to_string(), with([false; 4]))];
+    for (i, m) in MODULES.iter().enumerate() {
+        let mut on = [false; 4];
+        on[i] = true;
+        out.push((format!("{m} only"), with(on)));
+    }
+    for (i, m) in MODULES.iter().enumerate() {
+        let mut on = [true; 4];
+        on[i] = false;
+        out.push((format!("all but {m}"), with(on)));
+    }
+    out.push(("all".to_string(), with([true; 4])));
+    out
+}
+
+/// One method's row of Tables 3-6.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MethodRow {
+    /// Method name.
+    pub method: String,
+    /// What was run.
+    pub config: PlannerSpec,
+    /// Whether a path was found (when false, the path columns are 0).
+    pub found: bool,
+    /// Planning time of the `plan` call, mean over the timed runs, milliseconds.
+    pub planning_ms_mean: f64,
+    /// Planning time, sample standard deviation, milliseconds (0 for a single run).
+    pub planning_ms_sd: f64,
+    /// Total turning angle of the waypoint polyline, degrees.
+    pub turning_angle_deg: f64,
+    /// Number of turns of the waypoint polyline.
+    pub turns: usize,
+    /// Length of the waypoint polyline, metres.
+    pub length: f64,
+    /// Expanded nodes ([`SearchStats::expanded`](crate::global::SearchStats::expanded)).
+    pub expanded: usize,
+    /// Whether the improved A*'s pruned search failed and the eight-neighbour fallback ran.
+    pub fallback_used: bool,
+    /// Paired t-test of this method's run times against the first method's (`None` for the
+    /// first row and with fewer than two runs).
+    pub vs_first: Option<PairedTTest>,
+    /// The planning time of every timed run, milliseconds, in run order (not serialised).
+    #[serde(skip)]
+    pub times_ms: Vec<f64>,
+}
+
+impl MethodRow {
+    /// Paired t-test of `other`'s run times against this row's (`other - self`): meaningful for
+    /// two rows of the same [`compare_global`] call, whose runs were interleaved.
+    pub fn t_test(&self, other: &MethodRow) -> Option<PairedTTest> {
+        paired_t_test(&self.times_ms, &other.times_ms)
+    }
+}
+
+/// Runs every configuration on `map` from its start to its goal: one untimed warm-up each,
+/// then `repeats` (at least 1) interleaved timed runs (see the [module docs](self)). One row per
+/// configuration, in order.
+pub fn compare_global(
+    map: &PaperMap,
+    repeats: usize,
+    configs: &[(String, PlannerSpec)],
+) -> Vec<MethodRow> {
+    compare_on(&map.grid, map.start, map.goal, repeats, configs)
+}
+
+/// [`compare_global`] on any grid, start and goal (internal cells).
+pub fn compare_on(
+    grid: &OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    repeats: usize,
+    configs: &[(String, PlannerSpec)],
+) -> Vec<MethodRow> {
+    let mut rows: Vec<MethodRow> = configs
+        .iter()
+        .map(|(name, spec)| {
+            let result = spec.build().plan(grid, start, goal);
+            let mut row = MethodRow {
+                method: name.clone(),
+                config: *spec,
+                found: false,
+                planning_ms_mean: 0.0,
+                planning_ms_sd: 0.0,
+                turning_angle_deg: 0.0,
+                turns: 0,
+                length: 0.0,
+                expanded: 0,
+                fallback_used: false,
+                vs_first: None,
+                times_ms: Vec::with_capacity(repeats.max(1)),
+            };
+            match result {
+                Ok(plan) => {
+                    let m = plan.metrics(grid.resolution());
+                    row.found = true;
+                    row.turning_angle_deg = m.turning_angle_deg;
+                    row.turns = m.turns;
+                    row.length = m.length;
+                    row.expanded = plan.stats.expanded;
+                    row.fallback_used = plan.stats.fallback_used;
+                }
+                Err(PlanError::NoPath(stats)) => {
+                    row.expanded = stats.expanded;
+                    row.fallback_used = stats.fallback_used;
+                }
+                Err(_) => {}
+            }
+            row
+        })
+        .collect();
+    for _ in 0..repeats.max(1) {
+        for (row, (_, spec)) in rows.iter_mut().zip(configs) {
+            let mut planner = spec.build();
+            let t0 = Instant::now();
+            let result = planner.plan(grid, start, goal);
+            let ms = t0.elapsed().as_secs_f64() * 1e3;
+            drop(result);
+            row.times_ms.push(ms);
+        }
+    }
+    let first = rows.first().map(|r| r.times_ms.clone()).unwrap_or_default();
+    for (i, row) in rows.iter_mut().enumerate() {
+        row.planning_ms_mean = mean(&row.times_ms).unwrap_or(0.0);
+        row.planning_ms_sd = sample_sd(&row.times_ms).unwrap_or(0.0);
+        if i > 0 {
+            row.vs_first = paired_t_test(&first, &row.times_ms);
+        }
+    }
+    rows
+}
+
+/// Everything `fusionnav experiment global` prints for one map.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct MapReport {
+    /// The map (name, file, start, goal, obstacle ratio, the paper's numbers).
+    pub map: PaperMap,
+    /// Width in cells.
+    pub width: u32,
+    /// Height in cells.
+    pub height: u32,
+    /// Timed runs per method.
+    pub repeats: usize,
+    /// The rows of [`paper_methods`].
+    pub methods: Vec<MethodRow>,
+    /// Table 7: paired t-test of planning times, improved (paper) minus conventional (paper).
+    pub t_test: Option<PairedTTest>,
+    /// The same with both planners under the improved one's diagonal rule.
+    pub t_test_same_rule: Option<PairedTTest>,
+    /// The rows of [`ablation_configs`] of [`ImprovedConfig::default`] (no corner cutting); each
+    /// row's `vs_first` compares it with `none`.
+    pub ablation: Vec<MethodRow>,
+}
+
+/// Runs [`paper_methods`] and the ablation of [`ImprovedConfig::default`] on one map, `repeats`
+/// timed runs each.
+pub fn global_report(map: &PaperMap, repeats: usize) -> MapReport {
+    let methods = compare_global(map, repeats, &paper_methods());
+    let find = |name: &str| methods.iter().find(|r| r.method == name);
+    let pair = |a: &str, b: &str| find(a).zip(find(b)).and_then(|(a, b)| a.t_test(b));
+    let t_test = pair(CONVENTIONAL_PAPER, IMPROVED_PAPER);
+    let t_test_same_rule = pair(CONVENTIONAL_SAME_RULE, IMPROVED_PAPER);
+    let ablation = compare_global(map, repeats, &ablation_configs(&ImprovedConfig::default()));
+    MapReport {
+        width: map.grid.width(),
+        height: map.grid.height(),
+        map: map.clone(),
+        repeats: repeats.max(1),
+        methods,
+        t_test,
+        t_test_same_rule,
+        ablation,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::global::astar::AStar;
+    use crate::global::GlobalPlanner;
+
+    fn maps_dir() -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/maps")
+    }
+
+    #[test]
+    fn four_maps_load_with_exact_obstacle_counts() {
+        let maps = paper_maps(&maps_dir()).unwrap();
+        assert_eq!(maps, paper_maps_embedded().unwrap());
+        let want = [
+            ("10x10", 10, 23, [1, 10], [10, 1]),
+            ("30x30", 30, 225, [1, 30], [24, 5]),
+            ("50x50", 50, 675, [49, 49], [1, 6]),
+            ("50x50 extreme", 50, 939, [1, 50], [50, 1]),
+        ];
+        for (m, (name, size, cells, s, g)) in maps.iter().zip(want) {
+            assert_eq!(m.name, name);
+            assert_eq!((m.grid.width(), m.grid.height()), (size, size));
+            let blocked = m
+                .grid
+                .states()
+                .iter()
+                .filter(|&&s| m.grid.blocks(s))
+                .count();
+            assert_eq!(blocked, cells, "{name}");
+            assert_eq!((m.paper_start, m.paper_goal), (s, g));
+            assert_eq!(m.start, Cell::new(s[0] - 1, s[1] - 1));
+            assert_eq!(m.goal, Cell::new(g[0] - 1, g[1] - 1));
+            assert!(!m.grid.is_blocked(m.start) && !m.grid.is_blocked(m.goal));
+        }
+        // The paper's ratios: 23%, 27%, 37.56% (and ours for the 30x30 map: 25%).
+        let ratios: Vec<f64> = maps.iter().map(|m| m.grid.obstacle_ratio()).collect();
+        assert_eq!(ratios, vec![0.23, 0.25, 0.27, 0.3756]);
+    }
+
+    #[test]
+    fn start_and_goal_connected_under_every_diagonal_rule() {
+        for m in paper_maps_embedded().unwrap() {
+            for rule in [
+                DiagonalRule::Any,
+                DiagonalRule::OneFree,
+                DiagonalRule::NoCornerCutting,
+            ] {
+                let mut a = AStar::new(AStarConfig {
+                    heuristic: Heuristic::Octile,
+                    diagonal: rule,
+                });
+                assert!(
+                    a.plan(&m.grid, m.start, m.goal).is_ok(),
+                    "{} {rule:?}",
+                    m.name
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn fusion_obstacle_cells_are_free_and_on_the_way() {
+        let maps = paper_maps_embedded().unwrap();
+        let m = &maps[1];
+        for (x, y) in [(21, 12), (23, 8), (27, 5), (24, 7), (25, 6), (26, 6)] {
+            let c = paper_cell(&m.grid, x, y).unwrap();
+            assert!(!m.grid.is_blocked(c), "({x}, {y})");
+        }
+        // The unknown obstacle (21, 12) lies on the conventional (paper) path.
+        let mut a = PlannerSpec::Astar(AStarConfig {
+            heuristic: Heuristic::Euclidean,
+            diagonal: DiagonalRule::Any,
+        })
+        .build();
+        let plan = a.plan(&m.grid, m.start, m.goal).unwrap();
+        assert!(plan.cells.contains(&paper_cell(&m.grid, 21, 12).unwrap()));
+    }
+
+    #[test]
+    fn ten_by_ten_matches_table_3_conventional_shape() {
+        let maps = paper_maps_embedded().unwrap();
+        let rows = compare_global(&maps[0], 1, &paper_methods()[..1]);
+        let r = &rows[0];
+        // 4 straight + 7 diagonal steps, 4 turns of 45 degrees (paper: 13.89 m, 4, 180).
+        assert!((r.length - (4.0 + 7.0 * 2f64.sqrt())).abs() < 1e-9);
+        assert_eq!(r.turns, 4);
+        assert!((r.turning_angle_deg - 180.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn compare_global_rows_and_conventional_length() {
+        let maps = paper_maps_embedded().unwrap();
+        for m in &maps {
+            let methods = paper_methods();
+            let rows = compare_global(m, 2, &methods);
+            assert_eq!(rows.len(), methods.len());
+            for (r, (name, spec)) in rows.iter().zip(&methods) {
+                assert_eq!(&r.method, name);
+                assert_eq!(&r.config, spec);
+                assert!(r.found && r.length > 0.0 && r.expanded > 0);
+                assert_eq!(r.times_ms.len(), 2);
+                assert!(r.planning_ms_mean >= 0.0 && r.planning_ms_sd >= 0.0);
+            }
+            assert!(rows[0].vs_first.is_none() && rows[1].vs_first.is_some());
+            for (i, rule) in [(0, DiagonalRule::Any), (2, DiagonalRule::NoCornerCutting)] {
+                let mut a = AStar::new(AStarConfig {
+                    heuristic: Heuristic::Octile,
+                    diagonal: rule,
+                });
+                a.plan(&m.grid, m.start, m.goal).unwrap();
+                let best = a.last_cost().unwrap();
+                assert!((rows[i].length - best).abs() < 1e-9, "{} row {i}", m.name);
+            }
+        }
+    }
+
+    #[test]
+    fn ablation_rows_and_none_is_conventional() {
+        let a = ablation_configs(&ImprovedConfig::default());
+        let names: Vec<&str> = a.iter().map(|(n, _)| n.as_str()).collect();
+        assert_eq!(
+            names,
+            [
+                "none",
+                "prune only",
+                "adaptive heuristic only",
+                "turn cost only",
+                "smoothing only",
+                "all but prune",
+                "all but adaptive heuristic",
+                "all but turn cost",
+                "all but smoothing",
+                "all"
+            ]
+        );
+        assert_eq!(a[9].1, PlannerSpec::Improved(ImprovedConfig::default()));
+        let maps = paper_maps_embedded().unwrap();
+        let m = &maps[2];
+        let rows = compare_global(m, 1, &a);
+        assert_eq!(rows.len(), 10);
+        let mut conv = AStar::new(AStarConfig {
+            heuristic: Heuristic::Euclidean,
+            diagonal: DiagonalRule::NoCornerCutting,
+        });
+        conv.plan(&m.grid, m.start, m.goal).unwrap();
+        assert!((rows[0].length - conv.last_cost().unwrap()).abs() < 1e-9);
+        // Adaptive heuristic alone keeps the optimal length; without smoothing no module makes
+        // the path shorter than the grid's shortest (smoothing may: its polyline is any-angle).
+        assert!((rows[2].length - rows[0].length).abs() < 1e-9);
+        for i in [1, 2, 3, 8] {
+            assert!(
+                rows[i].length >= rows[0].length - 1e-9,
+                "{}",
+                rows[i].method
+            );
+        }
+    }
+
+    #[test]
+    fn global_report_is_deterministic_apart_from_times() {
+        let maps = paper_maps_embedded().unwrap();
+        let strip = |r: &MapReport| {
+            let mut r = r.clone();
+            for row in r.methods.iter_mut().chain(r.ablation.iter_mut()) {
+                row.planning_ms_mean = 0.0;
+                row.planning_ms_sd = 0.0;
+                row.vs_first = None;
+                row.times_ms.clear();
+            }
+            r.t_test = None;
+            r.t_test_same_rule = None;
+            r
+        };
+        let a = global_report(&maps[1], 2);
+        let b = global_report(&maps[1], 2);
+        assert_eq!(strip(&a), strip(&b));
+        assert_eq!(a.repeats, 2);
+        assert!(a.t_test.is_some() && a.t_test_same_rule.is_some());
+        assert_eq!(a.ablation.len(), 10);
+    }
+
+    #[test]
+    fn manifest_errors_name_the_problem() {
+        let dir = Path::new("m");
+        let toml = |ratio: &str, cells: usize, start: &str| {
+            format!(
+                "[[map]]\nname = \"t\"\nfile = \"t.txt\"\npaper_start = {start}\npaper_goal = [3, 1]\n\
+                 obstacle_ratio = {ratio}\nobstacle_cells = {cells}\npaper_p_value = 0.5\n\
+                 paper_conventional = {{ time_mean_s = 0.0, time_sd_s = 0.0, turning_angle_deg = 0.0, turns = 0, length_m = 0.0, nodes = 0 }}\n\
+                 paper_improved = {{ time_mean_s = 0.0, time_sd_s = 0.0, turning_angle_deg = 0.0, turns = 0, length_m = 0.0, nodes = 0 }}\n"
+            )
+        };
+        let open = |_: &str| Ok(("...\n.#.\n...\n".to_string(), dir.join("t.txt")));
+        let ok = load(&toml("0.1111", 1, "[1, 3]"), &dir.join(MANIFEST), open).unwrap();
+        assert_eq!(ok[0].start, Cell::new(0, 2));
+        let e = load(&toml("0.1111", 2, "[1, 3]"), &dir.join(MANIFEST), open).unwrap_err();
+        assert!(matches!(
+            e,
+            ExperimentError::ObstacleCount {
+                expected: 2,
+                got: 1,
+                ..
+            }
+        ));
+        let e = load(&toml("0.1111", 1, "[2, 2]"), &dir.join(MANIFEST), open).unwrap_err();
+        assert!(e.to_string().contains("paper_start (2, 2)"), "{e}");
+        assert!(e.to_string().contains("an obstacle"), "{e}");
+        let e = load(&toml("0.1111", 1, "[4, 3]"), &dir.join(MANIFEST), open).unwrap_err();
+        assert!(e.to_string().contains("outside the map"), "{e}");
+        let e = load("[[map]]\nname = 3\n", &dir.join(MANIFEST), open).unwrap_err();
+        assert!(matches!(e, ExperimentError::Manifest { .. }));
+        assert!(e.to_string().starts_with("m/paper-maps.toml:"), "{e}");
+    }
+}

@@ -1,0 +1,103 @@
+//! The paper's experiments as library code that returns plain data (the CLI prints it).
+//!
+//! - [`global`]: the four maps of section 4.1 and the comparison of Tables 3-7 (planning time
+//!   mean and sd over interleaved repeated runs, turning angle, turns, length, expanded nodes,
+//!   the paired t-test of planning times), plus an ablation of the improved A*'s modules;
+//! - [`movingai`]: the same planners over every query of Moving AI scenario files, aggregated
+//!   (length relative to optimal, expanded nodes relative to the conventional A*);
+//! - [`stats`]: mean, sample sd, median, the paired t-test.
+//!
+//! Every result is deterministic except the timing columns.
+
+pub mod global;
+pub mod movingai;
+pub mod stats;
+
+use crate::global::astar::{AStar, AStarConfig};
+use crate::global::improved::{ImprovedAStar, ImprovedConfig};
+use crate::global::GlobalPlanner;
+use crate::io::FormatError;
+use serde::Serialize;
+use std::path::PathBuf;
+
+/// Which planner to run, with its configuration.
+///
+/// ```
+/// use fusionnav::experiment::PlannerSpec;
+/// use fusionnav::global::improved::ImprovedConfig;
+/// let spec = PlannerSpec::Improved(ImprovedConfig::default());
+/// assert_eq!(spec.build().name(), "improved");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+#[serde(tag = "planner", rename_all = "kebab-case")]
+pub enum PlannerSpec {
+    /// The conventional A* ([`AStar`]).
+    Astar(AStarConfig),
+    /// The paper's improved A* ([`ImprovedAStar`]).
+    Improved(ImprovedConfig),
+}
+
+impl PlannerSpec {
+    /// A fresh planner of this kind and configuration.
+    pub fn build(&self) -> Box<dyn GlobalPlanner> {
+        match *self {
+            PlannerSpec::Astar(c) => Box::new(AStar::new(c)),
+            PlannerSpec::Improved(c) => Box::new(ImprovedAStar::new(c)),
+        }
+    }
+}
+
+/// Why an experiment's inputs could not be loaded.
+#[derive(Debug, thiserror::Error)]
+pub enum ExperimentError {
+    /// A file could not be read.
+    #[error("{}: {source}", .path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The map list (`paper-maps.toml`) is malformed; the message names the key and line.
+    #[error("{}: {message}", .path.display())]
+    Manifest {
+        /// The manifest file.
+        path: PathBuf,
+        /// What the TOML parser said.
+        message: String,
+    },
+    /// A map or scenario file is malformed.
+    #[error(transparent)]
+    Format(#[from] FormatError),
+    /// A start or goal of the manifest is outside its map or blocked.
+    #[error("{}: map `{map}`: {what} ({x}, {y}) (paper coordinates, 1-based, y up) is {reason}", .path.display())]
+    BadCell {
+        /// The manifest file.
+        path: PathBuf,
+        /// The map's name.
+        map: String,
+        /// `paper_start` or `paper_goal`.
+        what: &'static str,
+        /// Paper x.
+        x: u32,
+        /// Paper y.
+        y: u32,
+        /// "outside the map" or "an obstacle".
+        reason: &'static str,
+    },
+    /// A map file does not hold the number of obstacle cells its manifest entry states.
+    #[error("{}: map `{map}` states {expected} obstacle cells (ratio {ratio}), the file has {got}", .path.display())]
+    ObstacleCount {
+        /// The map file.
+        path: PathBuf,
+        /// The map's name.
+        map: String,
+        /// `obstacle_cells` of the manifest.
+        expected: usize,
+        /// `obstacle_ratio` of the manifest.
+        ratio: f64,
+        /// Obstacle cells in the file.
+        got: usize,
+    },
+}

@@ -1,0 +1,317 @@
+//! The global planners over every query of Moving AI scenario files, aggregated: what the
+//! improved A*'s trade-off costs on maps nobody tuned for.
+//!
+//! For each method and every query: the length of its path relative to the file's optimal
+//! length (8-connected, no corner cutting: a method allowed to touch corners can score below 1),
+//! and its expanded nodes relative to the **first** method's on the same query (put the
+//! conventional A* first, as [`movingai_methods`] does). Queries the file marks as having no
+//! path, and those whose start is the goal, are left out of the length ratios. Each method
+//! reuses one planner per map (warm workspace), and `total_ms` sums its `plan` calls.
+//!
+//! ```
+//! use fusionnav::experiment::movingai::{load_scen_set, movingai_aggregate, movingai_methods};
+//! use std::path::Path;
+//! let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/movingai");
+//! let set = load_scen_set(&dir.join("room-32-32-4-random-1.scen")).unwrap();
+//! let rows = movingai_aggregate(&[set], &movingai_methods()[..2]);
+//! assert_eq!(rows[0].no_path, 0);
+//! assert!((rows[0].length_ratio_worst - 1.0).abs() < 1e-6); // the Moving AI rule: optimal
+//! assert_eq!(rows[0].expanded_ratio_median, 1.0);
+//! ```
+
+use super::global::ablation_configs;
+use super::stats::{mean, median};
+use super::{ExperimentError, PlannerSpec};
+use crate::global::astar::{AStarConfig, Heuristic};
+use crate::global::improved::ImprovedConfig;
+use crate::global::PlanError;
+use crate::grid::{DiagonalRule, OccupancyGrid};
+use crate::io::movingai::{read_map, read_scen, Scenario};
+use serde::Serialize;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+/// A map with its scenario file.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenSet {
+    /// The map (internal convention).
+    pub grid: OccupancyGrid,
+    /// The map file read.
+    pub map_path: PathBuf,
+    /// The scenario.
+    pub scenario: Scenario,
+}
+
+/// Reads a scenario file and its map: the file named on its first query line, looked up by
+/// its base name in the scenario's folder (scenario files name maps with folders of the
+/// benchmark's own tree), or else the scenario's path without `.scen`. Checks that every query
+/// is for a map of that size.
+pub fn load_scen_set(scen: &Path) -> Result<ScenSet, ExperimentError> {
+    let scenario = read_scen(scen)?;
+    let dir = scen.parent().unwrap_or(Path::new(""));
+    let named = scenario
+        .queries
+        .first()
+        .and_then(|q| q.map.rsplit(['/', '\\']).next())
+        .map(|base| dir.join(base))
+        .filter(|p| p.is_file());
+    let map_path = named.unwrap_or_else(|| scen.with_extension(""));
+    let grid = read_map(&map_path)?;
+    scenario.check_map(&grid)?;
+    Ok(ScenSet {
+        grid,
+        map_path,
+        scenario,
+    })
+}
+
+/// The methods of the aggregate, baseline first: the conventional A* under the Moving AI rule
+/// (octile, no corner cutting: optimal for these files), the paper's conventional A*
+/// (Euclidean, any diagonal), the paper's improved A*, then the ablation of
+/// [`ablation_configs`] without its `all` row (that is the improved A* again), each named
+/// `improved: <row>`.
+pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
+    let mut out = vec![
+        (
+            "conventional A* (Moving AI rule: octile, no corner cutting)".to_string(),
+            PlannerSpec::Astar(AStarConfig::default()),
+        ),
+        (
+            "conventional A* (paper: Euclidean, any diagonal)".to_string(),
+            PlannerSpec::Astar(AStarConfig {
+                heuristic: Heuristic::Euclidean,
+                diagonal: DiagonalRule::Any,
+            }),
+        ),
+        (
+            "improved A* (paper)".to_string(),
+            PlannerSpec::Improved(ImprovedConfig::default()),
+        ),
+    ];
+    let ablation = ablation_configs(&ImprovedConfig::default());
+    let n = ablation.len().saturating_sub(1);
+    out.extend(
+        ablation
+            .into_iter()
+            .take(n)
+            .map(|(name, spec)| (format!("improved: {name}"), spec)),
+    );
+    out
+}
+
+/// One method's aggregate over the queries.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct AggregateRow {
+    /// Method name.
+    pub method: String,
+    /// What was run.
+    pub config: PlannerSpec,
+    /// Queries run (every line of every file).
+    pub queries: usize,
+    /// Queries with a path found.
+    pub found: usize,
+    /// Queries the file says have a path but the method found none (or rejected the query).
+    pub no_path: usize,
+    /// Queries where the improved A*'s pruned search failed and the fallback ran.
+    pub fallback_used: usize,
+    /// Median of length / optimal over the queries with a path of positive optimal length
+    /// (0 when there are none).
+    pub length_ratio_median: f64,
+    /// Mean of length / optimal.
+    pub length_ratio_mean: f64,
+    /// Largest length / optimal.
+    pub length_ratio_worst: f64,
+    /// Median of expanded nodes / the first method's expanded nodes on the same query (over
+    /// queries where the first method expanded at least one node; 0 when there are none).
+    pub expanded_ratio_median: f64,
+    /// Mean of that ratio.
+    pub expanded_ratio_mean: f64,
+    /// Expanded nodes, summed over the queries.
+    pub expanded_total: usize,
+    /// Planning time summed over the queries, milliseconds (the only non-deterministic field).
+    pub total_ms: f64,
+}
+
+/// Runs every method on every query of every set (see the [module docs](self)). One row per
+/// method, in order.
+pub fn movingai_aggregate(
+    sets: &[ScenSet],
+    configs: &[(String, PlannerSpec)],
+) -> Vec<AggregateRow> {
+    struct Acc {
+        found: usize,
+        no_path: usize,
+        fallback: usize,
+        length_ratios: Vec<f64>,
+        expanded_ratios: Vec<f64>,
+        expanded_total: usize,
+        ms: f64,
+    }
+    let mut acc: Vec<Acc> = configs
+        .iter()
+        .map(|_| Acc {
+            found: 0,
+            no_path: 0,
+            fallback: 0,
+            length_ratios: Vec::new(),
+            expanded_ratios: Vec::new(),
+            expanded_total: 0,
+            ms: 0.0,
+        })
+        .collect();
+    let mut queries = 0;
+    for set in sets {
+        let mut planners: Vec<_> = configs.iter().map(|(_, s)| s.build()).collect();
+        for q in &set.scenario.queries {
+            queries += 1;
+            let Some((start, goal)) = q.cells(&set.grid) else {
+                if !q.unreachable() {
+                    acc.iter_mut().for_each(|a| a.no_path += 1);
+                }
+                continue;
+            };
+            let mut base_expanded = None;
+            for (i, planner) in planners.iter_mut().enumerate() {
+                let t0 = Instant::now();
+                let result = planner.plan(&set.grid, start, goal);
+                let a = &mut acc[i];
+                a.ms += t0.elapsed().as_secs_f64() * 1e3;
+                let expanded = match &result {
+                    Ok(plan) => {
+                        a.found += 1;
+                        a.fallback += usize::from(plan.stats.fallback_used);
+                        if q.optimal > 0.0 {
+                            let len = plan.metrics(1.0).length;
+                            a.length_ratios.push(len / q.optimal);
+                        }
+                        plan.stats.expanded
+                    }
+                    Err(e) => {
+                        if !q.unreachable() {
+                            a.no_path += 1;
+                        }
+                        match e {
+                            PlanError::NoPath(stats) => {
+                                a.fallback += usize::from(stats.fallback_used);
+                                stats.expanded
+                            }
+                            _ => 0,
+                        }
+                    }
+                };
+                a.expanded_total += expanded;
+                let base = *base_expanded.get_or_insert(expanded);
+                if base > 0 {
+                    a.expanded_ratios.push(expanded as f64 / base as f64);
+                }
+            }
+        }
+    }
+    configs
+        .iter()
+        .zip(acc)
+        .map(|((name, spec), a)| AggregateRow {
+            method: name.clone(),
+            config: *spec,
+            queries,
+            found: a.found,
+            no_path: a.no_path,
+            fallback_used: a.fallback,
+            length_ratio_median: median(&a.length_ratios).unwrap_or(0.0),
+            length_ratio_mean: mean(&a.length_ratios).unwrap_or(0.0),
+            length_ratio_worst: a.length_ratios.iter().copied().fold(0.0, f64::max),
+            expanded_ratio_median: median(&a.expanded_ratios).unwrap_or(0.0),
+            expanded_ratio_mean: mean(&a.expanded_ratios).unwrap_or(0.0),
+            expanded_total: a.expanded_total,
+            total_ms: a.ms,
+        })
+        .collect()
+}
+
+/// [`load_scen_set`] on each file, then [`movingai_aggregate`].
+pub fn movingai_aggregate_files(
+    scen_files: &[PathBuf],
+    configs: &[(String, PlannerSpec)],
+) -> Result<Vec<AggregateRow>, ExperimentError> {
+    let sets = scen_files
+        .iter()
+        .map(|p| load_scen_set(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok(movingai_aggregate(&sets, configs))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn data(name: &str) -> PathBuf {
+        Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("tests/data/movingai")
+            .join(name)
+    }
+
+    #[test]
+    fn small_files_aggregate() {
+        let files: Vec<PathBuf> = [
+            "random-32-32-20-random-1.scen",
+            "maze-32-32-2-random-1.scen",
+            "room-32-32-4-random-1.scen",
+            "arena.map.scen",
+        ]
+        .iter()
+        .map(|f| data(f))
+        .collect();
+        let methods = movingai_methods();
+        assert_eq!(methods.len(), 3 + 9);
+        let rows = movingai_aggregate_files(&files, &methods).unwrap();
+        assert_eq!(rows.len(), methods.len());
+        let total = 409 + 333 + 341 + 160;
+        for r in &rows {
+            assert_eq!(r.queries, total, "{}", r.method);
+            // Every query of these files has a path; the fallback makes sure it is found.
+            assert_eq!(r.no_path, 0, "{}", r.method);
+            assert_eq!(r.found, total, "{}", r.method);
+        }
+        // The baseline is optimal (to the old arena file's 6 printed digits) and its own
+        // reference.
+        let b = &rows[0];
+        assert!((b.length_ratio_worst - 1.0).abs() < 1e-4);
+        assert!((b.length_ratio_median - 1.0).abs() < 1e-4);
+        assert_eq!((b.expanded_ratio_median, b.expanded_ratio_mean), (1.0, 1.0));
+        assert_eq!(b.fallback_used, 0);
+        // Corner touching can only shorten paths; without smoothing (whose polyline is
+        // any-angle) a no-corner-cutting planner never beats the optimal grid path.
+        assert!(rows[1].length_ratio_worst <= 1.0 + 1e-4);
+        for r in &rows[2..] {
+            if let PlannerSpec::Improved(c) = r.config {
+                if c.smoothing == crate::global::smoothing::Smoothing::None {
+                    assert!(r.length_ratio_median >= 1.0 - 1e-4, "{}", r.method);
+                }
+            }
+        }
+        // `improved: none` is a conventional A* (Euclidean): optimal lengths.
+        let none = rows.iter().find(|r| r.method == "improved: none").unwrap();
+        assert!((none.length_ratio_worst - 1.0).abs() < 1e-4);
+        // Deterministic apart from time.
+        let again = movingai_aggregate_files(&files[..1], &methods[..3]).unwrap();
+        let once = movingai_aggregate_files(&files[..1], &methods[..3]).unwrap();
+        for (a, b) in again.iter().zip(&once) {
+            assert_eq!(
+                AggregateRow {
+                    total_ms: 0.0,
+                    ..a.clone()
+                },
+                AggregateRow {
+                    total_ms: 0.0,
+                    ..b.clone()
+                }
+            );
+        }
+    }
+
+    #[test]
+    fn missing_files_are_named() {
+        let e = load_scen_set(&data("nope.scen")).unwrap_err();
+        assert!(e.to_string().contains("nope.scen"), "{e}");
+    }
+}

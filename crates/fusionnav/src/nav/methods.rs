@@ -1,0 +1,349 @@
+//! The three navigation methods compared in the paper's section 4.2-4.3, each a named, documented
+//! configuration of the same [`Navigator`], sharing the scenario's DWA settings
+//! (Table 8) as the paper requires.
+//!
+//! | name | global planner | sub-goal | DWA weights |
+//! |---|---|---|---|
+//! | `astar-dwa` | conventional A* ([`AStar`], octile, no corner cutting) | look-ahead point | fixed hand weights, [`CLASSIC_WEIGHTS`] |
+//! | `m-astar-dwa` | [`ClearanceAStar`]: A* on the map inflated by [`MASTAR_MARGIN_M`], falling back to the plain map | look-ahead point | [`MASTAR_WEIGHTS`] (path term on) with a distance-dependent heading weight, [`MASTAR_HEADING`] |
+//! | `astar-ga-dwa` | the paper's improved A* ([`ImprovedAStar`], defaults) | key nodes (eq. 30-31) | from a weights file, else the scenario's `[dwa.weights]`, else [`GA_DEFAULT_WEIGHTS`] |
+//!
+//! **`astar-dwa`** is the conventional combination: A* and the classic DWA with the hand weights
+//! of the MATLAB DWA code this paper family builds on (Atsushi Sakai's `DynamicWindowApproach.m`,
+//! `evalParam = [0.05, 0.2, 0.1]` for heading, dist, velocity), driving toward a point
+//! [`lookahead`](super::NavigatorConfig::lookahead) metres ahead along the global path.
+//!
+//! **`m-astar-dwa`** is Zhu et al. as the paper describes it; the paper gives no detail, so each
+//! part is our assumption:
+//! - *An A\* that keeps away from dense obstacle regions*: the conventional A* on the known map
+//!   inflated by [`MASTAR_MARGIN_M`] (1 m: on 1 m cells, the cells 4-adjacent to an obstacle are
+//!   avoided), start and goal cells kept free; where that finds no path, the plain map (the
+//!   plan's `fallback_used` says so). It reuses the conventional A* rather than adding a cost
+//!   term to a third search.
+//! - *A global-path guidance term*: the DWA's [`Critic::Path`](crate::local::Critic::Path) with
+//!   weight `MASTAR_WEIGHTS.path` = 0.1, scoring how close each rollout ends to the remaining
+//!   global path.
+//! - *A distance-dependent heading weight*: the heading weight is scaled each cycle by
+//!   [`HeadingSchedule::factor`] of the distance to the goal (1 far away, up to 3 at the goal).
+//! - The sub-goal is the same look-ahead point as `astar-dwa`'s.
+//!
+//! **`astar-ga-dwa`** is the paper's method: the improved A*, its key nodes as sub-goals switched
+//! at `d_th` (eq. 31), and GA-tuned weights. Until a tuned weights file is given, it uses
+//! [`GA_DEFAULT_WEIGHTS`] (hand-picked, see there).
+
+use super::navigator::{
+    Guidance, HeadingSchedule, MethodSpec, Navigator, NavigatorConfig, Planner,
+};
+use crate::global::{
+    AStar, AStarConfig, GlobalPlanner, ImprovedAStar, ImprovedConfig, Plan, PlanError,
+};
+use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::local::{ConfigError, DwaConfig, DwaWeights};
+use serde::Deserialize;
+use std::path::{Path, PathBuf};
+
+/// The classic hand weights of the MATLAB DWA code (heading 0.05, clearance 0.2, velocity 0.1),
+/// used by `astar-dwa`.
+pub const CLASSIC_WEIGHTS: DwaWeights = DwaWeights {
+    heading: 0.05,
+    clearance: 0.2,
+    velocity: 0.1,
+    path: 0.0,
+};
+
+/// `m-astar-dwa`'s weights: the classic ones plus the global-path term at 0.1.
+pub const MASTAR_WEIGHTS: DwaWeights = DwaWeights {
+    heading: 0.05,
+    clearance: 0.2,
+    velocity: 0.1,
+    path: 0.1,
+};
+
+/// `m-astar-dwa`'s distance-dependent heading weight: up to 3x at the goal, decaying over 2 m.
+pub const MASTAR_HEADING: HeadingSchedule = HeadingSchedule {
+    gain: 2.0,
+    scale: 2.0,
+};
+
+/// Inflation margin (m) of `m-astar-dwa`'s clearance-keeping A*.
+pub const MASTAR_MARGIN_M: f64 = 1.0;
+
+/// The weights `astar-ga-dwa` uses when no weights file and no scenario `[dwa.weights]` are
+/// given: heading 0.7, clearance 0.3, velocity 0.3 — a stand-in until the GA tuner's result is
+/// given as a weights file. Picked by hand from a coarse grid search (each weight in {0.05, 0.1,
+/// 0.2, 0.3, 0.5, 0.7, 1}) on the two paper scenarios: 249 of the 343 vectors reach the goal in
+/// both, every heading-dominated one (heading >= 0.7) among them, and this one lies inside that
+/// region with all its grid neighbours succeeding too. The classic weights reach the goal on
+/// `paper-static` but overshoot it on `paper-dynamic` (at up to 3 m/s with 0.3 m/s^2 the robot
+/// cannot turn in time).
+pub const GA_DEFAULT_WEIGHTS: DwaWeights = DwaWeights {
+    heading: 0.7,
+    clearance: 0.3,
+    velocity: 0.3,
+    path: 0.0,
+};
+
+/// A navigation method.
+///
+/// ```
+/// use fusionnav::nav::Method;
+/// let m: Method = "m-astar-dwa".parse().unwrap();
+/// assert_eq!(m, Method::MAStarDwa);
+/// assert_eq!(m.name(), "m-astar-dwa");
+/// assert!("dwa".parse::<Method>().unwrap_err().contains("astar-ga-dwa"));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Default)]
+pub enum Method {
+    /// `astar-dwa`: conventional A* + classic DWA following a look-ahead point.
+    AStarDwa,
+    /// `m-astar-dwa`: Zhu et al.'s M-A*-DWA as the paper describes it.
+    MAStarDwa,
+    /// `astar-ga-dwa`: the paper's improved A* + key nodes + GA-weighted DWA.
+    #[default]
+    AStarGaDwa,
+}
+
+impl Method {
+    /// All methods, in the order of the paper's Table 9.
+    pub const ALL: [Method; 3] = [Method::AStarDwa, Method::MAStarDwa, Method::AStarGaDwa];
+
+    /// The name as the CLI spells it.
+    pub const fn name(self) -> &'static str {
+        match self {
+            Method::AStarDwa => "astar-dwa",
+            Method::MAStarDwa => "m-astar-dwa",
+            Method::AStarGaDwa => "astar-ga-dwa",
+        }
+    }
+
+    /// A one-line description.
+    pub const fn description(self) -> &'static str {
+        match self {
+            Method::AStarDwa => "conventional A* + classic DWA (hand weights) following a look-ahead point",
+            Method::MAStarDwa => "clearance-keeping A* + DWA with a global-path term and a distance-dependent heading weight",
+            Method::AStarGaDwa => "improved A* + key-node sub-goals + DWA with GA-tuned weights",
+        }
+    }
+
+    /// The method's own weights (before any override).
+    pub const fn default_weights(self) -> DwaWeights {
+        match self {
+            Method::AStarDwa => CLASSIC_WEIGHTS,
+            Method::MAStarDwa => MASTAR_WEIGHTS,
+            Method::AStarGaDwa => GA_DEFAULT_WEIGHTS,
+        }
+    }
+
+    /// The method's parts; `weights`, when given, replace its own weights as they are (for
+    /// `m-astar-dwa` the heading schedule still scales the given heading weight).
+    ///
+    /// ```
+    /// use fusionnav::nav::{Guidance, Method};
+    /// let spec = Method::AStarGaDwa.spec(None);
+    /// assert_eq!(spec.guidance, Guidance::KeyNodes);
+    /// assert!(spec.heading.is_none());
+    /// ```
+    pub fn spec(self, weights: Option<DwaWeights>) -> MethodSpec {
+        let weights = weights.unwrap_or(self.default_weights());
+        match self {
+            Method::AStarDwa => MethodSpec {
+                planner: Planner::AStar(AStar::new(AStarConfig::default())),
+                guidance: Guidance::Lookahead,
+                weights,
+                heading: None,
+            },
+            Method::MAStarDwa => MethodSpec {
+                planner: Planner::Clearance(ClearanceAStar::new(MASTAR_MARGIN_M)),
+                guidance: Guidance::Lookahead,
+                weights,
+                heading: Some(MASTAR_HEADING),
+            },
+            Method::AStarGaDwa => MethodSpec {
+                planner: Planner::Improved(ImprovedAStar::new(ImprovedConfig::default())),
+                guidance: Guidance::KeyNodes,
+                weights,
+                heading: None,
+            },
+        }
+    }
+
+    /// A navigator running this method.
+    pub fn navigator(
+        self,
+        weights: Option<DwaWeights>,
+        config: NavigatorConfig,
+        dwa: DwaConfig,
+        robot_radius: f64,
+    ) -> Result<Navigator, ConfigError> {
+        Navigator::new(self.spec(weights), config, dwa, robot_radius)
+    }
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for Method {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Method::ALL
+            .into_iter()
+            .find(|m| m.name() == s)
+            .ok_or_else(|| {
+                format!(
+                    "unknown method `{s}` (expected one of: {})",
+                    Method::ALL.map(Method::name).join(", ")
+                )
+            })
+    }
+}
+
+impl serde::Serialize for Method {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// The clearance-keeping A* of `m-astar-dwa`: the conventional A* on the map inflated by a
+/// margin (start and goal cells kept free), and on the plain map when that finds no path
+/// ([`SearchStats::fallback_used`](crate::global::SearchStats::fallback_used) is then set).
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// use fusionnav::global::GlobalPlanner;
+/// use fusionnav::nav::ClearanceAStar;
+/// let mut grid = OccupancyGrid::new(9, 5, 1.0).unwrap();
+/// grid.set(Cell::new(4, 1), CellState::Occupied);
+/// let mut planner = ClearanceAStar::new(1.0);
+/// let plan = planner.plan(&grid, Cell::new(0, 1), Cell::new(8, 1)).unwrap();
+/// // The plain A* would pass right beside the obstacle at (4, 0) or (4, 2); this one keeps a
+/// // cell away from it.
+/// assert!(!plan.cells.contains(&Cell::new(4, 2)) && !plan.cells.contains(&Cell::new(4, 0)));
+/// assert!(!plan.stats.fallback_used);
+/// ```
+#[derive(Clone, Debug)]
+pub struct ClearanceAStar {
+    inner: AStar,
+    margin_m: f64,
+}
+
+impl ClearanceAStar {
+    /// The planner with this inflation margin in metres.
+    pub fn new(margin_m: f64) -> Self {
+        Self {
+            inner: AStar::new(AStarConfig::default()),
+            margin_m,
+        }
+    }
+
+    /// The margin, m.
+    pub fn margin_m(&self) -> f64 {
+        self.margin_m
+    }
+}
+
+impl GlobalPlanner for ClearanceAStar {
+    fn name(&self) -> &'static str {
+        "clearance-astar"
+    }
+
+    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        crate::global::check_endpoints(grid, start, goal)?;
+        let t0 = std::time::Instant::now();
+        let mut inflated = grid.inflate(self.margin_m);
+        inflated.set(start, CellState::Free);
+        inflated.set(goal, CellState::Free);
+        match self.inner.plan(&inflated, start, goal) {
+            Ok(mut plan) => {
+                plan.stats.planning_time = t0.elapsed();
+                Ok(plan)
+            }
+            Err(_) => {
+                let mut plan = self.inner.plan(grid, start, goal)?;
+                plan.stats.fallback_used = true;
+                plan.stats.planning_time = t0.elapsed();
+                Ok(plan)
+            }
+        }
+    }
+
+    fn explored(&self) -> Vec<Cell> {
+        self.inner.explored()
+    }
+}
+
+/// Why a weights file could not be read.
+#[derive(Debug, thiserror::Error)]
+pub enum WeightsError {
+    /// The file could not be read.
+    #[error("{}: {source}", .path.display())]
+    Io {
+        /// The file.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Not a valid weights TOML (the message names the line and the key).
+    #[error("{}: {message}", .path.display())]
+    Toml {
+        /// The file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// A weight is negative or not finite.
+    #[error("{}: {source}", .path.display())]
+    Invalid {
+        /// The file.
+        path: PathBuf,
+        /// Which weight and why.
+        #[source]
+        source: ConfigError,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct WeightsFile {
+    weights: DwaWeights,
+}
+
+/// Parses a weights file: a TOML document with one table `[weights]` holding any of
+/// `heading`, `clearance`, `velocity`, `path` (missing ones take [`DwaWeights::default`]);
+/// `path` names the file in errors.
+///
+/// ```
+/// use fusionnav::nav::parse_weights;
+/// use std::path::Path;
+/// let w = parse_weights("[weights]\nheading = 0.3\nclearance = 0.5\nvelocity = 0.2\n", Path::new("w.toml")).unwrap();
+/// assert_eq!((w.heading, w.clearance, w.velocity, w.path), (0.3, 0.5, 0.2, 0.0));
+/// let err = parse_weights("[weights]\nheadng = 0.3\n", Path::new("w.toml")).unwrap_err();
+/// assert!(err.to_string().contains("w.toml") && err.to_string().contains("headng"));
+/// assert!(parse_weights("[weights]\nvelocity = -1.0\n", Path::new("w.toml")).is_err());
+/// ```
+pub fn parse_weights(text: &str, path: &Path) -> Result<DwaWeights, WeightsError> {
+    let file: WeightsFile = toml::from_str(text).map_err(|e| WeightsError::Toml {
+        path: path.to_path_buf(),
+        message: e.to_string(),
+    })?;
+    file.weights
+        .validate()
+        .map_err(|source| WeightsError::Invalid {
+            path: path.to_path_buf(),
+            source,
+        })?;
+    Ok(file.weights)
+}
+
+/// Reads a weights file (see [`parse_weights`]).
+pub fn read_weights(path: &Path) -> Result<DwaWeights, WeightsError> {
+    let text = std::fs::read_to_string(path).map_err(|source| WeightsError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_weights(&text, path)
+}

@@ -1,0 +1,419 @@
+//! The episode runner: one robot, one scenario, one method, from the start until the goal, a
+//! collision, being stuck, or the time limit.
+//!
+//! # One control cycle, at simulated time `t = k * control_period`
+//! 1. **Sense** ([`sensor`](super::sensor)): unknown obstacle cells within range and in line of
+//!    sight join the known map; moving obstacles in range and sight are seen as circles (with
+//!    the optional noise).
+//! 2. **End?** At the goal (centre within `goal_tolerance`) the episode is
+//!    [`Outcome::Reached`] at `t`; at `t >= time_limit` it is [`Outcome::Timeout`]; when the
+//!    robot has not come `stuck_distance` closer to the goal than ever before during the last
+//!    `stuck_time` seconds it is [`Outcome::Stuck`].
+//! 3. **Plan**: the navigator picks a twist (timed with `Instant`: the planning CPU time).
+//! 4. **Move**: the robot follows the twist for one period by [`integrate`] (the DWA's own
+//!    model, so it drives the predicted trajectory exactly); the moving obstacles move on.
+//! 5. **Check** against the truth at sub-steps of at most a quarter of the robot radius along
+//!    the step (and at least at its end): a contact (robot disc meets an occupied cell's square
+//!    or a moving disc, or the centre leaves the map) is a collision, which ends the episode
+//!    unless `stop_on_collision = false`. The minimum clearance is taken over the same points.
+//!
+//! The initial global plan is made before the first cycle; if it fails the outcome is
+//! [`Outcome::NoPath`] and no cycle runs.
+//!
+//! **Determinism.** Everything in [`Episode`] except the CPU times (`planning_ms_total`,
+//! `cycle_ms_mean`, `cycle_ms_max`) is a pure function of the scenario, the method and the
+//! weights; the trace carries no timing, so [`Episode::trace_csv`] is byte-identical across runs.
+
+use super::scenario::Scenario;
+use super::sensor::{line_of_sight, Knowledge};
+use super::world::World;
+use crate::grid::Cell;
+use crate::local::{integrate, Circle, ConfigError, DwaWeights, Pose, RobotState, Twist};
+use crate::nav::{Method, NavCommand, Perception, PlanRecord};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::Serialize;
+use std::fmt::Write as _;
+use std::time::Instant;
+
+/// How an episode ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Outcome {
+    /// The robot reached the goal.
+    Reached,
+    /// The robot touched a true obstacle (or left the map).
+    Collision,
+    /// No progress toward the goal for `stuck_time` seconds.
+    Stuck,
+    /// The time limit passed.
+    Timeout,
+    /// The global planner found no path at the start.
+    NoPath,
+}
+
+impl Outcome {
+    /// The name as in JSON (`reached`, `collision`, `stuck`, `timeout`, `no_path`).
+    pub const fn name(self) -> &'static str {
+        match self {
+            Outcome::Reached => "reached",
+            Outcome::Collision => "collision",
+            Outcome::Stuck => "stuck",
+            Outcome::Timeout => "timeout",
+            Outcome::NoPath => "no_path",
+        }
+    }
+}
+
+impl std::fmt::Display for Outcome {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// The metrics of an episode, serialised with these names.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Metrics {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Distance travelled by the robot's centre, m.
+    pub path_length: f64,
+    /// Navigation execution time (simulated), s: when the goal was reached, or when the episode
+    /// ended otherwise.
+    pub nav_time_s: f64,
+    /// Planning CPU time, ms: the initial global plan plus every control cycle of the navigator
+    /// (sub-goal choice, replans, DWA). Not deterministic.
+    pub planning_ms_total: f64,
+    /// Mean navigator CPU time per control cycle, ms (0 with no cycle). Not deterministic.
+    pub cycle_ms_mean: f64,
+    /// Largest navigator CPU time of a control cycle, ms. Not deterministic.
+    pub cycle_ms_max: f64,
+    /// Smallest gap (m) between the robot's disc and a true obstacle over the episode (negative
+    /// when they overlapped; `f64::INFINITY` in an empty world).
+    pub min_clearance: f64,
+    /// Successful global replans.
+    pub replans: usize,
+    /// Contacts with true obstacles (0 or 1 when the episode stops at the first).
+    pub collisions: usize,
+    /// Control cycles run.
+    pub cycles: usize,
+    /// Cycles in which the DWA found no admissible sample and braked.
+    pub braking_cycles: usize,
+    /// Replans that found no path (the old path was kept).
+    pub replan_failures: usize,
+}
+
+/// One control cycle of the trace.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct TraceRow {
+    /// Simulated time, s.
+    pub time: f64,
+    /// Pose at that time.
+    pub pose: Pose,
+    /// The command issued for the next period.
+    pub twist: Twist,
+    /// The sub-goal driven toward.
+    pub subgoal: (f64, f64),
+    /// The DWA braked (no admissible sample).
+    pub braking: bool,
+}
+
+/// A seen unknown obstacle cell and when it was first seen.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct Discovery {
+    /// The cell (serialised as `[x, y]`).
+    #[serde(serialize_with = "crate::nav::navigator::serialize_cell")]
+    pub cell: Cell,
+    /// Simulated time, s.
+    pub time: f64,
+}
+
+/// Everything an episode produced.
+#[derive(Clone, Debug, Serialize)]
+pub struct Episode {
+    /// The method run.
+    pub method: Method,
+    /// The DWA weights used (before any per-cycle heading schedule).
+    pub weights: DwaWeights,
+    /// The metrics.
+    #[serde(flatten)]
+    pub metrics: Metrics,
+    /// One row per control cycle.
+    pub trace: Vec<TraceRow>,
+    /// The pose when the episode ended (after the last cycle's motion).
+    pub final_pose: Pose,
+    /// Every global plan, the first one first (with its key nodes).
+    pub plans: Vec<PlanRecord>,
+    /// Unknown obstacle cells as they were first seen.
+    pub discoveries: Vec<Discovery>,
+}
+
+impl Episode {
+    /// The trace as CSV: a header `time,x,y,yaw,v,omega,subgoal_x,subgoal_y,braking` and one
+    /// row per control cycle (time 3 decimals, the rest 6; yaw and omega in radians; braking
+    /// 0/1).
+    pub fn trace_csv(&self) -> String {
+        let mut s = String::from("time,x,y,yaw,v,omega,subgoal_x,subgoal_y,braking\n");
+        for r in &self.trace {
+            let _ = writeln!(
+                s,
+                "{:.3},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{:.6},{}",
+                r.time,
+                r.pose.x,
+                r.pose.y,
+                r.pose.theta,
+                r.twist.v,
+                r.twist.omega,
+                r.subgoal.0,
+                r.subgoal.1,
+                r.braking as u8
+            );
+        }
+        s
+    }
+
+    /// The driven trajectory: every traced position and the final one.
+    pub fn trajectory(&self) -> Vec<(f64, f64)> {
+        self.trace
+            .iter()
+            .map(|r| (r.pose.x, r.pose.y))
+            .chain(std::iter::once((self.final_pose.x, self.final_pose.y)))
+            .collect()
+    }
+
+    /// Key nodes of the last global plan (world metres).
+    pub fn key_nodes(&self) -> &[(f64, f64)] {
+        self.plans.last().map_or(&[], |p| &p.key_nodes[..])
+    }
+}
+
+/// Why an episode could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum SimError {
+    /// The scenario's DWA or navigator settings, or the weights, are invalid.
+    #[error("invalid settings: {0}")]
+    Config(#[from] ConfigError),
+    /// The scenario failed its checks.
+    #[error(transparent)]
+    Scenario(#[from] super::scenario::ScenarioError),
+}
+
+/// Runs one episode of `scenario` with `method`. `weights`, when given, replace the method's
+/// weights; otherwise `astar-ga-dwa` takes the scenario's `[dwa.weights]` if it has them, and
+/// every method its own (see [`nav::methods`](crate::nav::methods)).
+///
+/// ```
+/// use fusionnav::grid::OccupancyGrid;
+/// use fusionnav::local::Pose;
+/// use fusionnav::nav::Method;
+/// use fusionnav::sim::{run_episode, Outcome, Scenario};
+/// let map = OccupancyGrid::new(12, 6, 1.0).unwrap();
+/// let scenario = Scenario::new(map, Pose::new(1.5, 3.0, 0.0), (10.5, 3.0));
+/// let episode = run_episode(&scenario, Method::AStarGaDwa, None).unwrap();
+/// assert_eq!(episode.metrics.outcome, Outcome::Reached);
+/// assert!(episode.metrics.path_length > 8.4);
+/// assert!(episode.trace_csv().starts_with("time,x,y,yaw,v,omega,subgoal_x,subgoal_y,braking\n"));
+/// ```
+pub fn run_episode(
+    scenario: &Scenario,
+    method: Method,
+    weights: Option<DwaWeights>,
+) -> Result<Episode, SimError> {
+    scenario.validate()?;
+    let weights = weights.or(match method {
+        Method::AStarGaDwa => scenario.dwa_weights,
+        _ => None,
+    });
+    let mut nav = method.navigator(
+        weights,
+        scenario.navigator,
+        scenario.dwa.clone(),
+        scenario.robot.radius,
+    )?;
+    let used_weights = nav.spec().weights;
+    let world = World::new(
+        &scenario.map,
+        &scenario.unknown_obstacles,
+        scenario.moving_obstacles.clone(),
+    );
+    let mut knowledge = Knowledge::new(
+        &scenario.map,
+        scenario.sim.local_resolution,
+        scenario.sim.obstacle_inset,
+    );
+    let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
+    let robot = scenario.robot;
+    let sim = scenario.sim;
+    let dt = scenario.dwa.control_period;
+    let goal = scenario.goal;
+
+    let mut state = RobotState::new(scenario.start, Twist::ZERO);
+    let mut metrics = Metrics {
+        outcome: Outcome::Timeout,
+        path_length: 0.0,
+        nav_time_s: 0.0,
+        planning_ms_total: 0.0,
+        cycle_ms_mean: 0.0,
+        cycle_ms_max: 0.0,
+        min_clearance: world.clearance(state.pose.x, state.pose.y, 0.0) - robot.radius,
+        replans: 0,
+        collisions: 0,
+        cycles: 0,
+        braking_cycles: 0,
+        replan_failures: 0,
+    };
+    let mut trace = Vec::new();
+    let mut discoveries = Vec::new();
+
+    let t0 = Instant::now();
+    let started = nav.start(knowledge.grid(), state.pose, goal);
+    metrics.planning_ms_total = t0.elapsed().as_secs_f64() * 1e3;
+    if started.is_err() {
+        metrics.outcome = Outcome::NoPath;
+        return Ok(Episode {
+            method,
+            weights: used_weights,
+            metrics,
+            trace,
+            final_pose: state.pose,
+            plans: nav.plans().to_vec(),
+            discoveries,
+        });
+    }
+
+    let mut pending: Vec<Cell> = scenario.unknown_obstacles.clone();
+    let mut seen_now: Vec<Cell> = Vec::new();
+    let mut circles: Vec<Circle> = Vec::new();
+    let mut best_dist = f64::INFINITY;
+    let mut best_time = 0.0;
+    let mut in_contact = false;
+    let mut cycle_ms_sum = 0.0;
+    let max_steps = (sim.time_limit / dt).ceil() as u64 + 1;
+    let mut k: u64 = 0;
+    loop {
+        let t = k as f64 * dt;
+        let pos = (state.pose.x, state.pose.y);
+
+        // 1. Sense.
+        seen_now.clear();
+        pending.retain(|&c| {
+            let centre = knowledge.grid().cell_center(c);
+            let d = (centre.0 - pos.0).hypot(centre.1 - pos.1);
+            let seen =
+                d <= robot.sensor_range && line_of_sight(world.truth(), pos, centre, Some(c));
+            if seen {
+                seen_now.push(c);
+            }
+            !seen
+        });
+        if knowledge.add_obstacles(&seen_now) {
+            discoveries.extend(seen_now.iter().map(|&cell| Discovery { cell, time: t }));
+        }
+        circles.clear();
+        for o in world.moving() {
+            let c = o.circle_at(t);
+            let d = (c.x - pos.0).hypot(c.y - pos.1) - c.radius;
+            if d <= robot.sensor_range && line_of_sight(world.truth(), pos, (c.x, c.y), None) {
+                let mut seen = c;
+                if robot.sensor_noise > 0.0 {
+                    seen.x += rng.random_range(-robot.sensor_noise..=robot.sensor_noise);
+                    seen.y += rng.random_range(-robot.sensor_noise..=robot.sensor_noise);
+                }
+                circles.push(seen);
+            }
+        }
+
+        // 2. End?
+        let dist = state.pose.distance_to(goal.0, goal.1);
+        if dist <= sim.goal_tolerance {
+            metrics.outcome = Outcome::Reached;
+            metrics.nav_time_s = t;
+            break;
+        }
+        if k >= max_steps || t >= sim.time_limit {
+            metrics.outcome = Outcome::Timeout;
+            metrics.nav_time_s = t;
+            break;
+        }
+        if dist < best_dist - sim.stuck_distance || best_dist == f64::INFINITY {
+            best_dist = dist;
+            best_time = t;
+        } else if t - best_time >= sim.stuck_time {
+            metrics.outcome = Outcome::Stuck;
+            metrics.nav_time_s = t;
+            break;
+        }
+
+        // 3. Plan.
+        let perception = Perception {
+            known: knowledge.grid(),
+            fine: knowledge.fine(),
+            field: knowledge.field(),
+            dynamic: &circles,
+            generation: knowledge.generation(),
+        };
+        let c0 = Instant::now();
+        let cmd: NavCommand = nav.step(t, &state, &perception);
+        let ms = c0.elapsed().as_secs_f64() * 1e3;
+        cycle_ms_sum += ms;
+        metrics.cycle_ms_max = metrics.cycle_ms_max.max(ms);
+        metrics.cycles += 1;
+        metrics.braking_cycles += cmd.braking as usize;
+        trace.push(TraceRow {
+            time: t,
+            pose: state.pose,
+            twist: cmd.twist,
+            subgoal: cmd.subgoal,
+            braking: cmd.braking,
+        });
+
+        // 4. Move.
+        let next = integrate(state.pose, cmd.twist, dt);
+        let step_len = (next.x - state.pose.x).hypot(next.y - state.pose.y);
+        metrics.path_length += step_len;
+
+        // 5. Check, at sub-steps along the (straight) step.
+        let max_sub = (0.25 * robot.radius).max(1e-3);
+        let n = ((step_len / max_sub).ceil() as usize).clamp(1, 1000);
+        let mut contact = false;
+        for j in 1..=n {
+            let f = j as f64 / n as f64;
+            let (x, y) = (
+                state.pose.x + f * (next.x - state.pose.x),
+                state.pose.y + f * (next.y - state.pose.y),
+            );
+            let ts = t + f * dt;
+            let gap = world.clearance(x, y, ts) - robot.radius;
+            metrics.min_clearance = metrics.min_clearance.min(gap);
+            if gap < 0.0 || !world.contains(x, y) {
+                contact = true;
+            }
+        }
+        state = RobotState::new(next, cmd.twist);
+        k += 1;
+        if contact && !in_contact {
+            metrics.collisions += 1;
+        }
+        in_contact = contact;
+        if contact && sim.stop_on_collision {
+            metrics.outcome = Outcome::Collision;
+            metrics.nav_time_s = k as f64 * dt;
+            break;
+        }
+    }
+    metrics.planning_ms_total += cycle_ms_sum;
+    if metrics.cycles > 0 {
+        metrics.cycle_ms_mean = cycle_ms_sum / metrics.cycles as f64;
+    }
+    metrics.replans = nav.replans();
+    metrics.replan_failures = nav.replan_failures();
+    Ok(Episode {
+        method,
+        weights: used_weights,
+        metrics,
+        trace,
+        final_pose: state.pose,
+        plans: nav.plans().to_vec(),
+        discoveries,
+    })
+}

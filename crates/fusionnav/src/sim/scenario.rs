@@ -1,0 +1,734 @@
+//! Scenario files: a map, a start and a goal, the obstacles the robot does not know, and the
+//! settings of the robot, the planners and the simulation.
+//!
+//! # Schema
+//! A scenario is a TOML file. Unknown keys are rejected everywhere with their name and line;
+//! missing optional keys take the defaults below. Lengths are metres, speeds m/s, times s,
+//! angles degrees where the name says `_deg`.
+//!
+//! | key | type | meaning |
+//! |---|---|---|
+//! | `name` | string, optional | defaults to the file stem |
+//! | `description` | string, optional | free text |
+//! | `map` | string, **required** | map file, relative to the scenario file (any format [`read_map`] reads) |
+//! | `coordinates` | string, **required** | `"paper"`, `"cells"` or `"world"`: how every position below is given |
+//! | `seed` | integer ≥ 0, default 0 | seeds the `ChaCha8Rng` of the episode (sensor noise) |
+//! | `[start]` `x`, `y` | numbers, **required** | start position |
+//! | `[start]` `yaw_deg` | number, default 0 | start heading, counter-clockwise from +x |
+//! | `[goal]` `x`, `y` | numbers, **required** | goal position |
+//! | `[[unknown_obstacles]]` | array of tables | static obstacles missing from the map: `cell = [x, y]`, or `min = [x, y]` and `max = [x, y]` (an inclusive rectangle of cells) |
+//! | `[[moving_obstacles]]` | array of tables | `path = [[x, y], ...]` (≥ 1 waypoint), `speed` (m/s, ≥ 0), `radius` (m, ≥ 0), `end` = `"reverse"` (default: back and forth), `"loop"` or `"stop"` ([`PathEnd`]) |
+//! | `[robot]` | table | [`RobotConfig`]: `radius`, `sensor_range`, `sensor_noise` |
+//! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
+//! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead` |
+//! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision` |
+//!
+//! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
+//! position is a cell centre (fractions allowed: `x = 1.25` is a quarter cell right of the
+//! centre of column 1), a cell must be integral. `"cells"`: the library's 0-based cells (row 0 at
+//! the bottom); positions are cell centres likewise. `"world"`: metres in the map's frame; a cell
+//! is the one containing the point, a rectangle the cells from the one containing `min` to the one
+//! containing `max`. Whatever the convention, `radius`, `speed` and every setting are in metres
+//! and seconds.
+//!
+//! **Checks.** After parsing, a scenario is checked and the error names the field and value:
+//! start and goal on the map and in free cells (neither in an unknown obstacle), the robot's disc
+//! not touching a true obstacle at the start, every waypoint on the map, speeds and radii finite
+//! and non-negative, every setting in range.
+//!
+//! # Example
+//! ```
+//! use fusionnav::sim::scenario::{Coordinates, Scenario};
+//! let dir = std::env::temp_dir().join(format!("fusionnav-doc-scenario-{}", std::process::id()));
+//! std::fs::create_dir_all(&dir).unwrap();
+//! std::fs::write(dir.join("room.txt"), "..........\n..........\n....##....\n....##....\n..........\n").unwrap();
+//! let text = r#"
+//! name = "room"
+//! description = "a 10 x 5 room with a pillar"
+//! map = "room.txt"
+//! coordinates = "paper"      # 1-based cells, (1, 1) bottom-left, y up
+//! seed = 7
+//!
+//! [start]
+//! x = 1
+//! y = 3
+//! yaw_deg = 0
+//!
+//! [goal]
+//! x = 10
+//! y = 3
+//!
+//! [[unknown_obstacles]]
+//! cell = [8, 3]
+//!
+//! [[unknown_obstacles]]
+//! min = [8, 5]
+//! max = [9, 5]
+//!
+//! [[moving_obstacles]]
+//! path = [[3, 1], [3, 5]]
+//! speed = 0.3
+//! radius = 0.4
+//! end = "reverse"
+//!
+//! [robot]
+//! radius = 0.3
+//! sensor_range = 4.0
+//!
+//! [dwa]
+//! max_speed = 1.0
+//! collision_radius = 0.4
+//!
+//! [dwa.weights]
+//! heading = 0.2
+//! clearance = 0.2
+//! velocity = 0.2
+//!
+//! [navigator]
+//! d_th = 0.8
+//! replan = true
+//!
+//! [sim]
+//! time_limit = 120.0
+//! goal_tolerance = 0.3
+//! "#;
+//! let s = Scenario::from_toml_str(text, &dir.join("room.toml")).unwrap();
+//! assert_eq!(s.coordinates, Coordinates::Paper);
+//! assert_eq!((s.start.x, s.start.y), (0.5, 2.5)); // paper (1, 3) = the centre of cell (0, 2)
+//! assert_eq!(s.goal, (9.5, 2.5));
+//! assert_eq!(s.unknown_obstacles.len(), 3);
+//! assert_eq!(s.moving_obstacles[0].path, vec![(2.5, 0.5), (2.5, 4.5)]);
+//! assert_eq!(s.dwa.max_speed, 1.0);
+//! assert_eq!(s.dwa_weights.unwrap().heading, 0.2);
+//! assert_eq!(s.seed, 7);
+//!
+//! // An unknown key is named, with the file and line:
+//! let bad = text.replace("d_th = 0.8", "dth = 0.8");
+//! let err = Scenario::from_toml_str(&bad, &dir.join("room.toml")).unwrap_err().to_string();
+//! assert!(err.contains("room.toml") && err.contains("dth"), "{err}");
+//! ```
+
+use super::world::{MovingObstacle, PathEnd, World};
+use crate::grid::{Cell, OccupancyGrid};
+use crate::io::{read_map, FormatError};
+use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
+use crate::nav::NavigatorConfig;
+use serde::{Deserialize, Serialize};
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// How a scenario file gives positions (see the [module docs](self)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Coordinates {
+    /// The paper's 1-based cells, (1, 1) bottom-left, y up; positions are cell centres.
+    Paper,
+    /// 0-based internal cells (row 0 at the bottom); positions are cell centres.
+    #[default]
+    Cells,
+    /// World metres.
+    World,
+}
+
+/// The robot, the `[robot]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct RobotConfig {
+    /// Radius of the robot's disc, m, for collisions with the true world. Default 0.4: inside the
+    /// DWA's 0.65 m collision radius (Table 8), which then leaves a 0.25 m margin for the
+    /// quantisation of the local map (at most `sqrt(2)` local cells, 0.14 m at 0.1 m) and for
+    /// moving obstacles, which the DWA takes as standing still over its horizon.
+    pub radius: f64,
+    /// Range of the sensor, m. Default 5.0 (a small 2-D lidar; the paper gives none).
+    pub sensor_range: f64,
+    /// Noise on the positions of moving obstacles as seen, m: each coordinate gets a uniform
+    /// error in `[-sensor_noise, sensor_noise]` from the seeded generator. Default 0 (off).
+    pub sensor_noise: f64,
+}
+
+impl Default for RobotConfig {
+    fn default() -> Self {
+        Self {
+            radius: 0.4,
+            sensor_range: 5.0,
+            sensor_noise: 0.0,
+        }
+    }
+}
+
+/// The simulation, the `[sim]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SimConfig {
+    /// The episode ends with [`Outcome::Timeout`](super::Outcome::Timeout) at this simulated
+    /// time, s. Default 600 (more than twice the slowest time of Table 9, 260 s).
+    pub time_limit: f64,
+    /// The goal is reached when the robot's centre is this close to it, m. Default 0.5 (the
+    /// MATLAB DWA code's arrival test, `norm(x(1:2) - goal) < 0.5`).
+    pub goal_tolerance: f64,
+    /// The episode ends with [`Outcome::Stuck`](super::Outcome::Stuck) when the robot has not
+    /// come `stuck_distance` closer to the goal than ever before for this long, s. Default 30.
+    pub stuck_time: f64,
+    /// Progress toward the goal that resets the stuck clock, m. Default 0.1.
+    pub stuck_distance: f64,
+    /// Cell size of the robot's local map, m (see [`Knowledge`](super::sensor::Knowledge)).
+    /// Default 0.1: map cells of 1 m are split 10 x 10.
+    pub local_resolution: f64,
+    /// How far (m) known obstacle cells are shrunk on each side on the robot's local map, which
+    /// the DWA's collision radius is measured to (see [`Knowledge::new`](super::sensor::Knowledge::new)).
+    /// Default 0: full squares, so the collision radius keeps the robot that far from the cells
+    /// themselves. Only matters on maps whose cells are large next to the robot; at half the
+    /// map resolution or more, obstacles are their cell centres, the paper's model.
+    pub obstacle_inset: f64,
+    /// End the episode at the first collision. Default true; when false the robot carries on
+    /// and `collisions` counts the contacts.
+    pub stop_on_collision: bool,
+}
+
+impl Default for SimConfig {
+    fn default() -> Self {
+        Self {
+            time_limit: 600.0,
+            goal_tolerance: 0.5,
+            stuck_time: 30.0,
+            stuck_distance: 0.1,
+            local_resolution: 0.1,
+            obstacle_inset: 0.0,
+            stop_on_collision: true,
+        }
+    }
+}
+
+/// Why a scenario could not be loaded. Every variant names the scenario file.
+#[derive(Debug, thiserror::Error)]
+pub enum ScenarioError {
+    /// The scenario file could not be read.
+    #[error("{}: {source}", .path.display())]
+    Io {
+        /// The scenario file.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The TOML is malformed, has an unknown key, or a value of the wrong type (the message
+    /// gives the line, the column and the key).
+    #[error("{}: {message}", .path.display())]
+    Toml {
+        /// The scenario file.
+        path: PathBuf,
+        /// The parser's message.
+        message: String,
+    },
+    /// The map file could not be read.
+    #[error("{}: map: {source}", .path.display())]
+    Map {
+        /// The scenario file.
+        path: PathBuf,
+        /// The map reader's error (it names the map file and line).
+        #[source]
+        source: Box<FormatError>,
+    },
+    /// A value is out of range or inconsistent with the map.
+    #[error("{}: `{field}` = {value}: {reason}", .path.display())]
+    Invalid {
+        /// The scenario file.
+        path: PathBuf,
+        /// The field, as in the file (`start`, `moving_obstacles[0].speed`, `dwa.max_speed`).
+        field: String,
+        /// The value given.
+        value: String,
+        /// What is wrong.
+        reason: String,
+    },
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawScenario {
+    name: Option<String>,
+    description: Option<String>,
+    map: String,
+    coordinates: Coordinates,
+    #[serde(default)]
+    seed: u64,
+    start: RawStart,
+    goal: RawPoint,
+    #[serde(default)]
+    unknown_obstacles: Vec<RawUnknown>,
+    #[serde(default)]
+    moving_obstacles: Vec<RawMoving>,
+    #[serde(default)]
+    robot: RobotConfig,
+    #[serde(default)]
+    dwa: DwaConfig,
+    #[serde(default)]
+    navigator: NavigatorConfig,
+    #[serde(default)]
+    sim: SimConfig,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawStart {
+    x: f64,
+    y: f64,
+    #[serde(default)]
+    yaw_deg: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPoint {
+    x: f64,
+    y: f64,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawUnknown {
+    cell: Option<[f64; 2]>,
+    min: Option<[f64; 2]>,
+    max: Option<[f64; 2]>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMoving {
+    path: Vec<[f64; 2]>,
+    speed: f64,
+    radius: f64,
+    #[serde(default)]
+    end: PathEnd,
+}
+
+/// A checked scenario, every position in world metres.
+#[derive(Clone, Debug)]
+pub struct Scenario {
+    /// Name (the file stem unless the file says otherwise).
+    pub name: String,
+    /// Free text.
+    pub description: String,
+    /// The scenario file (or a placeholder for scenarios built in code), for messages.
+    pub source: PathBuf,
+    /// The map file, when loaded from one.
+    pub map_path: Option<PathBuf>,
+    /// The map the robot is given.
+    pub map: OccupancyGrid,
+    /// The convention the file used (for messages and reports).
+    pub coordinates: Coordinates,
+    /// Start pose, world frame.
+    pub start: Pose,
+    /// Goal, world metres.
+    pub goal: (f64, f64),
+    /// Cells occupied in truth but free on the map.
+    pub unknown_obstacles: Vec<Cell>,
+    /// Moving obstacles, world metres.
+    pub moving_obstacles: Vec<MovingObstacle>,
+    /// The robot.
+    pub robot: RobotConfig,
+    /// DWA settings shared by every method.
+    pub dwa: DwaConfig,
+    /// The file's `[dwa.weights]`, when it has them (the weights of `astar-ga-dwa` when no
+    /// weights file is given).
+    pub dwa_weights: Option<DwaWeights>,
+    /// Navigator settings.
+    pub navigator: NavigatorConfig,
+    /// Simulation settings.
+    pub sim: SimConfig,
+    /// Seed of the episode's random generator.
+    pub seed: u64,
+}
+
+impl Scenario {
+    /// A scenario on `map` from `start` to `goal` (world frame) with every default and no
+    /// unknown or moving obstacles; check it with [`validate`](Self::validate) after editing.
+    ///
+    /// ```
+    /// use fusionnav::grid::OccupancyGrid;
+    /// use fusionnav::local::Pose;
+    /// use fusionnav::sim::Scenario;
+    /// let map = OccupancyGrid::new(10, 10, 1.0).unwrap();
+    /// let s = Scenario::new(map, Pose::new(0.5, 0.5, 0.0), (9.5, 9.5));
+    /// assert!(s.validate().is_ok());
+    /// let outside = Scenario { goal: (10.5, 9.5), ..s };
+    /// assert!(outside.validate().unwrap_err().to_string().contains("`goal`"));
+    /// ```
+    pub fn new(map: OccupancyGrid, start: Pose, goal: (f64, f64)) -> Self {
+        Self {
+            name: "scenario".into(),
+            description: String::new(),
+            source: PathBuf::from("<scenario>"),
+            map_path: None,
+            map,
+            coordinates: Coordinates::World,
+            start,
+            goal,
+            unknown_obstacles: Vec::new(),
+            moving_obstacles: Vec::new(),
+            robot: RobotConfig::default(),
+            dwa: DwaConfig::default(),
+            dwa_weights: None,
+            navigator: NavigatorConfig::default(),
+            sim: SimConfig::default(),
+            seed: 0,
+        }
+    }
+
+    /// Reads and checks a scenario file.
+    pub fn load(path: &Path) -> Result<Self, ScenarioError> {
+        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
+            path: path.to_path_buf(),
+            source,
+        })?;
+        Self::from_toml_str(&text, path)
+    }
+
+    /// Parses and checks scenario text; `path` is where it lives (the map file is relative to
+    /// its directory) and names it in errors.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+        let toml_err = |e: toml::de::Error| ScenarioError::Toml {
+            path: path.to_path_buf(),
+            message: e.to_string().trim_end().to_string(),
+        };
+        let raw: RawScenario = toml::from_str(text).map_err(toml_err)?;
+        let table: toml::Table = text.parse().map_err(toml_err)?;
+        let has_weights = table.get("dwa").and_then(|d| d.get("weights")).is_some();
+        let map_path = path
+            .parent()
+            .unwrap_or_else(|| Path::new(""))
+            .join(&raw.map);
+        let loaded = read_map(&map_path, None).map_err(|source| ScenarioError::Map {
+            path: path.to_path_buf(),
+            source: Box::new(source),
+        })?;
+        let map = loaded.grid;
+        let conv = Converter {
+            grid: &map,
+            coords: raw.coordinates,
+            path,
+        };
+        let (sx, sy) = conv.point("start", raw.start.x, raw.start.y)?;
+        if !raw.start.yaw_deg.is_finite() {
+            return Err(invalid(
+                path,
+                "start.yaw_deg",
+                raw.start.yaw_deg,
+                "must be a finite number",
+            ));
+        }
+        let goal = conv.point("goal", raw.goal.x, raw.goal.y)?;
+        let mut unknown = Vec::new();
+        for (i, u) in raw.unknown_obstacles.iter().enumerate() {
+            let field = format!("unknown_obstacles[{i}]");
+            match (u.cell, u.min, u.max) {
+                (Some(c), None, None) => unknown.push(conv.cell(&format!("{field}.cell"), c)?),
+                (None, Some(lo), Some(hi)) => {
+                    let a = conv.cell(&format!("{field}.min"), lo)?;
+                    let b = conv.cell(&format!("{field}.max"), hi)?;
+                    for y in a.y.min(b.y)..=a.y.max(b.y) {
+                        for x in a.x.min(b.x)..=a.x.max(b.x) {
+                            unknown.push(Cell::new(x, y));
+                        }
+                    }
+                }
+                _ => {
+                    return Err(ScenarioError::Invalid {
+                        path: path.to_path_buf(),
+                        field,
+                        value: "{..}".into(),
+                        reason:
+                            "give either `cell = [x, y]` or both `min = [x, y]` and `max = [x, y]`"
+                                .into(),
+                    })
+                }
+            }
+        }
+        unknown.sort();
+        unknown.dedup();
+        let mut moving = Vec::new();
+        for (i, m) in raw.moving_obstacles.iter().enumerate() {
+            let mut pts = Vec::new();
+            for (j, p) in m.path.iter().enumerate() {
+                pts.push(conv.point(&format!("moving_obstacles[{i}].path[{j}]"), p[0], p[1])?);
+            }
+            moving.push(MovingObstacle::new(pts, m.speed, m.radius, m.end));
+        }
+        let name = raw.name.unwrap_or_else(|| {
+            path.file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+                .unwrap_or_else(|| "scenario".into())
+        });
+        let scenario = Scenario {
+            name,
+            description: raw.description.unwrap_or_default(),
+            source: path.to_path_buf(),
+            map_path: Some(map_path),
+            map,
+            coordinates: raw.coordinates,
+            start: Pose::new(sx, sy, raw.start.yaw_deg.to_radians()),
+            goal,
+            unknown_obstacles: unknown,
+            moving_obstacles: moving,
+            robot: raw.robot,
+            dwa_weights: has_weights.then_some(raw.dwa.weights),
+            dwa: raw.dwa,
+            navigator: raw.navigator,
+            sim: raw.sim,
+            seed: raw.seed,
+        };
+        scenario.validate()?;
+        Ok(scenario)
+    }
+
+    /// Checks everything the module docs list; the error names the field and its value (in the
+    /// scenario's coordinates).
+    pub fn validate(&self) -> Result<(), ScenarioError> {
+        let path = &self.source;
+        let err = |field: &str, value: String, reason: &str| ScenarioError::Invalid {
+            path: path.clone(),
+            field: field.to_string(),
+            value,
+            reason: reason.to_string(),
+        };
+        let grid = &self.map;
+        let world = World::new(grid, &self.unknown_obstacles, self.moving_obstacles.clone());
+        // Points: start and goal.
+        for (field, (x, y)) in [("start", (self.start.x, self.start.y)), ("goal", self.goal)] {
+            let shown = self.show_point(x, y);
+            let Some(cell) = grid.world_to_cell(x, y) else {
+                return Err(err(field, shown, "lies outside the map"));
+            };
+            if grid.is_blocked(cell) {
+                return Err(err(
+                    field,
+                    shown,
+                    &format!("lies in the blocked map cell {}", self.show_cell(cell)),
+                ));
+            }
+            if self.unknown_obstacles.contains(&cell) {
+                return Err(err(
+                    field,
+                    shown,
+                    &format!("lies in the unknown obstacle {}", self.show_cell(cell)),
+                ));
+            }
+        }
+        if !self.start.theta.is_finite() {
+            return Err(err(
+                "start.yaw_deg",
+                self.start.theta.to_degrees().to_string(),
+                "must be a finite number",
+            ));
+        }
+        for (i, &c) in self.unknown_obstacles.iter().enumerate() {
+            if c.x >= grid.width() || c.y >= grid.height() {
+                return Err(err(
+                    &format!("unknown_obstacles[{i}]"),
+                    self.show_cell(c),
+                    "lies outside the map",
+                ));
+            }
+        }
+        for (i, m) in self.moving_obstacles.iter().enumerate() {
+            let f = |name: &str| format!("moving_obstacles[{i}].{name}");
+            if m.path.is_empty() {
+                return Err(err(&f("path"), "[]".into(), "needs at least one waypoint"));
+            }
+            for (j, &(x, y)) in m.path.iter().enumerate() {
+                if !world.contains(x, y) {
+                    return Err(err(
+                        &format!("moving_obstacles[{i}].path[{j}]"),
+                        self.show_point(x, y),
+                        "lies outside the map",
+                    ));
+                }
+            }
+            if !(m.speed.is_finite() && m.speed >= 0.0) {
+                return Err(err(
+                    &f("speed"),
+                    m.speed.to_string(),
+                    "must be a finite speed >= 0 (m/s)",
+                ));
+            }
+            if !(m.radius.is_finite() && m.radius >= 0.0) {
+                return Err(err(
+                    &f("radius"),
+                    m.radius.to_string(),
+                    "must be a finite radius >= 0 (m)",
+                ));
+            }
+        }
+        let r = &self.robot;
+        for (field, v) in [
+            ("robot.radius", r.radius),
+            ("robot.sensor_range", r.sensor_range),
+            ("robot.sensor_noise", r.sensor_noise),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(err(field, v.to_string(), "must be a finite number >= 0"));
+            }
+        }
+        let s = &self.sim;
+        for (field, v) in [
+            ("sim.time_limit", s.time_limit),
+            ("sim.goal_tolerance", s.goal_tolerance),
+            ("sim.stuck_time", s.stuck_time),
+            ("sim.local_resolution", s.local_resolution),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(err(
+                    field,
+                    v.to_string(),
+                    "must be a positive finite number",
+                ));
+            }
+        }
+        for (field, v) in [
+            ("sim.stuck_distance", s.stuck_distance),
+            ("sim.obstacle_inset", s.obstacle_inset),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(err(field, v.to_string(), "must be a finite number >= 0"));
+            }
+        }
+        if let Err(e) = self.dwa.validate() {
+            return Err(match e {
+                ConfigError::Invalid {
+                    field,
+                    value,
+                    reason,
+                } => err(&format!("dwa.{field}"), value.to_string(), reason),
+                other => err("dwa", String::new(), &other.to_string()),
+            });
+        }
+        if let Some(w) = &self.dwa_weights {
+            if let Err(ConfigError::Invalid {
+                field,
+                value,
+                reason,
+            }) = w.validate()
+            {
+                return Err(err(&format!("dwa.{field}"), value.to_string(), reason));
+            }
+        }
+        if let Err((field, value)) = self.navigator.validate() {
+            return Err(err(
+                &format!("navigator.{field}"),
+                value.to_string(),
+                "must be a positive finite number",
+            ));
+        }
+        // The robot must not start in contact with anything true.
+        let gap = world.clearance(self.start.x, self.start.y, 0.0);
+        if gap < r.radius {
+            return Err(err(
+                "start",
+                self.show_point(self.start.x, self.start.y),
+                &format!(
+                    "the robot's disc (radius {} m) touches an obstacle: the nearest is {:.3} m from its centre",
+                    r.radius, gap
+                ),
+            ));
+        }
+        Ok(())
+    }
+
+    /// A world point in the scenario's coordinates, as `(x, y)`.
+    pub fn show_point(&self, x: f64, y: f64) -> String {
+        let (gx, gy) = self.map.world_to_grid(x, y);
+        let (a, b) = match self.coordinates {
+            Coordinates::Paper => (gx + 0.5, gy + 0.5),
+            Coordinates::Cells => (gx - 0.5, gy - 0.5),
+            Coordinates::World => (x, y),
+        };
+        let mut s = String::new();
+        let _ = write!(s, "({}, {})", round6(a), round6(b));
+        s
+    }
+
+    /// A cell in the scenario's coordinates (1-based for `paper`).
+    pub fn show_cell(&self, c: Cell) -> String {
+        match self.coordinates {
+            Coordinates::Paper => format!("({}, {})", c.x as u64 + 1, c.y as u64 + 1),
+            _ => format!("({}, {})", c.x, c.y),
+        }
+    }
+}
+
+/// Rounds away binary noise for messages.
+fn round6(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}
+
+fn invalid(path: &Path, field: &str, value: f64, reason: &str) -> ScenarioError {
+    ScenarioError::Invalid {
+        path: path.to_path_buf(),
+        field: field.to_string(),
+        value: value.to_string(),
+        reason: reason.to_string(),
+    }
+}
+
+/// Turns file positions into world metres and cells.
+struct Converter<'a> {
+    grid: &'a OccupancyGrid,
+    coords: Coordinates,
+    path: &'a Path,
+}
+
+impl Converter<'_> {
+    fn point(&self, field: &str, x: f64, y: f64) -> Result<(f64, f64), ScenarioError> {
+        if !(x.is_finite() && y.is_finite()) {
+            return Err(ScenarioError::Invalid {
+                path: self.path.to_path_buf(),
+                field: field.to_string(),
+                value: format!("({x}, {y})"),
+                reason: "coordinates must be finite numbers".into(),
+            });
+        }
+        Ok(match self.coords {
+            Coordinates::Paper => self.grid.grid_to_world(x - 0.5, y - 0.5),
+            Coordinates::Cells => self.grid.grid_to_world(x + 0.5, y + 0.5),
+            Coordinates::World => (x, y),
+        })
+    }
+
+    fn cell(&self, field: &str, c: [f64; 2]) -> Result<Cell, ScenarioError> {
+        let bad = |reason: &str| ScenarioError::Invalid {
+            path: self.path.to_path_buf(),
+            field: field.to_string(),
+            value: format!("[{}, {}]", c[0], c[1]),
+            reason: reason.to_string(),
+        };
+        let (x, y) = match self.coords {
+            Coordinates::World => {
+                if !(c[0].is_finite() && c[1].is_finite()) {
+                    return Err(bad("coordinates must be finite numbers"));
+                }
+                let (gx, gy) = self.grid.world_to_grid(c[0], c[1]);
+                (gx.floor(), gy.floor())
+            }
+            Coordinates::Paper | Coordinates::Cells => {
+                if c.iter().any(|v| !v.is_finite() || v.fract() != 0.0) {
+                    return Err(bad("a cell needs whole numbers"));
+                }
+                let base = if self.coords == Coordinates::Paper {
+                    1.0
+                } else {
+                    0.0
+                };
+                (c[0] - base, c[1] - base)
+            }
+        };
+        if !(x >= 0.0 && y >= 0.0 && x < self.grid.width() as f64 && y < self.grid.height() as f64)
+        {
+            return Err(bad(&format!(
+                "lies outside the {} x {} map",
+                self.grid.width(),
+                self.grid.height()
+            )));
+        }
+        Ok(Cell::new(x as u32, y as u32))
+    }
+}

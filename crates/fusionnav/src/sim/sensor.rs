@@ -1,0 +1,397 @@
+//! The range sensor and what the robot knows.
+//!
+//! The sensor sees, from the robot's centre, every cell whose centre lies within
+//! [`RobotConfig::sensor_range`](super::scenario::RobotConfig::sensor_range) metres and in line of
+//! sight, and every moving obstacle whose nearest point is within range and whose centre is in line
+//! of sight. Lines of sight are cast on the *true* static world ([`line_of_sight`]); moving
+//! obstacles do not hide anything.
+//!
+//! The given map is trusted: seeing a cell can only add an obstacle the map lacked (the unknown
+//! static obstacles); it never clears one. So sensing only ever needs to look at the unknown
+//! obstacle cells not yet seen, which is what the episode runner does (equivalent to scanning
+//! every cell in range, and much cheaper).
+//!
+//! [`Knowledge`] is the robot's map: the given map plus the obstacles seen, at the map's
+//! resolution (for the global planner), and the same at a finer *local resolution* with its
+//! distance field (for the DWA). The fine copy is needed because the DWA reads clearance from the
+//! cell containing a pose: on the paper's 1 m cells every pose in a cell next to an obstacle
+//! would read 1 m, and the 0.65 m collision radius of Table 8 would never bind. The fine copy is
+//! also fenced with one fine cell of obstacle all round, so the DWA sees the map's border as the
+//! wall it is in the [`World`](super::world::World) (without it, the distance field ignores the
+//! border and the stopping test of eq. 9 lets a fast robot run off the map).
+
+use crate::grid::{Cell, CellState, DistanceField, OccupancyGrid};
+
+/// Whether the straight segment from world point `from` to world point `to` crosses no blocked
+/// cell of `grid` other than `target` (the cell being looked at) and the cell `from` lies in.
+///
+/// The segment is traced cell by cell (Amanatides-Woo). Where it passes exactly through a cell
+/// corner it is blocked only if both cells beside the corner are blocked. Segments leaving the
+/// grid are blocked.
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// use fusionnav::sim::sensor::line_of_sight;
+/// let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
+/// grid.set(Cell::new(2, 2), CellState::Occupied);
+/// grid.set(Cell::new(4, 2), CellState::Occupied);
+/// assert!(!line_of_sight(&grid, (0.5, 2.5), (4.5, 2.5), Some(Cell::new(4, 2)))); // hidden
+/// assert!(line_of_sight(&grid, (0.5, 2.5), (2.5, 2.5), Some(Cell::new(2, 2)))); // the wall
+/// assert!(line_of_sight(&grid, (0.5, 0.5), (4.5, 0.5), None));
+/// ```
+pub fn line_of_sight(
+    grid: &OccupancyGrid,
+    from: (f64, f64),
+    to: (f64, f64),
+    target: Option<Cell>,
+) -> bool {
+    let (ax, ay) = grid.world_to_grid(from.0, from.1);
+    let (bx, by) = grid.world_to_grid(to.0, to.1);
+    if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
+        return false;
+    }
+    let inside = |x: i64, y: i64| grid.contains(x, y);
+    let (mut x, mut y) = (ax.floor() as i64, ay.floor() as i64);
+    let (ex, ey) = (bx.floor() as i64, by.floor() as i64);
+    if !inside(x, y) || !inside(ex, ey) {
+        return false;
+    }
+    let blocked = |x: i64, y: i64| -> bool {
+        if !inside(x, y) {
+            return true;
+        }
+        let c = Cell::new(x as u32, y as u32);
+        Some(c) != target && grid.is_blocked(c)
+    };
+    let (dx, dy) = (bx - ax, by - ay);
+    let step_x: i64 = if dx > 0.0 { 1 } else { -1 };
+    let step_y: i64 = if dy > 0.0 { 1 } else { -1 };
+    let t_delta_x = if dx != 0.0 {
+        1.0 / dx.abs()
+    } else {
+        f64::INFINITY
+    };
+    let t_delta_y = if dy != 0.0 {
+        1.0 / dy.abs()
+    } else {
+        f64::INFINITY
+    };
+    let first = |a: f64, d: f64, cell: i64| -> f64 {
+        if d > 0.0 {
+            ((cell + 1) as f64 - a) / d
+        } else if d < 0.0 {
+            (a - cell as f64) / -d
+        } else {
+            f64::INFINITY
+        }
+    };
+    let mut t_max_x = first(ax, dx, x);
+    let mut t_max_y = first(ay, dy, y);
+    // At most |ex - x| + |ey - y| steps; the bound guards against rounding.
+    let budget = (ex - x).abs() + (ey - y).abs() + 2;
+    for _ in 0..budget {
+        if (x, y) == (ex, ey) {
+            return true;
+        }
+        let tie = (t_max_x - t_max_y).abs() <= 1e-12 * (1.0 + t_max_x.abs());
+        if tie {
+            if blocked(x + step_x, y) && blocked(x, y + step_y) {
+                return false;
+            }
+            x += step_x;
+            y += step_y;
+            t_max_x += t_delta_x;
+            t_max_y += t_delta_y;
+        } else if t_max_x < t_max_y {
+            x += step_x;
+            t_max_x += t_delta_x;
+        } else {
+            y += step_y;
+            t_max_y += t_delta_y;
+        }
+        if (x, y) != (ex, ey) && blocked(x, y) {
+            return false;
+        }
+    }
+    (x, y) == (ex, ey)
+}
+
+/// What the robot knows of the static world: the given map plus the obstacles it has seen, at
+/// the map's resolution and at a finer local resolution with its distance field.
+///
+/// ```
+/// use fusionnav::grid::{Cell, OccupancyGrid};
+/// use fusionnav::sim::sensor::Knowledge;
+/// let map = OccupancyGrid::new(4, 3, 1.0).unwrap();
+/// let mut k = Knowledge::new(&map, 0.25, 0.0);
+/// // 4 x 4 fine cells per map cell, plus the one-cell fence all round.
+/// assert_eq!((k.subdivision(), k.fine().width(), k.fine().height()), (4, 18, 14));
+/// assert_eq!(k.generation(), 0);
+/// assert!(k.add_obstacles(&[Cell::new(1, 1)]));
+/// assert!(k.grid().is_blocked(Cell::new(1, 1)) && k.fine().is_blocked(Cell::new(7, 7)));
+/// assert_eq!(k.generation(), 1);
+/// assert!(!k.add_obstacles(&[Cell::new(1, 1)])); // nothing new
+/// ```
+#[derive(Clone, Debug)]
+pub struct Knowledge {
+    grid: OccupancyGrid,
+    fine: OccupancyGrid,
+    field: DistanceField,
+    k: u32,
+    /// Fine-cell offsets (0..k) marked inside an occupied map cell, per axis.
+    marked: Vec<u32>,
+    generation: u64,
+}
+
+/// Largest number of cells the fine copy may have; beyond it the subdivision is reduced.
+const MAX_FINE_CELLS: u64 = 16_000_000;
+
+impl Knowledge {
+    /// The knowledge of a robot given `map`, with a local map of about `local_resolution` metres
+    /// per cell: each map cell is split into `k x k` cells, `k = max(1, round(map resolution /
+    /// local_resolution))` (reduced if the fine map would exceed 16 million cells). A
+    /// non-positive or non-finite `local_resolution` means `k = 1`.
+    ///
+    /// `inset` (m) shrinks every occupied (or blocked unknown) map cell on each side before it is
+    /// drawn on the fine map: a fine cell of it is an obstacle when its centre lies at least
+    /// `inset` inside the cell's square. 0 draws full squares; half the map resolution or more
+    /// leaves only the fine cell(s) at the centre — the paper's model, in which obstacles are
+    /// the centres of their cells and the DWA's collision radius is measured to them.
+    pub fn new(map: &OccupancyGrid, local_resolution: f64, inset: f64) -> Self {
+        let mut k = if local_resolution.is_finite() && local_resolution > 0.0 {
+            (map.resolution() / local_resolution)
+                .round()
+                .clamp(1.0, 1000.0) as u32
+        } else {
+            1
+        };
+        while k > 1 && map.len() as u64 * (k as u64 * k as u64) > MAX_FINE_CELLS {
+            k -= 1;
+        }
+        let marked = marked_offsets(k, inset / map.resolution());
+        let fine = subdivide(map, k, &marked);
+        let field = DistanceField::new(&fine);
+        Self {
+            grid: map.clone(),
+            fine,
+            field,
+            k,
+            marked,
+            generation: 0,
+        }
+    }
+
+    /// The known map at the given map's resolution (for global planning).
+    pub fn grid(&self) -> &OccupancyGrid {
+        &self.grid
+    }
+
+    /// The known map at the local resolution, fenced by one fine cell of obstacle (for the DWA).
+    /// Map cell (x, y) is fine cells `(k x + 1 ..= k x + k, k y + 1 ..= k y + k)`; the world
+    /// frame is the map's.
+    pub fn fine(&self) -> &OccupancyGrid {
+        &self.fine
+    }
+
+    /// Distance field of [`fine`](Self::fine).
+    pub fn field(&self) -> &DistanceField {
+        &self.field
+    }
+
+    /// Fine cells per map cell along each axis.
+    pub fn subdivision(&self) -> u32 {
+        self.k
+    }
+
+    /// Counts the changes of the known map: 0 at the start, +1 whenever obstacles are added.
+    pub fn generation(&self) -> u64 {
+        self.generation
+    }
+
+    /// Marks map cells occupied (cells outside the map are ignored); returns whether anything
+    /// changed, and then rebuilds the distance field and bumps the generation.
+    pub fn add_obstacles(&mut self, cells: &[Cell]) -> bool {
+        let mut changed = false;
+        for &c in cells {
+            if c.x >= self.grid.width()
+                || c.y >= self.grid.height()
+                || self.grid.state(c) == CellState::Occupied
+            {
+                continue;
+            }
+            self.grid.set(c, CellState::Occupied);
+            for &j in &self.marked {
+                for &i in &self.marked {
+                    let f = Cell::new(c.x * self.k + 1 + i, c.y * self.k + 1 + j);
+                    self.fine.set(f, CellState::Occupied);
+                }
+            }
+            changed = true;
+        }
+        if changed {
+            self.field = DistanceField::new(&self.fine);
+            self.generation += 1;
+        }
+        changed
+    }
+}
+
+/// The fine offsets `0..k` along one axis whose centres lie at least `inset` (map cells) inside
+/// the cell; the middle one(s) when none does.
+fn marked_offsets(k: u32, inset: f64) -> Vec<u32> {
+    let inset = if inset.is_finite() {
+        inset.max(0.0)
+    } else {
+        0.0
+    };
+    let inside: Vec<u32> = (0..k)
+        .filter(|&i| {
+            let c = (i as f64 + 0.5) / k as f64;
+            c >= inset - 1e-9 && c <= 1.0 - inset + 1e-9
+        })
+        .collect();
+    if !inside.is_empty() {
+        inside
+    } else if k % 2 == 1 {
+        vec![k / 2]
+    } else {
+        vec![k / 2 - 1, k / 2]
+    }
+}
+
+/// `map` with every cell split into `k x k` cells, fenced by one occupied fine cell all round,
+/// in the same world frame. Free cells stay free; a blocking cell (occupied, or unknown when
+/// unknown cells block) is drawn on its `marked` offsets only, in its own state.
+fn subdivide(map: &OccupancyGrid, k: u32, marked: &[u32]) -> OccupancyGrid {
+    let (w, h) = (map.width() * k + 2, map.height() * k + 2);
+    let mut on = vec![false; k as usize];
+    for &i in marked {
+        on[i as usize] = true;
+    }
+    let mut states = Vec::with_capacity(w as usize * h as usize);
+    for fy in 0..h {
+        for fx in 0..w {
+            let fence = fx == 0 || fy == 0 || fx == w - 1 || fy == h - 1;
+            states.push(if fence {
+                CellState::Occupied
+            } else {
+                let (i, j) = ((fx - 1) % k, (fy - 1) % k);
+                let state = map.state(Cell::new((fx - 1) / k, (fy - 1) / k));
+                if map.blocks(state) && !(on[i as usize] && on[j as usize]) {
+                    CellState::Free
+                } else {
+                    state
+                }
+            });
+        }
+    }
+    let step = 1.0 / k as f64;
+    let (ox, oy) = map.grid_to_world(-step, -step);
+    let mut origin = map.origin();
+    origin.x = ox;
+    origin.y = oy;
+    OccupancyGrid::from_states(w, h, map.resolution() / k as f64, states)
+        .expect("a subdivision of a valid grid is valid")
+        .with_origin(origin)
+        .with_unknown_policy(map.unknown_policy())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn corners_block_only_when_both_sides_do() {
+        let mut grid = OccupancyGrid::new(4, 4, 1.0).unwrap();
+        grid.set(Cell::new(1, 0), CellState::Occupied);
+        assert!(line_of_sight(&grid, (0.5, 0.5), (2.5, 2.5), None));
+        grid.set(Cell::new(0, 1), CellState::Occupied);
+        assert!(!line_of_sight(&grid, (0.5, 0.5), (2.5, 2.5), None));
+    }
+
+    #[test]
+    fn symmetric_on_random_grids() {
+        let mut seed = 7u64;
+        let mut grid = OccupancyGrid::new(15, 15, 1.0).unwrap();
+        for i in 0..grid.len() {
+            seed = seed
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            if (seed >> 33) % 5 == 0 {
+                let c = grid.cell_of(i);
+                grid.set(c, CellState::Occupied);
+            }
+        }
+        let free: Vec<Cell> = (0..grid.len())
+            .filter(|&i| !grid.is_blocked_index(i))
+            .map(|i| grid.cell_of(i))
+            .collect();
+        let mut visible = 0;
+        for (n, &a) in free.iter().enumerate().step_by(7) {
+            for &b in free.iter().skip(n % 3).step_by(5) {
+                let (pa, pb) = (grid.cell_center(a), grid.cell_center(b));
+                let ab = line_of_sight(&grid, pa, pb, None);
+                assert_eq!(ab, line_of_sight(&grid, pb, pa, None), "{a} {b}");
+                visible += ab as usize;
+            }
+        }
+        assert!(visible > 0);
+    }
+
+    #[test]
+    fn segments_off_the_map_are_blocked() {
+        let grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
+        assert!(!line_of_sight(&grid, (0.5, 0.5), (5.0, 0.5), None));
+        assert!(!line_of_sight(&grid, (f64::NAN, 0.5), (1.0, 0.5), None));
+    }
+
+    #[test]
+    fn fine_field_measures_to_square_faces() {
+        let mut map = OccupancyGrid::new(5, 5, 1.0).unwrap();
+        map.set(Cell::new(2, 2), CellState::Occupied);
+        let k = Knowledge::new(&map, 0.1, 0.0);
+        assert_eq!(k.subdivision(), 10);
+        // Fine cell (16, 26) centre (1.55, 2.55) is 0.45 m from the square's face (x = 2):
+        // the fine field reads the distance to the nearest fine obstacle centre, 0.5 m.
+        let c = k.fine().world_to_cell(1.55, 2.55).unwrap();
+        assert_eq!(c, Cell::new(16, 26));
+        let d = k.field().at(c);
+        assert!((d - 0.5).abs() < 1e-9, "{d}");
+        // The fence: fine cell (1, 26) centre (0.05, 2.55) is next to it.
+        assert!((k.field().at(Cell::new(1, 26)) - 0.1).abs() < 1e-9);
+    }
+
+    #[test]
+    fn inset_shrinks_obstacles_to_their_centres() {
+        let mut map = OccupancyGrid::new(9, 9, 1.0).unwrap();
+        map.set(Cell::new(4, 4), CellState::Occupied);
+        assert_eq!(marked_offsets(10, 0.0), (0..10).collect::<Vec<_>>());
+        assert_eq!(marked_offsets(10, 0.25), vec![2, 3, 4, 5, 6, 7]);
+        assert_eq!(marked_offsets(10, 0.5), vec![4, 5]);
+        assert_eq!(marked_offsets(9, 0.5), vec![4]);
+        let mut k = Knowledge::new(&map, 0.1, 0.5);
+        // The 2 x 2 fine cells around the centre (4.5, 4.5) of cell (4, 4), and no other.
+        let blocked = |k: &Knowledge| {
+            (0..k.fine().len())
+                .filter(|&i| k.fine().is_blocked_index(i))
+                .map(|i| k.fine().cell_of(i))
+                .filter(|c| c.x > 0 && c.y > 0 && c.x < 91 && c.y < 91)
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            blocked(&k),
+            vec![
+                Cell::new(45, 45),
+                Cell::new(46, 45),
+                Cell::new(45, 46),
+                Cell::new(46, 46)
+            ]
+        );
+        // From fine centre (3.05, 4.55), 1.45 m left of the centre: the nearest marked fine
+        // centre is (4.45, 4.55), 1.4 m away.
+        let c = k.fine().world_to_cell(3.05, 4.55).unwrap();
+        assert!((k.field().at(c) - 1.4).abs() < 1e-9, "{}", k.field().at(c));
+        k.add_obstacles(&[Cell::new(0, 0)]);
+        assert_eq!(blocked(&k).len(), 8);
+    }
+}

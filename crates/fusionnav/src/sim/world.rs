@@ -1,0 +1,342 @@
+//! The true world: the map, the unknown static obstacles, and the moving obstacles.
+//!
+//! Everything here is *truth*: what the robot may collide with, whether it knows it or not. What
+//! the robot knows is [`Knowledge`](super::sensor::Knowledge).
+//!
+//! Geometry: an occupied cell is the full square of its cell (under the grid's origin and
+//! resolution); a moving obstacle is a disc; the map's outer border is a wall (the world ends
+//! there, as in the MATLAB simulations, which fence the map with obstacles). The robot is a disc
+//! of [`RobotConfig::radius`](super::scenario::RobotConfig::radius) metres.
+
+use crate::grid::{Cell, CellState, DistanceField, OccupancyGrid};
+use crate::local::Circle;
+use serde::{Deserialize, Serialize};
+
+/// What a moving obstacle does when it reaches the last waypoint of its path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum PathEnd {
+    /// Turn around and walk the path backwards, then forwards again, forever (a patrol). The
+    /// default: the paper's obstacle "moves from (23, 8) to (27, 5)" and must still be there, and
+    /// still moving, when the robot arrives a minute later.
+    #[default]
+    Reverse,
+    /// Go on from the last waypoint straight back to the first (the path is a closed loop) and
+    /// round again, forever.
+    Loop,
+    /// Stop at the last waypoint and stay there.
+    Stop,
+}
+
+/// A disc of `radius` metres moving along a polyline of waypoints (world metres) at a constant
+/// `speed` (m/s), starting at the first waypoint at time 0. Its position is a closed-form
+/// function of time, so it never drifts and every run sees it in the same place.
+///
+/// ```
+/// use fusionnav::sim::world::{MovingObstacle, PathEnd};
+/// let o = MovingObstacle::new(vec![(0.0, 0.0), (4.0, 0.0)], 1.0, 0.5, PathEnd::Reverse);
+/// assert_eq!(o.position_at(1.0), (1.0, 0.0));
+/// assert_eq!(o.position_at(5.0), (3.0, 0.0)); // on the way back
+/// let s = MovingObstacle { end: PathEnd::Stop, ..o.clone() };
+/// assert_eq!(s.position_at(9.0), (4.0, 0.0));
+/// let l = MovingObstacle { end: PathEnd::Loop, ..o };
+/// assert_eq!(l.position_at(6.0), (2.0, 0.0)); // back along the closing segment
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MovingObstacle {
+    /// Waypoints in world metres; at least one.
+    pub path: Vec<(f64, f64)>,
+    /// Speed along the path, m/s (`>= 0`).
+    pub speed: f64,
+    /// Radius of the disc, m (`>= 0`).
+    pub radius: f64,
+    /// What happens at the end of the path.
+    pub end: PathEnd,
+}
+
+impl MovingObstacle {
+    /// An obstacle from its parts (see the field docs).
+    pub fn new(path: Vec<(f64, f64)>, speed: f64, radius: f64, end: PathEnd) -> Self {
+        Self {
+            path,
+            speed,
+            radius,
+            end,
+        }
+    }
+
+    /// Length of one pass along the path in metres (the closing segment included for
+    /// [`PathEnd::Loop`]).
+    pub fn cycle_length(&self) -> f64 {
+        let mut len: f64 = self
+            .path
+            .windows(2)
+            .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
+            .sum();
+        if self.end == PathEnd::Loop && self.path.len() > 1 {
+            let (a, b) = (self.path[self.path.len() - 1], self.path[0]);
+            len += (b.0 - a.0).hypot(b.1 - a.1);
+        }
+        len
+    }
+
+    /// Centre at time `t` seconds (world metres). An empty path gives (0, 0).
+    pub fn position_at(&self, t: f64) -> (f64, f64) {
+        let Some(&first) = self.path.first() else {
+            return (0.0, 0.0);
+        };
+        let len = self.cycle_length();
+        let travelled = self.speed * t.max(0.0);
+        if !(len > 0.0 && travelled.is_finite() && travelled > 0.0) {
+            return first;
+        }
+        let s = match self.end {
+            PathEnd::Stop => travelled.min(len),
+            PathEnd::Loop => travelled % len,
+            PathEnd::Reverse => {
+                let s = travelled % (2.0 * len);
+                if s > len {
+                    2.0 * len - s
+                } else {
+                    s
+                }
+            }
+        };
+        let closing = (self.end == PathEnd::Loop).then_some(first);
+        let mut left = s;
+        let points = self.path.iter().copied().chain(closing);
+        let mut prev = first;
+        for p in points.skip(1) {
+            let seg = (p.0 - prev.0).hypot(p.1 - prev.1);
+            if left <= seg && seg > 0.0 {
+                let f = left / seg;
+                return (prev.0 + f * (p.0 - prev.0), prev.1 + f * (p.1 - prev.1));
+            }
+            left -= seg;
+            prev = p;
+        }
+        prev
+    }
+
+    /// The disc at time `t`.
+    pub fn circle_at(&self, t: f64) -> Circle {
+        let (x, y) = self.position_at(t);
+        Circle::new(x, y, self.radius)
+    }
+}
+
+/// The true world of an episode.
+///
+/// ```
+/// use fusionnav::grid::{Cell, OccupancyGrid};
+/// use fusionnav::sim::world::World;
+/// let map = OccupancyGrid::new(10, 10, 1.0).unwrap();
+/// let world = World::new(&map, &[Cell::new(5, 5)], Vec::new());
+/// assert!(world.truth().is_blocked(Cell::new(5, 5)));
+/// assert!((world.static_clearance(3.5, 5.5) - 1.5).abs() < 1e-12); // to the square's face
+/// assert!((world.static_clearance(4.0, 4.0) - 2f64.sqrt()).abs() < 1e-12); // to its corner
+/// assert!((world.static_clearance(9.7, 1.0) - 0.3).abs() < 1e-12); // to the border
+/// ```
+#[derive(Clone, Debug)]
+pub struct World {
+    truth: OccupancyGrid,
+    field: DistanceField,
+    moving: Vec<MovingObstacle>,
+}
+
+impl World {
+    /// The world of a map with these unknown obstacle cells (cells outside the map are ignored)
+    /// and moving obstacles.
+    pub fn new(map: &OccupancyGrid, unknown: &[Cell], moving: Vec<MovingObstacle>) -> Self {
+        let mut truth = map.clone();
+        for &c in unknown {
+            if c.x < truth.width() && c.y < truth.height() {
+                truth.set(c, CellState::Occupied);
+            }
+        }
+        let field = DistanceField::new(&truth);
+        Self {
+            truth,
+            field,
+            moving,
+        }
+    }
+
+    /// The true occupancy: the map plus the unknown obstacles.
+    pub fn truth(&self) -> &OccupancyGrid {
+        &self.truth
+    }
+
+    /// The moving obstacles.
+    pub fn moving(&self) -> &[MovingObstacle] {
+        &self.moving
+    }
+
+    /// Whether the world point lies on the map.
+    pub fn contains(&self, x: f64, y: f64) -> bool {
+        let (gx, gy) = self.truth.world_to_grid(x, y);
+        gx >= 0.0 && gy >= 0.0 && gx < self.truth.width() as f64 && gy < self.truth.height() as f64
+    }
+
+    /// Exact distance (m) from a world point to the nearest blocked cell's square or the map's
+    /// border (0 inside a blocked cell or off the map).
+    pub fn static_clearance(&self, x: f64, y: f64) -> f64 {
+        let g = &self.truth;
+        let (gx, gy) = g.world_to_grid(x, y);
+        if !(gx.is_finite() && gy.is_finite()) {
+            return 0.0;
+        }
+        let (w, h) = (g.width() as f64, g.height() as f64);
+        let border = gx.min(gy).min(w - gx).min(h - gy);
+        if border <= 0.0 {
+            return 0.0;
+        }
+        self.cell_clearance(gx, gy).min(border * g.resolution())
+    }
+
+    /// Distance (m) from a point in grid units to the nearest blocked square (`INFINITY` when
+    /// none is blocked).
+    fn cell_clearance(&self, gx: f64, gy: f64) -> f64 {
+        let g = &self.truth;
+        let (w, h) = (g.width() as f64, g.height() as f64);
+        // An upper bound on the distance (in cells) to the nearest blocked square, from the
+        // distance field at the nearest cell on the map.
+        let (cx, cy) = (gx.clamp(0.0, w - 0.5), gy.clamp(0.0, h - 0.5));
+        let cell = Cell::new(cx as u32, cy as u32);
+        let centre_d = self.field.at(cell) / g.resolution();
+        if !centre_d.is_finite() {
+            return f64::INFINITY;
+        }
+        if centre_d == 0.0 && (gx, gy) == (cx, cy) {
+            return 0.0;
+        }
+        let off = (gx - cx).hypot(gy - cy);
+        let reach = centre_d + off + std::f64::consts::SQRT_2;
+        let x0 = (gx - reach).floor().max(0.0) as u32;
+        let y0 = (gy - reach).floor().max(0.0) as u32;
+        let x1 = ((gx + reach).floor().min(w - 1.0)).max(0.0) as u32;
+        let y1 = ((gy + reach).floor().min(h - 1.0)).max(0.0) as u32;
+        let mut best2 = f64::INFINITY;
+        let wi = g.width() as usize;
+        for yy in y0..=y1 {
+            let dy = axis_gap(gy, yy as f64);
+            if dy * dy >= best2 {
+                continue;
+            }
+            for xx in x0..=x1 {
+                if !g.is_blocked_index(yy as usize * wi + xx as usize) {
+                    continue;
+                }
+                let dx = axis_gap(gx, xx as f64);
+                best2 = best2.min(dx * dx + dy * dy);
+            }
+        }
+        best2.sqrt() * g.resolution()
+    }
+
+    /// Distance (m) from a world point to the nearest moving disc's edge at time `t` (negative
+    /// inside one; `f64::INFINITY` with no moving obstacles).
+    pub fn moving_clearance(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.moving
+            .iter()
+            .map(|o| {
+                let (ox, oy) = o.position_at(t);
+                (x - ox).hypot(y - oy) - o.radius
+            })
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// Distance (m) from a point to the nearest true obstacle at time `t`: the smaller of
+    /// [`static_clearance`](Self::static_clearance) and
+    /// [`moving_clearance`](Self::moving_clearance).
+    pub fn clearance(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.static_clearance(x, y)
+            .min(self.moving_clearance(x, y, t))
+    }
+
+    /// Whether a robot disc of `radius` centred at (`x`, `y`) touches a true obstacle or the
+    /// map's border at time `t`.
+    pub fn collides(&self, x: f64, y: f64, radius: f64, t: f64) -> bool {
+        !self.contains(x, y) || self.clearance(x, y, t) < radius
+    }
+}
+
+/// Distance from coordinate `p` to the interval `[lo, lo + 1]`.
+#[inline]
+fn axis_gap(p: f64, lo: f64) -> f64 {
+    if p < lo {
+        lo - p
+    } else if p > lo + 1.0 {
+        p - lo - 1.0
+    } else {
+        0.0
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn static_clearance_matches_brute_force() {
+        let mut map = OccupancyGrid::new(12, 9, 0.5).unwrap();
+        for c in [(2, 2), (3, 2), (8, 6), (11, 0), (0, 8)] {
+            map.set(Cell::new(c.0, c.1), CellState::Occupied);
+        }
+        let world = World::new(&map, &[Cell::new(6, 3)], Vec::new());
+        let brute = |x: f64, y: f64| {
+            let mut best = f64::INFINITY;
+            for i in 0..world.truth().len() {
+                if world.truth().is_blocked_index(i) {
+                    let c = world.truth().cell_of(i);
+                    let (lx, ly) = (c.x as f64 * 0.5, c.y as f64 * 0.5);
+                    let dx = (lx - x).max(0.0).max(x - lx - 0.5);
+                    let dy = (ly - y).max(0.0).max(y - ly - 0.5);
+                    best = best.min(dx.hypot(dy));
+                }
+            }
+            best.min(x.min(y).min(6.0 - x).min(4.5 - y))
+        };
+        for i in 0..60 {
+            for j in 0..45 {
+                let (x, y) = (i as f64 * 0.1 + 0.013, j as f64 * 0.1 + 0.007);
+                let (a, b) = (world.static_clearance(x, y), brute(x, y));
+                assert!((a - b).abs() < 1e-9, "({x}, {y}): {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn the_border_is_a_wall() {
+        let map = OccupancyGrid::new(4, 4, 1.0).unwrap();
+        let world = World::new(&map, &[], Vec::new());
+        assert_eq!(world.clearance(2.0, 2.0, 0.0), 2.0); // to the border
+        assert!(!world.collides(1.0, 1.0, 0.4, 0.0));
+        assert!(world.collides(0.3, 1.0, 0.4, 0.0));
+        assert!(world.collides(-0.1, 1.0, 0.4, 0.0));
+    }
+
+    #[test]
+    fn moving_obstacles_collide_by_disc() {
+        let map = OccupancyGrid::new(10, 10, 1.0).unwrap();
+        let o = MovingObstacle::new(vec![(2.0, 5.0), (8.0, 5.0)], 0.5, 0.5, PathEnd::Stop);
+        let world = World::new(&map, &[], vec![o]);
+        assert!(world.collides(4.0, 5.0, 0.4, 4.0)); // obstacle at (4, 5)
+        assert!(!world.collides(4.0, 5.0, 0.4, 0.0));
+        assert!((world.moving_clearance(4.0, 6.0, 4.0) - 0.5).abs() < 1e-12);
+        assert_eq!(
+            world.moving_clearance(4.0, 6.0, 4.0),
+            world.clearance(4.0, 6.0, 4.0)
+        );
+    }
+
+    #[test]
+    fn degenerate_paths_stand_still() {
+        let o = MovingObstacle::new(vec![(1.0, 2.0)], 1.0, 0.5, PathEnd::Loop);
+        assert_eq!(o.position_at(10.0), (1.0, 2.0));
+        let z = MovingObstacle::new(vec![(1.0, 2.0), (3.0, 2.0)], 0.0, 0.5, PathEnd::Loop);
+        assert_eq!(z.position_at(10.0), (1.0, 2.0));
+        let e = MovingObstacle::new(Vec::new(), 1.0, 0.5, PathEnd::Loop);
+        assert_eq!(e.position_at(1.0), (0.0, 0.0));
+    }
+}

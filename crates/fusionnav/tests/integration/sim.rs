@@ -1,0 +1,445 @@
+//! The simulator, the scenario files and the navigation methods, end to end.
+
+use fusionnav::global::{GlobalPlanner, ImprovedAStar, ImprovedConfig};
+use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+use fusionnav::local::{DwaWeights, Pose};
+use fusionnav::nav::{key_nodes, Method};
+use fusionnav::sim::{
+    run_episode, Episode, MovingObstacle, Outcome, PathEnd, Scenario, ScenarioError,
+};
+use std::path::{Path, PathBuf};
+
+fn scenarios_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/scenarios")
+}
+
+fn load(name: &str) -> Scenario {
+    let path = scenarios_dir().join(format!("{name}.toml"));
+    Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"))
+}
+
+const PAPER: [&str; 3] = ["paper-static", "paper-dynamic", "paper-static-blocked"];
+
+/// Every command of the trace lies in V_s and within one control period of acceleration of the
+/// previous one (the first of rest).
+fn assert_limits(scenario: &Scenario, episode: &Episode) {
+    let c = &scenario.dwa;
+    let eps = 1e-9;
+    let dv = c.max_accel * c.control_period + eps;
+    let dw = c.max_yaw_accel_deg.to_radians() * c.control_period + eps;
+    let w_max = c.max_yaw_rate_deg.to_radians() + eps;
+    let (mut v0, mut w0) = (0.0, 0.0);
+    for (i, r) in episode.trace.iter().enumerate() {
+        let (v, w) = (r.twist.v, r.twist.omega);
+        let at = || {
+            format!(
+                "{} / {} cycle {i} t = {}",
+                scenario.name, episode.method, r.time
+            )
+        };
+        assert!(
+            v >= c.min_speed - eps && v <= c.max_speed + eps,
+            "v = {v} at {}",
+            at()
+        );
+        assert!(w.abs() <= w_max, "omega = {w} at {}", at());
+        assert!((v - v0).abs() <= dv, "dv = {} at {}", v - v0, at());
+        assert!((w - w0).abs() <= dw, "domega = {} at {}", w - w0, at());
+        (v0, w0) = (v, w);
+    }
+}
+
+#[test]
+fn every_step_respects_the_velocity_and_acceleration_limits() {
+    for name in PAPER {
+        let s = load(name);
+        for method in Method::ALL {
+            let e = run_episode(&s, method, None).unwrap();
+            assert!(!e.trace.is_empty());
+            assert_limits(&s, &e);
+        }
+    }
+}
+
+#[test]
+fn the_paper_scenarios_reach_the_goal_with_astar_ga_dwa() {
+    for name in ["paper-static", "paper-dynamic"] {
+        let s = load(name);
+        let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+        let m = &e.metrics;
+        assert_eq!(m.outcome, Outcome::Reached, "{name}: {m:?}");
+        assert_eq!(m.collisions, 0, "{name}");
+        assert!(m.min_clearance > 0.0, "{name}: {}", m.min_clearance);
+        let end = e.final_pose;
+        let last = e.trace.last().unwrap().pose;
+        // The last cycle's motion brought the robot within the tolerance.
+        assert!(end.distance_to(s.goal.0, s.goal.1) <= s.sim.goal_tolerance);
+        assert!(last.distance_to(s.goal.0, s.goal.1) > s.sim.goal_tolerance);
+        // The robot cannot be shorter than the straight line nor faster than V_max.
+        let straight = s.start.distance_to(s.goal.0, s.goal.1);
+        assert!(m.path_length > straight, "{name}: {}", m.path_length);
+        assert!(m.nav_time_s >= m.path_length / s.dwa.max_speed);
+        assert!(m.cycles as f64 * s.dwa.control_period - m.nav_time_s < 1e-6);
+        assert_eq!(e.key_nodes().last(), Some(&s.goal));
+    }
+}
+
+#[test]
+fn the_same_scenario_and_seed_give_byte_identical_traces() {
+    for name in ["paper-dynamic", "paper-static-blocked"] {
+        let mut s = load(name);
+        s.robot.sensor_noise = 0.05; // randomness from the seeded generator
+        for method in Method::ALL {
+            let a = run_episode(&s, method, None).unwrap();
+            let b = run_episode(&s, method, None).unwrap();
+            assert_eq!(a.trace_csv(), b.trace_csv(), "{name} / {method}");
+            assert_eq!(a.metrics.outcome, b.metrics.outcome);
+            assert_eq!(
+                a.metrics.path_length.to_bits(),
+                b.metrics.path_length.to_bits()
+            );
+            assert_eq!(a.plans, b.plans);
+        }
+    }
+}
+
+#[test]
+fn sensor_noise_follows_the_seed() {
+    let mut s = load("paper-dynamic");
+    s.robot.sensor_noise = 0.3;
+    let a = run_episode(&s, Method::AStarGaDwa, None)
+        .unwrap()
+        .trace_csv();
+    s.seed += 1;
+    let b = run_episode(&s, Method::AStarGaDwa, None)
+        .unwrap()
+        .trace_csv();
+    assert_ne!(a, b, "noise on the seen obstacle should change the run");
+}
+
+#[test]
+fn trace_csv_has_one_row_per_cycle() {
+    let s = load("paper-static");
+    let e = run_episode(&s, Method::AStarDwa, None).unwrap();
+    let csv = e.trace_csv();
+    let mut lines = csv.lines();
+    assert_eq!(
+        lines.next(),
+        Some("time,x,y,yaw,v,omega,subgoal_x,subgoal_y,braking")
+    );
+    assert_eq!(lines.count(), e.metrics.cycles);
+    assert!(csv
+        .lines()
+        .nth(1)
+        .unwrap()
+        .starts_with("0.000,0.500000,29.500000,-0.785398,"));
+}
+
+#[test]
+fn metrics_serialise_with_the_json_names() {
+    let s = load("paper-static");
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    let text = toml::to_string(&e.metrics).unwrap();
+    for key in [
+        "outcome",
+        "path_length",
+        "nav_time_s",
+        "planning_ms_total",
+        "cycle_ms_mean",
+        "cycle_ms_max",
+        "min_clearance",
+        "replans",
+        "collisions",
+    ] {
+        assert!(
+            text.contains(&format!("{key} = ")),
+            "{key} missing in\n{text}"
+        );
+    }
+    assert!(text.contains("outcome = \"reached\""), "{text}");
+    assert!(e.metrics.planning_ms_total >= e.metrics.cycle_ms_mean);
+    assert!(e.metrics.cycle_ms_max >= e.metrics.cycle_ms_mean);
+}
+
+#[test]
+fn a_replan_happens_when_an_unknown_obstacle_blocks_the_path_and_not_when_off() {
+    let mut s = load("paper-static-blocked");
+    // m-astar-dwa's clearance-keeping path goes west of the block and never sees it.
+    for method in [Method::AStarDwa, Method::AStarGaDwa] {
+        let on = run_episode(&s, method, None).unwrap();
+        assert!(!on.discoveries.is_empty(), "{method}: the block is seen");
+        assert!(on.metrics.replans >= 1, "{method}: {:?}", on.metrics);
+        assert_eq!(on.plans.len(), on.metrics.replans + 1);
+        assert!(on.plans[1].time > 0.0);
+        assert_eq!(on.metrics.outcome, Outcome::Reached, "{method}");
+    }
+    s.navigator.replan = false;
+    for method in Method::ALL {
+        let off = run_episode(&s, method, None).unwrap();
+        assert_eq!(off.metrics.replans, 0, "{method}");
+        assert_eq!(off.plans.len(), 1);
+    }
+}
+
+#[test]
+fn a_replan_goes_round_a_pillar_in_a_corridor() {
+    // A 4-cell corridor, an unknown pillar on the straight path.
+    let map = OccupancyGrid::new(20, 4, 1.0).unwrap();
+    let mut s = Scenario::new(map, Pose::new(1.5, 1.5, 0.0), (18.5, 1.5));
+    s.unknown_obstacles = vec![Cell::new(10, 1)];
+    // Slow enough to stop within the 5 m sensor range (from 3 m/s at 0.3 m/s^2: 15 m).
+    s.dwa.max_speed = 1.0;
+    let on = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(on.metrics.outcome, Outcome::Reached);
+    assert_eq!(on.metrics.replans, 1);
+    assert!(!on.plans[1].cells.contains(&Cell::new(10, 1)));
+    assert_eq!(on.discoveries.len(), 1);
+    assert!(
+        on.discoveries[0].time > 0.0,
+        "seen on the way, not from the start"
+    );
+    s.navigator.replan = false;
+    let off = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(off.metrics.replans, 0);
+    assert!(off.plans[0].cells.contains(&Cell::new(10, 1)));
+}
+
+#[test]
+fn key_nodes_of_the_improved_path_on_the_paper_map() {
+    let s = load("paper-static");
+    let mut planner = ImprovedAStar::new(ImprovedConfig::default());
+    let start = s.map.world_to_cell(s.start.x, s.start.y).unwrap();
+    let goal = s.map.world_to_cell(s.goal.0, s.goal.1).unwrap();
+    assert_eq!((start, goal), (Cell::new(0, 29), Cell::new(23, 4)));
+    let plan = planner.plan(&s.map, start, goal).unwrap();
+    let nodes = key_nodes(&s.map, &plan.waypoints);
+    // The turning points and the goal; the start is not a key node.
+    let want: Vec<(f64, f64)> = plan.waypoints[1..]
+        .iter()
+        .map(|&c| s.map.cell_center(c))
+        .collect();
+    assert_eq!(nodes, want);
+    assert_eq!(nodes.last(), Some(&(23.5, 4.5)));
+    // The same key nodes from the full cell path of a grid search.
+    let cells_nodes = key_nodes(&s.map, &plan.cells);
+    assert_eq!(cells_nodes.last(), nodes.last());
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.plans[0].key_nodes, nodes);
+}
+
+#[test]
+fn an_unreachable_goal_is_no_path() {
+    let mut map = OccupancyGrid::new(10, 10, 1.0).unwrap();
+    for i in 6..10 {
+        map.set(Cell::new(i, 6), CellState::Occupied);
+        map.set(Cell::new(6, i), CellState::Occupied);
+    }
+    let s = Scenario::new(map, Pose::new(1.5, 1.5, 0.0), (8.5, 8.5));
+    for method in Method::ALL {
+        let e = run_episode(&s, method, None).unwrap();
+        assert_eq!(e.metrics.outcome, Outcome::NoPath, "{method}");
+        assert!(e.trace.is_empty() && e.plans.is_empty());
+    }
+}
+
+#[test]
+fn a_moving_obstacle_that_runs_the_robot_down_is_a_collision() {
+    let map = OccupancyGrid::new(30, 5, 1.0).unwrap();
+    let mut s = Scenario::new(map, Pose::new(10.5, 2.5, 0.0), (28.5, 2.5));
+    // Charging from behind at 3 m/s; the DWA takes it as standing still.
+    s.moving_obstacles = vec![MovingObstacle::new(
+        vec![(1.0, 2.5), (29.0, 2.5)],
+        3.0,
+        0.5,
+        PathEnd::Stop,
+    )];
+    let e = run_episode(&s, Method::AStarDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Collision);
+    assert_eq!(e.metrics.collisions, 1);
+    assert!(e.metrics.min_clearance < 0.0);
+    s.sim.stop_on_collision = false;
+    let e = run_episode(&s, Method::AStarDwa, None).unwrap();
+    assert!(e.metrics.collisions >= 1);
+    assert_ne!(e.metrics.outcome, Outcome::Collision);
+}
+
+#[test]
+fn the_time_limit_ends_an_episode() {
+    let mut s = load("paper-static");
+    s.sim.time_limit = 5.0;
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Timeout);
+    assert!((e.metrics.nav_time_s - 5.0).abs() < 1e-9);
+    assert_eq!(e.metrics.cycles, 50);
+}
+
+#[test]
+fn a_robot_that_cannot_get_closer_is_stuck() {
+    // The goal behind an unknown wall across the whole corridor: once it is seen there is no
+    // path, the replan fails, and the robot waits in front of it.
+    let map = OccupancyGrid::new(20, 4, 1.0).unwrap();
+    let mut s = Scenario::new(map, Pose::new(1.5, 1.5, 0.0), (18.5, 1.5));
+    s.unknown_obstacles = (0..4).map(|y| Cell::new(12, y)).collect();
+    s.sim.stuck_time = 10.0;
+    s.dwa.max_speed = 1.0;
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Stuck, "{:?}", e.metrics);
+    assert_eq!(e.metrics.collisions, 0);
+    assert!(e.metrics.replan_failures >= 1);
+}
+
+#[test]
+fn given_weights_replace_the_methods_own() {
+    let s = load("paper-static");
+    let w = DwaWeights::from_slice(&[0.3, 1.0, 0.3]).unwrap();
+    let e = run_episode(&s, Method::AStarGaDwa, Some(w)).unwrap();
+    assert_eq!(e.weights, w);
+    let d = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(d.weights, Method::AStarGaDwa.default_weights());
+    let bad = DwaWeights { heading: -1.0, ..w };
+    let err = run_episode(&s, Method::AStarGaDwa, Some(bad)).unwrap_err();
+    assert!(err.to_string().contains("weights.heading"), "{err}");
+}
+
+// ---- malformed scenarios ----
+
+const GOOD: &str = r#"
+map = "../maps/paper-30x30.txt"
+coordinates = "paper"
+
+[start]
+x = 1
+y = 30
+
+[goal]
+x = 24
+y = 5
+
+[[moving_obstacles]]
+path = [[23, 8], [27, 5]]
+speed = 0.3
+radius = 0.5
+"#;
+
+fn parse(text: &str) -> Result<Scenario, ScenarioError> {
+    Scenario::from_toml_str(text, &scenarios_dir().join("malformed.toml"))
+}
+
+fn error_of(text: &str) -> String {
+    match parse(text) {
+        Ok(_) => panic!("accepted:\n{text}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+#[test]
+fn a_good_scenario_parses() {
+    let s = parse(GOOD).unwrap();
+    assert_eq!(s.name, "malformed");
+    assert_eq!((s.start.x, s.start.y, s.start.theta), (0.5, 29.5, 0.0));
+    assert_eq!(s.moving_obstacles[0].end, PathEnd::Reverse);
+    assert!(s.dwa_weights.is_none());
+}
+
+#[test]
+fn unknown_keys_are_named_with_file_and_line() {
+    let cases = [
+        (
+            GOOD.replace("coordinates", "seed2 = 3\ncoordinates"),
+            "seed2",
+        ),
+        (format!("{GOOD}\n[sim]\ntime_limt = 5\n"), "time_limt"),
+        (format!("{GOOD}\n[dwa]\nmax_sped = 1.0\n"), "max_sped"),
+        (format!("{GOOD}\n[dwa.weights]\nheadin = 1.0\n"), "headin"),
+        (format!("{GOOD}\n[navigator]\ndth = 1.0\n"), "dth"),
+        (format!("{GOOD}\n[robot]\nsize = 1.0\n"), "size"),
+        (
+            GOOD.replace("radius = 0.5", "radius = 0.5\ncolour = \"yellow\""),
+            "colour",
+        ),
+        (GOOD.replace("y = 30", "y = 30\nyaw = 1"), "yaw"),
+    ];
+    for (text, key) in cases {
+        let err = error_of(&text);
+        assert!(err.contains("malformed.toml"), "{err}");
+        assert!(err.contains(key), "{key}: {err}");
+        assert!(err.contains("line"), "{key}: {err}");
+    }
+}
+
+#[test]
+fn bad_values_are_named() {
+    let cases: Vec<(String, &str)> = vec![
+        (GOOD.replace("\"paper\"", "\"polar\""), "polar"),
+        (GOOD.replace("speed = 0.3", "speed = \"fast\""), "speed"),
+        (
+            GOOD.replace("speed = 0.3", "speed = -0.3"),
+            "moving_obstacles[0].speed",
+        ),
+        (
+            GOOD.replace("radius = 0.5", "radius = -1"),
+            "moving_obstacles[0].radius",
+        ),
+        (
+            GOOD.replace("[27, 5]", "[31, 5]"),
+            "moving_obstacles[0].path[1]",
+        ),
+        (
+            format!("{GOOD}\n[dwa]\npredict_time = -3.0\n"),
+            "dwa.predict_time",
+        ),
+        (
+            format!("{GOOD}\n[dwa.weights]\nvelocity = -0.1\n"),
+            "dwa.weights.velocity",
+        ),
+        (format!("{GOOD}\n[sim]\ntime_limit = 0\n"), "sim.time_limit"),
+        (
+            format!("{GOOD}\n[navigator]\nd_th = -1.0\n"),
+            "navigator.d_th",
+        ),
+        (
+            format!("{GOOD}\n[robot]\nsensor_range = -5.0\n"),
+            "robot.sensor_range",
+        ),
+        (
+            format!("{GOOD}\n[[unknown_obstacles]]\ncell = [21.5, 12]\n"),
+            "unknown_obstacles[0].cell",
+        ),
+        (
+            format!("{GOOD}\n[[unknown_obstacles]]\ncell = [0, 12]\n"),
+            "unknown_obstacles[0].cell",
+        ),
+        (
+            format!("{GOOD}\n[[unknown_obstacles]]\nmin = [1, 1]\n"),
+            "unknown_obstacles[0]",
+        ),
+        (GOOD.replace("x = 24", "x = 40"), "`goal`"),
+        (
+            GOOD.replace("../maps/paper-30x30.txt", "../maps/missing.txt"),
+            "missing.txt",
+        ),
+    ];
+    for (text, needle) in cases {
+        let err = error_of(&text);
+        assert!(err.contains("malformed.toml"), "{err}");
+        assert!(err.contains(needle), "{needle}: {err}");
+    }
+}
+
+#[test]
+fn a_start_in_an_obstacle_names_the_field_and_cell() {
+    // Paper cell (5, 27) is occupied on the 30x30 map (file row 4, column 5).
+    let err = error_of(&GOOD.replace("x = 1\ny = 30", "x = 5\ny = 27"));
+    assert!(err.contains("`start` = (5, 27)"), "{err}");
+    assert!(err.contains("blocked map cell (5, 27)"), "{err}");
+    // In an unknown obstacle.
+    let text = format!("{GOOD}\n[[unknown_obstacles]]\ncell = [24, 5]\n");
+    let err = error_of(&text);
+    assert!(
+        err.contains("`goal`") && err.contains("unknown obstacle (24, 5)"),
+        "{err}"
+    );
+    // A robot too big for its start cell.
+    let err = error_of(&format!("{GOOD}\n[robot]\nradius = 0.6\n"));
+    assert!(err.contains("`start`") && err.contains("touches"), "{err}");
+}
