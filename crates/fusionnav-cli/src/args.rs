@@ -26,6 +26,36 @@ pub enum Command {
     Demo(DemoArgs),
     /// Rerun the paper's experiments.
     Experiment(ExperimentArgs),
+    /// Simulate one navigation episode of a scenario.
+    Simulate(SimulateArgs),
+}
+
+/// `fusionnav simulate`.
+#[derive(Args, Debug)]
+pub struct SimulateArgs {
+    /// The scenario file (TOML).
+    pub scenario: PathBuf,
+    /// The fusion method: astar-dwa, m-astar-dwa or astar-ga-dwa.
+    #[arg(long, default_value = "astar-ga-dwa")]
+    pub method: String,
+    /// DWA weights file (`[weights]` heading, clearance, velocity, path), e.g. from `tune`.
+    #[arg(long, value_name = "FILE.toml")]
+    pub weights: Option<PathBuf>,
+    /// Print one JSON object with the metrics.
+    #[arg(long)]
+    pub json: bool,
+    /// Write the per-cycle trace (time, pose, command, sub-goal) to this CSV file.
+    #[arg(long, value_name = "FILE.csv")]
+    pub trace: Option<PathBuf>,
+    /// Draw map, obstacles, global path, key nodes and trajectory into this SVG file.
+    #[arg(long)]
+    pub svg: Option<PathBuf>,
+    /// The same figure as PNG.
+    #[arg(long)]
+    pub png: Option<PathBuf>,
+    /// Overwrite output files that exist.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `fusionnav experiment`.

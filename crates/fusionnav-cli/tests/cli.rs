@@ -287,3 +287,139 @@ fn demo_runs_from_any_folder() {
     assert!(o.status.success(), "{}", stderr(&o));
     assert!(stdout(&o).contains('S') && stdout(&o).contains('G'));
 }
+
+fn scenario(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../experiments/scenarios")
+        .join(name)
+}
+
+#[test]
+fn simulate_reports_the_documented_metrics_and_writes_trace_and_figure() {
+    let trace = tmp("episode.csv");
+    let svg = tmp("episode.svg");
+    let _ = std::fs::remove_file(&trace);
+    let _ = std::fs::remove_file(&svg);
+    let s = scenario("paper-dynamic.toml");
+    let o = run(&[
+        "simulate",
+        s.to_str().unwrap(),
+        "--json",
+        "--trace",
+        trace.to_str().unwrap(),
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    for key in [
+        "outcome",
+        "path_length",
+        "nav_time_s",
+        "planning_ms_total",
+        "cycle_ms_mean",
+        "cycle_ms_max",
+        "min_clearance",
+        "replans",
+        "collisions",
+    ] {
+        assert!(v.get(key).is_some(), "missing {key}");
+    }
+    assert_eq!(v["outcome"], "reached");
+    let csv = std::fs::read_to_string(&trace).unwrap();
+    assert!(csv.starts_with("time,x,y,yaw,v,omega,subgoal_x,subgoal_y,braking\n"));
+    assert!(std::fs::read_to_string(&svg)
+        .unwrap()
+        .contains("trajectory"));
+    // The same scenario gives the same trace, byte for byte.
+    let again = tmp("episode-again.csv");
+    let _ = std::fs::remove_file(&again);
+    assert!(run(&[
+        "simulate",
+        s.to_str().unwrap(),
+        "--trace",
+        again.to_str().unwrap()
+    ])
+    .status
+    .success());
+    assert_eq!(
+        std::fs::read(&trace).unwrap(),
+        std::fs::read(&again).unwrap()
+    );
+}
+
+#[test]
+fn simulate_rejects_unknown_methods_and_bad_scenarios() {
+    let s = scenario("paper-static.toml");
+    let o = run(&["simulate", s.to_str().unwrap(), "--method", "rrt"]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--method"), "{}", stderr(&o));
+    let bad = tmp("bad-scenario.toml");
+    std::fs::write(
+        &bad,
+        std::fs::read_to_string(&s).unwrap() + "\nspeeed = 3\n",
+    )
+    .unwrap();
+    let o = run(&["simulate", bad.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("speeed"), "{}", stderr(&o));
+}
+
+#[test]
+fn experiment_global_prints_every_paper_map_with_the_ablation() {
+    let scen = data("movingai/random-32-32-20-random-1.scen");
+    let o = run(&[
+        "experiment",
+        "global",
+        "--repeats",
+        "2",
+        "--scen",
+        scen.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let maps = v["maps"].as_array().unwrap();
+    assert_eq!(maps.len(), 4);
+    for m in maps {
+        assert_eq!(m["ablation"].as_array().unwrap().len(), 10);
+        assert!(m["t_test"]["p_value"].as_f64().is_some());
+    }
+    assert!(!v["movingai"]["rows"].as_array().unwrap().is_empty());
+    let o = run(&["experiment", "global", "--repeats", "2"]);
+    assert!(stdout(&o).contains("paper: improved A*"));
+}
+
+#[test]
+fn scen_with_the_improved_planner_reports_ratios_to_optimal() {
+    let o = run(&[
+        "scen",
+        data("movingai/room-32-32-4-random-1.scen")
+            .to_str()
+            .unwrap(),
+        "--planner",
+        "improved",
+        "--no-turn-cost",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(
+        out.contains("length / optimal") && out.contains("expanded / conventional A*"),
+        "{out}"
+    );
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/arena.map").to_str().unwrap(),
+        "--start",
+        "1,13",
+        "--goal",
+        "4,12",
+        "--no-prune",
+    ]);
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "improved-only flags need --planner improved"
+    );
+}

@@ -17,6 +17,8 @@
 //! assert_eq!((png.width(), png.height()), (4 * fig.cell_px(), 3 * fig.cell_px()));
 //! ```
 
+pub mod episode;
+
 use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 use image::{Rgb, RgbImage};
 use std::fmt::Write as _;
@@ -219,7 +221,10 @@ impl Figure {
     /// Places a marker at a point in grid units.
     pub fn marker(&mut self, at: (f64, f64), shape: Marker, fill: Color, label: &str) -> &mut Self {
         self.label(label, fill);
-        let size_px = (self.cell_px as f64 * 1.2).max(10.0);
+        let size_px = match shape {
+            Marker::Square => (self.cell_px as f64 * 0.6).max(6.0),
+            _ => (self.cell_px as f64 * 1.2).max(10.0),
+        };
         self.layers.push(Layer::Marker {
             at,
             shape,

@@ -5,6 +5,7 @@ mod experiment;
 mod info;
 mod plan;
 mod scen;
+mod simulate;
 
 use crate::args::{
     Cli, Command, DiagonalArg, FormatArg, HeuristicArg, MapArgs, PlannerArg, PlannerArgs,
@@ -26,6 +27,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Scen(a) => scen::run(&a),
         Command::Demo(a) => demo::run(&a),
         Command::Experiment(a) => experiment::run(&a),
+        Command::Simulate(a) => simulate::run(&a),
     }
 }
 
