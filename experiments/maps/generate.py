@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
 """Regenerates the three generated paper maps (the 10x10 one is hand-drawn).
 
-This is how paper-30x30.txt, paper-50x50.txt and paper-50x50-extreme.txt were made, once: random
-rectangular blocks from a seeded generator (Python's `random.Random(seed)`), rejected when they
-would disconnect start and goal (8-connected, no corner cutting), then single cells up to the exact
-obstacle count. The seeds were picked by screening a few hundred for a conventional A* path of the
-paper's order (length, turns, expanded nodes). The .txt files are the truth; this script only
+This is how paper-30x30.txt, paper-50x50.txt and paper-50x50-extreme.txt were made, once: fixed
+walls (the extreme map's four walls, the 30x30 map's funnel), then random rectangular blocks from a
+seeded generator (Python's `random.Random(seed)`), rejected when they would disconnect start and
+goal (8-connected, no corner cutting), then single cells up to the exact obstacle count. The 50x50
+seeds were picked by screening a few hundred for a conventional A* path of the paper's order
+(length, turns, expanded nodes); the 30x30 seed (15) by screening 80 for fusion runs in which all
+three methods reach the goal and the unknown obstacle (21,12) lies in every method's way (see
+../README.md). The .txt files are the truth; this script only
 documents them. `python3 generate.py` prints, for each map, whether it reproduces the file.
 
 Coordinates here are FILE coordinates (column, row) from the top-left, row down. Paper cell
@@ -93,13 +96,33 @@ def segdist(p, a, b):
     return math.hypot(px - ax - t * dx, py - ay - t * dy)
 
 
+# The 30x30 map's funnel (paper coordinates, inclusive rectangles x0, y0, x1, y1): a band of
+# abutting blocks across the map, solid along row y = 12 except for the gap x = 20..22, so that
+# every route from the start (1,30) to the goal (24,5) runs through the 3-cell-wide, 5-row-deep
+# corridor x = 20..22, y = 10..14 whose centre is the unknown obstacle (21,12) of section 4.2.
+FUNNEL_30 = [(1, 11, 5, 13), (6, 12, 9, 15), (10, 10, 13, 12), (14, 12, 19, 14), (17, 9, 19, 11),
+             (23, 10, 26, 14), (27, 11, 30, 12)]
+
+
+def free_30():
+    """Paper cells the 30x30 generator keeps free: the corridor, a widening cone above it (so the
+    approach from the north-west is not a sharp turn) and the area below it, toward the goal."""
+    c = {(x, y) for x in range(20, 23) for y in range(9, 15)}
+    for y in range(15, 18):
+        c |= {(x, y) for x in range(19 - 2 * (y - 15), 24)}
+    for y in range(7, 10):
+        c |= {(x, y) for x in range(20, 26)}
+    return c
+
+
 def map30():
     n = 30
     s, g = paper(1, 30, n), paper(24, 5, n)
-    unknown, m0, m1 = paper(21, 12, n), paper(23, 8, n), paper(27, 5, n)
-    prot = around(n, n, s, g) | {unknown}
+    m0, m1 = paper(23, 8, n), paper(27, 5, n)
+    prot = around(n, n, s, g) | {paper(x, y, n) for (x, y) in free_30()}
     prot |= {(x, y) for x in range(n) for y in range(n) if segdist((x, y), m0, m1) <= 1.5}
-    return generate(n, n, 225, 301, prot, s, g)
+    walls = [(x0 - 1, n - y1, x1 - 1, n - y0) for (x0, y0, x1, y1) in FUNNEL_30]
+    return generate(n, n, 225, 15, prot, s, g, walls=walls)
 
 
 def map50():

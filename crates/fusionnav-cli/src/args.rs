@@ -28,6 +28,116 @@ pub enum Command {
     Experiment(ExperimentArgs),
     /// Simulate one navigation episode of a scenario.
     Simulate(SimulateArgs),
+    /// Tune the DWA weights of astar-ga-dwa offline with the paper's genetic algorithm.
+    Tune(TuneArgs),
+    /// Run astar-dwa, m-astar-dwa and astar-ga-dwa on scenarios: the paper's Table 9.
+    Compare(CompareArgs),
+    /// Generate random scenarios in the paper's style (map + scenario TOML per seed).
+    Generate(GenerateArgs),
+}
+
+/// `fusionnav generate`.
+#[derive(Args, Debug)]
+pub struct GenerateArgs {
+    /// Folder to write `PREFIX-SEED.txt` (map) and `PREFIX-SEED.toml` (scenario) into.
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// File name prefix.
+    #[arg(long, default_value = "scenario")]
+    pub prefix: String,
+    /// Seeds: `N`, `A..B` (inclusive) or a comma list.
+    #[arg(long, default_value = "1..8")]
+    pub seeds: String,
+    /// Fraction of the map's cells that are known obstacles (default 0.25, as the paper's 30 x 30).
+    #[arg(long)]
+    pub density: Option<f64>,
+    /// Overwrite files that exist.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// What a tuning run minimises.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum ObjectiveArg {
+    /// Navigation execution time (s) + path length (m).
+    TimePlusLength,
+    /// Navigation execution time (s).
+    Time,
+    /// Path length (m).
+    Length,
+}
+
+/// How a set of scenarios makes one objective value.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum AggregateArg {
+    /// The mean cost when every run succeeds, else the penalty (eq. 24 over the set).
+    AnyFailure,
+    /// The mean over runs, a failed run costing the penalty.
+    MeanWithPenalties,
+}
+
+/// `fusionnav tune`.
+#[derive(Args, Debug)]
+pub struct TuneArgs {
+    /// Scenario files, or folders of `.toml` scenarios.
+    #[arg(long, value_name = "FILES|DIR", num_args = 1.., required = true)]
+    pub scenarios: Vec<PathBuf>,
+    /// Generations, the random initial population included (paper: 30).
+    #[arg(long, default_value_t = 30)]
+    pub generations: usize,
+    /// Individuals per generation (paper: 20).
+    #[arg(long, default_value_t = 20)]
+    pub population: usize,
+    /// Seed of the GA's random generator.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Keep the best individual from one generation to the next (the paper has no elitism).
+    #[arg(long)]
+    pub elitism: bool,
+    /// The scalar J a successful run costs.
+    #[arg(long, value_enum, default_value_t = ObjectiveArg::TimePlusLength)]
+    pub objective: ObjectiveArg,
+    /// How several scenarios make one value.
+    #[arg(long, value_enum, default_value_t = AggregateArg::AnyFailure)]
+    pub aggregate: AggregateArg,
+    /// Worker threads for the evaluations (default: one per core); results do not depend on it.
+    #[arg(long)]
+    pub threads: Option<usize>,
+    /// Write the tuned weights here (the file `simulate --weights` and `compare --weights` read).
+    #[arg(long, value_name = "FILE.toml")]
+    pub out: Option<PathBuf>,
+    /// Write one CSV row per generation (best, mean, worst, best weights) for a convergence plot.
+    #[arg(long, value_name = "FILE.csv")]
+    pub csv: Option<PathBuf>,
+    /// Draw the convergence curve (best, mean per generation) into this SVG or PNG file.
+    #[arg(long, value_name = "FILE")]
+    pub plot: Option<PathBuf>,
+    /// Overwrite output files that exist.
+    #[arg(long)]
+    pub force: bool,
+}
+
+/// `fusionnav compare`.
+#[derive(Args, Debug)]
+pub struct CompareArgs {
+    /// Scenario files, or folders of `.toml` scenarios.
+    #[arg(long, value_name = "FILES|DIR", num_args = 1.., required = true)]
+    pub scenarios: Vec<PathBuf>,
+    /// Weights of astar-ga-dwa (from `tune`); default: the method's documented defaults.
+    #[arg(long, value_name = "FILE.toml")]
+    pub weights: Option<PathBuf>,
+    /// Runs per scenario with seeds seed, seed+1, ... (only scenarios with sensor noise differ).
+    #[arg(long, default_value_t = 1)]
+    pub seeds: usize,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Bar chart of the navigation time per method, ours next to the paper's Table 9 (SVG or PNG).
+    #[arg(long, value_name = "FILE")]
+    pub chart: Option<PathBuf>,
+    /// Overwrite output files that exist.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `fusionnav simulate`.
@@ -47,15 +157,9 @@ pub struct SimulateArgs {
     /// Write the per-cycle trace (time, pose, command, sub-goal) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
-    /// Draw map, obstacles, global path, key nodes and trajectory into this SVG file.
-    #[arg(long)]
-    pub svg: Option<PathBuf>,
-    /// The same figure as PNG.
-    #[arg(long)]
-    pub png: Option<PathBuf>,
-    /// Overwrite output files that exist.
-    #[arg(long)]
-    pub force: bool,
+    /// Figure (map, obstacles, global path, key nodes, trajectory) and overwrite options.
+    #[command(flatten)]
+    pub out: FigureArgs,
 }
 
 /// `fusionnav experiment`.
@@ -243,15 +347,30 @@ pub struct PlanArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// Draw the map, the explored cells and the path into this SVG file.
+    /// Figure (map, explored cells, path) and overwrite options.
+    #[command(flatten)]
+    pub out: FigureArgs,
+}
+
+/// Where to draw a command's figure.
+#[derive(Args, Debug, Clone, Default)]
+pub struct FigureArgs {
+    /// Draw the figure into this SVG file.
     #[arg(long)]
     pub svg: Option<PathBuf>,
     /// Draw the same figure into this PNG file.
     #[arg(long)]
     pub png: Option<PathBuf>,
-    /// Overwrite figure files that exist.
+    /// Overwrite output files that exist.
     #[arg(long)]
     pub force: bool,
+}
+
+impl FigureArgs {
+    /// The figure files asked for.
+    pub fn files(&self) -> impl Iterator<Item = &PathBuf> {
+        self.svg.iter().chain(self.png.iter())
+    }
 }
 
 /// `fusionnav scen`.
@@ -272,4 +391,12 @@ pub struct ScenArgs {
 
 /// `fusionnav demo`.
 #[derive(Args, Debug)]
-pub struct DemoArgs {}
+pub struct DemoArgs {
+    /// Folder for the figures, the animation and `index.html` (created if missing).
+    #[arg(long, value_name = "DIR", default_value = "fusionnav-demo")]
+    pub out: PathBuf,
+    /// Write into DIR even when it is not empty and was not made by `fusionnav demo` (files of
+    /// the demo's names are overwritten; nothing else is touched).
+    #[arg(long)]
+    pub force: bool,
+}

@@ -277,17 +277,6 @@ fn malformed_maps_name_the_file_and_line() {
     assert!(err.contains("bad.map") && err.contains(":6"), "{err}");
 }
 
-#[test]
-fn demo_runs_from_any_folder() {
-    let o = Command::new(env!("CARGO_BIN_EXE_fusionnav"))
-        .arg("demo")
-        .current_dir(std::env::temp_dir())
-        .output()
-        .unwrap();
-    assert!(o.status.success(), "{}", stderr(&o));
-    assert!(stdout(&o).contains('S') && stdout(&o).contains('G'));
-}
-
 fn scenario(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../experiments/scenarios")

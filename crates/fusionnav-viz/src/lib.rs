@@ -17,7 +17,11 @@
 //! assert_eq!((png.width(), png.height()), (4 * fig.cell_px(), 3 * fig.cell_px()));
 //! ```
 
+pub mod animation;
+pub mod chart;
 pub mod episode;
+pub mod report;
+pub mod tuning;
 
 use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 use image::{Rgb, RgbImage};
@@ -183,6 +187,13 @@ impl Figure {
         }
     }
 
+    /// Adds a legend entry (SVG only) without drawing anything, for shapes drawn by an
+    /// overlay ([`to_svg_with`](Self::to_svg_with)); an empty or repeated label is ignored.
+    pub fn legend_entry(&mut self, label: &str, color: Color) -> &mut Self {
+        self.label(label, color);
+        self
+    }
+
     /// Fills cells; a non-empty label adds a legend entry.
     pub fn cells(&mut self, cells: Vec<Cell>, fill: Color, label: &str) -> &mut Self {
         self.label(label, fill);
@@ -267,12 +278,52 @@ impl Figure {
         (p.0 * s, (self.height as f64 - p.1) * s)
     }
 
+    /// A point in grid units (y up) as SVG/PNG pixel coordinates of the drawing (y down, origin
+    /// at the top-left of the map area).
+    ///
+    /// ```
+    /// let mut fig = fusionnav_viz::Figure::new(4, 3);
+    /// fig.set_cell_px(10);
+    /// assert_eq!(fig.grid_to_px((0.5, 0.5)), (5.0, 25.0));
+    /// ```
+    pub fn grid_to_px(&self, p: (f64, f64)) -> (f64, f64) {
+        self.px(p)
+    }
+
+    /// Where each legend entry goes: x, and the row's offset below the map, wrapping at `w`.
+    fn legend_positions(&self, w: f64) -> Vec<(f64, f64)> {
+        let (mut lx, mut row) = (4.0, 0.0);
+        let mut out = Vec::with_capacity(self.legend.len());
+        for e in &self.legend {
+            let ew = 24.0 + 7.5 * e.label.chars().count() as f64;
+            if lx > 4.0 && lx + ew > w {
+                lx = 4.0;
+                row += 18.0;
+            }
+            out.push((lx, row));
+            lx += ew;
+        }
+        out
+    }
+
     /// The figure as an SVG document.
     pub fn to_svg(&self) -> String {
+        self.to_svg_with("")
+    }
+
+    /// [`to_svg`](Self::to_svg) with extra SVG markup drawn over the layers, in the drawing's
+    /// pixel coordinates ([`grid_to_px`](Self::grid_to_px)); the animation uses it.
+    ///
+    /// ```
+    /// let fig = fusionnav_viz::Figure::new(4, 3);
+    /// assert!(fig.to_svg_with("<circle r=\"3\"/>").contains("<circle r=\"3\"/>"));
+    /// ```
+    pub fn to_svg_with(&self, overlay: &str) -> String {
         let s = self.cell_px as f64;
         let (w, h) = (self.width as f64 * s, self.height as f64 * s);
         let top = if self.title.is_some() { 28.0 } else { 0.0 };
-        let legend_h = if self.legend.is_empty() { 0.0 } else { 24.0 };
+        let legend_pos = self.legend_positions(w);
+        let legend_h = legend_pos.last().map_or(0.0, |p| p.1 + 24.0);
         let mut out = String::new();
         let _ = writeln!(
             out,
@@ -377,10 +428,10 @@ impl Figure {
                 }
             }
         }
+        out.push_str(overlay);
         let _ = writeln!(out, "</g>");
-        let mut lx = 4.0;
-        let ly = top + h + 6.0;
-        for e in &self.legend {
+        for (e, &(lx, row)) in self.legend.iter().zip(&legend_pos) {
+            let ly = top + h + 6.0 + row;
             let _ = writeln!(
                 out,
                 r##"<rect x="{lx}" y="{ly}" width="12" height="12" fill="{}" stroke="#444444"/><text x="{}" y="{}">{}</text>"##,
@@ -389,7 +440,6 @@ impl Figure {
                 ly + 11.0,
                 escape(&e.label)
             );
-            lx += 24.0 + 7.5 * e.label.len() as f64;
         }
         out.push_str("</svg>\n");
         out
@@ -522,6 +572,9 @@ pub enum VizError {
     /// The extension is neither `.svg` nor `.png`.
     #[error("{}: figure files must end in .svg or .png", .0.display())]
     Extension(std::path::PathBuf),
+    /// A report links to something other than a relative path inside its folder.
+    #[error("`{0}`: a report may only link to relative paths inside its folder")]
+    Link(String),
 }
 
 /// Horizontal runs of cells, as (row, first column, last column), sorted.
@@ -557,15 +610,7 @@ fn escape(s: &str) -> String {
 /// ```
 pub fn text_picture(grid: &OccupancyGrid, path: &[Cell]) -> String {
     let w = grid.width() as usize;
-    let mut chars: Vec<char> = grid
-        .states()
-        .iter()
-        .map(|s| match s {
-            CellState::Free => '.',
-            CellState::Occupied => '#',
-            CellState::Unknown => '?',
-        })
-        .collect();
+    let mut chars: Vec<char> = grid.states().iter().map(|s| s.symbol()).collect();
     for &c in path {
         chars[grid.index(c)] = '*';
     }

@@ -30,3 +30,4 @@ pub mod io;
 pub mod local;
 pub mod nav;
 pub mod sim;
+pub mod tune;

@@ -1,47 +1,694 @@
-//! `fusionnav demo`: plans on a map built into the binary and prints what it found.
+//! `fusionnav demo [--out DIR] [--force]`: the paper's experiments on the maps and scenarios built
+//! into the binary, in well under a minute: conventional vs improved A* on the four paper maps
+//! (Tables 3-6), the ablation of the improved A*'s modules, the three fusion methods on the
+//! paper's static and dynamic scenarios (Table 9), a short GA run, and an animation of an
+//! episode. Prints the tables (ours beside the paper's) and writes the figures (SVG and PNG), the
+//! animation (SVG) and `index.html` into DIR.
+//!
+//! DIR is refused when it is not empty and holds no [`MARKER`] file (that is, `demo` did not
+//! make it), unless `--force`.
 
 use crate::args::DemoArgs;
-use anyhow::{Context, Result};
-use fusionnav::global::astar::{AStar, AStarConfig};
-use fusionnav::global::GlobalPlanner;
-use fusionnav::io::{ascii, LoadedMap, MapFormat};
-use std::path::Path;
+use crate::output::Table;
+use anyhow::{bail, Context, Result};
+use fusionnav::experiment::fusion::PAPER_TABLE9;
+use fusionnav::experiment::global::{
+    global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap, PaperRow,
+    CONVENTIONAL_PAPER, IMPROVED_PAPER,
+};
+use fusionnav::grid::Cell;
+use fusionnav::nav::parse_weights;
+use fusionnav::nav::Method;
+use fusionnav::sim::{run_episode, Episode, Outcome, Scenario};
+use fusionnav::tune::{minimise, DwaObjective, GaConfig, GaResult};
+use fusionnav_viz::animation::{save_episode_animation, AnimationOptions};
+use fusionnav_viz::chart::{BarChart, SERIES_COLORS};
+use fusionnav_viz::episode::episode_figure;
+use fusionnav_viz::report::Report;
+use fusionnav_viz::{palette, Figure, VizError};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Instant;
 
-/// A 30 x 20 warehouse-like map in the text grid format.
-const DEMO_MAP: &str = include_str!("../../assets/demo-warehouse.txt");
+/// The file that marks a folder as made by `fusionnav demo`.
+pub const MARKER: &str = ".fusionnav-demo";
 
-pub fn run(_args: &DemoArgs) -> Result<ExitCode> {
-    let map = LoadedMap {
-        grid: ascii::parse(DEMO_MAP, Path::new("<built-in demo map>"))?,
-        format: MapFormat::Ascii,
+/// Timed runs per planner and map (the paper's tables average more; the other columns are
+/// deterministic).
+const REPEATS: usize = 5;
+
+/// GA of the demo: far smaller than the paper's 20 individuals x 30 generations.
+const GA_POPULATION: usize = 8;
+const GA_GENERATIONS: usize = 6;
+
+/// The paper's fusion scenarios, built in: (file name, text). Their `map` key names one of the
+/// embedded paper maps by file name.
+const SCENARIOS: [(&str, &str); 2] = [
+    (
+        "paper-static.toml",
+        include_str!("../../../../experiments/scenarios/paper-static.toml"),
+    ),
+    (
+        "paper-dynamic.toml",
+        include_str!("../../../../experiments/scenarios/paper-dynamic.toml"),
+    ),
+];
+
+/// The DWA weights of `astar-ga-dwa`: tuned by `fusionnav tune --scenarios experiments/train
+/// --seed 1` (the weights that generalise to the held-out set; see the README).
+const TUNED_WEIGHTS_FILE: &str = "experiments/weights/train.toml";
+const TUNED_WEIGHTS: &str = include_str!("../../../../experiments/weights/train.toml");
+
+/// The scenario whose `astar-ga-dwa` episode is animated.
+const ANIMATED: &str = "paper-dynamic";
+
+/// Files written into the output folder, by name relative to it.
+struct Out {
+    dir: PathBuf,
+    files: Vec<String>,
+}
+
+impl Out {
+    /// Writes `stem.svg` and `stem.png` through `save`.
+    fn both(
+        &mut self,
+        stem: &str,
+        save: impl Fn(&Path) -> Result<(), VizError>,
+    ) -> Result<(String, String)> {
+        let svg = format!("{stem}.svg");
+        let png = format!("{stem}.png");
+        for name in [&svg, &png] {
+            save(&self.dir.join(name))?;
+            self.files.push(name.clone());
+        }
+        Ok((svg, png))
+    }
+}
+
+/// A file-name-safe form of a map name (`50x50 extreme` -> `50x50-extreme`).
+fn slug(name: &str) -> String {
+    name.chars()
+        .map(|c| {
+            if c.is_ascii_alphanumeric() {
+                c.to_ascii_lowercase()
+            } else {
+                '-'
+            }
+        })
+        .collect()
+}
+
+/// Creates `dir` or checks that it may be written into, then marks it.
+fn prepare(dir: &Path, force: bool) -> Result<()> {
+    if dir.exists() {
+        if !dir.is_dir() {
+            bail!("{} exists and is not a folder", dir.display());
+        }
+        let ours = dir.join(MARKER).is_file();
+        let empty = std::fs::read_dir(dir)
+            .with_context(|| format!("cannot read the folder {}", dir.display()))?
+            .next()
+            .is_none();
+        if !ours && !empty && !force {
+            bail!(
+                "{} is not empty and was not made by `fusionnav demo`; pass --force to write into it anyway, or choose another folder with --out",
+                dir.display()
+            );
+        }
+    } else {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("cannot create the folder {}", dir.display()))?;
+    }
+    std::fs::write(
+        dir.join(MARKER),
+        "made by `fusionnav demo`, which may overwrite the files it wrote here\n",
+    )
+    .with_context(|| format!("cannot write into {}", dir.display()))
+}
+
+fn progress(len: u64) -> ProgressBar {
+    if !std::io::stderr().is_terminal() {
+        return ProgressBar::hidden();
+    }
+    let pb = ProgressBar::new(len);
+    if let Ok(style) =
+        ProgressStyle::with_template("{bar:30.cyan/blue} {pos}/{len} {elapsed} {msg}")
+    {
+        pb.set_style(style);
+    }
+    pb
+}
+
+/// The built-in scenarios on the embedded paper maps.
+fn scenarios(maps: &[PaperMap]) -> Result<Vec<Scenario>> {
+    let mut out = Vec::new();
+    for (file, text) in SCENARIOS {
+        let path = Path::new("experiments/scenarios").join(file);
+        let table: toml::Table = text
+            .parse()
+            .with_context(|| format!("built-in {}", path.display()))?;
+        let map_file = table
+            .get("map")
+            .and_then(|v| v.as_str())
+            .and_then(|m| Path::new(m).file_name())
+            .and_then(|f| f.to_str())
+            .with_context(|| format!("built-in {}: no `map` key", path.display()))?;
+        let map = maps.iter().find(|m| m.file == map_file).with_context(|| {
+            format!(
+                "built-in {}: its map {map_file} is not among the embedded paper maps",
+                path.display()
+            )
+        })?;
+        out.push(Scenario::from_toml_str_with_map(
+            text,
+            &path,
+            map.grid.clone(),
+        )?);
+    }
+    Ok(out)
+}
+
+/// `ours (paper)`.
+fn vs(ours: String, paper: String) -> String {
+    format!("{ours} ({paper})")
+}
+
+fn row_named<'a>(r: &'a MapReport, name: &str) -> Result<&'a MethodRow> {
+    r.methods
+        .iter()
+        .find(|m| m.method == name)
+        .with_context(|| format!("no `{name}` row"))
+}
+
+/// The search figure of one planner: explored cells gray, path, start triangle, goal circle
+/// (Figures 7-10 (a)/(b)); returns it with the path's waypoints.
+fn search_figure(map: &PaperMap, method: &str, title: &str) -> Result<(Figure, Vec<Cell>)> {
+    let (_, spec) = paper_methods()
+        .into_iter()
+        .find(|(n, _)| n == method)
+        .with_context(|| format!("no method `{method}`"))?;
+    let mut planner = spec.build();
+    let plan = planner
+        .plan(&map.grid, map.start, map.goal)
+        .with_context(|| format!("{}: {method}", map.name))?;
+    let mut fig = Figure::map(&map.grid);
+    fig.title(title);
+    fig.cells(planner.explored(), palette::EXPLORED, "explored");
+    fig.path(&plan.waypoints, palette::PATH, "path");
+    fig.start_goal(map.start, map.goal);
+    Ok((fig, plan.waypoints))
+}
+
+pub fn run(args: &DemoArgs) -> Result<ExitCode> {
+    let started = Instant::now();
+    prepare(&args.out, args.force)?;
+    let maps = paper_maps_embedded()?;
+    let scenarios = scenarios(&maps)?;
+    let steps = maps.len() + scenarios.len() * Method::ALL.len() + GA_GENERATIONS + 2;
+    let pb = progress(steps as u64);
+    let mut out = Out {
+        dir: args.out.clone(),
+        files: Vec::new(),
     };
-    let grid = &map.grid;
-    let start = map
-        .to_cell(1, 18)
-        .context("demo start outside the built-in map")?;
-    let goal = map
-        .to_cell(28, 1)
-        .context("demo goal outside the built-in map")?;
-    println!(
-        "fusionnav demo: conventional A* on a built-in {} x {} map",
-        grid.width(),
-        grid.height()
+    let mut report = Report::new("fusionnav demo: the paper's experiments, rerun");
+    report.paragraph(
+        "Everything here was computed by `fusionnav demo` on the maps and scenarios built into the \
+         binary (experiments/maps, experiments/scenarios). The paper's own numbers are in parentheses \
+         or in their own series. Our maps are rebuilt to the paper's description, so the numbers differ.",
     );
-    println!("(S start, G goal, * path, # obstacle; cells of 1 m)\n");
-    let mut planner = AStar::new(AStarConfig::default());
-    let plan = planner.plan(grid, start, goal)?;
-    print!("{}", fusionnav_viz::text_picture(grid, &plan.cells));
-    let m = plan.metrics(grid.resolution());
-    println!();
-    println!("planner        {}", planner.name());
-    println!("length         {:.2} m", m.length);
-    println!("turns          {}", m.turns);
-    println!("turning angle  {:.1} deg", m.turning_angle_deg);
-    println!("expanded       {}", plan.stats.expanded);
+    let say = |pb: &ProgressBar, text: String| pb.suspend(|| print!("{text}"));
+    say(
+        &pb,
+        format!(
+            "fusionnav demo: the paper's experiments on built-in maps and scenarios -> {}/index.html\n\n",
+            args.out.display()
+        ),
+    );
+
+    // 1. Global planning: Tables 3-6 and Figures 7-10.
+    let mut reports = Vec::new();
+    let mut t = Table::new(&[
+        "map",
+        "planner",
+        "length/m",
+        "turns",
+        "turning/°",
+        "expanded",
+        "time/ms",
+    ]);
+    let mut html_rows = Vec::new();
+    report.heading("1. Conventional vs improved A* (Tables 3-6, Figures 7-10)");
+    report.paragraph(format!(
+        "Conventional A*: Euclidean heuristic, any diagonal (the paper's Figure 7 path touches obstacle corners). \
+         Improved A*: pruned neighbourhoods, adaptive heuristic, turn cost, smoothing, no corner cutting. \
+         Planning time: mean ± sd of {REPEATS} runs here; the paper's are MATLAB times."
+    ));
+    for map in &maps {
+        pb.set_message(format!("global planning on {}", map.name));
+        let r = global_report(map, REPEATS);
+        for (label, name, paper) in [
+            (
+                "conventional A*",
+                CONVENTIONAL_PAPER,
+                &map.paper.conventional,
+            ),
+            ("improved A*", IMPROVED_PAPER, &map.paper.improved),
+        ] {
+            let m = row_named(&r, name)?;
+            let cells = global_cells(m, paper);
+            let mut row = vec![map.name.clone(), label.to_string()];
+            row.extend(cells);
+            t.row(row.clone());
+            html_rows.push(row);
+        }
+        let stem = slug(&map.name);
+        let (conv_fig, conv_path) = search_figure(
+            map,
+            CONVENTIONAL_PAPER,
+            &format!("{}: conventional A* search", map.name),
+        )?;
+        let (imp_fig, imp_path) = search_figure(
+            map,
+            IMPROVED_PAPER,
+            &format!("{}: improved A* search", map.name),
+        )?;
+        let mut both = Figure::map(&map.grid);
+        both.title(format!("{}: the two paths", map.name));
+        both.path(&conv_path, palette::PATH, "conventional A*");
+        both.path(&imp_path, palette::PATH_B, "improved A*");
+        both.start_goal(map.start, map.goal);
+        let a = out.both(&format!("search-{stem}-conventional"), |p| conv_fig.save(p))?;
+        let b = out.both(&format!("search-{stem}-improved"), |p| imp_fig.save(p))?;
+        let c = out.both(&format!("paths-{stem}"), |p| both.save(p))?;
+        reports.push((r, [a, b, c]));
+        pb.inc(1);
+    }
+    say(
+        &pb,
+        format!(
+            "1. Conventional vs improved A* on the four paper maps (Tables 3-6), ours (paper); time: mean of {REPEATS} runs\n{t}\n"
+        ),
+    );
+    report.table(
+        &[
+            "map",
+            "planner",
+            "length/m",
+            "turns",
+            "turning/°",
+            "expanded",
+            "time/ms",
+        ],
+        html_rows,
+    );
+    for (r, [a, b, c]) in &reports {
+        let n = &r.map.name;
+        report.image_with_link(
+            &a.0,
+            format!("{n} (a): conventional A*, explored cells gray"),
+            &a.1,
+        )?;
+        report.image_with_link(
+            &b.0,
+            format!("{n} (b): improved A*, explored cells gray"),
+            &b.1,
+        )?;
+        report.image_with_link(&c.0, format!("{n} (c): both paths"), &c.1)?;
+    }
+
+    // 2. Ablation.
+    ablation(
+        &pb,
+        &mut out,
+        &mut report,
+        &reports.iter().map(|(r, _)| r).collect::<Vec<_>>(),
+    )?;
+
+    // 3. Fusion: Table 9, Figures 11-12.
+    let tuned = parse_weights(TUNED_WEIGHTS, Path::new(TUNED_WEIGHTS_FILE))?;
+    let mut episodes: Vec<(usize, Method, Episode)> = Vec::new();
+    for (si, s) in scenarios.iter().enumerate() {
+        for m in Method::ALL {
+            pb.set_message(format!("{} on {}", m.name(), s.name));
+            let w = (m == Method::AStarGaDwa).then_some(tuned);
+            let e = run_episode(s, m, w).with_context(|| format!("{}: {}", s.name, m.name()))?;
+            episodes.push((si, m, e));
+            pb.inc(1);
+        }
+    }
+    fusion(&pb, &mut out, &mut report, &scenarios, &episodes)?;
+
+    // 4. GA convergence.
+    pb.set_message("GA");
+    let ga = ga(&scenarios, &pb)?;
+    ga_section(&pb, &mut out, &mut report, &ga)?;
+
+    // 5. Animation.
+    pb.set_message("animation");
+    if let Some((si, _, e)) = episodes
+        .iter()
+        .find(|(si, m, _)| scenarios[*si].name == ANIMATED && *m == Method::AStarGaDwa)
+    {
+        let s = &scenarios[*si];
+        let name = format!("animation-{}-{}.svg", s.name, Method::AStarGaDwa.name());
+        save_episode_animation(&out.dir.join(&name), s, e, &AnimationOptions::default())?;
+        out.files.push(name.clone());
+        report.heading("5. An episode, animated");
+        report.paragraph(
+            "astar-ga-dwa on the dynamic scenario. Shown: the robot (disc of its radius, heading, dashed DWA \
+             collision radius), the DWA's chosen trajectory each cycle (green: the commanded velocities held over \
+             the prediction horizon; the other rollouts are not recorded), the current sub-goal (key node, blue), \
+             the current global path (red), the moving obstacle (yellow), unknown obstacles (gray, black once seen) \
+             and the trajectory so far. At most 300 frames.",
+        );
+        report.image(&name, "animated SVG (plays in a browser)")?;
+        say(
+            &pb,
+            format!("5. Animation of astar-ga-dwa on {}: {name}\n", s.name),
+        );
+    }
+    pb.inc(1);
+
+    let index = out.dir.join("index.html");
+    report.save(&index)?;
+    pb.inc(1);
+    pb.finish_and_clear();
     println!(
-        "planning time  {:.3} ms",
-        plan.stats.planning_time.as_secs_f64() * 1e3
+        "\nwrote {} files into {} in {:.1} s; open {}",
+        out.files.len() + 1,
+        out.dir.display(),
+        started.elapsed().as_secs_f64(),
+        index.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// The table cells of one global-planning row: ours (paper).
+fn global_cells(m: &MethodRow, p: &PaperRow) -> Vec<String> {
+    vec![
+        vs(format!("{:.2}", m.length), format!("{:.2}", p.length_m)),
+        vs(m.turns.to_string(), p.turns.to_string()),
+        vs(
+            format!("{:.1}", m.turning_angle_deg),
+            format!("{:.1}", p.turning_angle_deg),
+        ),
+        vs(m.expanded.to_string(), p.nodes.to_string()),
+        vs(
+            format!("{:.3} ± {:.3}", m.planning_ms_mean, m.planning_ms_sd),
+            format!("{:.1}", p.time_mean_s * 1e3),
+        ),
+    ]
+}
+
+fn ablation(
+    pb: &ProgressBar,
+    out: &mut Out,
+    report: &mut Report,
+    reports: &[&MapReport],
+) -> Result<()> {
+    let Some(first) = reports.first() else {
+        return Ok(());
+    };
+    let configs: Vec<String> = first.ablation.iter().map(|r| r.method.clone()).collect();
+    let mut header: Vec<String> = vec!["configuration".into()];
+    // Short map names: "nodes 10x10", then "30x30", ...; "turning/° 10x10", then "30x30", ...
+    let short = |name: &str| name.replace("50x50 extreme", "extreme");
+    for what in ["nodes", "turning/°"] {
+        header.extend(reports.iter().enumerate().map(|(i, r)| {
+            if i == 0 {
+                format!("{what} {}", short(&r.map.name))
+            } else {
+                short(&r.map.name)
+            }
+        }));
+    }
+    let header_ref: Vec<&str> = header.iter().map(String::as_str).collect();
+    let mut t = Table::new(&header_ref);
+    let mut rows = Vec::new();
+    for (i, c) in configs.iter().enumerate() {
+        let mut row = vec![c.clone()];
+        row.extend(reports.iter().map(|r| {
+            r.ablation
+                .get(i)
+                .map_or("-".into(), |a| a.expanded.to_string())
+        }));
+        row.extend(reports.iter().map(|r| {
+            r.ablation
+                .get(i)
+                .map_or("-".into(), |a| format!("{:.1}", a.turning_angle_deg))
+        }));
+        t.row(row.clone());
+        rows.push(row);
+    }
+    pb.suspend(|| {
+        print!(
+            "2. Ablation of the improved A*'s modules: expanded nodes and turning angle per map (extreme = 50x50 extreme)\n   ('none' = conventional A* with the improved one's heuristic and diagonal rule)\n{t}\n"
+        )
+    });
+    // Chart: each metric relative to `none`, averaged over the maps.
+    let rel = |i: usize, f: fn(&MethodRow) -> f64| -> Option<f64> {
+        let v: Vec<f64> = reports
+            .iter()
+            .filter_map(|r| {
+                let base = f(r.ablation.first()?);
+                let x = f(r.ablation.get(i)?);
+                (base > 0.0).then(|| 100.0 * x / base)
+            })
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let mut chart = BarChart::new(
+        "Ablation of the improved A*: mean over the four maps, % of 'none'",
+        "% of 'none' (conventional A*)",
+        configs.clone(),
+    );
+    type Metric = fn(&MethodRow) -> f64;
+    let metrics: [(&str, Metric); 3] = [
+        ("expanded nodes", |r| r.expanded as f64),
+        ("turning angle", |r| r.turning_angle_deg),
+        ("path length", |r| r.length),
+    ];
+    for (k, (name, f)) in metrics.iter().enumerate() {
+        let values = (0..configs.len()).map(|i| rel(i, *f)).collect();
+        chart.series(*name, SERIES_COLORS[k], values);
+    }
+    let (svg, png) = out.both("ablation", |p| chart.save(p))?;
+    report.heading("2. Ablation of the improved A*'s modules");
+    report.paragraph(
+        "Each module alone, all but one, none and all, on each map. 'none' is the conventional A* with the \
+         improved one's heuristic and diagonal rule; the chart shows each metric as % of 'none', averaged over the maps.",
+    );
+    report.table(&header_ref, rows);
+    report.image_with_link(
+        &svg,
+        "ablation: expanded nodes, turning angle and length, % of 'none'",
+        &png,
+    )?;
+    Ok(())
+}
+
+fn fusion(
+    pb: &ProgressBar,
+    out: &mut Out,
+    report: &mut Report,
+    scenarios: &[Scenario],
+    episodes: &[(usize, Method, Episode)],
+) -> Result<()> {
+    let paper = |m: Method| PAPER_TABLE9.iter().find(|r| r.method == m);
+    let header = [
+        "scenario",
+        "method",
+        "outcome",
+        "length/m",
+        "nav time/s",
+        "min clearance/m",
+        "replans",
+    ];
+    let mut t = Table::new(&header);
+    let mut rows = Vec::new();
+    for (si, m, e) in episodes {
+        let s = &scenarios[*si];
+        let k = &e.metrics;
+        let dynamic = !s.moving_obstacles.is_empty();
+        let with_paper = |ours: String, p: Option<f64>| match (dynamic, p) {
+            (true, Some(p)) => vs(ours, format!("{p:.2}")),
+            _ => ours,
+        };
+        let row = vec![
+            s.name.clone(),
+            m.name().to_string(),
+            k.outcome.to_string(),
+            with_paper(
+                format!("{:.2}", k.path_length),
+                paper(*m).map(|p| p.path_length),
+            ),
+            with_paper(
+                format!("{:.1}", k.nav_time_s),
+                paper(*m).map(|p| p.nav_time_s),
+            ),
+            format!("{:.3}", k.min_clearance),
+            k.replans.to_string(),
+        ];
+        t.row(row.clone());
+        rows.push(row);
+    }
+    // Reductions of astar-ga-dwa on the dynamic scenario, as section 4.3 quotes them.
+    let mut notes = Vec::new();
+    for (si, s) in scenarios.iter().enumerate() {
+        if s.moving_obstacles.is_empty() {
+            continue;
+        }
+        let get = |m: Method| {
+            episodes
+                .iter()
+                .find(|(i, mm, e)| *i == si && *mm == m && e.metrics.outcome == Outcome::Reached)
+                .map(|(_, _, e)| e.metrics)
+        };
+        let Some(ours) = get(Method::AStarGaDwa) else {
+            continue;
+        };
+        for base in [Method::AStarDwa, Method::MAStarDwa] {
+            let (Some(b), Some(pb_), Some(pg)) =
+                (get(base), paper(base), paper(Method::AStarGaDwa))
+            else {
+                continue;
+            };
+            let red = |a: f64, b: f64| 100.0 * (b - a) / b;
+            notes.push(format!(
+                "   {} vs {}: length -{:.1}% (paper -{:.2}%), time -{:.1}% (paper -{:.2}%)",
+                Method::AStarGaDwa.name(),
+                base.name(),
+                red(ours.path_length, b.path_length),
+                red(pg.path_length, pb_.path_length),
+                red(ours.nav_time_s, b.nav_time_s),
+                red(pg.nav_time_s, pb_.nav_time_s),
+            ));
+        }
+    }
+    pb.suspend(|| {
+        print!(
+            "3. The three fusion methods (Table 9; paper values, for the dynamic scenario, in parentheses)\n{t}"
+        );
+        if !notes.is_empty() {
+            println!("   reductions on the dynamic scenario (section 4.3):");
+            for n in &notes {
+                println!("{n}");
+            }
+        }
+        println!();
+    });
+    report.heading("3. The three fusion methods (Table 9, Figures 11-12)");
+    report.paragraph(
+        "astar-dwa: conventional A* + classic DWA; m-astar-dwa: clearance-keeping A* + DWA with a path term; \
+         astar-ga-dwa: improved A* + key nodes + DWA weights tuned offline by the GA on the training scenarios (experiments/weights/train.toml, built in). \
+         The paper's Table 9 is the dynamic scenario; its values are in parentheses.",
+    );
+    report.table(&header, rows);
+    for n in &notes {
+        report.paragraph(n.trim().to_string());
+    }
+    // Table 9 charts.
+    let names: Vec<String> = Method::ALL.iter().map(|m| m.name().to_string()).collect();
+    for (stem, title, unit, f, pf) in [
+        (
+            "table9-length",
+            "Path length (Table 9)",
+            "path length / m",
+            (|m: &fusionnav::sim::Metrics| m.path_length) as fn(&fusionnav::sim::Metrics) -> f64,
+            (|p: &fusionnav::experiment::fusion::PaperRow| p.path_length)
+                as fn(&fusionnav::experiment::fusion::PaperRow) -> f64,
+        ),
+        (
+            "table9-time",
+            "Navigation time (Table 9)",
+            "navigation time / s",
+            |m| m.nav_time_s,
+            |p| p.nav_time_s,
+        ),
+    ] {
+        let mut c = BarChart::new(title, unit, names.clone());
+        c.value_decimals(if stem == "table9-length" { 2 } else { 1 });
+        c.series(
+            "paper (dynamic)",
+            SERIES_COLORS[4],
+            Method::ALL.iter().map(|&m| paper(m).map(pf)).collect(),
+        );
+        for (si, s) in scenarios.iter().enumerate() {
+            let values = Method::ALL
+                .iter()
+                .map(|&m| {
+                    episodes
+                        .iter()
+                        .find(|(i, mm, _)| *i == si && *mm == m)
+                        .filter(|(_, _, e)| e.metrics.outcome == Outcome::Reached)
+                        .map(|(_, _, e)| f(&e.metrics))
+                })
+                .collect();
+            c.series(format!("ours: {}", s.name), SERIES_COLORS[si % 4], values);
+        }
+        let (svg, png) = out.both(stem, |p| c.save(p))?;
+        report.image_with_link(
+            &svg,
+            format!("{title}: the paper's vs ours (reached runs only)"),
+            &png,
+        )?;
+    }
+    // Trajectory figures.
+    for (si, m, e) in episodes {
+        let s = &scenarios[*si];
+        let fig = episode_figure(s, e);
+        let (svg, png) = out.both(&format!("fusion-{}-{}", s.name, m.name()), |p| fig.save(p))?;
+        report.image_with_link(
+            &svg,
+            format!(
+                "{}: {} ({}, {:.2} m, {:.1} s)",
+                s.name,
+                m.name(),
+                e.metrics.outcome,
+                e.metrics.path_length,
+                e.metrics.nav_time_s
+            ),
+            &png,
+        )?;
+    }
+    Ok(())
+}
+
+/// A short GA run of the DWA weights of `astar-ga-dwa` on the built-in scenarios.
+fn ga(scenarios: &[Scenario], pb: &ProgressBar) -> Result<GaResult> {
+    let objective = DwaObjective::new(scenarios.to_vec())?;
+    let config = GaConfig {
+        population: GA_POPULATION,
+        generations: GA_GENERATIONS,
+        ..GaConfig::default()
+    };
+    let result = minimise(&config, |g| objective.evaluate(g), |_| pb.inc(1))?;
+    Ok(result)
+}
+
+fn ga_section(pb: &ProgressBar, out: &mut Out, report: &mut Report, ga: &GaResult) -> Result<()> {
+    let penalty = GaConfig::default().penalty;
+    let hist = &ga.history;
+    let c = fusionnav_viz::tuning::convergence_chart(hist, penalty, "fitness: time/s + length/m");
+    let (svg, png) = out.both("ga-convergence", |p| c.save(p))?;
+    let failures: usize = hist.iter().map(|g| g.failures).sum();
+    let first = hist.first().map_or(f64::NAN, |g| g.best);
+    let line = format!(
+        "4. GA of the DWA weights (a short run: {GA_POPULATION} x {GA_GENERATIONS}; the paper's is 20 x 30): best fitness {:.1} -> {:.1} \
+         (time/s + length/m, mean over the 2 scenarios); best genes [velocity, heading, clearance] = [{}]; {} failed runs\n",
+        first,
+        ga.best_fitness,
+        ga.best.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", "),
+        failures
+    );
+    pb.suspend(|| print!("{line}"));
+    report.heading("4. GA convergence");
+    report.paragraph(format!(
+        "{} Failed runs cost the penalty {penalty:.0e}; lines above the plot's top are clipped.",
+        line.trim_start_matches("4. ").trim()
+    ));
+    report.image_with_link(&svg, "best, mean and worst fitness per generation", &png)?;
+    Ok(())
 }

@@ -2,7 +2,7 @@
 
 use crate::args::{ExperimentArgs, ExperimentKind, GlobalExperimentArgs};
 use crate::output::Table;
-use anyhow::{Context, Result};
+use anyhow::Result;
 use fusionnav::experiment::global::{
     global_report, paper_maps, paper_maps_embedded, MapReport, MethodRow, PaperRow,
 };
@@ -17,28 +17,6 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
     }
 }
 
-/// Scenario files named directly or found (sorted) in the folders named.
-pub fn scen_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>> {
-    let mut out = Vec::new();
-    for p in paths {
-        if p.is_dir() {
-            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
-                .with_context(|| format!("cannot read the folder {}", p.display()))?
-                .filter_map(|e| e.ok().map(|e| e.path()))
-                .filter(|f| f.extension().is_some_and(|e| e == "scen"))
-                .collect();
-            found.sort();
-            if found.is_empty() {
-                anyhow::bail!("{} holds no .scen files", p.display());
-            }
-            out.extend(found);
-        } else {
-            out.push(p.clone());
-        }
-    }
-    Ok(out)
-}
-
 fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
     let maps = match &args.maps {
         Some(dir) => paper_maps(dir)?,
@@ -46,7 +24,7 @@ fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
     };
     let repeats = args.repeats as usize;
     let reports: Vec<MapReport> = maps.iter().map(|m| global_report(m, repeats)).collect();
-    let files = scen_files(&args.scen)?;
+    let files = super::collect_files(&args.scen, "scen")?;
     let aggregate = if files.is_empty() {
         Vec::new()
     } else {

@@ -1,22 +1,25 @@
 //! Subcommands: each turns validated arguments into library calls and prints the results.
 
+mod compare;
 mod demo;
 mod experiment;
+mod generate;
 mod info;
 mod plan;
 mod scen;
 mod simulate;
+mod tune;
 
 use crate::args::{
-    Cli, Command, DiagonalArg, FormatArg, HeuristicArg, MapArgs, PlannerArg, PlannerArgs,
-    SmoothArg, UnknownArg,
+    Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, MapArgs, PlannerArg,
+    PlannerArgs, SmoothArg, UnknownArg,
 };
 use anyhow::{bail, Context, Result};
 use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
 use fusionnav::global::{GlobalPlanner, ImprovedAStar, ImprovedConfig, Smoothing};
 use fusionnav::grid::{DiagonalRule, UnknownPolicy};
 use fusionnav::io::{self, LoadedMap, MapFormat};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 /// Runs a parsed command line.
@@ -28,6 +31,9 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Demo(a) => demo::run(&a),
         Command::Experiment(a) => experiment::run(&a),
         Command::Simulate(a) => simulate::run(&a),
+        Command::Tune(a) => tune::run(&a),
+        Command::Compare(a) => compare::run(&a),
+        Command::Generate(a) => generate::run(&a),
     }
 }
 
@@ -161,10 +167,62 @@ pub fn has_improved_options(a: &PlannerArgs) -> bool {
         || a.inflate.is_some()
 }
 
+/// Checks, before any work, that the figure files (and `extra` outputs) may be written.
+pub fn check_outputs<'a>(
+    out: &'a FigureArgs,
+    extra: impl IntoIterator<Item = &'a PathBuf>,
+) -> Result<()> {
+    for p in out.files().chain(extra) {
+        check_writable(p, out.force)?;
+    }
+    Ok(())
+}
+
+/// Draws the figure, built only when a file was asked for, into every file asked for.
+pub fn save_figure(out: &FigureArgs, figure: impl FnOnce() -> fusionnav_viz::Figure) -> Result<()> {
+    if out.files().next().is_some() {
+        let fig = figure();
+        for p in out.files() {
+            fig.save(p)?;
+        }
+    }
+    Ok(())
+}
+
 /// Refuses to overwrite an existing file unless `force` is set.
 pub fn check_writable(path: &Path, force: bool) -> Result<()> {
     if path.exists() && !force {
         bail!("{} exists; pass --force to overwrite it", path.display());
     }
     Ok(())
+}
+
+/// The files named, and the files with extension `ext` (sorted) in the folders named.
+pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
+    let mut out = Vec::new();
+    for p in paths {
+        if p.is_dir() {
+            let mut found: Vec<PathBuf> = std::fs::read_dir(p)
+                .with_context(|| format!("cannot read the folder {}", p.display()))?
+                .filter_map(|e| e.ok().map(|e| e.path()))
+                .filter(|f| f.extension().is_some_and(|e| e == ext))
+                .collect();
+            found.sort();
+            if found.is_empty() {
+                bail!("{} holds no .{ext} files", p.display());
+            }
+            out.extend(found);
+        } else {
+            out.push(p.clone());
+        }
+    }
+    Ok(out)
+}
+
+/// Loads scenario files (or folders of them).
+pub fn load_scenarios(paths: &[PathBuf]) -> Result<Vec<fusionnav::sim::Scenario>> {
+    collect_files(paths, "toml")?
+        .iter()
+        .map(|p| fusionnav::sim::Scenario::load(p).map_err(anyhow::Error::from))
+        .collect()
 }

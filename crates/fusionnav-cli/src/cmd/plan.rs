@@ -1,6 +1,6 @@
 //! `fusionnav plan`.
 
-use super::{build_planner, check_writable, load_map, parse_cell_pair, parse_pair};
+use super::{build_planner, check_outputs, load_map, parse_cell_pair, parse_pair, save_figure};
 use crate::args::PlanArgs;
 use crate::EXIT_NO_PATH;
 use anyhow::{bail, Result};
@@ -47,9 +47,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let map = load_map(&args.map, &args.map_args)?;
     let start = endpoint(&map, "--start", &args.start, args.world)?;
     let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
-    for p in [&args.svg, &args.png].into_iter().flatten() {
-        check_writable(p, args.force)?;
-    }
+    check_outputs(&args.out, [])?;
     let mut planner = build_planner(&args.planner)?;
     let result = planner.plan(&map.grid, start, goal);
     let file_cell = |c: Cell| map.from_cell(c);
@@ -105,19 +103,16 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     } else {
         println!("no path ({} nodes expanded)", stats.expanded);
     }
-    if args.svg.is_some() || args.png.is_some() {
-        let fig = search_figure(
+    save_figure(&args.out, || {
+        search_figure(
             &map,
             planner.explored(),
             plan.as_ref(),
             start,
             goal,
             planner.name(),
-        );
-        for p in [&args.svg, &args.png].into_iter().flatten() {
-            fig.save(p)?;
-        }
-    }
+        )
+    })?;
     Ok(if plan.is_some() {
         ExitCode::SUCCESS
     } else {

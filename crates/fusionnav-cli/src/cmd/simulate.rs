@@ -1,6 +1,6 @@
 //! `fusionnav simulate SCENARIO.toml`.
 
-use super::check_writable;
+use super::{check_outputs, save_figure};
 use crate::args::SimulateArgs;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
@@ -15,9 +15,7 @@ pub fn parse_method(name: &str) -> Result<Method> {
 
 pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     let method = parse_method(&args.method)?;
-    for p in [&args.trace, &args.svg, &args.png].into_iter().flatten() {
-        check_writable(p, args.force)?;
-    }
+    check_outputs(&args.out, &args.trace)?;
     let scenario = Scenario::load(&args.scenario)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
@@ -51,12 +49,9 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         std::fs::write(p, episode.trace_csv())
             .with_context(|| format!("cannot write {}", p.display()))?;
     }
-    if args.svg.is_some() || args.png.is_some() {
-        let fig = fusionnav_viz::episode::episode_figure(&scenario, &episode);
-        for p in [&args.svg, &args.png].into_iter().flatten() {
-            fig.save(p)?;
-        }
-    }
+    save_figure(&args.out, || {
+        fusionnav_viz::episode::episode_figure(&scenario, &episode)
+    })?;
     Ok(if m.outcome == Outcome::Reached {
         ExitCode::SUCCESS
     } else {

@@ -6,11 +6,16 @@
 //! - [`movingai`]: the same planners over every query of Moving AI scenario files, aggregated
 //!   (length relative to optimal, expanded nodes relative to the conventional A*);
 //! - [`stats`]: mean, sample sd, median, the paired t-test.
+//! - [`fusion`]: the three navigation methods on the same scenarios, Table 9 and the relative
+//!   reductions of section 4.3;
+//! - [`scenario_gen`]: seeded random scenarios in the paper's style (training and held-out sets).
 //!
 //! Every result is deterministic except the timing columns.
 
+pub mod fusion;
 pub mod global;
 pub mod movingai;
+pub mod scenario_gen;
 pub mod stats;
 
 use crate::global::astar::{AStar, AStarConfig};

@@ -48,6 +48,18 @@ pub enum CellState {
     Unknown = 2,
 }
 
+impl CellState {
+    /// The character the text pictures and the text-grid format use: `.` free, `#` occupied,
+    /// `?` unknown.
+    pub const fn symbol(self) -> char {
+        match self {
+            CellState::Free => '.',
+            CellState::Occupied => '#',
+            CellState::Unknown => '?',
+        }
+    }
+}
+
 /// The eight grid directions, numbered n1..n8 as the paper's Figure 1 and Table 1 use them:
 /// E, NE, N, NW, W, SW, S, SE, i.e. 0, 45, ..., 315 degrees counter-clockwise from +x with y up.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]

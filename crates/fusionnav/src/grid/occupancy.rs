@@ -320,14 +320,7 @@ impl std::fmt::Debug for OccupancyGrid {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
         let w = self.width as usize;
         for row in self.states.chunks(w).rev() {
-            let line: String = row
-                .iter()
-                .map(|s| match s {
-                    CellState::Free => '.',
-                    CellState::Occupied => '#',
-                    CellState::Unknown => '?',
-                })
-                .collect();
+            let line: String = row.iter().map(|s| s.symbol()).collect();
             writeln!(f, "{line}")?;
         }
         Ok(())

@@ -387,6 +387,31 @@ impl Scenario {
     /// Parses and checks scenario text; `path` is where it lives (the map file is relative to
     /// its directory) and names it in errors.
     pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, ScenarioError> {
+        Self::parse(text, path, None)
+    }
+
+    /// [`from_toml_str`](Self::from_toml_str) on an already-loaded `map` instead of the file
+    /// the `map` key names (the key is still required; `map_path` keeps what it resolves to):
+    /// for scenarios built into a binary together with their map.
+    ///
+    /// ```
+    /// use fusionnav::grid::OccupancyGrid;
+    /// use fusionnav::sim::Scenario;
+    /// use std::path::Path;
+    /// let text = "map = \"nowhere.txt\"\ncoordinates = \"cells\"\n[start]\nx = 0\ny = 0\n[goal]\nx = 5\ny = 2\n";
+    /// let map = OccupancyGrid::new(6, 3, 1.0).unwrap();
+    /// let s = Scenario::from_toml_str_with_map(text, Path::new("<built-in>"), map).unwrap();
+    /// assert_eq!(s.goal, (5.5, 2.5));
+    /// ```
+    pub fn from_toml_str_with_map(
+        text: &str,
+        path: &Path,
+        map: OccupancyGrid,
+    ) -> Result<Self, ScenarioError> {
+        Self::parse(text, path, Some(map))
+    }
+
+    fn parse(text: &str, path: &Path, map: Option<OccupancyGrid>) -> Result<Self, ScenarioError> {
         let toml_err = |e: toml::de::Error| ScenarioError::Toml {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
@@ -398,11 +423,17 @@ impl Scenario {
             .parent()
             .unwrap_or_else(|| Path::new(""))
             .join(&raw.map);
-        let loaded = read_map(&map_path, None).map_err(|source| ScenarioError::Map {
-            path: path.to_path_buf(),
-            source: Box::new(source),
-        })?;
-        let map = loaded.grid;
+        let map = match map {
+            Some(m) => m,
+            None => {
+                read_map(&map_path, None)
+                    .map_err(|source| ScenarioError::Map {
+                        path: path.to_path_buf(),
+                        source: Box::new(source),
+                    })?
+                    .grid
+            }
+        };
         let conv = Converter {
             grid: &map,
             coords: raw.coordinates,

@@ -4,3 +4,4 @@ mod astar;
 mod improved;
 mod io;
 mod sim;
+mod tune;

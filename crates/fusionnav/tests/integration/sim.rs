@@ -428,10 +428,10 @@ fn bad_values_are_named() {
 
 #[test]
 fn a_start_in_an_obstacle_names_the_field_and_cell() {
-    // Paper cell (5, 27) is occupied on the 30x30 map (file row 4, column 5).
-    let err = error_of(&GOOD.replace("x = 1\ny = 30", "x = 5\ny = 27"));
-    assert!(err.contains("`start` = (5, 27)"), "{err}");
-    assert!(err.contains("blocked map cell (5, 27)"), "{err}");
+    // Paper cell (2, 27) is occupied on the 30x30 map (file row 3, column 1).
+    let err = error_of(&GOOD.replace("x = 1\ny = 30", "x = 2\ny = 27"));
+    assert!(err.contains("`start` = (2, 27)"), "{err}");
+    assert!(err.contains("blocked map cell (2, 27)"), "{err}");
     // In an unknown obstacle.
     let text = format!("{GOOD}\n[[unknown_obstacles]]\ncell = [24, 5]\n");
     let err = error_of(&text);

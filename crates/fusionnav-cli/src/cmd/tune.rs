@@ -1,0 +1,176 @@
+//! `fusionnav tune`: offline GA tuning of the DWA weights (paper eq. 23-29).
+
+use super::{check_writable, load_scenarios};
+use crate::args::{AggregateArg, ObjectiveArg, TuneArgs};
+use anyhow::{Context, Result};
+use fusionnav::local::DwaWeights;
+use fusionnav::tune::{
+    minimise, DwaObjective, GaConfig, GenerationStats, ObjectiveKind, SetAggregate,
+};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::fmt::Write as _;
+use std::process::ExitCode;
+use std::time::Instant;
+
+/// The text of a weights file, with where it came from in comments.
+pub fn weights_file_text(w: &DwaWeights, provenance: &str) -> Result<String> {
+    #[derive(serde::Serialize)]
+    struct File<'a> {
+        weights: &'a DwaWeights,
+    }
+    let mut s = String::new();
+    for line in provenance.lines() {
+        let _ = writeln!(s, "# {line}");
+    }
+    s.push_str(&toml::to_string(&File { weights: w })?);
+    Ok(s)
+}
+
+/// One CSV row per generation: best, mean, worst J and the generation's best weights.
+fn history_csv(history: &[GenerationStats]) -> String {
+    let mut s = String::from(
+        "generation,best,mean,worst,best_so_far,failures,evaluations,velocity,heading,clearance\n",
+    );
+    for g in history {
+        let _ = write!(
+            s,
+            "{},{},{},{},{},{},{}",
+            g.generation, g.best, g.mean, g.worst, g.best_so_far, g.failures, g.evaluations
+        );
+        for x in &g.best_genes {
+            let _ = write!(s, ",{x}");
+        }
+        s.push('\n');
+    }
+    s
+}
+
+pub fn run(args: &TuneArgs) -> Result<ExitCode> {
+    for p in [&args.out, &args.csv, &args.plot].into_iter().flatten() {
+        check_writable(p, args.force)?;
+    }
+    let scenarios = load_scenarios(&args.scenarios)?;
+    let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
+    let objective = DwaObjective::new(scenarios)?
+        .with_kind(match args.objective {
+            ObjectiveArg::TimePlusLength => ObjectiveKind::TimePlusLength,
+            ObjectiveArg::Time => ObjectiveKind::Time,
+            ObjectiveArg::Length => ObjectiveKind::Length,
+        })
+        .with_aggregate(match args.aggregate {
+            AggregateArg::AnyFailure => SetAggregate::AnyFailure,
+            AggregateArg::MeanWithPenalties => SetAggregate::MeanWithPenalties,
+        });
+    let config = GaConfig {
+        population: args.population,
+        generations: args.generations,
+        elitism: args.elitism,
+        seed: args.seed,
+        ..GaConfig::default()
+    };
+    config.validate()?;
+    let bar = ProgressBar::new(config.generations as u64);
+    bar.set_style(
+        ProgressStyle::with_template("{bar:30} generation {pos}/{len}  {msg}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    let started = Instant::now();
+    let run_ga = || {
+        minimise(
+            &config,
+            |x| objective.evaluate(x),
+            |g| {
+                let rate = g.evaluations as f64 / started.elapsed().as_secs_f64().max(1e-9);
+                bar.set_message(format!(
+                    "best J {:.3}  {:.0} evaluations/s",
+                    g.best_so_far, rate
+                ));
+                bar.inc(1);
+            },
+        )
+    };
+    let result = match args.threads {
+        Some(n) => rayon::ThreadPoolBuilder::new()
+            .num_threads(n.max(1))
+            .build()
+            .context("cannot start the worker threads")?
+            .install(run_ga)?,
+        None => run_ga()?,
+    };
+    bar.finish_and_clear();
+    let secs = started.elapsed().as_secs_f64();
+    let weights = objective
+        .weights(&result.best)
+        .context("the GA's best genes are not valid DWA weights")?;
+    let detail = objective.evaluate_detailed(&result.best);
+    println!("scenarios          {}", names.join(", "));
+    println!(
+        "GA                 population {}, {} generations, seed {}, elitism {}, {} evaluations in {:.2} s ({:.0} episodes/s)",
+        config.population,
+        config.generations,
+        config.seed,
+        if config.elitism { "on" } else { "off" },
+        result.evaluations,
+        secs,
+        (result.evaluations * names.len()) as f64 / secs.max(1e-9)
+    );
+    println!(
+        "best J             {:.4}{}",
+        result.best_fitness,
+        if detail.failed {
+            "  (FAILED: the penalty)"
+        } else {
+            ""
+        }
+    );
+    println!(
+        "tuned weights      velocity (alpha) {:.4}, heading (beta) {:.4}, clearance (gamma) {:.4}",
+        weights.velocity, weights.heading, weights.clearance
+    );
+    for r in &detail.runs {
+        println!(
+            "  {:<28} {:<9} length {:>6.2} m  time {:>6.1} s",
+            r.scenario,
+            r.outcome
+                .map_or("error".to_string(), |o| serde_json::to_value(o)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default()),
+            r.path_length,
+            r.nav_time_s
+        );
+    }
+    if let Some(p) = &args.out {
+        let provenance = format!(
+            "DWA weights of astar-ga-dwa, tuned by `fusionnav tune` (paper eq. 23-29)\nscenarios: {}\npopulation {}, generations {}, seed {}, elitism {}, objective {}, aggregate {}\nbest J {}",
+            names.join(", "),
+            config.population,
+            config.generations,
+            config.seed,
+            config.elitism,
+            objective.kind().name(),
+            objective.aggregate().name(),
+            result.best_fitness
+        );
+        std::fs::write(p, weights_file_text(&weights, &provenance)?)
+            .with_context(|| format!("cannot write {}", p.display()))?;
+        println!("weights file       {}", p.display());
+    }
+    if let Some(p) = &args.csv {
+        std::fs::write(p, history_csv(&result.history))
+            .with_context(|| format!("cannot write {}", p.display()))?;
+    }
+    if let Some(p) = &args.plot {
+        fusionnav_viz::tuning::convergence_chart(
+            &result.history,
+            config.penalty,
+            &format!("J: {}", objective.kind().name()),
+        )
+        .save(p)?;
+    }
+    Ok(if detail.failed {
+        ExitCode::FAILURE
+    } else {
+        ExitCode::SUCCESS
+    })
+}

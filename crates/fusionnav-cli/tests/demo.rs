@@ -1,0 +1,139 @@
+//! `fusionnav demo`: what it writes, and the folders it refuses.
+
+use std::path::{Component, Path, PathBuf};
+use std::process::{Command, Output};
+
+fn fusionnav(args: &[&str], cwd: &Path) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_fusionnav"))
+        .args(args)
+        .current_dir(cwd)
+        .output()
+        .expect("run fusionnav")
+}
+
+fn tmp(name: &str) -> PathBuf {
+    let dir =
+        std::env::temp_dir().join(format!("fusionnav-demo-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// Every `src="..."` and `href="..."` value of an HTML document.
+fn references(html: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for key in ["src=\"", "href=\""] {
+        let mut rest = html;
+        while let Some(i) = rest.find(key) {
+            let after = &rest[i + key.len()..];
+            let j = after.find('"').expect("a closed attribute");
+            out.push(after[..j].to_string());
+            rest = &after[j..];
+        }
+    }
+    out
+}
+
+#[test]
+fn demo_writes_a_report_whose_links_are_files_it_wrote() {
+    // Run from an unrelated folder: everything the demo needs is built into the binary.
+    let cwd = tmp("run");
+    let out = cwd.join("out");
+    let r = fusionnav(&["demo", "--out", out.to_str().unwrap()], &cwd);
+    let stdout = String::from_utf8_lossy(&r.stdout);
+    assert!(
+        r.status.success(),
+        "{stdout}\n{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    for table in ["Tables 3-6", "Ablation", "Table 9", "GA", "Animation"] {
+        assert!(stdout.contains(table), "no {table} in:\n{stdout}");
+    }
+    // The progress bar is hidden when stderr is not a terminal.
+    assert!(
+        r.stderr.is_empty(),
+        "{}",
+        String::from_utf8_lossy(&r.stderr)
+    );
+    let html = std::fs::read_to_string(out.join("index.html")).unwrap();
+    let refs = references(&html);
+    assert!(refs.len() > 30, "{refs:?}");
+    let canon = out.canonicalize().unwrap();
+    for f in &refs {
+        let p = Path::new(f);
+        assert!(
+            p.components().all(|c| matches!(c, Component::Normal(_))),
+            "{f} is not a plain relative path"
+        );
+        let file = out.join(p);
+        assert!(file.is_file(), "{f} is referenced but was not written");
+        assert!(
+            file.canonicalize().unwrap().starts_with(&canon),
+            "{f} lies outside"
+        );
+    }
+    // Figures of every kind are there, SVG and PNG, and the animation.
+    for f in [
+        "search-30x30-conventional.svg",
+        "search-30x30-improved.png",
+        "paths-50x50-extreme.svg",
+        "ablation.png",
+        "table9-length.svg",
+        "table9-time.png",
+        "ga-convergence.svg",
+        "fusion-paper-dynamic-astar-ga-dwa.png",
+        "fusion-paper-static-astar-dwa.svg",
+        "animation-paper-dynamic-astar-ga-dwa.svg",
+    ] {
+        assert!(refs.iter().any(|r| r == f), "{f} is not in the report");
+    }
+    let png = image_size(&out.join("search-10x10-conventional.png"));
+    assert!(png.0 >= 100 && png.0 == png.1, "{png:?}");
+    // The folder is the demo's now: a second run may overwrite it without --force.
+    assert!(out.join(".fusionnav-demo").is_file());
+    let again = fusionnav(&["demo", "--out", out.to_str().unwrap()], &cwd);
+    assert!(again.status.success());
+    let _ = std::fs::remove_dir_all(&cwd);
+}
+
+/// Width and height from a PNG's IHDR chunk.
+fn image_size(path: &Path) -> (u32, u32) {
+    let b = std::fs::read(path).unwrap();
+    assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n");
+    let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
+    (be(16), be(20))
+}
+
+#[test]
+fn demo_refuses_a_foreign_non_empty_folder() {
+    let cwd = tmp("refuse");
+    let foreign = cwd.join("mine");
+    std::fs::create_dir_all(&foreign).unwrap();
+    std::fs::write(foreign.join("notes.txt"), "keep me").unwrap();
+    let r = fusionnav(&["demo", "--out", "mine"], &cwd);
+    assert_eq!(r.status.code(), Some(1));
+    let err = String::from_utf8_lossy(&r.stderr);
+    assert!(err.contains("mine") && err.contains("--force"), "{err}");
+    assert_eq!(
+        std::fs::read_dir(&foreign).unwrap().count(),
+        1,
+        "it wrote into the folder"
+    );
+    // A file in the way is refused too.
+    std::fs::write(cwd.join("afile"), "x").unwrap();
+    let r = fusionnav(&["demo", "--out", "afile"], &cwd);
+    assert_eq!(r.status.code(), Some(1));
+    // An existing empty folder is fine; --force writes into a foreign one, keeping its files.
+    std::fs::create_dir_all(cwd.join("empty")).unwrap();
+    assert!(fusionnav(&["demo", "--out", "empty"], &cwd)
+        .status
+        .success());
+    let r = fusionnav(&["demo", "--out", "mine", "--force"], &cwd);
+    assert!(r.status.success());
+    assert!(foreign.join("index.html").is_file());
+    assert_eq!(
+        std::fs::read_to_string(foreign.join("notes.txt")).unwrap(),
+        "keep me"
+    );
+    let _ = std::fs::remove_dir_all(&cwd);
+}

@@ -1,0 +1,741 @@
+//! Random scenarios in the style of the paper's sections 4.2-4.3, for tuning on one set and
+//! testing on another: a block-obstacle map, a start and goal far apart, unknown static
+//! obstacles on or beside the known shortest path, and moving obstacles crossing it.
+//!
+//! # How [`generate`] draws a scenario (all from one `ChaCha8Rng` seeded with the seed)
+//! 1. **Start and goal**: uniform cells at least `min_start_goal_distance` apart (straight
+//!    line between centres); the 3 x 3 cells around each are kept free.
+//! 2. **Map**: rectangular blocks of 1..=`max_block` cells a side at uniform positions, each
+//!    rejected when it would disconnect start and goal (8-connected, no corner cutting), until
+//!    the next block would exceed `obstacle_density` of the cells; then single cells up to the
+//!    exact count (`round(density * width * height)`), with the same rejection. This is the
+//!    generator of `experiments/maps/generate.py`, which made the paper's 30 x 30 map.
+//! 3. **Known path**: the conventional A* (octile, no corner cutting) on the map.
+//! 4. **Moving obstacles**: each crosses the path at a path cell drawn from the middle of the
+//!    path (30-80% of its cells), at 90° ± 30° to the local path direction, over
+//!    `moving_span` metres centred on the path, waypoints rounded to cell centres, walking back
+//!    and forth (`end = "reverse"`) at `moving_speed`. Its segment must lie over cells free on the
+//!    map and keep 2 m plus both radii from the start and 1.5 m plus its radius from the goal.
+//! 5. **Unknown static obstacles**: each a rectangle of 1..=`unknown_max_size` cells a side with
+//!    its corner on a path cell (25-75% of the path) or a cell next to it, on cells free on the
+//!    map, outside the 5 x 5 around start and goal, clear of the moving obstacles' sweep, and
+//!    leaving start and goal connected in the true world.
+//! 6. **Check**: the scenario must pass [`Scenario::validate`] and at least one of the three
+//!    methods ([`Method::ALL`], default weights) must reach the goal without a collision.
+//!
+//! A draw that fails any step is thrown away and the next one is drawn from the same generator
+//! (up to `max_attempts`), so a seed always gives the same scenario. Positions in the written
+//! file are the paper's 1-based cells (`coordinates = "paper"`), the robot, sensor and obstacle
+//! model is that of `experiments/scenarios/paper-dynamic.toml` (robot radius 0.1 m, sensor range
+//! 10 m, `obstacle_inset = 0.5`), and the scenario's own seed is the generator's seed.
+//!
+//! ```
+//! use fusionnav::experiment::scenario_gen::{generate, GenConfig};
+//! let a = generate(&GenConfig::default(), 5, "demo").unwrap();
+//! let b = generate(&GenConfig::default(), 5, "demo").unwrap();
+//! assert_eq!(a.scenario_toml, b.scenario_toml);
+//! assert_eq!(a.map_text, b.map_text);
+//! assert_eq!(a.scenario.map.counts().occupied, 225); // 25% of 30 x 30
+//! assert!(a.scenario_toml.contains("coordinates = \"paper\""));
+//! assert_eq!(a.scenario.moving_obstacles.len(), 1);
+//! ```
+
+use crate::global::{AStar, AStarConfig, GlobalPlanner};
+use crate::grid::{Cell, CellState, DiagonalRule, Direction, OccupancyGrid};
+use crate::io::ascii;
+use crate::local::Pose;
+use crate::nav::Method;
+use crate::sim::{run_episode, Coordinates, MovingObstacle, PathEnd, Scenario};
+use crate::tune::objective::succeeded;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+use std::collections::VecDeque;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Settings of the generator; `Default` matches the paper's 30 x 30 fusion scenarios.
+///
+/// ```
+/// use fusionnav::experiment::scenario_gen::GenConfig;
+/// let c: GenConfig = toml::from_str("obstacle_density = 0.2").unwrap();
+/// assert_eq!((c.width, c.obstacle_density), (30, 0.2));
+/// assert!(toml::from_str::<GenConfig>("density = 0.2").is_err());
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GenConfig {
+    /// Map width, cells of 1 m. Default 30 (the paper's fusion map). At least 8.
+    pub width: u32,
+    /// Map height, cells of 1 m. Default 30. At least 8.
+    pub height: u32,
+    /// Fraction of the cells that are known obstacles. Default 0.25 (the paper's 30 x 30 map,
+    /// Table 4: 225 cells). In `[0, 0.5]`.
+    pub obstacle_density: f64,
+    /// Largest side of an obstacle block, cells. Default 6 (as the paper's maps were rebuilt).
+    pub max_block: u32,
+    /// Smallest straight-line distance between start and goal, m. Default 25 (the paper's pair
+    /// is 33.6 m apart).
+    pub min_start_goal_distance: f64,
+    /// Unknown static obstacles (rectangles). Default 2.
+    pub unknown_obstacles: usize,
+    /// Largest side of an unknown obstacle, cells. Default 2. At least 1.
+    pub unknown_max_size: u32,
+    /// Moving obstacles. Default 1 (section 4.3).
+    pub moving_obstacles: usize,
+    /// Their speed, m/s. Default 0.3 (as `paper-dynamic.toml`; the paper gives none).
+    pub moving_speed: f64,
+    /// Their radius, m. Default 0.5 (one cell).
+    pub moving_radius: f64,
+    /// Length of their back-and-forth walk, m. Default 5 (the paper's (23,8)-(27,5)).
+    pub moving_span: f64,
+    /// The robot's radius, m (`[robot] radius`). Default 0.1 (as the paper scenarios).
+    pub robot_radius: f64,
+    /// The sensor's range, m (`[robot] sensor_range`). Default 10 (as the paper scenarios: at
+    /// Table 8's speeds the robot needs far more than the library's default 5 m to stop for an
+    /// obstacle it has just seen; see `paper-static.toml`).
+    pub sensor_range: f64,
+    /// `[sim] obstacle_inset`, m. Default 0.5 (the paper's obstacle model, see
+    /// `paper-dynamic.toml`).
+    pub obstacle_inset: f64,
+    /// Draws before giving up on a seed. Default 200.
+    pub max_attempts: usize,
+}
+
+impl Default for GenConfig {
+    fn default() -> Self {
+        Self {
+            width: 30,
+            height: 30,
+            obstacle_density: 0.25,
+            max_block: 6,
+            min_start_goal_distance: 25.0,
+            unknown_obstacles: 2,
+            unknown_max_size: 2,
+            moving_obstacles: 1,
+            moving_speed: 0.3,
+            moving_radius: 0.5,
+            moving_span: 5.0,
+            robot_radius: 0.1,
+            sensor_range: 10.0,
+            obstacle_inset: 0.5,
+            max_attempts: 200,
+        }
+    }
+}
+
+/// Why scenarios could not be generated or written.
+#[derive(Debug, thiserror::Error)]
+pub enum GenError {
+    /// A setting is out of range.
+    #[error("generator setting `{field}` = {value}: {reason}")]
+    Invalid {
+        /// The field.
+        field: &'static str,
+        /// Its value.
+        value: String,
+        /// What is wrong.
+        reason: &'static str,
+    },
+    /// No draw passed the checks.
+    #[error("seed {seed}: no valid scenario in {attempts} draws (relax the settings)")]
+    Exhausted {
+        /// The seed.
+        seed: u64,
+        /// Draws made.
+        attempts: usize,
+    },
+    /// A file exists and overwriting was not asked for.
+    #[error("{}: exists (pass overwrite to replace it)", .path.display())]
+    Exists {
+        /// The file.
+        path: PathBuf,
+    },
+    /// A file or folder could not be written.
+    #[error("{}: {source}", .path.display())]
+    Io {
+        /// The file or folder.
+        path: PathBuf,
+        /// What the operating system said.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
+impl GenConfig {
+    /// Checks the settings; the error names the first field at fault.
+    pub fn validate(&self) -> Result<(), GenError> {
+        let bad = |field, value: String, reason| GenError::Invalid {
+            field,
+            value,
+            reason,
+        };
+        if self.width < 8 || self.width > 4096 {
+            return Err(bad("width", self.width.to_string(), "must be in 8..=4096"));
+        }
+        if self.height < 8 || self.height > 4096 {
+            return Err(bad(
+                "height",
+                self.height.to_string(),
+                "must be in 8..=4096",
+            ));
+        }
+        if !(0.0..=0.5).contains(&self.obstacle_density) {
+            return Err(bad(
+                "obstacle_density",
+                self.obstacle_density.to_string(),
+                "must be in [0, 0.5]",
+            ));
+        }
+        if self.max_block < 1 {
+            return Err(bad("max_block", "0".into(), "must be at least 1"));
+        }
+        if self.unknown_max_size < 1 {
+            return Err(bad("unknown_max_size", "0".into(), "must be at least 1"));
+        }
+        let diag = (self.width as f64).hypot(self.height as f64);
+        if !(self.min_start_goal_distance.is_finite()
+            && self.min_start_goal_distance >= 0.0
+            && self.min_start_goal_distance < 0.9 * diag)
+        {
+            return Err(bad(
+                "min_start_goal_distance",
+                self.min_start_goal_distance.to_string(),
+                "must be >= 0 and below 0.9 x the map's diagonal",
+            ));
+        }
+        for (field, v) in [
+            ("moving_speed", self.moving_speed),
+            ("moving_radius", self.moving_radius),
+            ("robot_radius", self.robot_radius),
+            ("sensor_range", self.sensor_range),
+            ("obstacle_inset", self.obstacle_inset),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(bad(field, v.to_string(), "must be finite and >= 0"));
+            }
+        }
+        if !(self.moving_span.is_finite() && self.moving_span > 0.0) {
+            return Err(bad(
+                "moving_span",
+                self.moving_span.to_string(),
+                "must be positive and finite",
+            ));
+        }
+        if self.robot_radius >= 0.5 {
+            return Err(bad(
+                "robot_radius",
+                self.robot_radius.to_string(),
+                "must be below 0.5 m (half a cell)",
+            ));
+        }
+        if self.max_attempts < 1 {
+            return Err(bad("max_attempts", "0".into(), "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+/// A generated scenario and its two files' text.
+#[derive(Clone, Debug)]
+pub struct Generated {
+    /// The name (`{prefix}-{seed:03}`): the stem of both files.
+    pub name: String,
+    /// The seed.
+    pub seed: u64,
+    /// Draws it took (1 when the first one passed).
+    pub attempts: usize,
+    /// The scenario as loaded from the files would be (`source` and `map_path` aside).
+    pub scenario: Scenario,
+    /// The map file (`{name}.txt`, a text grid).
+    pub map_text: String,
+    /// The scenario file (`{name}.toml`).
+    pub scenario_toml: String,
+}
+
+impl Generated {
+    /// Writes `{name}.txt` and `{name}.toml` into `dir` (created if missing); refuses to replace
+    /// an existing file unless `overwrite`. Returns the scenario file's path.
+    pub fn write(&self, dir: &Path, overwrite: bool) -> Result<PathBuf, GenError> {
+        let map = dir.join(format!("{}.txt", self.name));
+        let toml = dir.join(format!("{}.toml", self.name));
+        if !overwrite {
+            for p in [&map, &toml] {
+                if p.exists() {
+                    return Err(GenError::Exists { path: p.clone() });
+                }
+            }
+        }
+        std::fs::create_dir_all(dir).map_err(|source| GenError::Io {
+            path: dir.to_path_buf(),
+            source,
+        })?;
+        for (p, text) in [(&map, &self.map_text), (&toml, &self.scenario_toml)] {
+            std::fs::write(p, text).map_err(|source| GenError::Io {
+                path: p.clone(),
+                source,
+            })?;
+        }
+        Ok(toml)
+    }
+}
+
+/// Generates and writes one scenario per seed into `dir` as `{prefix}-{seed:03}.txt/.toml`.
+/// Every scenario is generated and every target checked before anything is written, so an
+/// error leaves the folder as it was (an I/O error midway aside). Returns the scenario files.
+pub fn write_set(
+    dir: &Path,
+    prefix: &str,
+    config: &GenConfig,
+    seeds: &[u64],
+    overwrite: bool,
+) -> Result<Vec<PathBuf>, GenError> {
+    let generated = seeds
+        .iter()
+        .map(|&s| generate(config, s, prefix))
+        .collect::<Result<Vec<_>, _>>()?;
+    if !overwrite {
+        for g in &generated {
+            for ext in ["txt", "toml"] {
+                let p = dir.join(format!("{}.{ext}", g.name));
+                if p.exists() {
+                    return Err(GenError::Exists { path: p });
+                }
+            }
+        }
+    }
+    generated.iter().map(|g| g.write(dir, overwrite)).collect()
+}
+
+/// Generates the scenario of `seed` (see the [module docs](self)); its name is
+/// `{prefix}-{seed:03}`.
+pub fn generate(config: &GenConfig, seed: u64, prefix: &str) -> Result<Generated, GenError> {
+    config.validate()?;
+    let name = format!("{prefix}-{seed:03}");
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    for attempt in 1..=config.max_attempts {
+        let Some(draw) = draw(config, &mut rng) else {
+            continue;
+        };
+        let scenario = draw.scenario(config, &name, seed);
+        if scenario.validate().is_err() || !solvable(&scenario) {
+            continue;
+        }
+        let map_text = map_text(&draw.map, &name, seed, config);
+        let scenario_toml = scenario_toml(&draw, config, &name, seed, attempt);
+        return Ok(Generated {
+            name,
+            seed,
+            attempts: attempt,
+            scenario,
+            map_text,
+            scenario_toml,
+        });
+    }
+    Err(GenError::Exhausted {
+        seed,
+        attempts: config.max_attempts,
+    })
+}
+
+/// At least one method reaches the goal without a collision.
+fn solvable(s: &Scenario) -> bool {
+    Method::ALL.iter().any(|&m| {
+        run_episode(s, m, None)
+            .map(|e| succeeded(&e.metrics))
+            .unwrap_or(false)
+    })
+}
+
+/// One draw, before the check.
+struct Draw {
+    map: OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    yaw_deg: f64,
+    /// Rectangles `(min, max)`, inclusive.
+    unknown: Vec<(Cell, Cell)>,
+    /// Segments `(a, b)` between cell centres.
+    moving: Vec<(Cell, Cell)>,
+}
+
+impl Draw {
+    fn scenario(&self, config: &GenConfig, name: &str, seed: u64) -> Scenario {
+        let c = |cell: Cell| self.map.cell_center(cell);
+        let (sx, sy) = c(self.start);
+        let mut s = Scenario::new(
+            self.map.clone(),
+            Pose::new(sx, sy, self.yaw_deg.to_radians()),
+            c(self.goal),
+        );
+        s.name = name.to_string();
+        s.description = description(config, seed);
+        s.coordinates = Coordinates::Paper;
+        s.seed = seed;
+        let mut unknown = Vec::new();
+        for &(lo, hi) in &self.unknown {
+            for y in lo.y..=hi.y {
+                for x in lo.x..=hi.x {
+                    unknown.push(Cell::new(x, y));
+                }
+            }
+        }
+        unknown.sort();
+        unknown.dedup();
+        s.unknown_obstacles = unknown;
+        s.moving_obstacles = self
+            .moving
+            .iter()
+            .map(|&(a, b)| {
+                MovingObstacle::new(
+                    vec![c(a), c(b)],
+                    config.moving_speed,
+                    config.moving_radius,
+                    PathEnd::Reverse,
+                )
+            })
+            .collect();
+        s.robot.radius = config.robot_radius;
+        s.robot.sensor_range = config.sensor_range;
+        s.sim.obstacle_inset = config.obstacle_inset;
+        s
+    }
+}
+
+fn description(config: &GenConfig, seed: u64) -> String {
+    format!(
+        "generated: {}x{} map, {}% block obstacles, {} unknown static and {} moving obstacles, seed {seed}",
+        config.width,
+        config.height,
+        (config.obstacle_density * 100.0).round(),
+        config.unknown_obstacles,
+        config.moving_obstacles
+    )
+}
+
+fn draw(config: &GenConfig, rng: &mut ChaCha8Rng) -> Option<Draw> {
+    let (w, h) = (config.width, config.height);
+    let mut map = OccupancyGrid::new(w, h, 1.0).ok()?;
+    // 1. Start and goal.
+    let (start, goal) = (0..1000).find_map(|_| {
+        let a = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+        let b = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+        let d = (a.x as f64 - b.x as f64).hypot(a.y as f64 - b.y as f64);
+        (d >= config.min_start_goal_distance && d > 0.0).then_some((a, b))
+    })?;
+    let near = |c: Cell, r: u32| {
+        let cheb = |p: Cell| c.x.abs_diff(p.x).max(c.y.abs_diff(p.y));
+        cheb(start) <= r || cheb(goal) <= r
+    };
+    // 2. Blocks, then single cells.
+    let target = (config.obstacle_density * (w as f64) * (h as f64)).round() as usize;
+    let mut count = 0usize;
+    let mut tries = 0;
+    while count < target && tries < 20_000 {
+        tries += 1;
+        let bw = rng.random_range(1..=config.max_block.min(w));
+        let bh = rng.random_range(1..=config.max_block.min(h));
+        let x0 = rng.random_range(0..=w - bw);
+        let y0 = rng.random_range(0..=h - bh);
+        let cells: Vec<Cell> = (y0..y0 + bh)
+            .flat_map(|y| (x0..x0 + bw).map(move |x| Cell::new(x, y)))
+            .collect();
+        if cells.iter().any(|&c| near(c, 1)) {
+            continue;
+        }
+        let new: Vec<Cell> = cells.into_iter().filter(|&c| !map.is_blocked(c)).collect();
+        if count + new.len() > target {
+            continue;
+        }
+        set_all(&mut map, &new, CellState::Occupied);
+        if connected(&map, start, goal) {
+            count += new.len();
+        } else {
+            set_all(&mut map, &new, CellState::Free);
+        }
+    }
+    while count < target && tries < 40_000 {
+        tries += 1;
+        let c = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+        if map.is_blocked(c) || near(c, 1) {
+            continue;
+        }
+        map.set(c, CellState::Occupied);
+        if connected(&map, start, goal) {
+            count += 1;
+        } else {
+            map.set(c, CellState::Free);
+        }
+    }
+    if count < target {
+        return None;
+    }
+    // 3. The known shortest path.
+    let path = AStar::new(AStarConfig::default())
+        .plan(&map, start, goal)
+        .ok()?
+        .cells;
+    if path.len() < 6 {
+        return None;
+    }
+    let ahead = path[3.min(path.len() - 1)];
+    let yaw_deg = (ahead.y as f64 - start.y as f64)
+        .atan2(ahead.x as f64 - start.x as f64)
+        .to_degrees()
+        .round();
+    let centre = |c: Cell| (c.x as f64 + 0.5, c.y as f64 + 0.5);
+    // 4. Moving obstacles crossing the path.
+    let mut moving: Vec<(Cell, Cell)> = Vec::new();
+    for _ in 0..config.moving_obstacles {
+        let found = (0..50).find_map(|_| {
+            let lo = path.len() * 3 / 10;
+            let hi = (path.len() * 8 / 10).max(lo + 1);
+            let i = rng.random_range(lo..hi).clamp(1, path.len() - 2);
+            let (p0, p1) = (centre(path[i - 1]), centre(path[i + 1]));
+            let along = (p1.1 - p0.1).atan2(p1.0 - p0.0);
+            let angle = along
+                + std::f64::consts::FRAC_PI_2
+                + rng.random_range(-30.0f64..=30.0).to_radians();
+            let flip = rng.random::<bool>();
+            let p = centre(path[i]);
+            let half = 0.5 * config.moving_span;
+            let (dx, dy) = (half * angle.cos(), half * angle.sin());
+            let a = map.cell((p.0 - dx).floor() as i64, (p.1 - dy).floor() as i64)?;
+            let b = map.cell((p.0 + dx).floor() as i64, (p.1 + dy).floor() as i64)?;
+            if a == b {
+                return None;
+            }
+            let (a, b) = if flip { (b, a) } else { (a, b) };
+            let (ca, cb) = (centre(a), centre(b));
+            // Over free cells only.
+            let len = (cb.0 - ca.0).hypot(cb.1 - ca.1);
+            let n = (len / 0.25).ceil() as usize;
+            for k in 0..=n {
+                let f = k as f64 / n as f64;
+                let q = (ca.0 + f * (cb.0 - ca.0), ca.1 + f * (cb.1 - ca.1));
+                let cell = map.cell(q.0.floor() as i64, q.1.floor() as i64)?;
+                if map.is_blocked(cell) {
+                    return None;
+                }
+            }
+            let ds = seg_dist(centre(start), ca, cb);
+            let dg = seg_dist(centre(goal), ca, cb);
+            (ds >= 2.0 + config.moving_radius + config.robot_radius
+                && dg >= 1.5 + config.moving_radius)
+                .then_some((a, b))
+        });
+        moving.push(found?);
+    }
+    // 5. Unknown static obstacles on or beside the path.
+    let mut truth = map.clone();
+    let mut unknown: Vec<(Cell, Cell)> = Vec::new();
+    for _ in 0..config.unknown_obstacles {
+        let found = (0..50).find_map(|_| {
+            let lo = path.len() / 4;
+            let hi = (path.len() * 3 / 4).max(lo + 1);
+            let p = path[rng.random_range(lo..hi)];
+            let (ox, oy) = if rng.random::<bool>() {
+                (0, 0)
+            } else {
+                (rng.random_range(-1i64..=1), rng.random_range(-1i64..=1))
+            };
+            let sw = rng.random_range(1..=config.unknown_max_size) as i64;
+            let sh = rng.random_range(1..=config.unknown_max_size) as i64;
+            let (x0, y0) = (p.x as i64 + ox, p.y as i64 + oy);
+            let lo_c = map.cell(x0, y0)?;
+            let hi_c = map.cell(x0 + sw - 1, y0 + sh - 1)?;
+            let cells: Vec<Cell> = (lo_c.y..=hi_c.y)
+                .flat_map(|y| (lo_c.x..=hi_c.x).map(move |x| Cell::new(x, y)))
+                .collect();
+            let clear_of_moving = |c: Cell| {
+                moving.iter().all(|&(a, b)| {
+                    seg_dist(centre(c), centre(a), centre(b))
+                        > config.moving_radius + std::f64::consts::FRAC_1_SQRT_2
+                })
+            };
+            if cells
+                .iter()
+                .any(|&c| truth.is_blocked(c) || near(c, 2) || !clear_of_moving(c))
+            {
+                return None;
+            }
+            set_all(&mut truth, &cells, CellState::Occupied);
+            if connected(&truth, start, goal) {
+                Some((lo_c, hi_c))
+            } else {
+                set_all(&mut truth, &cells, CellState::Free);
+                None
+            }
+        });
+        unknown.push(found?);
+    }
+    Some(Draw {
+        map,
+        start,
+        goal,
+        yaw_deg,
+        unknown,
+        moving,
+    })
+}
+
+fn set_all(map: &mut OccupancyGrid, cells: &[Cell], state: CellState) {
+    for &c in cells {
+        map.set(c, state);
+    }
+}
+
+/// 8-connected, no corner cutting (the rule of the planners' defaults).
+fn connected(map: &OccupancyGrid, a: Cell, b: Cell) -> bool {
+    if map.is_blocked(a) || map.is_blocked(b) {
+        return false;
+    }
+    let mut seen = vec![false; map.len()];
+    let mut queue = VecDeque::from([a]);
+    seen[map.index(a)] = true;
+    while let Some(c) = queue.pop_front() {
+        if c == b {
+            return true;
+        }
+        for d in Direction::ALL {
+            if let Some(n) = map.step(c, d, DiagonalRule::NoCornerCutting) {
+                let i = map.index(n);
+                if !seen[i] {
+                    seen[i] = true;
+                    queue.push_back(n);
+                }
+            }
+        }
+    }
+    false
+}
+
+/// Distance from `p` to the segment `a`-`b`.
+fn seg_dist(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let l2 = dx * dx + dy * dy;
+    let t = if l2 > 0.0 {
+        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
+    } else {
+        0.0
+    };
+    (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
+}
+
+fn map_text(map: &OccupancyGrid, name: &str, seed: u64, config: &GenConfig) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "; {name}: {}",
+        description(config, seed).trim_start_matches("generated: ")
+    );
+    let _ = writeln!(
+        s,
+        "; made by fusionnav::experiment::scenario_gen::generate; `.` free, `#` occupied, top row first."
+    );
+    s.push_str(&ascii::write(map));
+    s
+}
+
+/// A cell in the paper's 1-based coordinates.
+fn paper(c: Cell) -> (u64, u64) {
+    (c.x as u64 + 1, c.y as u64 + 1)
+}
+
+fn scenario_toml(d: &Draw, config: &GenConfig, name: &str, seed: u64, attempt: usize) -> String {
+    let mut s = String::new();
+    let _ = writeln!(
+        s,
+        "# Generated by fusionnav::experiment::scenario_gen::generate (seed {seed}, draw {attempt})."
+    );
+    let _ = writeln!(
+        s,
+        "# Paper coordinates: 1-based cells, (1, 1) the bottom-left cell, y up, 1 m cells."
+    );
+    let _ = writeln!(s, "name = \"{name}\"");
+    let _ = writeln!(s, "description = \"{}\"", description(config, seed));
+    let _ = writeln!(s, "map = \"{name}.txt\"");
+    let _ = writeln!(s, "coordinates = \"paper\"");
+    let _ = writeln!(s, "seed = {seed}");
+    let (sx, sy) = paper(d.start);
+    let (gx, gy) = paper(d.goal);
+    let _ = writeln!(
+        s,
+        "\n[start]\nx = {sx}\ny = {sy}\nyaw_deg = {:?}",
+        d.yaw_deg
+    );
+    let _ = writeln!(s, "\n[goal]\nx = {gx}\ny = {gy}");
+    for &(lo, hi) in &d.unknown {
+        let (a, b) = (paper(lo), paper(hi));
+        let _ = writeln!(
+            s,
+            "\n[[unknown_obstacles]]\nmin = [{}, {}]\nmax = [{}, {}]",
+            a.0, a.1, b.0, b.1
+        );
+    }
+    for &(a, b) in &d.moving {
+        let (a, b) = (paper(a), paper(b));
+        let _ = writeln!(
+            s,
+            "\n[[moving_obstacles]]\npath = [[{}, {}], [{}, {}]]\nspeed = {:?}\nradius = {:?}\nend = \"reverse\"",
+            a.0, a.1, b.0, b.1, config.moving_speed, config.moving_radius
+        );
+    }
+    let _ = writeln!(
+        s,
+        "\n[robot]\nradius = {:?}\nsensor_range = {:?}",
+        config.robot_radius, config.sensor_range
+    );
+    let _ = writeln!(s, "\n[sim]\nobstacle_inset = {:?}", config.obstacle_inset);
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn segment_distance() {
+        assert_eq!(seg_dist((0.0, 1.0), (-1.0, 0.0), (1.0, 0.0)), 1.0);
+        assert_eq!(seg_dist((3.0, 0.0), (-1.0, 0.0), (1.0, 0.0)), 2.0);
+        assert_eq!(seg_dist((3.0, 4.0), (0.0, 0.0), (0.0, 0.0)), 5.0);
+    }
+
+    #[test]
+    fn connectivity_respects_corners() {
+        let mut g = OccupancyGrid::new(2, 2, 1.0).unwrap();
+        g.set(Cell::new(1, 0), CellState::Occupied);
+        g.set(Cell::new(0, 1), CellState::Occupied);
+        assert!(!connected(&g, Cell::new(0, 0), Cell::new(1, 1)));
+        g.set(Cell::new(0, 1), CellState::Free);
+        assert!(connected(&g, Cell::new(0, 0), Cell::new(1, 1)));
+    }
+
+    #[test]
+    fn bad_settings_are_named() {
+        let c = GenConfig {
+            obstacle_density: 0.9,
+            ..GenConfig::default()
+        };
+        assert!(matches!(
+            generate(&c, 1, "x"),
+            Err(GenError::Invalid {
+                field: "obstacle_density",
+                ..
+            })
+        ));
+    }
+
+    #[test]
+    fn generated_scenario_has_its_parts() {
+        let g = generate(&GenConfig::default(), 3, "t").unwrap();
+        let s = &g.scenario;
+        assert_eq!(g.name, "t-003");
+        assert!(!s.unknown_obstacles.is_empty());
+        let d = s.start.distance_to(s.goal.0, s.goal.1);
+        assert!(d >= 25.0, "{d}");
+        for &c in &s.unknown_obstacles {
+            assert!(!s.map.is_blocked(c));
+        }
+    }
+}
