@@ -132,12 +132,9 @@ pub struct CompareArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// Bar chart of the navigation time per method, ours next to the paper's Table 9 (SVG or PNG).
-    #[arg(long, value_name = "FILE")]
-    pub chart: Option<PathBuf>,
-    /// Overwrite output files that exist.
-    #[arg(long)]
-    pub force: bool,
+    /// Bar chart of the navigation time per method beside the paper's Table 9.
+    #[command(flatten)]
+    pub out: FigureArgs,
 }
 
 /// `fusionnav simulate`.
@@ -193,6 +190,9 @@ pub struct GlobalExperimentArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Bar chart of the ablation (expanded nodes, turning angle, length as % of 'none').
+    #[command(flatten)]
+    pub out: FigureArgs,
 }
 
 /// How to read a map file.

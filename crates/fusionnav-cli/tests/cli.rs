@@ -28,6 +28,13 @@ fn json(o: &Output) -> serde_json::Value {
     serde_json::from_str(stdout(o).trim()).expect("stdout is one JSON object")
 }
 
+/// A path in the test folder with no file at it.
+fn fresh(name: &str) -> PathBuf {
+    let p = tmp(name);
+    let _ = std::fs::remove_file(&p);
+    p
+}
+
 fn tmp(name: &str) -> PathBuf {
     let dir = std::env::temp_dir().join(format!("fusionnav-cli-test-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -124,39 +131,23 @@ fn no_path_has_its_own_exit_code() {
 #[test]
 fn blocked_or_outside_endpoints_name_the_cell() {
     let map = data("movingai/arena.map");
-    let o = run(&[
-        "plan",
-        "--map",
-        map.to_str().unwrap(),
-        "--start",
-        "0,0",
-        "--goal",
-        "1,12",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("(0, 0)"), "{}", stderr(&o));
-    let o = run(&[
-        "plan",
-        "--map",
-        map.to_str().unwrap(),
-        "--start",
-        "1,11",
-        "--goal",
-        "49,3",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("(49, 3)"), "{}", stderr(&o));
-    let o = run(&[
-        "plan",
-        "--map",
-        map.to_str().unwrap(),
-        "--start",
-        "1;11",
-        "--goal",
-        "1,12",
-    ]);
-    assert_eq!(o.status.code(), Some(1));
-    assert!(stderr(&o).contains("--start"), "{}", stderr(&o));
+    for (start, goal, named) in [
+        ("0,0", "1,12", "(0, 0)"),
+        ("1,11", "49,3", "(49, 3)"),
+        ("1;11", "1,12", "--start"),
+    ] {
+        let o = run(&[
+            "plan",
+            "--map",
+            map.to_str().unwrap(),
+            "--start",
+            start,
+            "--goal",
+            goal,
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{start} -> {goal}");
+        assert!(stderr(&o).contains(named), "{}", stderr(&o));
+    }
 }
 
 #[test]
@@ -237,10 +228,8 @@ fn scen_fails_when_the_planner_is_not_optimal_enough() {
 
 #[test]
 fn figures_are_written_and_never_overwritten_without_force() {
-    let svg = tmp("plan.svg");
-    let png = tmp("plan.png");
-    let _ = std::fs::remove_file(&svg);
-    let _ = std::fs::remove_file(&png);
+    let svg = fresh("plan.svg");
+    let png = fresh("plan.png");
     let map = data("movingai/arena.map");
     let args = [
         "plan",
@@ -285,10 +274,8 @@ fn scenario(name: &str) -> PathBuf {
 
 #[test]
 fn simulate_reports_the_documented_metrics_and_writes_trace_and_figure() {
-    let trace = tmp("episode.csv");
-    let svg = tmp("episode.svg");
-    let _ = std::fs::remove_file(&trace);
-    let _ = std::fs::remove_file(&svg);
+    let trace = fresh("episode.csv");
+    let svg = fresh("episode.svg");
     let s = scenario("paper-dynamic.toml");
     let o = run(&[
         "simulate",
@@ -321,8 +308,7 @@ fn simulate_reports_the_documented_metrics_and_writes_trace_and_figure() {
         .unwrap()
         .contains("trajectory"));
     // The same scenario gives the same trace, byte for byte.
-    let again = tmp("episode-again.csv");
-    let _ = std::fs::remove_file(&again);
+    let again = fresh("episode-again.csv");
     assert!(run(&[
         "simulate",
         s.to_str().unwrap(),
@@ -411,4 +397,114 @@ fn scen_with_the_improved_planner_reports_ratios_to_optimal() {
         Some(1),
         "improved-only flags need --planner improved"
     );
+}
+
+#[test]
+fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
+    let out = fresh("tuned.toml");
+    let csv = fresh("convergence.csv");
+    let s = scenario("paper-dynamic.toml");
+    let args = [
+        "tune",
+        "--scenarios",
+        s.to_str().unwrap(),
+        "--population",
+        "4",
+        "--generations",
+        "2",
+        "--seed",
+        "3",
+        "--out",
+        out.to_str().unwrap(),
+        "--csv",
+        csv.to_str().unwrap(),
+    ];
+    let o = run(&args);
+    assert!(
+        o.status.success() || o.status.code() == Some(1),
+        "{}",
+        stderr(&o)
+    );
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert!(
+        text.contains("[weights]") && text.contains("heading"),
+        "{text}"
+    );
+    assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 3); // header + 2 generations
+    let o = run(&args);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
+    assert_eq!(
+        std::fs::read_to_string(&out).unwrap(),
+        text,
+        "the weights file was not touched"
+    );
+    let o = run(&[
+        "simulate",
+        s.to_str().unwrap(),
+        "--weights",
+        out.to_str().unwrap(),
+        "--json",
+    ]);
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(4),
+        "{}",
+        stderr(&o)
+    );
+    assert!(json(&o).get("outcome").is_some());
+}
+
+#[test]
+fn compare_prints_table9_rows_for_the_three_methods() {
+    let s = scenario("paper-static.toml");
+    let o = run(&["compare", "--scenarios", s.to_str().unwrap(), "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let methods: Vec<&str> = v["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["method"].as_str().unwrap())
+        .collect();
+    assert_eq!(methods, ["astar-dwa", "m-astar-dwa", "astar-ga-dwa"]);
+    assert_eq!(v["reductions"].as_array().unwrap().len(), 2);
+}
+
+#[test]
+fn generate_is_deterministic_and_refuses_to_overwrite() {
+    let dir = tmp("generated");
+    let _ = std::fs::remove_dir_all(&dir);
+    let o = run(&[
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--prefix",
+        "g",
+        "--seeds",
+        "5",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let first = std::fs::read(dir.join("g-005.toml")).unwrap();
+    let o = run(&[
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--prefix",
+        "g",
+        "--seeds",
+        "5",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let o = run(&[
+        "generate",
+        "--out",
+        dir.to_str().unwrap(),
+        "--prefix",
+        "g",
+        "--seeds",
+        "5",
+        "--force",
+    ]);
+    assert!(o.status.success());
+    assert_eq!(std::fs::read(dir.join("g-005.toml")).unwrap(), first);
 }

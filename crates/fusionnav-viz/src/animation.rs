@@ -251,6 +251,20 @@ pub fn episode_animation_svg(
             .plans
             .get(i + 1)
             .map(|p| (p.time / t_end).clamp(0.0, 1.0));
+        // The plan's elements are visible from `from` until `until` (nothing to animate when
+        // there is a single plan).
+        let shown = if episode.plans.len() > 1 {
+            let (values, times) = match (i, until) {
+                (0, Some(u)) => ("1;0".to_string(), format!("0;{u:.5}")),
+                (_, Some(u)) => ("0;1;0".to_string(), format!("0;{from:.5};{u:.5}")),
+                (_, None) => ("0;1".to_string(), format!("0;{from:.5}")),
+            };
+            format!(
+                r#"<animate attributeName="opacity" values="{values}" keyTimes="{times}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#
+            )
+        } else {
+            String::new()
+        };
         let _ = write!(
             o,
             r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width:.2}" stroke-linejoin="round" opacity="{}">"#,
@@ -258,17 +272,7 @@ pub fn episode_animation_svg(
             palette::PATH.hex(),
             if i == 0 { 1 } else { 0 }
         );
-        if episode.plans.len() > 1 {
-            let (values, times) = match (i, until) {
-                (0, Some(u)) => ("1;0".to_string(), format!("0;{u:.5}")),
-                (_, Some(u)) => ("0;1;0".to_string(), format!("0;{from:.5};{u:.5}")),
-                (_, None) => ("0;1".to_string(), format!("0;{from:.5}")),
-            };
-            let _ = write!(
-                o,
-                r#"<animate attributeName="opacity" values="{values}" keyTimes="{times}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#
-            );
-        }
+        o.push_str(&shown);
         o.push_str("</polyline>\n");
         for &k in &plan.key_nodes {
             let (x, y) = to_px(&fig, k);
@@ -283,17 +287,7 @@ pub fn episode_animation_svg(
                 palette::PATH_B.hex(),
                 if i == 0 { 1 } else { 0 }
             );
-            if episode.plans.len() > 1 {
-                let (values, times) = match (i, until) {
-                    (0, Some(u)) => ("1;0".to_string(), format!("0;{u:.5}")),
-                    (_, Some(u)) => ("0;1;0".to_string(), format!("0;{from:.5};{u:.5}")),
-                    (_, None) => ("0;1".to_string(), format!("0;{from:.5}")),
-                };
-                let _ = write!(
-                    o,
-                    r#"<animate attributeName="opacity" values="{values}" keyTimes="{times}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#
-                );
-            }
+            o.push_str(&shown);
             o.push_str("</rect>\n");
         }
     }

@@ -23,7 +23,7 @@
 //! assert_eq!(lines.to_png().dimensions(), lines.size());
 //! ```
 
-use crate::{escape, Color, VizError};
+use crate::{escape, save_svg_or_png, Color, VizError};
 use image::RgbImage;
 use std::fmt::Write as _;
 use std::path::Path;
@@ -281,21 +281,7 @@ fn clip_segment(
 
 /// Writes SVG or PNG by the extension.
 fn save_scene(scene: &Scene, path: &Path) -> Result<(), VizError> {
-    match path
-        .extension()
-        .and_then(|e| e.to_str())
-        .map(str::to_ascii_lowercase)
-        .as_deref()
-    {
-        Some("svg") => {
-            std::fs::write(path, scene.to_svg()).map_err(|e| VizError::Io(path.into(), e))
-        }
-        Some("png") => scene
-            .to_png()
-            .save_with_format(path, image::ImageFormat::Png)
-            .map_err(|e| VizError::Image(path.into(), e)),
-        _ => Err(VizError::Extension(path.into())),
-    }
+    save_svg_or_png(path, || scene.to_svg(), || scene.to_png())
 }
 
 /// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `n` ticks over `range`.
@@ -353,6 +339,66 @@ fn text(at: (f64, f64), s: &str, size: f64, anchor: Anchor, rotate: f64) -> Shap
         anchor,
         rotate,
     }
+}
+
+/// A one-pixel line in the axis colour.
+fn axis_line(a: (f64, f64), b: (f64, f64)) -> Shape {
+    Shape::Line {
+        a,
+        b,
+        color: AXIS,
+        width: 1.0,
+    }
+}
+
+/// The title and, below it, the legend from `left`, wrapping at `plot_w`; returns the top of
+/// the plot area.
+fn header(
+    shapes: &mut Vec<Shape>,
+    title: &str,
+    entries: &[(&str, Color)],
+    left: f64,
+    plot_w: f64,
+) -> f64 {
+    shapes.push(text((left, 20.0), title, 15.0, Anchor::Start, 0.0));
+    36.0 + legend(shapes, entries, left, 30.0, plot_w) + 8.0
+}
+
+/// The y axis of the plot area `(left, width, top, height)` over `(lo, hi, step)`: a grid line,
+/// a tick and a label per step, and the rotated axis label at the left.
+fn y_axis(
+    shapes: &mut Vec<Shape>,
+    (left, plot_w, top, plot_h): (f64, f64, f64, f64),
+    (lo, hi, step): (f64, f64, f64),
+    label: &str,
+) {
+    let bottom = top + plot_h;
+    let mut t = lo;
+    while t <= hi + step * 1e-6 {
+        let y = bottom - (t - lo) / (hi - lo) * plot_h;
+        shapes.push(Shape::Line {
+            a: (left, y),
+            b: (left + plot_w, y),
+            color: GRID,
+            width: 1.0,
+        });
+        shapes.push(axis_line((left - 5.0, y), (left, y)));
+        shapes.push(text(
+            (left - 8.0, y + 4.0),
+            &format_value(t),
+            11.0,
+            Anchor::End,
+            0.0,
+        ));
+        t += step;
+    }
+    shapes.push(text(
+        (16.0, top + plot_h / 2.0),
+        label,
+        12.0,
+        Anchor::Middle,
+        -90.0,
+    ));
 }
 
 /// Legend swatches in rows of at most `max_w` pixels from `(x, y)`; returns the height used.
@@ -484,14 +530,12 @@ impl BarChart {
         let right = 16.0;
         let width = (left + plot_w + right).ceil();
         let mut shapes = Vec::new();
-        shapes.push(text((left, 20.0), &self.title, 15.0, Anchor::Start, 0.0));
         let entries: Vec<(&str, Color)> = self
             .series
             .iter()
             .map(|s| (s.name.as_str(), s.color))
             .collect();
-        let legend_h = legend(&mut shapes, &entries, left, 30.0, plot_w);
-        let top = 36.0 + legend_h + 8.0;
+        let top = header(&mut shapes, &self.title, &entries, left, plot_w);
         let plot_h = 260.0;
         let bottom = top + plot_h;
         let height = (bottom + label_h + 12.0).ceil();
@@ -506,37 +550,12 @@ impl BarChart {
         }
         let (lo, hi, step) = nice_range(lo, hi * 1.08);
         let y_of = |v: f64| bottom - (v - lo) / (hi - lo) * plot_h;
-        let mut t = lo;
-        while t <= hi + step * 1e-6 {
-            let y = y_of(t);
-            shapes.push(Shape::Line {
-                a: (left, y),
-                b: (left + plot_w, y),
-                color: GRID,
-                width: 1.0,
-            });
-            shapes.push(Shape::Line {
-                a: (left - 5.0, y),
-                b: (left, y),
-                color: AXIS,
-                width: 1.0,
-            });
-            shapes.push(text(
-                (left - 8.0, y + 4.0),
-                &format_value(t),
-                11.0,
-                Anchor::End,
-                0.0,
-            ));
-            t += step;
-        }
-        shapes.push(text(
-            (16.0, top + plot_h / 2.0),
+        y_axis(
+            &mut shapes,
+            (left, plot_w, top, plot_h),
+            (lo, hi, step),
             &self.y_label,
-            12.0,
-            Anchor::Middle,
-            -90.0,
-        ));
+        );
         let zero = y_of(0.0);
         for (c, name) in self.categories.iter().enumerate() {
             let gx = left + c as f64 * group_w;
@@ -597,25 +616,10 @@ impl BarChart {
             } else {
                 shapes.push(text((cx, bottom + 16.0), name, 11.0, Anchor::Middle, 0.0));
             }
-            shapes.push(Shape::Line {
-                a: (cx, bottom),
-                b: (cx, bottom + 4.0),
-                color: AXIS,
-                width: 1.0,
-            });
+            shapes.push(axis_line((cx, bottom), (cx, bottom + 4.0)));
         }
-        shapes.push(Shape::Line {
-            a: (left, top),
-            b: (left, bottom),
-            color: AXIS,
-            width: 1.0,
-        });
-        shapes.push(Shape::Line {
-            a: (left, zero),
-            b: (left + plot_w, zero),
-            color: AXIS,
-            width: 1.0,
-        });
+        shapes.push(axis_line((left, top), (left, bottom)));
+        shapes.push(axis_line((left, zero), (left + plot_w, zero)));
         Scene {
             width: width as u32,
             height: height as u32,
@@ -707,14 +711,13 @@ impl LineChart {
 
     fn layout(&self) -> Scene {
         let (left, right, plot_w, plot_h) = (72.0, 20.0, 520.0, 280.0);
-        let mut shapes = vec![text((left, 20.0), &self.title, 15.0, Anchor::Start, 0.0)];
+        let mut shapes = Vec::new();
         let entries: Vec<(&str, Color)> = self
             .series
             .iter()
             .map(|s| (s.name.as_str(), s.color))
             .collect();
-        let legend_h = legend(&mut shapes, &entries, left, 30.0, plot_w);
-        let top = 36.0 + legend_h + 8.0;
+        let top = header(&mut shapes, &self.title, &entries, left, plot_w);
         let bottom = top + plot_h;
         let width = left + plot_w + right;
         let height = bottom + 44.0;
@@ -746,39 +749,16 @@ impl LineChart {
         let (y_lo, y_hi, y_step) = nice_range(y_lo, y_hi);
         let x_of = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * plot_w;
         let y_of = |y: f64| bottom - (y - y_lo) / (y_hi - y_lo) * plot_h;
-        let mut t = y_lo;
-        while t <= y_hi + y_step * 1e-6 {
-            let y = y_of(t);
-            shapes.push(Shape::Line {
-                a: (left, y),
-                b: (left + plot_w, y),
-                color: GRID,
-                width: 1.0,
-            });
-            shapes.push(Shape::Line {
-                a: (left - 5.0, y),
-                b: (left, y),
-                color: AXIS,
-                width: 1.0,
-            });
-            shapes.push(text(
-                (left - 8.0, y + 4.0),
-                &format_value(t),
-                11.0,
-                Anchor::End,
-                0.0,
-            ));
-            t += y_step;
-        }
+        y_axis(
+            &mut shapes,
+            (left, plot_w, top, plot_h),
+            (y_lo, y_hi, y_step),
+            &self.y_label,
+        );
         let mut t = x_lo;
         while t <= x_hi + x_step * 1e-6 {
             let x = x_of(t);
-            shapes.push(Shape::Line {
-                a: (x, bottom),
-                b: (x, bottom + 5.0),
-                color: AXIS,
-                width: 1.0,
-            });
+            shapes.push(axis_line((x, bottom), (x, bottom + 5.0)));
             shapes.push(text(
                 (x, bottom + 18.0),
                 &format_value(t),
@@ -795,25 +775,8 @@ impl LineChart {
             Anchor::Middle,
             0.0,
         ));
-        shapes.push(text(
-            (16.0, top + plot_h / 2.0),
-            &self.y_label,
-            12.0,
-            Anchor::Middle,
-            -90.0,
-        ));
-        shapes.push(Shape::Line {
-            a: (left, top),
-            b: (left, bottom),
-            color: AXIS,
-            width: 1.0,
-        });
-        shapes.push(Shape::Line {
-            a: (left, bottom),
-            b: (left + plot_w, bottom),
-            color: AXIS,
-            width: 1.0,
-        });
+        shapes.push(axis_line((left, top), (left, bottom)));
+        shapes.push(axis_line((left, bottom), (left + plot_w, bottom)));
         let clip = (left, top, left + plot_w, bottom);
         for s in &self.series {
             let points: Vec<(f64, f64)> = s.points.iter().map(|p| (x_of(p.0), y_of(p.1))).collect();

@@ -20,6 +20,7 @@
 pub mod animation;
 pub mod chart;
 pub mod episode;
+pub mod experiment;
 pub mod report;
 pub mod tuning;
 
@@ -542,21 +543,51 @@ impl Figure {
 
     /// Writes the figure as SVG or PNG, chosen by the file's extension (`.svg` or `.png`).
     pub fn save(&self, path: &Path) -> Result<(), VizError> {
-        match path
-            .extension()
-            .and_then(|e| e.to_str())
-            .map(str::to_ascii_lowercase)
-            .as_deref()
-        {
-            Some("svg") => {
-                std::fs::write(path, self.to_svg()).map_err(|e| VizError::Io(path.into(), e))
-            }
-            Some("png") => self
-                .to_png()
-                .save_with_format(path, image::ImageFormat::Png)
-                .map_err(|e| VizError::Image(path.into(), e)),
-            _ => Err(VizError::Extension(path.into())),
-        }
+        save_svg_or_png(path, || self.to_svg(), || self.to_png())
+    }
+}
+
+/// Writes `svg()` or `png()` to `path`, chosen by its extension (`.svg` or `.png`, any case).
+fn save_svg_or_png(
+    path: &Path,
+    svg: impl FnOnce() -> String,
+    png: impl FnOnce() -> RgbImage,
+) -> Result<(), VizError> {
+    match path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase)
+        .as_deref()
+    {
+        Some("svg") => std::fs::write(path, svg()).map_err(|e| VizError::Io(path.into(), e)),
+        Some("png") => png()
+            .save_with_format(path, image::ImageFormat::Png)
+            .map_err(|e| VizError::Image(path.into(), e)),
+        _ => Err(VizError::Extension(path.into())),
+    }
+}
+
+/// Anything that can be written as an SVG or PNG file, chosen by the file's extension.
+pub trait Picture {
+    /// Writes the picture to `path` (`.svg` or `.png`).
+    fn save(&self, path: &Path) -> Result<(), VizError>;
+}
+
+impl Picture for Figure {
+    fn save(&self, path: &Path) -> Result<(), VizError> {
+        Figure::save(self, path)
+    }
+}
+
+impl Picture for chart::BarChart {
+    fn save(&self, path: &Path) -> Result<(), VizError> {
+        chart::BarChart::save(self, path)
+    }
+}
+
+impl Picture for chart::LineChart {
+    fn save(&self, path: &Path) -> Result<(), VizError> {
+        chart::LineChart::save(self, path)
     }
 }
 

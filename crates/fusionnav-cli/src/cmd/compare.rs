@@ -1,13 +1,11 @@
 //! `fusionnav compare`: the three fusion methods on scenarios, as the paper's Table 9.
 
-use super::{check_writable, load_scenarios};
+use super::{check_outputs, load_scenarios, save_figure};
 use crate::args::CompareArgs;
 use crate::output::Table;
 use anyhow::Result;
-use fusionnav::experiment::fusion::{compare, CompareReport, MeanSd, PAPER_TABLE9};
+use fusionnav::experiment::fusion::{compare, MeanSd, PAPER_TABLE9};
 use fusionnav::nav::{read_weights, Method};
-use fusionnav_viz::chart::BarChart;
-use fusionnav_viz::palette;
 use std::process::ExitCode;
 
 fn mean_sd(m: &Option<MeanSd>, decimals: usize) -> String {
@@ -24,56 +22,13 @@ fn pct(p: Option<f64>) -> String {
     p.map_or("n/a".into(), |p| format!("{p:.2}%"))
 }
 
-/// Path length and navigation time per method, ours beside the paper's Table 9.
-pub fn table9_chart(report: &CompareReport, metric: &str) -> BarChart {
-    let methods: Vec<String> = report
-        .methods
-        .iter()
-        .map(|m| m.method.name().to_string())
-        .collect();
-    let ours: Vec<Option<f64>> = report
-        .methods
-        .iter()
-        .map(|m| {
-            if metric == "path_length" {
-                &m.path_length
-            } else {
-                &m.nav_time_s
-            }
-            .map(|v| v.mean)
-        })
-        .collect();
-    let paper: Vec<Option<f64>> = report
-        .methods
-        .iter()
-        .map(|m| {
-            PAPER_TABLE9.iter().find(|p| p.method == m.method).map(|p| {
-                if metric == "path_length" {
-                    p.path_length
-                } else {
-                    p.nav_time_s
-                }
-            })
-        })
-        .collect();
-    let (title, unit) = if metric == "path_length" {
-        ("Path length (Table 9)", "m")
-    } else {
-        ("Navigation execution time (Table 9)", "s")
-    };
-    let mut c = BarChart::new(title, unit, methods);
-    c.series("paper", palette::UNKNOWN_OBSTACLE, paper);
-    c.series("fusionnav", palette::PATH_B, ours);
-    c
-}
-
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
-    if let Some(p) = &args.chart {
-        check_writable(p, args.force)?;
-    }
+    check_outputs(&args.out, [])?;
     let scenarios = load_scenarios(&args.scenarios)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
+    let pb = super::spinner("running the three methods on every scenario");
     let report = compare(&scenarios, weights, args.seeds)?;
+    pb.finish_and_clear();
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
     } else {
@@ -137,9 +92,9 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         }
         print!("{r}");
     }
-    if let Some(p) = &args.chart {
-        table9_chart(&report, "nav_time_s").save(p)?;
-    }
+    save_figure(&args.out, || {
+        fusionnav_viz::experiment::table9_time_chart(&report)
+    })?;
     let all_ok = report
         .method(Method::AStarGaDwa)
         .is_some_and(|m| m.successes == m.runs);

@@ -26,8 +26,7 @@ use fusionnav_viz::chart::{BarChart, SERIES_COLORS};
 use fusionnav_viz::episode::episode_figure;
 use fusionnav_viz::report::Report;
 use fusionnav_viz::{palette, Figure, VizError};
-use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use indicatif::ProgressBar;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::time::Instant;
@@ -38,6 +37,17 @@ pub const MARKER: &str = ".fusionnav-demo";
 /// Timed runs per planner and map (the paper's tables average more; the other columns are
 /// deterministic).
 const REPEATS: usize = 5;
+
+/// The columns of the global planning table (terminal and report).
+const GLOBAL_COLUMNS: [&str; 7] = [
+    "map",
+    "planner",
+    "length/m",
+    "turns",
+    "turning/°",
+    "expanded",
+    "time/ms",
+];
 
 /// GA of the demo: far smaller than the paper's 20 individuals x 30 generations.
 const GA_POPULATION: usize = 8;
@@ -128,19 +138,6 @@ fn prepare(dir: &Path, force: bool) -> Result<()> {
     .with_context(|| format!("cannot write into {}", dir.display()))
 }
 
-fn progress(len: u64) -> ProgressBar {
-    if !std::io::stderr().is_terminal() {
-        return ProgressBar::hidden();
-    }
-    let pb = ProgressBar::new(len);
-    if let Ok(style) =
-        ProgressStyle::with_template("{bar:30.cyan/blue} {pos}/{len} {elapsed} {msg}")
-    {
-        pb.set_style(style);
-    }
-    pb
-}
-
 /// The built-in scenarios on the embedded paper maps.
 fn scenarios(maps: &[PaperMap]) -> Result<Vec<Scenario>> {
     let mut out = Vec::new();
@@ -207,7 +204,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
     let maps = paper_maps_embedded()?;
     let scenarios = scenarios(&maps)?;
     let steps = maps.len() + scenarios.len() * Method::ALL.len() + GA_GENERATIONS + 2;
-    let pb = progress(steps as u64);
+    let pb = super::progress(steps as u64);
     let mut out = Out {
         dir: args.out.clone(),
         files: Vec::new(),
@@ -229,15 +226,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
 
     // 1. Global planning: Tables 3-6 and Figures 7-10.
     let mut reports = Vec::new();
-    let mut t = Table::new(&[
-        "map",
-        "planner",
-        "length/m",
-        "turns",
-        "turning/°",
-        "expanded",
-        "time/ms",
-    ]);
+    let mut t = Table::new(&GLOBAL_COLUMNS);
     let mut html_rows = Vec::new();
     report.heading("1. Conventional vs improved A* (Tables 3-6, Figures 7-10)");
     report.paragraph(format!(
@@ -291,18 +280,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
             "1. Conventional vs improved A* on the four paper maps (Tables 3-6), ours (paper); time: mean of {REPEATS} runs\n{t}\n"
         ),
     );
-    report.table(
-        &[
-            "map",
-            "planner",
-            "length/m",
-            "turns",
-            "turning/°",
-            "expanded",
-            "time/ms",
-        ],
-        html_rows,
-    );
+    report.table(&GLOBAL_COLUMNS, html_rows);
     for (r, [a, b, c]) in &reports {
         let n = &r.map.name;
         report.image_with_link(
@@ -447,33 +425,7 @@ fn ablation(
             "2. Ablation of the improved A*'s modules: expanded nodes and turning angle per map (extreme = 50x50 extreme)\n   ('none' = conventional A* with the improved one's heuristic and diagonal rule)\n{t}\n"
         )
     });
-    // Chart: each metric relative to `none`, averaged over the maps.
-    let rel = |i: usize, f: fn(&MethodRow) -> f64| -> Option<f64> {
-        let v: Vec<f64> = reports
-            .iter()
-            .filter_map(|r| {
-                let base = f(r.ablation.first()?);
-                let x = f(r.ablation.get(i)?);
-                (base > 0.0).then(|| 100.0 * x / base)
-            })
-            .collect();
-        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
-    };
-    let mut chart = BarChart::new(
-        "Ablation of the improved A*: mean over the four maps, % of 'none'",
-        "% of 'none' (conventional A*)",
-        configs.clone(),
-    );
-    type Metric = fn(&MethodRow) -> f64;
-    let metrics: [(&str, Metric); 3] = [
-        ("expanded nodes", |r| r.expanded as f64),
-        ("turning angle", |r| r.turning_angle_deg),
-        ("path length", |r| r.length),
-    ];
-    for (k, (name, f)) in metrics.iter().enumerate() {
-        let values = (0..configs.len()).map(|i| rel(i, *f)).collect();
-        chart.series(*name, SERIES_COLORS[k], values);
-    }
+    let chart = fusionnav_viz::experiment::ablation_chart(reports);
     let (svg, png) = out.both("ablation", |p| chart.save(p))?;
     report.heading("2. Ablation of the improved A*'s modules");
     report.paragraph(

@@ -18,18 +18,33 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
 }
 
 fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
+    super::check_outputs(&args.out, [])?;
     let maps = match &args.maps {
         Some(dir) => paper_maps(dir)?,
         None => paper_maps_embedded()?,
     };
     let repeats = args.repeats as usize;
-    let reports: Vec<MapReport> = maps.iter().map(|m| global_report(m, repeats)).collect();
+    let pb = super::progress(maps.len() as u64 + 1);
+    let reports: Vec<MapReport> = maps
+        .iter()
+        .map(|m| {
+            pb.set_message(m.name.clone());
+            let r = global_report(m, repeats);
+            pb.inc(1);
+            r
+        })
+        .collect();
     let files = super::collect_files(&args.scen, "scen")?;
     let aggregate = if files.is_empty() {
         Vec::new()
     } else {
+        pb.set_message("Moving AI aggregate");
         movingai_aggregate_files(&files, &movingai_methods())?
     };
+    pb.finish_and_clear();
+    super::save_figure(&args.out, || {
+        fusionnav_viz::experiment::ablation_chart(&reports.iter().collect::<Vec<_>>())
+    })?;
     if args.json {
         let v = serde_json::json!({
             "repeats": repeats,

@@ -178,12 +178,15 @@ pub fn check_outputs<'a>(
     Ok(())
 }
 
-/// Draws the figure, built only when a file was asked for, into every file asked for.
-pub fn save_figure(out: &FigureArgs, figure: impl FnOnce() -> fusionnav_viz::Figure) -> Result<()> {
+/// Draws the picture, built only when a file was asked for, into every file asked for.
+pub fn save_figure<P: fusionnav_viz::Picture>(
+    out: &FigureArgs,
+    picture: impl FnOnce() -> P,
+) -> Result<()> {
     if out.files().next().is_some() {
-        let fig = figure();
+        let pic = picture();
         for p in out.files() {
-            fig.save(p)?;
+            pic.save(p)?;
         }
     }
     Ok(())
@@ -225,4 +228,32 @@ pub fn load_scenarios(paths: &[PathBuf]) -> Result<Vec<fusionnav::sim::Scenario>
         .iter()
         .map(|p| fusionnav::sim::Scenario::load(p).map_err(anyhow::Error::from))
         .collect()
+}
+
+/// A progress bar of `len` steps on stderr, hidden when stderr is not a terminal.
+pub fn progress(len: u64) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new(len);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{bar:30.cyan/blue} {pos}/{len} {elapsed} {msg}")
+    {
+        pb.set_style(style);
+    }
+    pb
+}
+
+/// A spinner with a message on stderr for work of unknown length, hidden when stderr is not a
+/// terminal.
+pub fn spinner(message: &str) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !std::io::stderr().is_terminal() {
+        return indicatif::ProgressBar::hidden();
+    }
+    let pb = indicatif::ProgressBar::new_spinner();
+    pb.set_message(message.to_string());
+    pb.enable_steady_tick(std::time::Duration::from_millis(120));
+    pb
 }

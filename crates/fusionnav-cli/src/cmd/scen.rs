@@ -3,6 +3,7 @@
 use super::{build_planner, diagonal_rule, load_map};
 use crate::args::{MapArgs, PlannerArg, ScenArgs, UnknownArg};
 use anyhow::{Context, Result};
+use fusionnav::experiment::stats::median;
 use fusionnav::global::astar::{AStar, AStarConfig};
 use fusionnav::global::{polyline_length_cells, PlanError};
 use fusionnav::global::{GlobalPlanner, SearchStats};
@@ -33,7 +34,9 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     let mut report = SuboptimalReport::default();
     let (mut passed, mut failed) = (0usize, 0usize);
     let (mut expanded_total, mut micros_total) = (0usize, 0f64);
+    let pb = super::progress(scen.queries.len() as u64);
     for (index, q) in scen.queries.iter().enumerate() {
+        pb.inc(1);
         let start = movingai::cell_of(&map.grid, q.start.0, q.start.1).with_context(|| {
             format!("{}:{}: start outside the map", args.scen.display(), q.line)
         })?;
@@ -93,6 +96,7 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
             );
         }
     }
+    pb.finish_and_clear();
     let n = scen.queries.len();
     eprintln!(
         "{}: {} queries with {} on {}; {:.1} ms planning in all, {:.1} us per query, {:.2} M expansions/s",
@@ -175,17 +179,7 @@ impl SuboptimalReport {
     }
 
     fn print(&self, name: &str) {
-        let median = |v: &[f64]| -> f64 {
-            let mut s = v.to_vec();
-            s.sort_by(f64::total_cmp);
-            if s.is_empty() {
-                f64::NAN
-            } else if s.len() % 2 == 1 {
-                s[s.len() / 2]
-            } else {
-                (s[s.len() / 2 - 1] + s[s.len() / 2]) / 2.0
-            }
-        };
+        let median = |v: &[f64]| median(v).unwrap_or(f64::NAN);
         let worst = self.ratios.iter().copied().fold(f64::NAN, f64::max);
         let mean_exp =
             self.expanded_ratios.iter().sum::<f64>() / self.expanded_ratios.len().max(1) as f64;

@@ -7,7 +7,6 @@ use fusionnav::local::DwaWeights;
 use fusionnav::tune::{
     minimise, DwaObjective, GaConfig, GenerationStats, ObjectiveKind, SetAggregate,
 };
-use indicatif::{ProgressBar, ProgressStyle};
 use std::fmt::Write as _;
 use std::process::ExitCode;
 use std::time::Instant;
@@ -69,11 +68,7 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
         ..GaConfig::default()
     };
     config.validate()?;
-    let bar = ProgressBar::new(config.generations as u64);
-    bar.set_style(
-        ProgressStyle::with_template("{bar:30} generation {pos}/{len}  {msg}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let bar = super::progress(config.generations as u64);
     let started = Instant::now();
     let run_ga = || {
         minimise(

@@ -24,7 +24,7 @@
 //! assert_eq!(ascii::write(&grid), "....\n.#?.\n#...\n");
 //! ```
 
-use super::{grid_error, numbered_lines, read_text, FormatError};
+use super::{grid_from_rows, numbered_lines, parse_row, read_text, FormatError};
 use crate::grid::{CellState, OccupancyGrid};
 use std::path::Path;
 
@@ -53,23 +53,12 @@ pub fn parse(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> {
                 got: 0,
             });
         }
-        let mut row = Vec::with_capacity(line.len());
-        for (i, ch) in line.chars().enumerate() {
-            row.push(match ch {
-                '.' => CellState::Free,
-                '#' | '@' => CellState::Occupied,
-                '?' => CellState::Unknown,
-                _ => {
-                    return Err(FormatError::BadCell {
-                        path: path.to_path_buf(),
-                        line: n,
-                        column: i + 1,
-                        found: ch,
-                        expected: CELL_CHARS,
-                    })
-                }
-            });
-        }
+        let row = parse_row(line, n, path, CELL_CHARS, |ch| match ch {
+            '.' => Some(CellState::Free),
+            '#' | '@' => Some(CellState::Occupied),
+            '?' => Some(CellState::Unknown),
+            _ => None,
+        })?;
         if let Some(first) = rows.first() {
             if row.len() != first.len() {
                 return Err(FormatError::RowWidth {
@@ -94,8 +83,7 @@ pub fn parse(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> {
         u32::try_from(width).unwrap_or(u32::MAX),
         u32::try_from(height).unwrap_or(u32::MAX),
     );
-    let states: Vec<CellState> = rows.into_iter().rev().flatten().collect();
-    OccupancyGrid::from_states(w, h, 1.0, states).map_err(grid_error(path))
+    grid_from_rows(w, h, rows, path)
 }
 
 /// Reads a text grid file.

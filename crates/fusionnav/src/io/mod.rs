@@ -35,7 +35,7 @@ pub mod ros;
 
 pub use raster::{Channels, MapImage};
 
-use crate::grid::{Cell, GridError, OccupancyGrid};
+use crate::grid::{Cell, CellState, GridError, OccupancyGrid};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -437,4 +437,38 @@ pub(crate) fn grid_error(path: &Path) -> impl FnOnce(GridError) -> FormatError +
         path: path.to_path_buf(),
         source,
     }
+}
+
+/// The cells of text row `line` (line number `n`), each char mapped by `state_of`; a char it
+/// maps to `None` is an error naming its column and the `expected` chars.
+pub(crate) fn parse_row(
+    line: &str,
+    n: usize,
+    path: &Path,
+    expected: &'static str,
+    state_of: impl Fn(char) -> Option<CellState>,
+) -> Result<Vec<CellState>, FormatError> {
+    line.chars()
+        .enumerate()
+        .map(|(i, ch)| {
+            state_of(ch).ok_or_else(|| FormatError::BadCell {
+                path: path.to_path_buf(),
+                line: n,
+                column: i + 1,
+                found: ch,
+                expected,
+            })
+        })
+        .collect()
+}
+
+/// The 1 m grid of `width` x `height` cells from rows listed top row first.
+pub(crate) fn grid_from_rows(
+    width: u32,
+    height: u32,
+    rows: Vec<Vec<CellState>>,
+    path: &Path,
+) -> Result<OccupancyGrid, FormatError> {
+    let states: Vec<CellState> = rows.into_iter().rev().flatten().collect();
+    OccupancyGrid::from_states(width, height, 1.0, states).map_err(grid_error(path))
 }

@@ -38,7 +38,7 @@
 //! assert_eq!(movingai::write_map(&grid), "type octile\nheight 2\nwidth 3\nmap\n.@.\n...\n");
 //! ```
 
-use super::{excerpt, grid_error, numbered_lines, read_text, FormatError};
+use super::{excerpt, grid_from_rows, numbered_lines, parse_row, read_text, FormatError};
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -110,26 +110,13 @@ pub fn parse_map(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> 
                 got,
             });
         }
-        let mut row = Vec::with_capacity(got);
-        for (i, ch) in line.chars().enumerate() {
-            row.push(match ch {
-                '.' | 'G' | 'S' => CellState::Free,
-                '@' | 'O' | 'T' | 'W' => CellState::Occupied,
-                _ => {
-                    return Err(FormatError::BadCell {
-                        path: path.to_path_buf(),
-                        line: n,
-                        column: i + 1,
-                        found: ch,
-                        expected: CELL_CHARS,
-                    })
-                }
-            });
-        }
-        rows.push(row);
+        rows.push(parse_row(line, n, path, CELL_CHARS, |ch| match ch {
+            '.' | 'G' | 'S' => Some(CellState::Free),
+            '@' | 'O' | 'T' | 'W' => Some(CellState::Occupied),
+            _ => None,
+        })?);
     }
-    let states: Vec<CellState> = rows.into_iter().rev().flatten().collect();
-    OccupancyGrid::from_states(width, height, 1.0, states).map_err(grid_error(path))
+    grid_from_rows(width, height, rows, path)
 }
 
 /// Reads a `.map` file.

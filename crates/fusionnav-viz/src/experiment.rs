@@ -1,0 +1,85 @@
+//! Charts of the experiments: the improved A*'s ablation and the paper's Table 9.
+
+use crate::chart::{BarChart, SERIES_COLORS};
+use fusionnav::experiment::fusion::{CompareReport, PAPER_TABLE9};
+use fusionnav::experiment::global::{MapReport, MethodRow};
+
+/// The ablation of the improved A*: expanded nodes, turning angle and path length of each
+/// configuration as % of `none` (the conventional A* with the improved one's heuristic and
+/// diagonal rule), averaged over the maps of `reports`.
+pub fn ablation_chart(reports: &[&MapReport]) -> BarChart {
+    let configs: Vec<String> = reports
+        .first()
+        .map(|r| r.ablation.iter().map(|a| a.method.clone()).collect())
+        .unwrap_or_default();
+    let rel = |i: usize, f: fn(&MethodRow) -> f64| -> Option<f64> {
+        let v: Vec<f64> = reports
+            .iter()
+            .filter_map(|r| {
+                let base = f(r.ablation.first()?);
+                let x = f(r.ablation.get(i)?);
+                (base > 0.0).then(|| 100.0 * x / base)
+            })
+            .collect();
+        (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+    };
+    let mut chart = BarChart::new(
+        format!(
+            "Ablation of the improved A*: mean over {} map(s), % of 'none'",
+            reports.len()
+        ),
+        "% of 'none' (conventional A*)",
+        configs.clone(),
+    );
+    type Metric = fn(&MethodRow) -> f64;
+    let metrics: [(&str, Metric); 3] = [
+        ("expanded nodes", |r| r.expanded as f64),
+        ("turning angle", |r| r.turning_angle_deg),
+        ("path length", |r| r.length),
+    ];
+    for (k, (name, f)) in metrics.iter().enumerate() {
+        let values = (0..configs.len()).map(|i| rel(i, *f)).collect();
+        chart.series(*name, SERIES_COLORS[k], values);
+    }
+    chart
+}
+
+/// Navigation time per method of a comparison, as means over its successful runs, beside the
+/// paper's Table 9.
+pub fn table9_time_chart(report: &CompareReport) -> BarChart {
+    let names: Vec<String> = report
+        .methods
+        .iter()
+        .map(|m| m.method.name().to_string())
+        .collect();
+    let mut c = BarChart::new(
+        "Navigation execution time (Table 9)",
+        "navigation time / s",
+        names,
+    );
+    c.value_decimals(1);
+    c.series(
+        "paper",
+        SERIES_COLORS[4],
+        report
+            .methods
+            .iter()
+            .map(|m| {
+                PAPER_TABLE9
+                    .iter()
+                    .find(|p| p.method == m.method)
+                    .map(|p| p.nav_time_s)
+            })
+            .collect(),
+    );
+    c.series(
+        "fusionnav",
+        SERIES_COLORS[0],
+        report
+            .methods
+            .iter()
+            .map(|m| m.nav_time_s.map(|t| t.mean))
+            .collect(),
+    );
+    c
+}
