@@ -4,9 +4,9 @@ use crate::chart::LineChart;
 use crate::palette;
 use fusionnav::tune::GenerationStats;
 
-/// The GA's best, mean and worst fitness per generation. The y axis covers every best value
-/// and the worst of the generations without failures (a failed run costs the penalty, which
-/// would flatten the rest); what lies above is clipped at the plot's edge.
+/// The GA's best fitness so far and per generation, and the mean and worst of the generations
+/// in which no individual failed (a failed run costs the penalty, which would flatten the rest).
+/// The y axis covers every best value and those worst values; what lies above is clipped.
 ///
 /// ```
 /// use fusionnav::tune::GenerationStats;
@@ -35,9 +35,19 @@ pub fn convergence_chart(history: &[GenerationStats], penalty: f64, y_label: &st
         "generation",
         y_label,
     );
-    c.series("best", palette::GOAL, pts(|g| g.best));
-    c.series("mean", palette::PATH_B, pts(|g| g.mean));
-    c.series("worst", palette::PATH, pts(|g| g.worst));
+    c.series("best so far", palette::GOAL, pts(|g| g.best_so_far));
+    c.series("best of the generation", palette::PATH_B, pts(|g| g.best));
+    // The mean and worst of a generation with a failed individual are the penalty's: not drawn.
+    c.series(
+        "mean (generations without failures)",
+        palette::TRAJECTORY,
+        pts(|g| if g.failures == 0 { g.mean } else { f64::NAN }),
+    );
+    c.series(
+        "worst (generations without failures)",
+        palette::PATH,
+        pts(|g| if g.failures == 0 { g.worst } else { f64::NAN }),
+    );
     if best_lo.is_finite() && hi.is_finite() && best_lo < penalty {
         let pad = ((hi - best_lo) * 0.1).max(1.0);
         c.y_range((best_lo - pad).max(0.0), hi + pad);
