@@ -338,6 +338,10 @@ pub struct PlanArgs {
     /// Take `--start` and `--goal` in world metres (ROS maps: through resolution and origin).
     #[arg(long)]
     pub world: bool,
+    /// Plan for a disc robot of this radius: obstacles are inflated by it (exact Euclidean)
+    /// before the search, so the path keeps that far from them (any planner).
+    #[arg(long, value_name = "METRES", allow_hyphen_values = true)]
+    pub robot_radius: Option<f64>,
     /// Planner options.
     #[command(flatten)]
     pub planner: PlannerArgs,

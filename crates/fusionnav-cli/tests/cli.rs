@@ -508,3 +508,29 @@ fn generate_is_deterministic_and_refuses_to_overwrite() {
     assert!(o.status.success());
     assert_eq!(std::fs::read(dir.join("g-005.toml")).unwrap(), first);
 }
+
+#[test]
+fn robot_radius_keeps_the_path_away_from_obstacles() {
+    let map = data("ros/tb3_sandbox.yaml");
+    let base = [
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--world",
+        "--start=-1.5,-0.5",
+        "--goal=1.5,0.5",
+        "--json",
+    ];
+    let plain = json(&run(&base));
+    let mut wide = base.to_vec();
+    wide.extend(["--robot-radius", "0.2"]);
+    let o = run(&wide);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let inflated = json(&o);
+    assert!(inflated["length"].as_f64().unwrap() >= plain["length"].as_f64().unwrap());
+    let mut bad = base.to_vec();
+    bad.extend(["--robot-radius", "-1"]);
+    let o = run(&bad);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--robot-radius"));
+}

@@ -44,7 +44,13 @@ pub fn cells_json(map: &LoadedMap, cells: &[Cell]) -> serde_json::Value {
 }
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
-    let map = load_map(&args.map, &args.map_args)?;
+    let mut map = load_map(&args.map, &args.map_args)?;
+    if let Some(r) = args.robot_radius {
+        if !(r.is_finite() && r >= 0.0) {
+            bail!("--robot-radius {r}: expected a radius in metres >= 0");
+        }
+        map.grid = map.grid.inflate(r);
+    }
     let start = endpoint(&map, "--start", &args.start, args.world)?;
     let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
     check_outputs(&args.out, [])?;
