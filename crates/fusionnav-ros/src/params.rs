@@ -1,0 +1,250 @@
+//! The navigation node's parameters.
+//!
+//! They are the fusionnav TOML settings under the node's private namespace, with the same
+//! names, units and defaults: the scenario tables `[robot]`, `[dwa]` (with `[dwa.weights]`),
+//! `[navigator]`, the improved A*'s `[improved]` (the `--config` file of `fusionnav plan`), and a
+//! few keys of the node itself. On the parameter server a table is a namespace:
+//! `~dwa/max_speed`, `~navigator/d_th`, `~improved/inflation_radius_m`. Unknown names are
+//! rejected with their name, like unknown TOML keys.
+//!
+//! | parameter | default | meaning |
+//! |---|---|---|
+//! | `~method` | `astar-ga-dwa` | `astar-dwa`, `m-astar-dwa` or `astar-ga-dwa` |
+//! | `~weights` | none | DWA weights file (`[weights]`), as `fusionnav simulate --weights` |
+//! | `~goal_tolerance` | 0.5 m | goal reached when the robot's centre is this close (`[sim] goal_tolerance`) |
+//! | `~local_resolution` | 0.1 m | cell size of the DWA's local map (`[sim] local_resolution`) |
+//! | `~obstacle_inset` | 0.0 m | obstacle shrink on the local map (`[sim] obstacle_inset`) |
+//! | `~allow_unknown` | false | plan through unknown cells (Nav2's `allow_unknown`) |
+//! | `~odom_timeout` | 0.5 s | odometry older than this stops the robot |
+//! | `~scan_timeout` | 1.0 s | a scan older than this stops the robot (0 = scans not required) |
+//! | `~robot/radius` | 0.4 m | robot disc: inflation of the blocked-path check |
+//! | `~robot/sensor_range` | 5.0 m | scan returns farther than this are ignored |
+//! | `~dwa/*` | Table 8 | velocity and acceleration limits, sampling, `control_period` (s; the control rate is its inverse) |
+//! | `~navigator/d_th`, `replan`, `lookahead` | 1.0 m, true, 2.0 m | key-node switching, replanning |
+//! | `~improved/*` | paper | the improved A*, e.g. `inflation_radius_m` (0.0 m) |
+//!
+//! ```
+//! use fusionnav_ros::params::NavParams;
+//! let p = NavParams::from_toml_str("method = \"astar-dwa\"\n[dwa]\nmax_speed = 1\n").unwrap();
+//! assert_eq!((p.method.as_str(), p.dwa.max_speed, p.navigator.d_th), ("astar-dwa", 1.0, 1.0));
+//! let err = NavParams::from_toml_str("[dwa]\nmax_sped = 1.0\n").unwrap_err();
+//! assert!(err.to_string().contains("max_sped"));
+//! ```
+
+use fusionnav::global::ImprovedConfig;
+use fusionnav::local::DwaConfig;
+use fusionnav::nav::{Method, NavigatorConfig};
+use fusionnav::sim::RobotConfig;
+use serde::Deserialize;
+use std::path::PathBuf;
+
+/// The navigation node's settings (see the [module docs](self)).
+#[derive(Clone, Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct NavParams {
+    /// The navigation method's name.
+    pub method: String,
+    /// DWA weights file; none = the method's own weights (for `astar-ga-dwa`, `[dwa.weights]`
+    /// when given, as in a scenario).
+    pub weights: Option<PathBuf>,
+    /// Goal tolerance, m. Default 0.5.
+    pub goal_tolerance: f64,
+    /// Local map cell size, m. Default 0.1.
+    pub local_resolution: f64,
+    /// Obstacle inset on the local map, m. Default 0.0.
+    pub obstacle_inset: f64,
+    /// Plan through unknown cells. Default false.
+    pub allow_unknown: bool,
+    /// Odometry age that stops the robot, s. Default 0.5.
+    pub odom_timeout: f64,
+    /// Scan age that stops the robot, s; 0 = scans are optional. Default 1.0.
+    pub scan_timeout: f64,
+    /// The robot.
+    pub robot: RobotConfig,
+    /// The DWA.
+    pub dwa: DwaConfig,
+    /// The navigator.
+    pub navigator: NavigatorConfig,
+    /// The improved A* (method `astar-ga-dwa`).
+    pub improved: ImprovedConfig,
+}
+
+impl Default for NavParams {
+    fn default() -> Self {
+        Self {
+            method: Method::AStarGaDwa.name().to_string(),
+            weights: None,
+            goal_tolerance: 0.5,
+            local_resolution: 0.1,
+            obstacle_inset: 0.0,
+            allow_unknown: false,
+            odom_timeout: 0.5,
+            scan_timeout: 1.0,
+            robot: RobotConfig::default(),
+            dwa: DwaConfig::default(),
+            navigator: NavigatorConfig::default(),
+            improved: ImprovedConfig::default(),
+        }
+    }
+}
+
+/// Why the parameters are not usable.
+#[derive(Debug, thiserror::Error)]
+pub enum ParamError {
+    /// Wrong name or type (the message names the key).
+    #[error("parameters: {0}")]
+    Parse(String),
+    /// A value out of range.
+    #[error("parameter `{key}` = {value}: {reason}")]
+    Invalid {
+        /// The parameter, e.g. `dwa/max_speed`.
+        key: String,
+        /// Its value.
+        value: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+impl NavParams {
+    /// Parses TOML text (the same keys as the parameters) and checks it.
+    pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
+        let value: toml::Value =
+            toml::from_str(text).map_err(|e| ParamError::Parse(e.to_string()))?;
+        Self::from_value(value)
+    }
+
+    /// Reads the settings from a TOML value (a table) and checks them.
+    pub fn from_value(value: toml::Value) -> Result<Self, ParamError> {
+        let p: NavParams = value
+            .try_into()
+            .map_err(|e: toml::de::Error| ParamError::Parse(e.message().to_string()))?;
+        p.validate()?;
+        Ok(p)
+    }
+
+    /// The method.
+    pub fn method(&self) -> Result<Method, ParamError> {
+        self.method.parse().map_err(|reason| ParamError::Invalid {
+            key: "method".into(),
+            value: self.method.clone(),
+            reason,
+        })
+    }
+
+    /// Checks every value; the error names the first parameter at fault.
+    pub fn validate(&self) -> Result<(), ParamError> {
+        self.method()?;
+        let invalid = |key: &str, value: f64, reason: &str| ParamError::Invalid {
+            key: key.to_string(),
+            value: value.to_string(),
+            reason: reason.to_string(),
+        };
+        for (key, v) in [
+            ("goal_tolerance", self.goal_tolerance),
+            ("local_resolution", self.local_resolution),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err(invalid(key, v, "must be a positive number"));
+            }
+        }
+        for (key, v) in [
+            ("obstacle_inset", self.obstacle_inset),
+            ("odom_timeout", self.odom_timeout),
+            ("scan_timeout", self.scan_timeout),
+            ("robot/radius", self.robot.radius),
+            ("robot/sensor_range", self.robot.sensor_range),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(invalid(key, v, "must be a finite number >= 0"));
+            }
+        }
+        if self.odom_timeout == 0.0 {
+            return Err(invalid("odom_timeout", 0.0, "must be positive"));
+        }
+        self.dwa.validate().map_err(|e| ParamError::Invalid {
+            key: "dwa".into(),
+            value: String::new(),
+            reason: e.to_string(),
+        })?;
+        if let Err((field, v)) = self.navigator.validate() {
+            return Err(invalid(
+                &format!("navigator/{field}"),
+                v,
+                "must be a positive number",
+            ));
+        }
+        self.improved.validate().map_err(|e| ParamError::Invalid {
+            key: "improved".into(),
+            value: String::new(),
+            reason: e.to_string(),
+        })?;
+        Ok(())
+    }
+}
+
+/// Overlays `top` on `base`: tables merge key by key, any other value of `top` replaces.
+pub fn merge(base: &mut toml::Value, top: toml::Value) {
+    match (base, top) {
+        (toml::Value::Table(b), toml::Value::Table(t)) => {
+            for (k, v) in t {
+                match b.get_mut(&k) {
+                    Some(slot) => merge(slot, v),
+                    None => {
+                        b.insert(k, v);
+                    }
+                }
+            }
+        }
+        (slot, v) => *slot = v,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn defaults_are_the_libraries() {
+        let p = NavParams::from_toml_str("").unwrap();
+        assert_eq!(p, NavParams::default());
+        assert_eq!(p.dwa, DwaConfig::default());
+        assert_eq!(p.dwa.control_period, 0.1);
+        assert_eq!(p.robot.radius, 0.4);
+        assert_eq!(p.method().unwrap(), Method::AStarGaDwa);
+    }
+
+    #[test]
+    fn nested_tables_and_errors_name_the_key() {
+        let p = NavParams::from_toml_str(
+            "weights = \"w.toml\"\n[robot]\nradius = 0.1\n[navigator]\nd_th = 0.5\n[improved]\ninflation_radius_m = 0.2\n",
+        )
+        .unwrap();
+        assert_eq!(p.robot.radius, 0.1);
+        assert_eq!(p.navigator.d_th, 0.5);
+        assert_eq!(p.improved.inflation_radius_m, 0.2);
+        assert_eq!(p.weights, Some(PathBuf::from("w.toml")));
+        let e = NavParams::from_toml_str("method = \"dwa\"").unwrap_err();
+        assert!(e.to_string().contains("method"), "{e}");
+        let e = NavParams::from_toml_str("[navigator]\nd_th = -1.0").unwrap_err();
+        assert!(e.to_string().contains("navigator/d_th"), "{e}");
+        let e = NavParams::from_toml_str("goal_tolerance = 0").unwrap_err();
+        assert!(e.to_string().contains("goal_tolerance"), "{e}");
+        let e = NavParams::from_toml_str("[robot]\nradius = \"big\"").unwrap_err();
+        assert!(
+            e.to_string().contains("radius") || e.to_string().contains("string"),
+            "{e}"
+        );
+    }
+
+    #[test]
+    fn merging_overlays_tables() {
+        let mut base: toml::Value =
+            toml::from_str("method = \"astar-dwa\"\n[dwa]\nmax_speed = 1.0\nmin_speed = 0.0\n")
+                .unwrap();
+        let top: toml::Value = toml::from_str("[dwa]\nmax_speed = 2.0\n").unwrap();
+        merge(&mut base, top);
+        let p = NavParams::from_value(base).unwrap();
+        assert_eq!((p.method.as_str(), p.dwa.max_speed), ("astar-dwa", 2.0));
+    }
+}
