@@ -629,6 +629,26 @@ fn escape(s: &str) -> String {
         .replace('>', "&gt;")
 }
 
+/// The map, the cells a search expanded (gray), its path (red polyline through `waypoints`, when
+/// one was found), start triangle and goal circle: the paper's Figures 7-10 (a)/(b).
+pub fn search_figure(
+    grid: &OccupancyGrid,
+    explored: Vec<Cell>,
+    waypoints: Option<&[Cell]>,
+    start: Cell,
+    goal: Cell,
+    title: &str,
+) -> Figure {
+    let mut fig = Figure::map(grid);
+    fig.title(title);
+    fig.cells(explored, palette::EXPLORED, "explored");
+    if let Some(w) = waypoints {
+        fig.path(w, palette::PATH, "path");
+    }
+    fig.start_goal(start, goal);
+    fig
+}
+
 /// The grid as text, top row first (`.` free, `#` occupied, `?` unknown), with the path's cells
 /// drawn as `*`, the start as `S` and the goal as `G` (first and last path cells).
 ///

@@ -190,11 +190,14 @@ fn search_figure(map: &PaperMap, method: &str, title: &str) -> Result<(Figure, V
     let plan = planner
         .plan(&map.grid, map.start, map.goal)
         .with_context(|| format!("{}: {method}", map.name))?;
-    let mut fig = Figure::map(&map.grid);
-    fig.title(title);
-    fig.cells(planner.explored(), palette::EXPLORED, "explored");
-    fig.path(&plan.waypoints, palette::PATH, "path");
-    fig.start_goal(map.start, map.goal);
+    let fig = fusionnav_viz::search_figure(
+        &map.grid,
+        planner.explored(),
+        Some(&plan.waypoints),
+        map.start,
+        map.goal,
+        title,
+    );
     Ok((fig, plan.waypoints))
 }
 

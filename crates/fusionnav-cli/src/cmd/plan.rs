@@ -4,10 +4,9 @@ use super::{build_planner, check_outputs, load_map, parse_cell_pair, parse_pair,
 use crate::args::PlanArgs;
 use crate::EXIT_NO_PATH;
 use anyhow::{bail, Result};
-use fusionnav::global::{Plan, PlanError};
+use fusionnav::global::PlanError;
 use fusionnav::grid::Cell;
 use fusionnav::io::{LoadedMap, MapFormat};
-use fusionnav_viz::{palette, Figure};
 use std::process::ExitCode;
 
 /// Resolves a `--start`/`--goal` value to an internal cell.
@@ -110,10 +109,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         println!("no path ({} nodes expanded)", stats.expanded);
     }
     save_figure(&args.out, || {
-        search_figure(
-            &map,
+        fusionnav_viz::search_figure(
+            &map.grid,
             planner.explored(),
-            plan.as_ref(),
+            plan.as_ref().map(|p| &p.waypoints[..]),
             start,
             goal,
             planner.name(),
@@ -124,23 +123,4 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     } else {
         ExitCode::from(EXIT_NO_PATH)
     })
-}
-
-/// The map, the explored cells, the path, start and goal: the paper's Figures 7-10 (a)/(b).
-pub fn search_figure(
-    map: &LoadedMap,
-    explored: Vec<Cell>,
-    plan: Option<&Plan>,
-    start: Cell,
-    goal: Cell,
-    title: &str,
-) -> Figure {
-    let mut fig = Figure::map(&map.grid);
-    fig.title(title);
-    fig.cells(explored, palette::EXPLORED, "explored");
-    if let Some(p) = plan {
-        fig.path(&p.waypoints, palette::PATH, "path");
-    }
-    fig.start_goal(start, goal);
-    fig
 }

@@ -3,7 +3,7 @@
 use super::{build_planner, diagonal_rule, load_map};
 use crate::args::{MapArgs, PlannerArg, ScenArgs, UnknownArg};
 use anyhow::{Context, Result};
-use fusionnav::experiment::stats::median;
+use fusionnav::experiment::stats::{mean, median};
 use fusionnav::global::astar::{AStar, AStarConfig};
 use fusionnav::global::{polyline_length_cells, PlanError};
 use fusionnav::global::{GlobalPlanner, SearchStats};
@@ -181,8 +181,7 @@ impl SuboptimalReport {
     fn print(&self, name: &str) {
         let median = |v: &[f64]| median(v).unwrap_or(f64::NAN);
         let worst = self.ratios.iter().copied().fold(f64::NAN, f64::max);
-        let mean_exp =
-            self.expanded_ratios.iter().sum::<f64>() / self.expanded_ratios.len().max(1) as f64;
+        let mean_exp = mean(&self.expanded_ratios).unwrap_or(0.0);
         println!("planner                      {name}");
         println!("queries                      {}", self.queries);
         println!(

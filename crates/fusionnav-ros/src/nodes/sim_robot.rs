@@ -133,23 +133,16 @@ impl SimRobot {
         }
         let next = integrate(self.pose, twist, dt);
         let len = (next.x - self.pose.x).hypot(next.y - self.pose.y);
-        let max_sub = (0.25 * self.radius).max(1e-3);
-        let n = ((len / max_sub).ceil() as usize).clamp(1, 1000);
         let t0 = self.time;
         let dt_world = if self.started { dt } else { 0.0 };
-        let mut contact = false;
-        for j in 1..=n {
-            let f = j as f64 / n as f64;
-            let (x, y) = (
-                self.pose.x + f * (next.x - self.pose.x),
-                self.pose.y + f * (next.y - self.pose.y),
-            );
-            let gap = self.world.clearance(x, y, t0 + f * dt_world) - self.radius;
-            self.summary.min_clearance = self.summary.min_clearance.min(gap);
-            if gap < 0.0 || !self.world.contains(x, y) {
-                contact = true;
-            }
-        }
+        let (gap, contact) = self.world.sweep(
+            (self.pose.x, self.pose.y),
+            (next.x, next.y),
+            self.radius,
+            t0,
+            dt_world,
+        );
+        self.summary.min_clearance = self.summary.min_clearance.min(gap);
         self.summary.path_length += len;
         self.pose = next;
         self.twist = twist;

@@ -84,7 +84,7 @@ impl Heuristic {
     /// The estimate in the search's fixed-point units ([`UNIT`] per cell; octile uses
     /// [`DIAG_UNITS`] so that it is exactly consistent with the step costs).
     #[inline]
-    fn estimate_units(self, dx: u32, dy: u32) -> f64 {
+    pub(super) fn estimate_units(self, dx: u32, dy: u32) -> f64 {
         match self {
             Heuristic::Octile => {
                 let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };

@@ -216,6 +216,19 @@ fn start_state(cells: usize) -> u32 {
     (cells * 8) as u32
 }
 
+/// The cell of a search state: with `heading`, states are `cell * 8 + direction` plus the start
+/// state; otherwise they are the cells.
+#[inline]
+fn cell_of_state(grid: &OccupancyGrid, heading: bool, start: Cell, s: u32) -> Cell {
+    if !heading {
+        grid.cell_of(s as usize)
+    } else if s == start_state(grid.len()) {
+        start
+    } else {
+        grid.cell_of(s as usize / 8)
+    }
+}
+
 /// Largest grid (cells) whose `cells * 8 + 1` heading states are numbered in a `u32`.
 const MAX_HEADING_CELLS: usize = (u32::MAX as usize - 1) / 8;
 
@@ -315,31 +328,15 @@ impl ImprovedAStar {
         };
         let h = |c: Cell| -> f64 {
             let (dx, dy) = (c.x.abs_diff(goal.x), c.y.abs_diff(goal.y));
-            let base = match cfg.heuristic {
-                // Fixed point as the conventional A* computes it, so octile is exactly consistent.
-                Heuristic::Octile => {
-                    let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
-                    hi as f64 * UNIT + lo as f64 * (DIAG_UNITS - UNIT)
-                }
-                other => other.estimate(dx, dy) * UNIT,
-            };
+            // Fixed point as the conventional A* computes it, so octile is exactly consistent.
+            let base = cfg.heuristic.estimate_units(dx, dy);
             if cfg.adaptive_heuristic && base > 0.0 {
                 (-counts.ratio(c, goal)).exp() * base
             } else {
                 base
             }
         };
-        let cell_of_state = |s: u32| -> Cell {
-            if heading {
-                if s == start_state(n) {
-                    start
-                } else {
-                    grid.cell_of(s as usize / 8)
-                }
-            } else {
-                grid.cell_of(s as usize)
-            }
-        };
+        let cell_of_state = |s: u32| cell_of_state(grid, heading, start, s);
         let states = if heading { n * 8 + 1 } else { n };
         let root = if heading {
             start_state(n)
@@ -482,21 +479,10 @@ impl ImprovedAStar {
         if found.is_none() {
             return Err(PlanError::NoPath(stats));
         }
-        let n = grid.len();
         let cells: Vec<Cell> = self
             .path
             .iter()
-            .map(|&s| {
-                if heading {
-                    if s == start_state(n) {
-                        start
-                    } else {
-                        grid.cell_of(s as usize / 8)
-                    }
-                } else {
-                    grid.cell_of(s as usize)
-                }
-            })
+            .map(|&s| cell_of_state(grid, heading, start, s))
             .collect();
         let plan = if cfg.smoothing == Smoothing::None {
             Plan::from_cells(cells, stats)

@@ -219,7 +219,12 @@ pub fn run_episode(
     method: Method,
     weights: Option<DwaWeights>,
 ) -> Result<Episode, SimError> {
-    scenario.validate()?;
+    let world = World::new(
+        &scenario.map,
+        &scenario.unknown_obstacles,
+        scenario.moving_obstacles.clone(),
+    );
+    scenario.validate_with(&world)?;
     let weights = weights.or(match method {
         Method::AStarGaDwa => scenario.dwa_weights,
         _ => None,
@@ -231,11 +236,6 @@ pub fn run_episode(
         scenario.robot.radius,
     )?;
     let used_weights = nav.spec().weights;
-    let world = World::new(
-        &scenario.map,
-        &scenario.unknown_obstacles,
-        scenario.moving_obstacles.clone(),
-    );
     let mut knowledge = Knowledge::new(
         &scenario.map,
         scenario.sim.local_resolution,
@@ -373,22 +373,14 @@ pub fn run_episode(
         metrics.path_length += step_len;
 
         // 5. Check, at sub-steps along the (straight) step.
-        let max_sub = (0.25 * robot.radius).max(1e-3);
-        let n = ((step_len / max_sub).ceil() as usize).clamp(1, 1000);
-        let mut contact = false;
-        for j in 1..=n {
-            let f = j as f64 / n as f64;
-            let (x, y) = (
-                state.pose.x + f * (next.x - state.pose.x),
-                state.pose.y + f * (next.y - state.pose.y),
-            );
-            let ts = t + f * dt;
-            let gap = world.clearance(x, y, ts) - robot.radius;
-            metrics.min_clearance = metrics.min_clearance.min(gap);
-            if gap < 0.0 || !world.contains(x, y) {
-                contact = true;
-            }
-        }
+        let (gap, contact) = world.sweep(
+            (state.pose.x, state.pose.y),
+            (next.x, next.y),
+            robot.radius,
+            t,
+            dt,
+        );
+        metrics.min_clearance = metrics.min_clearance.min(gap);
         state = RobotState::new(next, cmd.twist);
         k += 1;
         if contact && !in_contact {

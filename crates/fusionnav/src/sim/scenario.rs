@@ -515,6 +515,16 @@ impl Scenario {
     /// Checks everything the module docs list; the error names the field and its value (in the
     /// scenario's coordinates).
     pub fn validate(&self) -> Result<(), ScenarioError> {
+        let world = World::new(
+            &self.map,
+            &self.unknown_obstacles,
+            self.moving_obstacles.clone(),
+        );
+        self.validate_with(&world)
+    }
+
+    /// [`validate`](Self::validate) against this scenario's true world, already built.
+    pub(crate) fn validate_with(&self, world: &World) -> Result<(), ScenarioError> {
         let path = &self.source;
         let err = |field: &str, value: String, reason: &str| ScenarioError::Invalid {
             path: path.clone(),
@@ -523,7 +533,6 @@ impl Scenario {
             reason: reason.to_string(),
         };
         let grid = &self.map;
-        let world = World::new(grid, &self.unknown_obstacles, self.moving_obstacles.clone());
         // Points: start and goal.
         for (field, (x, y)) in [("start", (self.start.x, self.start.y)), ("goal", self.goal)] {
             let shown = self.show_point(x, y);

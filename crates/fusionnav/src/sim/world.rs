@@ -254,6 +254,35 @@ impl World {
             .min(self.moving_clearance(x, y, t))
     }
 
+    /// Sweeps a disc of `radius` along the straight step from `from` to `to`, taken between
+    /// times `t0` and `t0 + dt`, at sub-steps of at most a quarter radius (at most 1000): the
+    /// smallest gap between the disc and the obstacles, and whether it touched one or left the
+    /// map at any sub-step.
+    pub fn sweep(
+        &self,
+        from: (f64, f64),
+        to: (f64, f64),
+        radius: f64,
+        t0: f64,
+        dt: f64,
+    ) -> (f64, bool) {
+        let len = (to.0 - from.0).hypot(to.1 - from.1);
+        let max_sub = (0.25 * radius).max(1e-3);
+        let n = ((len / max_sub).ceil() as usize).clamp(1, 1000);
+        let mut min_gap = f64::INFINITY;
+        let mut contact = false;
+        for j in 1..=n {
+            let f = j as f64 / n as f64;
+            let (x, y) = (from.0 + f * (to.0 - from.0), from.1 + f * (to.1 - from.1));
+            let gap = self.clearance(x, y, t0 + f * dt) - radius;
+            min_gap = min_gap.min(gap);
+            if gap < 0.0 || !self.contains(x, y) {
+                contact = true;
+            }
+        }
+        (min_gap, contact)
+    }
+
     /// Whether a robot disc of `radius` centred at (`x`, `y`) touches a true obstacle or the
     /// map's border at time `t`.
     pub fn collides(&self, x: f64, y: f64, radius: f64, t: f64) -> bool {

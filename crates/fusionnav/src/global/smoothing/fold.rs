@@ -55,7 +55,8 @@
 //! assert_eq!(folded, vec![c(0, 4), c(1, 1), c(6, 0)]);
 //! ```
 
-use super::{dedup, dist, length, segment_is_free};
+use super::{dedup, dist, segment_is_free};
+use crate::global::metrics::polyline_length_cells;
 use crate::grid::{Cell, OccupancyGrid};
 
 /// Upper bound on the sweeps of [`fold`]; each sweep that changes something shortens the path,
@@ -85,7 +86,7 @@ pub fn fold(clear: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
     if pts.len() < 3 {
         return pts;
     }
-    let before = length(&pts);
+    let before = polyline_length_cells(&pts);
     for _ in 0..MAX_SWEEPS {
         let mut changed = false;
         let mut i = 1;
@@ -110,7 +111,7 @@ pub fn fold(clear: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
             break;
         }
     }
-    debug_assert!(length(&pts) <= before + EPS);
+    debug_assert!(polyline_length_cells(&pts) <= before + EPS);
     pts
 }
 
@@ -247,6 +248,6 @@ mod tests {
         for w in out.windows(2) {
             assert!(segment_is_free(&grid, w[0], w[1]), "{out:?}");
         }
-        assert!(length(&out) < 16.0);
+        assert!(polyline_length_cells(&out) < 16.0);
     }
 }

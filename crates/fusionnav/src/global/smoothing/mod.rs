@@ -249,11 +249,6 @@ pub fn polyline_cells(grid: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
     out
 }
 
-/// Length of a polyline through cell centres, in cells.
-pub(crate) fn length(points: &[Cell]) -> f64 {
-    points.windows(2).map(|w| dist(w[0], w[1])).sum()
-}
-
 /// Distance between two cell centres, in cells.
 #[inline]
 pub(crate) fn dist(a: Cell, b: Cell) -> f64 {
@@ -264,12 +259,8 @@ pub(crate) fn dist(a: Cell, b: Cell) -> f64 {
 
 /// Consecutive duplicates removed.
 pub(crate) fn dedup(cells: &[Cell]) -> Vec<Cell> {
-    let mut out: Vec<Cell> = Vec::with_capacity(cells.len());
-    for &c in cells {
-        if out.last() != Some(&c) {
-            out.push(c);
-        }
-    }
+    let mut out = cells.to_vec();
+    out.dedup();
     out
 }
 
