@@ -45,6 +45,7 @@ pub mod key_nodes;
 pub mod methods;
 pub mod navigator;
 pub mod polyline;
+pub mod profile;
 
 pub use key_nodes::key_nodes;
 pub use methods::{
@@ -56,3 +57,4 @@ pub use navigator::{
     PlanRecord, Planner,
 };
 pub use polyline::Polyline;
+pub use profile::Profile;

@@ -13,6 +13,7 @@
 //! | `map` | string, **required** | map file, relative to the scenario file (any format [`read_map`] reads) |
 //! | `coordinates` | string, **required** | `"paper"`, `"cells"` or `"world"`: how every position below is given |
 //! | `seed` | integer ≥ 0, default 0 | seeds the `ChaCha8Rng` of the episode (sensor noise) |
+//! | `profile` | string, default `"robust"` | [`Profile`]: `"paper"` reproduces the paper's navigator and values, `"robust"` is what users get |
 //! | `[start]` `x`, `y` | numbers, **required** | start position |
 //! | `[start]` `yaw_deg` | number, default 0 | start heading, counter-clockwise from +x |
 //! | `[goal]` `x`, `y` | numbers, **required** | goal position |
@@ -112,7 +113,7 @@ use super::world::{MovingObstacle, PathEnd, World};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::io::{read_map, FormatError};
 use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
-use crate::nav::NavigatorConfig;
+use crate::nav::{NavigatorConfig, Profile};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -252,6 +253,8 @@ struct RawScenario {
     coordinates: Coordinates,
     #[serde(default)]
     seed: u64,
+    #[serde(default)]
+    profile: Profile,
     start: RawStart,
     goal: RawPoint,
     #[serde(default)]
@@ -338,6 +341,8 @@ pub struct Scenario {
     pub sim: SimConfig,
     /// Seed of the episode's random generator.
     pub seed: u64,
+    /// The behaviour profile (the file's `profile`, [`Profile::Robust`] when it has none).
+    pub profile: Profile,
 }
 
 impl Scenario {
@@ -372,6 +377,7 @@ impl Scenario {
             navigator: NavigatorConfig::default(),
             sim: SimConfig::default(),
             seed: 0,
+            profile: Profile::default(),
         }
     }
 
@@ -507,6 +513,7 @@ impl Scenario {
             navigator: raw.navigator,
             sim: raw.sim,
             seed: raw.seed,
+            profile: raw.profile,
         };
         scenario.validate()?;
         Ok(scenario)
