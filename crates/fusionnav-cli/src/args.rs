@@ -248,6 +248,8 @@ pub enum PlannerArg {
     Dijkstra,
     /// The paper's improved A*.
     Improved,
+    /// Jump Point Search: A*'s optimal lengths (no-corner-cutting rule only), much faster.
+    Jps,
 }
 
 /// Diagonal rules.
@@ -309,6 +311,12 @@ pub struct PlannerArgs {
     /// Improved A*: obstacle inflation in metres for the smoothing checks (robot radius + margin).
     #[arg(long, value_name = "METRES")]
     pub inflate: Option<f64>,
+    /// Stop a search after this many expanded nodes (any planner; Nav2: max_iterations).
+    #[arg(long, value_name = "N")]
+    pub max_expansions: Option<usize>,
+    /// Stop a search after this many seconds (any planner; Nav2: max_planning_time).
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
 }
 
 /// Smoothing of the improved A*'s path.
@@ -391,6 +399,10 @@ pub struct ScenArgs {
     /// Print one JSON line per query.
     #[arg(long)]
     pub jsonl: bool,
+    /// Also run our JPS, our A*, the `pathfinding` crate's A* and the `grid_pathfinding` crate's
+    /// JPS on every query, check their lengths and print their times side by side.
+    #[arg(long)]
+    pub compare: bool,
 }
 
 /// `fusionnav demo`.

@@ -5,6 +5,7 @@
 //! episode ended without reaching the goal.
 
 mod args;
+mod baselines;
 mod cmd;
 mod output;
 

@@ -16,11 +16,14 @@ use crate::args::{
 };
 use anyhow::{bail, Context, Result};
 use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
-use fusionnav::global::{GlobalPlanner, ImprovedAStar, ImprovedConfig, Smoothing};
+use fusionnav::global::{
+    GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch, SearchLimits, Smoothing,
+};
 use fusionnav::grid::{DiagonalRule, UnknownPolicy};
 use fusionnav::io::{self, LoadedMap, MapFormat};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
+use std::time::Duration;
 
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode> {
@@ -103,7 +106,7 @@ pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
     if args.planner != PlannerArg::Improved && has_improved_options(args) {
         bail!("--config, --no-prune, --no-adaptive-heuristic, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only");
     }
-    Ok(match args.planner {
+    let mut planner: Box<dyn GlobalPlanner> = match args.planner {
         PlannerArg::Astar => Box::new(AStar::new(AStarConfig {
             heuristic: heuristic(args.heuristic, Heuristic::Octile),
             diagonal,
@@ -115,6 +118,33 @@ pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
             Box::new(AStar::dijkstra(diagonal))
         }
         PlannerArg::Improved => Box::new(ImprovedAStar::new(improved_config(args)?)),
+        PlannerArg::Jps => {
+            if args.heuristic.is_some() {
+                bail!("--heuristic does not apply to jps (it uses the octile distance)");
+            }
+            if diagonal != DiagonalRule::NoCornerCutting {
+                bail!("--planner jps supports --diagonal no-corner-cutting only");
+            }
+            Box::new(JumpPointSearch::default())
+        }
+    };
+    planner.set_limits(search_limits(args)?);
+    Ok(planner)
+}
+
+/// The `--max-expansions` and `--time-limit` bounds.
+pub fn search_limits(args: &PlannerArgs) -> Result<SearchLimits> {
+    let time_limit = match args.time_limit {
+        None => None,
+        Some(t) if t.is_finite() && t > 0.0 && t < 1e9 => Some(Duration::from_secs_f64(t)),
+        Some(t) => bail!("--time-limit {t}: expected a number of seconds > 0"),
+    };
+    if args.max_expansions == Some(0) {
+        bail!("--max-expansions 0: expected at least 1");
+    }
+    Ok(SearchLimits {
+        max_expansions: args.max_expansions,
+        time_limit,
     })
 }
 

@@ -2,14 +2,17 @@
 
 use super::{build_planner, diagonal_rule, load_map};
 use crate::args::{MapArgs, PlannerArg, ScenArgs, UnknownArg};
+use crate::baselines::{pathfinding_astar, GridPathfindingJps};
 use anyhow::{Context, Result};
 use fusionnav::experiment::stats::{mean, median};
 use fusionnav::global::astar::{AStar, AStarConfig};
 use fusionnav::global::{polyline_length_cells, PlanError};
-use fusionnav::global::{GlobalPlanner, SearchStats};
+use fusionnav::global::{GlobalPlanner, JumpPointSearch, SearchStats};
+use fusionnav::grid::OccupancyGrid;
 use fusionnav::io::movingai;
 use std::path::PathBuf;
 use std::process::ExitCode;
+use std::time::Instant;
 
 pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     let scen = movingai::read_scen(&args.scen)?;
@@ -25,6 +28,9 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         },
     )?;
     scen.check_map(&map.grid)?;
+    if args.compare {
+        return compare(args, &scen, &map.grid);
+    }
     let mut planner = build_planner(&args.planner)?;
     let optimal_planner = args.planner.planner != PlannerArg::Improved;
     let mut reference = AStar::new(AStarConfig {
@@ -34,6 +40,7 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     let mut report = SuboptimalReport::default();
     let (mut passed, mut failed) = (0usize, 0usize);
     let (mut expanded_total, mut micros_total) = (0usize, 0f64);
+    let mut unreachable_reported = 0usize;
     let pb = super::progress(scen.queries.len() as u64);
     for (index, q) in scen.queries.iter().enumerate() {
         pb.inc(1);
@@ -42,15 +49,17 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         })?;
         let goal = movingai::cell_of(&map.grid, q.goal.0, q.goal.1)
             .with_context(|| format!("{}:{}: goal outside the map", args.scen.display(), q.line))?;
-        let (length, stats) = match planner.plan(&map.grid, start, goal) {
-            Ok(p) => (Some(polyline_length_cells(&p.waypoints)), p.stats),
-            Err(PlanError::NoPath(s)) => (None, s),
+        let (length, stats, limit) = match planner.plan(&map.grid, start, goal) {
+            Ok(p) => (Some(polyline_length_cells(&p.waypoints)), p.stats, None),
+            Err(PlanError::NoPath(s)) => (None, s, None),
+            Err(PlanError::LimitReached(hit, s)) => (None, s, Some(hit)),
             Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
         };
         let ok = match length {
             Some(l) => !q.unreachable() && scen.matches(l, q.optimal),
-            None => q.unreachable(),
+            None => q.unreachable() && limit.is_none(),
         };
+        unreachable_reported += usize::from(q.unreachable() && ok);
         if !optimal_planner {
             let conventional = match reference.plan(&map.grid, start, goal) {
                 Ok(p) => p.stats.expanded,
@@ -92,7 +101,11 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
                 } else {
                     q.optimal.to_string()
                 },
-                length.map_or("no path".to_string(), |l| format!("{l:.8}"))
+                match (length, limit) {
+                    (Some(l), _) => format!("{l:.8}"),
+                    (None, Some(hit)) => format!("nothing: the search stopped at its {hit}"),
+                    (None, None) => "no path".to_string(),
+                }
             );
         }
     }
@@ -112,8 +125,93 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         report.print(planner.name());
         return Ok(ExitCode::SUCCESS);
     }
-    println!("{passed} passed, {failed} failed");
+    println!(
+        "{passed} passed, {failed} failed ({unreachable_reported} unreachable pairs reported as such)"
+    );
     Ok(if failed == 0 {
+        ExitCode::SUCCESS
+    } else {
+        ExitCode::FAILURE
+    })
+}
+
+/// `scen --compare`: our JPS, our A*, `pathfinding`'s A* and `grid_pathfinding`'s JPS on every
+/// query, timed one query at a time in turn (so load on the machine hits all alike), lengths
+/// checked against the file's optimal ones. Fails unless our two planners and `pathfinding`'s are
+/// right on every query; `grid_pathfinding`'s wrong lengths are counted.
+fn compare(args: &ScenArgs, scen: &movingai::Scenario, grid: &OccupancyGrid) -> Result<ExitCode> {
+    if build_planner(&args.planner)?.name() != "astar" || args.planner.diagonal.is_some() {
+        anyhow::bail!("--compare runs its own four planners: drop --planner, --diagonal and the planner options");
+    }
+    let limits = super::search_limits(&args.planner)?;
+    let mut jps = JumpPointSearch::new(limits);
+    let mut astar = AStar::default();
+    astar.set_limits(limits);
+    let theirs = GridPathfindingJps::new(grid);
+    const NAMES: [&str; 4] = [
+        "jps (fusionnav)",
+        "astar (fusionnav)",
+        "pathfinding::astar",
+        "grid_pathfinding JPS",
+    ];
+    let mut seconds = [0f64; 4];
+    let mut wrong = [0usize; 4];
+    let pb = super::progress(scen.queries.len() as u64);
+    for q in &scen.queries {
+        pb.inc(1);
+        let (start, goal) = q
+            .cells(grid)
+            .with_context(|| format!("{}:{}: outside the map", args.scen.display(), q.line))?;
+        let ours = |r: Result<_, PlanError>, cost: Option<f64>| match r {
+            Ok(_) => Ok(cost),
+            Err(PlanError::NoPath(_)) => Ok(None),
+            Err(e) => Err(anyhow::anyhow!("{}:{}: {e}", args.scen.display(), q.line)),
+        };
+        let mut lengths = [None; 4];
+        let t = Instant::now();
+        let r = jps.plan(grid, start, goal);
+        seconds[0] += t.elapsed().as_secs_f64();
+        lengths[0] = ours(r.map(|_| ()), jps.last_cost())?;
+        let t = Instant::now();
+        let r = astar.plan(grid, start, goal);
+        seconds[1] += t.elapsed().as_secs_f64();
+        lengths[1] = ours(r.map(|_| ()), astar.last_cost())?;
+        let t = Instant::now();
+        lengths[2] = pathfinding_astar(grid, start, goal);
+        seconds[2] += t.elapsed().as_secs_f64();
+        let t = Instant::now();
+        lengths[3] = theirs.plan(start, goal);
+        seconds[3] += t.elapsed().as_secs_f64();
+        for (k, l) in lengths.iter().enumerate() {
+            let right = match l {
+                Some(l) => !q.unreachable() && scen.matches(*l, q.optimal),
+                None => q.unreachable(),
+            };
+            wrong[k] += usize::from(!right);
+        }
+    }
+    pb.finish_and_clear();
+    let n = scen.queries.len();
+    println!(
+        "{}: {n} queries ({} unreachable)",
+        args.scen.display(),
+        scen.queries.iter().filter(|q| q.unreachable()).count()
+    );
+    println!(
+        "{:<22} {:>10} {:>12} {:>12} {:>14}",
+        "planner", "total ms", "us/query", "time / jps", "wrong lengths"
+    );
+    for k in 0..4 {
+        println!(
+            "{:<22} {:>10.2} {:>12.2} {:>12.2} {:>14}",
+            NAMES[k],
+            seconds[k] * 1e3,
+            seconds[k] * 1e6 / n.max(1) as f64,
+            seconds[k] / seconds[0].max(1e-12),
+            wrong[k]
+        );
+    }
+    Ok(if wrong[..3].iter().all(|&w| w == 0) {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE

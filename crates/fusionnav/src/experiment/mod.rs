@@ -17,6 +17,7 @@ pub mod global;
 pub mod movingai;
 pub mod scenario_gen;
 pub mod stats;
+pub mod stress;
 
 use crate::global::astar::{AStar, AStarConfig};
 use crate::global::improved::{ImprovedAStar, ImprovedConfig};
@@ -40,6 +41,9 @@ pub enum PlannerSpec {
     Astar(AStarConfig),
     /// The paper's improved A* ([`ImprovedAStar`]).
     Improved(ImprovedConfig),
+    /// Jump Point Search ([`JumpPointSearch`](crate::global::JumpPointSearch)): the conventional
+    /// A*'s lengths under the Moving AI rule, found faster.
+    Jps,
 }
 
 impl PlannerSpec {
@@ -48,6 +52,7 @@ impl PlannerSpec {
         match *self {
             PlannerSpec::Astar(c) => Box::new(AStar::new(c)),
             PlannerSpec::Improved(c) => Box::new(ImprovedAStar::new(c)),
+            PlannerSpec::Jps => Box::new(crate::global::JumpPointSearch::default()),
         }
     }
 }

@@ -69,7 +69,7 @@ pub fn load_scen_set(scen: &Path) -> Result<ScenSet, ExperimentError> {
 /// (octile, no corner cutting: optimal for these files), the paper's conventional A*
 /// (Euclidean, any diagonal), the paper's improved A*, then the ablation of
 /// [`ablation_configs`] without its `all` row (that is the improved A* again), each named
-/// `improved: <row>`.
+/// `improved: <row>`, and last Jump Point Search.
 pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
     let mut out = vec![
         (
@@ -96,6 +96,10 @@ pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
             .take(n)
             .map(|(name, spec)| (format!("improved: {name}"), spec)),
     );
+    out.push((
+        "jump point search (Moving AI rule)".to_string(),
+        PlannerSpec::Jps,
+    ));
     out
 }
 
@@ -262,7 +266,7 @@ mod tests {
         .map(|f| data(f))
         .collect();
         let methods = movingai_methods();
-        assert_eq!(methods.len(), 3 + 9);
+        assert_eq!(methods.len(), 3 + 9 + 1);
         let rows = movingai_aggregate_files(&files, &methods).unwrap();
         assert_eq!(rows.len(), methods.len());
         let total = 409 + 333 + 341 + 160;
@@ -279,6 +283,15 @@ mod tests {
         assert!((b.length_ratio_median - 1.0).abs() < 1e-4);
         assert_eq!((b.expanded_ratio_median, b.expanded_ratio_mean), (1.0, 1.0));
         assert_eq!(b.fallback_used, 0);
+        // Jump Point Search: the baseline's lengths with fewer expansions.
+        let jps = rows.last().unwrap();
+        assert_eq!(jps.config, PlannerSpec::Jps);
+        assert!((jps.length_ratio_worst - 1.0).abs() < 1e-4);
+        assert!(
+            jps.expanded_ratio_median < 0.5,
+            "{}",
+            jps.expanded_ratio_median
+        );
         // Corner touching can only shorten paths; without smoothing (whose polyline is
         // any-angle) a no-corner-cutting planner never beats the optimal grid path.
         assert!(rows[1].length_ratio_worst <= 1.0 + 1e-4);

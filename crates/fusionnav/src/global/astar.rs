@@ -27,8 +27,12 @@
 //! popped again. With a consistent heuristic any order among the nodes of least `f` is optimal;
 //! this one is deterministic and spares a heap push and pop for most expansions in open areas.
 
+use super::limits::{search_outcome, Budget};
 use super::search::{RadixQueue, SearchWorkspace, NO_PARENT};
-use super::{check_endpoints, GlobalPlanner, Plan, PlanError, SearchStats};
+use super::{
+    cells_of_indices, check_endpoints, GlobalPlanner, LimitHit, Plan, PlanError, SearchLimits,
+    SearchStats,
+};
 use crate::grid::{Cell, CellState, DiagonalRule, OccupancyGrid, UnknownPolicy};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::SQRT_2;
@@ -90,7 +94,7 @@ impl Heuristic {
                 let (lo, hi) = if dx < dy { (dx, dy) } else { (dy, dx) };
                 hi as f64 * UNIT + lo as f64 * (DIAG_UNITS - UNIT)
             }
-            Heuristic::Euclidean => (dx as f64).hypot(dy as f64) * UNIT,
+            Heuristic::Euclidean => (dx as f64 * dx as f64 + dy as f64 * dy as f64).sqrt() * UNIT,
             Heuristic::Zero => 0.0,
         }
     }
@@ -173,6 +177,7 @@ pub struct AStarConfig {
 #[derive(Clone, Debug, Default)]
 pub struct AStar {
     config: AStarConfig,
+    limits: SearchLimits,
     workspace: SearchWorkspace,
     /// Cell indices in expansion order, last query.
     explored: Vec<u32>,
@@ -228,15 +233,16 @@ impl AStar {
         &self.explored
     }
 
-    /// The search proper, on checked endpoints: true when the goal was reached. Fills
+    /// The search proper, on checked endpoints: `Ok(true)` when the goal was reached. Fills
     /// `self.explored`, the workspace and `stats.expanded`, `stats.pushed`.
     fn search(
         &mut self,
         grid: &OccupancyGrid,
         start: u32,
         goal: u32,
+        budget: Budget,
         stats: &mut SearchStats,
-    ) -> bool {
+    ) -> Result<bool, LimitHit> {
         let width = grid.width();
         let height = grid.height();
         let w = width as usize;
@@ -269,7 +275,7 @@ impl AStar {
             ws.push(start, 0.0, f);
         }
         let mut pushed = 0usize;
-        let mut found = false;
+        let mut found = Ok(false);
         loop {
             // Ties first. With a consistent heuristic nothing improves a node of least `f`, so
             // they are never stale; the check guards against rounding in the Euclidean one.
@@ -295,7 +301,11 @@ impl AStar {
             ws.close(i);
             self.explored.push(i);
             if i == goal {
-                found = true;
+                found = Ok(true);
+                break;
+            }
+            if let Some(hit) = budget.hit(self.explored.len()) {
+                found = Err(hit);
                 break;
             }
             let (x, y) = (i % width, i / width);
@@ -376,10 +386,8 @@ impl GlobalPlanner for AStar {
         check_endpoints(grid, start, goal)?;
         let mut stats = SearchStats::default();
         let (s, g) = (grid.index(start) as u32, grid.index(goal) as u32);
-        if !self.search(grid, s, g, &mut stats) {
-            stats.planning_time = t0.elapsed();
-            return Err(PlanError::NoPath(stats));
-        }
+        let budget = Budget::new(self.limits, t0);
+        search_outcome(self.search(grid, s, g, budget, &mut stats), stats, t0)?;
         self.workspace.path_to(g, &mut self.path);
         // Exact step counts: a diagonal step changes both the column and the row.
         let w = grid.width();
@@ -400,11 +408,11 @@ impl GlobalPlanner for AStar {
     }
 
     fn explored(&self) -> Vec<Cell> {
-        let w = self.width.max(1);
-        self.explored
-            .iter()
-            .map(|&i| Cell::new(i % w, i / w))
-            .collect()
+        cells_of_indices(&self.explored, self.width)
+    }
+
+    fn set_limits(&mut self, limits: SearchLimits) {
+        self.limits = limits;
     }
 }
 

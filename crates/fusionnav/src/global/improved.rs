@@ -62,10 +62,17 @@
 //! ```
 
 use super::astar::{Heuristic, DIAG_UNITS, UNIT};
+use super::limits::Budget;
 use super::search::{SearchWorkspace, NO_PARENT};
 use super::smoothing::Smoothing;
-use super::{check_endpoints, pruning, GlobalPlanner, Plan, PlanError, SearchStats};
-use crate::grid::{Cell, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid};
+use super::{
+    cells_of_indices, check_endpoints, pruning, GlobalPlanner, LimitHit, Plan, PlanError,
+    SearchLimits, SearchStats,
+};
+use crate::grid::{
+    Cell, CellState, Components, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid,
+    UnknownPolicy,
+};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -232,21 +239,27 @@ fn cell_of_state(grid: &OccupancyGrid, heading: bool, start: Cell, s: u32) -> Ce
 /// Largest grid (cells) whose `cells * 8 + 1` heading states are numbered in a `u32`.
 const MAX_HEADING_CELLS: usize = (u32::MAX as usize - 1) / 8;
 
-/// Obstacle counts of the last grid planned on, and its inflated copy, kept while the grid is
-/// the same.
+/// What the improved A* derives from the last grid planned on, kept while its
+/// [`revision`](OccupancyGrid::revision) is the same (so a query never compares or copies the
+/// grid): the connected components under the diagonal rule (an unreachable goal is answered
+/// without a search), the obstacle counts when the adaptive heuristic is on, the inflated map
+/// when smoothing inflates.
 #[derive(Clone, Debug)]
 struct GridCache {
-    grid: OccupancyGrid,
-    counts: ObstacleCounts,
+    revision: u64,
+    diagonal: DiagonalRule,
+    components: Components,
+    counts: Option<ObstacleCounts>,
     inflated: Option<(f64, OccupancyGrid)>,
 }
 
 /// The paper's improved A* (see the [module docs](self)), a [`GlobalPlanner`] named
-/// `improved`. Holds a reusable [`SearchWorkspace`], and the obstacle counts and inflated map of
-/// the last grid (rebuilt only when the grid changes).
+/// `improved`. Holds a reusable [`SearchWorkspace`], and what it derives from the last grid
+/// (rebuilt only when the grid changes).
 #[derive(Clone, Debug, Default)]
 pub struct ImprovedAStar {
     config: ImprovedConfig,
+    limits: SearchLimits,
     workspace: SearchWorkspace,
     cache: Option<GridCache>,
     /// Distinct cell indices expanded by the last call, in order of first expansion.
@@ -263,6 +276,32 @@ pub struct ImprovedAStar {
 struct Found {
     goal_state: u32,
 }
+
+/// The estimate `h'` of the remaining cost from `c`, in fixed-point units ([`UNIT`] per cell):
+/// the base heuristic, scaled by `exp(-P(c))` (eq. 15) when `counts` is given (the adaptive
+/// heuristic is on). The one place the improved A*'s heuristic is computed.
+#[inline]
+fn heuristic_units(base: Heuristic, counts: Option<&ObstacleCounts>, c: Cell, goal: Cell) -> f64 {
+    let (dx, dy) = (c.x.abs_diff(goal.x), c.y.abs_diff(goal.y));
+    // Fixed point as the conventional A* computes it, so octile is exactly consistent.
+    let h = base.estimate_units(dx, dy);
+    match counts {
+        Some(counts) if h > 0.0 => (-counts.ratio(c, goal)).exp() * h,
+        _ => h,
+    }
+}
+
+/// Index offsets and coordinate steps of the eight directions, in [`Direction::ALL`] order.
+const STEPS: [(i32, i32); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
 
 impl ImprovedAStar {
     /// A planner with this configuration. Out-of-range numbers (see
@@ -287,14 +326,21 @@ impl ImprovedAStar {
 
     /// Takes the cache out of `self`, brought up to date with `grid` (put it back after use).
     fn take_cache(&mut self, grid: &OccupancyGrid) -> GridCache {
-        match self.cache.take() {
-            Some(c) if c.grid == *grid => c,
+        let diagonal = self.config.diagonal;
+        let mut cache = match self.cache.take() {
+            Some(c) if c.revision == grid.revision() && c.diagonal == diagonal => c,
             _ => GridCache {
-                grid: grid.clone(),
-                counts: ObstacleCounts::new(grid),
+                revision: grid.revision(),
+                diagonal,
+                components: Components::new(grid, diagonal),
+                counts: None,
                 inflated: None,
             },
+        };
+        if self.config.adaptive_heuristic && cache.counts.is_none() {
+            cache.counts = Some(ObstacleCounts::new(grid));
         }
+        cache
     }
 
     /// Marks a cell expanded for [`explored`](GlobalPlanner::explored).
@@ -312,31 +358,25 @@ impl ImprovedAStar {
     fn search(
         &mut self,
         grid: &OccupancyGrid,
-        counts: &ObstacleCounts,
+        counts: Option<&ObstacleCounts>,
         start: Cell,
         goal: Cell,
         prune: bool,
         heading: bool,
+        budget: Budget,
         stats: &mut SearchStats,
-    ) -> Option<Found> {
+    ) -> Result<Option<Found>, LimitHit> {
         let cfg = self.config;
         let n = grid.len();
+        let (width, height) = (grid.width(), grid.height());
+        let w = width as i64;
         let turn_units = if cfg.turn_cost && cfg.turn_weight.is_finite() && cfg.turn_weight > 0.0 {
             cfg.turn_weight * UNIT
         } else {
             0.0
         };
-        let h = |c: Cell| -> f64 {
-            let (dx, dy) = (c.x.abs_diff(goal.x), c.y.abs_diff(goal.y));
-            // Fixed point as the conventional A* computes it, so octile is exactly consistent.
-            let base = cfg.heuristic.estimate_units(dx, dy);
-            if cfg.adaptive_heuristic && base > 0.0 {
-                (-counts.ratio(c, goal)).exp() * base
-            } else {
-                base
-            }
-        };
-        let cell_of_state = |s: u32| cell_of_state(grid, heading, start, s);
+        let counts = if cfg.adaptive_heuristic { counts } else { None };
+        let h = |c: Cell| heuristic_units(cfg.heuristic, counts, c, goal);
         let states = if heading { n * 8 + 1 } else { n };
         let root = if heading {
             start_state(n)
@@ -344,21 +384,45 @@ impl ImprovedAStar {
             grid.index(start) as u32
         };
         let goal_index = grid.index(goal) as u32;
+        // A cell is passable iff `state as u8 & mask == 0`: Free = 0, Occupied = 1, Unknown = 2.
+        let mask: u8 = match grid.unknown_policy() {
+            UnknownPolicy::Blocked => CellState::Occupied as u8 | CellState::Unknown as u8,
+            UnknownPolicy::Free => CellState::Occupied as u8,
+        };
+        let cell_states = grid.states();
+        let free = |x: i64, y: i64| {
+            x >= 0
+                && y >= 0
+                && x < w
+                && y < height as i64
+                && cell_states[(y * w + x) as usize] as u8 & mask == 0
+        };
+        let rule = cfg.diagonal;
 
         let mut ws = std::mem::take(&mut self.workspace);
         ws.begin_query(states);
         ws.set(root, 0.0, NO_PARENT);
         ws.push(root, 0.0, h(start));
-        let mut found = None;
+        let mut found = Ok(None);
         while let Some(e) = ws.pop() {
             let s = e.state;
             ws.close(s);
             stats.expanded += 1;
-            let cell = cell_of_state(s);
-            let ci = grid.index(cell) as u32;
+            let ci = if !heading {
+                s
+            } else if s == root {
+                grid.index(start) as u32
+            } else {
+                s / 8
+            };
+            let cell = Cell::new(ci % width, ci / width);
             self.note_expanded(ci);
             if ci == goal_index {
-                found = Some(Found { goal_state: s });
+                found = Ok(Some(Found { goal_state: s }));
+                break;
+            }
+            if let Some(hit) = budget.hit(stats.expanded) {
+                found = Err(hit);
                 break;
             }
             // The direction this state was entered with (None at the start): part of the state,
@@ -367,45 +431,54 @@ impl ImprovedAStar {
                 (s != root).then_some(s as usize % 8)
             } else if turn_units > 0.0 {
                 ws.parent(s).and_then(|p| {
-                    let pc = grid.cell_of(p as usize);
-                    let (dx, dy) = (cell.x as i32 - pc.x as i32, cell.y as i32 - pc.y as i32);
+                    let (dx, dy) = (
+                        cell.x as i32 - (p % width) as i32,
+                        cell.y as i32 - (p / width) as i32,
+                    );
                     Direction::from_delta(dx, dy).map(Direction::index)
                 })
             } else {
                 None
             };
-            let mask = if prune {
+            let kept = if prune {
                 pruning::kept_mask(pruning::sector(cell, goal))
             } else {
                 0xff
             };
-            for dir in Direction::ALL {
-                if mask & (1 << dir.index()) == 0 {
+            let (x, y) = (cell.x as i64, cell.y as i64);
+            for (d, &(dx, dy)) in STEPS.iter().enumerate() {
+                if kept & (1 << d) == 0 {
                     continue;
                 }
-                let Some(next) = grid.step(cell, dir, cfg.diagonal) else {
+                let (nx, ny) = (x + dx as i64, y + dy as i64);
+                if !free(nx, ny) {
                     continue;
-                };
-                let step = if dir.is_diagonal() { DIAG_UNITS } else { UNIT };
+                }
+                let diagonal = dx != 0 && dy != 0;
+                if diagonal && !rule.allows(free(nx, y), free(x, ny)) {
+                    continue;
+                }
+                let step = if diagonal { DIAG_UNITS } else { UNIT };
                 let turn = match incoming {
-                    Some(d) if d != dir.index() => turn_units,
+                    Some(i) if i != d => turn_units,
                     _ => 0.0,
                 };
                 let g = e.g + step + turn;
+                let next_index = (ny * w + nx) as u32;
                 let ns = if heading {
-                    (grid.index(next) * 8 + dir.index()) as u32
+                    next_index * 8 + d as u32
                 } else {
-                    grid.index(next) as u32
+                    next_index
                 };
                 // Re-open closed states too: h' may be inconsistent (module docs).
                 if g < ws.g(ns) {
                     ws.set(ns, g, s);
-                    ws.push(ns, g, g + h(next));
+                    ws.push(ns, g, g + h(Cell::new(nx as u32, ny as u32)));
                     stats.pushed += 1;
                 }
             }
         }
-        if let Some(f) = &found {
+        if let Ok(Some(f)) = &found {
             ws.path_to(f.goal_state, &mut self.path);
         }
         self.workspace = ws;
@@ -432,7 +505,7 @@ impl GlobalPlanner for ImprovedAStar {
             self.seen_stamp = 1;
         }
         let mut cache = self.take_cache(grid);
-        let result = self.plan_with(grid, &mut cache, start, goal);
+        let result = self.plan_with(grid, &mut cache, start, goal, Budget::new(self.limits, t0));
         self.cache = Some(cache);
         result
             .map(|mut plan| {
@@ -444,16 +517,20 @@ impl GlobalPlanner for ImprovedAStar {
                     stats.planning_time = t0.elapsed();
                     PlanError::NoPath(stats)
                 }
+                PlanError::LimitReached(hit, mut stats) => {
+                    stats.planning_time = t0.elapsed();
+                    PlanError::LimitReached(hit, stats)
+                }
                 other => other,
             })
     }
 
     fn explored(&self) -> Vec<Cell> {
-        let w = self.width.max(1);
-        self.explored
-            .iter()
-            .map(|&i| Cell::new(i % w, i / w))
-            .collect()
+        cells_of_indices(&self.explored, self.width)
+    }
+
+    fn set_limits(&mut self, limits: SearchLimits) {
+        self.limits = limits;
     }
 }
 
@@ -466,15 +543,30 @@ impl ImprovedAStar {
         cache: &mut GridCache,
         start: Cell,
         goal: Cell,
+        budget: Budget,
     ) -> Result<Plan, PlanError> {
         let cfg = self.config;
-        let counts = &cache.counts;
         let heading = cfg.turn_cost && cfg.heading_states && grid.len() <= MAX_HEADING_CELLS;
         let mut stats = SearchStats::default();
-        let mut found = self.search(grid, counts, start, goal, cfg.prune, heading, &mut stats);
+        if !cache
+            .components
+            .connected(grid.index(start), grid.index(goal))
+        {
+            return Err(PlanError::NoPath(stats));
+        }
+        let counts = cache.counts.as_ref();
+        let mut found = self
+            .search(
+                grid, counts, start, goal, cfg.prune, heading, budget, &mut stats,
+            )
+            .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         if found.is_none() && cfg.prune && cfg.fallback {
             stats.fallback_used = true;
-            found = self.search(grid, counts, start, goal, false, heading, &mut stats);
+            found = self
+                .search(
+                    grid, counts, start, goal, false, heading, budget, &mut stats,
+                )
+                .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         }
         if found.is_none() {
             return Err(PlanError::NoPath(stats));

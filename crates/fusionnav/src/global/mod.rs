@@ -5,6 +5,8 @@
 
 pub mod astar;
 pub mod improved;
+pub mod jps;
+pub mod limits;
 pub mod metrics;
 pub mod pruning;
 pub mod search;
@@ -15,6 +17,8 @@ use std::time::Duration;
 
 pub use astar::{AStar, AStarConfig, Heuristic};
 pub use improved::{ImprovedAStar, ImprovedConfig, ImprovedConfigError};
+pub use jps::JumpPointSearch;
+pub use limits::{LimitHit, SearchLimits};
 pub use metrics::{polyline_length_cells, PathMetrics};
 pub use search::SearchWorkspace;
 pub use smoothing::Smoothing;
@@ -79,6 +83,10 @@ pub enum PlanError {
     /// The search exhausted every reachable cell without reaching the goal: an answer, not a fault.
     #[error("no path from the start to the goal ({} nodes expanded)", .0.expanded)]
     NoPath(SearchStats),
+    /// The search hit a [`SearchLimits`] bound before it reached the goal: whether a path exists
+    /// is not known.
+    #[error("the search stopped at its {} before reaching the goal ({} nodes expanded)", .0, .1.expanded)]
+    LimitReached(LimitHit, SearchStats),
 }
 
 /// A planner from one cell to another on an occupancy grid.
@@ -91,6 +99,15 @@ pub trait GlobalPlanner {
 
     /// Cells expanded by the last `plan` call, in expansion order (for pictures).
     fn explored(&self) -> Vec<Cell>;
+
+    /// Bounds every later `plan` call: past them it returns [`PlanError::LimitReached`].
+    fn set_limits(&mut self, limits: SearchLimits);
+}
+
+/// The cells of cell indices (`y * width + x`), for [`GlobalPlanner::explored`].
+pub(crate) fn cells_of_indices(indices: &[u32], width: u32) -> Vec<Cell> {
+    let w = width.max(1);
+    indices.iter().map(|&i| Cell::new(i % w, i / w)).collect()
 }
 
 /// Checks that start and goal lie inside the grid and are passable.

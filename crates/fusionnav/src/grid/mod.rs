@@ -2,6 +2,7 @@
 //! summed-area table of obstacles.
 
 mod cell;
+mod components;
 mod diagonal;
 mod distance_field;
 mod inflation;
@@ -9,6 +10,7 @@ mod occupancy;
 mod summed_area;
 
 pub use cell::{Cell, CellState, Direction};
+pub use components::Components;
 pub use diagonal::DiagonalRule;
 pub use distance_field::DistanceField;
 pub use occupancy::{CellCounts, GridError, OccupancyGrid, Origin, UnknownPolicy};

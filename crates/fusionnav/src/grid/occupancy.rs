@@ -69,7 +69,7 @@ pub enum GridError {
 /// assert!(grid.is_blocked(Cell::new(3, 1))); // unknown is blocked by default
 /// assert_eq!(grid.cell_center(Cell::new(1, 0)), (0.75, 0.25));
 /// ```
-#[derive(Clone, PartialEq)]
+#[derive(Clone)]
 pub struct OccupancyGrid {
     width: u32,
     height: u32,
@@ -77,6 +77,26 @@ pub struct OccupancyGrid {
     origin: Origin,
     unknown: UnknownPolicy,
     states: Vec<CellState>,
+    /// See [`revision`](Self::revision).
+    revision: u64,
+}
+
+/// Equal when size, resolution, origin, policy and every cell agree (revisions are ignored).
+impl PartialEq for OccupancyGrid {
+    fn eq(&self, other: &Self) -> bool {
+        self.width == other.width
+            && self.height == other.height
+            && self.resolution == other.resolution
+            && self.origin == other.origin
+            && self.unknown == other.unknown
+            && self.states == other.states
+    }
+}
+
+/// A number never handed out before in this process.
+fn fresh_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl OccupancyGrid {
@@ -110,6 +130,7 @@ impl OccupancyGrid {
             origin: Origin::default(),
             unknown: UnknownPolicy::default(),
             states,
+            revision: fresh_revision(),
         })
     }
 
@@ -121,13 +142,37 @@ impl OccupancyGrid {
 
     /// The same grid with another policy for unknown cells.
     pub fn with_unknown_policy(mut self, policy: UnknownPolicy) -> Self {
-        self.unknown = policy;
+        self.set_unknown_policy(policy);
         self
     }
 
     /// Sets the policy for unknown cells.
     pub fn set_unknown_policy(&mut self, policy: UnknownPolicy) {
-        self.unknown = policy;
+        if self.unknown != policy {
+            self.unknown = policy;
+            self.revision = fresh_revision();
+        }
+    }
+
+    /// A number that identifies what blocks motion on this grid: equal revisions mean equal
+    /// cells and unknown policy (a clone keeps the revision; every change through
+    /// [`set`](Self::set) or [`set_unknown_policy`](Self::set_unknown_policy) takes a number no
+    /// grid of this process had before). Planners key what they derive from a grid (bit rows,
+    /// obstacle counts, components) on it, so a query on an unchanged grid does no work over the
+    /// whole grid to find out that it is unchanged.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+    /// let mut grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
+    /// let copy = grid.clone();
+    /// assert_eq!(copy.revision(), grid.revision());
+    /// grid.set(Cell::new(1, 1), CellState::Occupied);
+    /// assert_ne!(copy.revision(), grid.revision());
+    /// assert_ne!(OccupancyGrid::new(3, 3, 1.0).unwrap().revision(), copy.revision());
+    /// ```
+    #[inline]
+    pub fn revision(&self) -> u64 {
+        self.revision
     }
 
     /// Columns.
@@ -199,7 +244,10 @@ impl OccupancyGrid {
     #[inline]
     pub fn set(&mut self, cell: Cell, state: CellState) {
         let i = self.index(cell);
-        self.states[i] = state;
+        if self.states[i] != state {
+            self.states[i] = state;
+            self.revision = fresh_revision();
+        }
     }
 
     /// Whether a state blocks motion under this grid's unknown policy.

@@ -261,6 +261,7 @@ impl GlobalPlanner for ClearanceAStar {
                 plan.stats.planning_time = t0.elapsed();
                 Ok(plan)
             }
+            Err(e @ PlanError::LimitReached(..)) => Err(e),
             Err(_) => {
                 let mut plan = self.inner.plan(grid, start, goal)?;
                 plan.stats.fallback_used = true;
@@ -272,6 +273,10 @@ impl GlobalPlanner for ClearanceAStar {
 
     fn explored(&self) -> Vec<Cell> {
         self.inner.explored()
+    }
+
+    fn set_limits(&mut self, limits: crate::global::SearchLimits) {
+        self.inner.set_limits(limits);
     }
 }
 

@@ -111,6 +111,8 @@ pub enum Planner {
     Improved(crate::global::ImprovedAStar),
     /// The clearance-keeping A* of `m-astar-dwa`.
     Clearance(super::methods::ClearanceAStar),
+    /// Jump Point Search: the conventional A*'s paths, found faster.
+    Jps(crate::global::JumpPointSearch),
 }
 
 impl GlobalPlanner for Planner {
@@ -119,6 +121,7 @@ impl GlobalPlanner for Planner {
             Planner::AStar(p) => p.name(),
             Planner::Improved(p) => p.name(),
             Planner::Clearance(p) => p.name(),
+            Planner::Jps(p) => p.name(),
         }
     }
 
@@ -127,6 +130,7 @@ impl GlobalPlanner for Planner {
             Planner::AStar(p) => p.plan(grid, start, goal),
             Planner::Improved(p) => p.plan(grid, start, goal),
             Planner::Clearance(p) => p.plan(grid, start, goal),
+            Planner::Jps(p) => p.plan(grid, start, goal),
         }
     }
 
@@ -135,6 +139,16 @@ impl GlobalPlanner for Planner {
             Planner::AStar(p) => p.explored(),
             Planner::Improved(p) => p.explored(),
             Planner::Clearance(p) => p.explored(),
+            Planner::Jps(p) => p.explored(),
+        }
+    }
+
+    fn set_limits(&mut self, limits: crate::global::SearchLimits) {
+        match self {
+            Planner::AStar(p) => p.set_limits(limits),
+            Planner::Improved(p) => p.set_limits(limits),
+            Planner::Clearance(p) => p.set_limits(limits),
+            Planner::Jps(p) => p.set_limits(limits),
         }
     }
 }

@@ -13,13 +13,13 @@ use fusionnav::io::movingai;
 use proptest::prelude::*;
 use std::path::{Path, PathBuf};
 
-fn data_dir() -> PathBuf {
+pub(crate) fn data_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/movingai")
 }
 
 /// Every scenario file in the data folder with the map it names (looked up by file name beside
 /// it), sorted by name.
-fn scenarios() -> Vec<(movingai::Scenario, OccupancyGrid)> {
+pub(crate) fn scenarios() -> Vec<(movingai::Scenario, OccupancyGrid)> {
     let dir = data_dir();
     let mut files: Vec<PathBuf> = std::fs::read_dir(&dir)
         .unwrap_or_else(|e| panic!("{}: {e}", dir.display()))
@@ -46,7 +46,7 @@ fn scenarios() -> Vec<(movingai::Scenario, OccupancyGrid)> {
 
 /// Checks that `plan` is a valid path from `start` to `goal` on `grid` under `rule`, and that its
 /// polyline length equals `cost`.
-fn check_path(
+pub(crate) fn check_path(
     grid: &OccupancyGrid,
     rule: DiagonalRule,
     start: Cell,
@@ -125,7 +125,7 @@ fn every_moving_ai_query_gives_the_optimal_length() {
 }
 
 /// A random grid with a start and a goal, both made free.
-fn arb_case() -> impl Strategy<Value = (OccupancyGrid, Cell, Cell)> {
+pub(crate) fn arb_case() -> impl Strategy<Value = (OccupancyGrid, Cell, Cell)> {
     (1u32..=24, 1u32..=24, 0.0f64..0.6)
         .prop_flat_map(|(w, h, density)| {
             let n = (w * h) as usize;

@@ -3,5 +3,6 @@
 mod astar;
 mod improved;
 mod io;
+mod jps;
 mod sim;
 mod tune;
