@@ -63,7 +63,7 @@
 
 use super::astar::{Heuristic, DIAG_UNITS, UNIT};
 use super::limits::Budget;
-use super::search::{SearchWorkspace, NO_PARENT};
+use super::search::{RadixQueue, SearchWorkspace, NO_PARENT};
 use super::smoothing::Smoothing;
 use super::{
     cells_of_indices, check_endpoints, pruning, GlobalPlanner, LimitHit, Plan, PlanError,
@@ -261,6 +261,8 @@ pub struct ImprovedAStar {
     config: ImprovedConfig,
     limits: SearchLimits,
     workspace: SearchWorkspace,
+    /// The open list (see [`search`](Self::search)).
+    open: RadixQueue,
     cache: Option<GridCache>,
     /// Distinct cell indices expanded by the last call, in order of first expansion.
     explored: Vec<u32>,
@@ -354,6 +356,13 @@ impl ImprovedAStar {
     }
 
     /// One search pass; `heading` selects (cell, direction) states. Adds to `stats`.
+    ///
+    /// The open list is a [`RadixQueue`] keyed by `f = g' + h'` truncated to whole fixed-point
+    /// units: path costs are whole units, and `h'` never exceeds the remaining cost, so the
+    /// truncation never lets a costlier goal entry come off before a cheaper path's nodes. Where
+    /// `exp(-P)` makes `h'` inconsistent, a key below the last one popped is raised to it and comes
+    /// off next, as it would off a heap (it is the least there). Equal keys come off last in,
+    /// first out.
     #[allow(clippy::too_many_arguments)]
     fn search(
         &mut self,
@@ -400,12 +409,17 @@ impl ImprovedAStar {
         let rule = cfg.diagonal;
 
         let mut ws = std::mem::take(&mut self.workspace);
+        let mut open = std::mem::take(&mut self.open);
         ws.begin_query(states);
+        open.clear();
         ws.set(root, 0.0, NO_PARENT);
-        ws.push(root, 0.0, h(start));
+        open.push(h(start) as u64, root);
         let mut found = Ok(None);
-        while let Some(e) = ws.pop() {
-            let s = e.state;
+        while let Some((_, s)) = open.pop() {
+            if ws.is_closed(s) {
+                continue;
+            }
+            let g_s = ws.g(s);
             ws.close(s);
             stats.expanded += 1;
             let ci = if !heading {
@@ -463,7 +477,7 @@ impl ImprovedAStar {
                     Some(i) if i != d => turn_units,
                     _ => 0.0,
                 };
-                let g = e.g + step + turn;
+                let g = g_s + step + turn;
                 let next_index = (ny * w + nx) as u32;
                 let ns = if heading {
                     next_index * 8 + d as u32
@@ -473,7 +487,7 @@ impl ImprovedAStar {
                 // Re-open closed states too: h' may be inconsistent (module docs).
                 if g < ws.g(ns) {
                     ws.set(ns, g, s);
-                    ws.push(ns, g, g + h(Cell::new(nx as u32, ny as u32)));
+                    open.push((g + h(Cell::new(nx as u32, ny as u32))) as u64, ns);
                     stats.pushed += 1;
                 }
             }
@@ -482,6 +496,7 @@ impl ImprovedAStar {
             ws.path_to(f.goal_state, &mut self.path);
         }
         self.workspace = ws;
+        self.open = open;
         found
     }
 }
@@ -581,11 +596,11 @@ impl ImprovedAStar {
         } else {
             let radius = cfg.inflation_radius_m;
             let smoothed = if radius.is_finite() && radius > 0.0 {
-                let inflated = match cache.inflated.take() {
+                let mut inflated = match cache.inflated.take() {
                     Some((r, g)) if r == radius => g,
                     _ => grid.inflate(radius),
                 };
-                let smoothed = cfg.smoothing.apply_inflated(grid, &inflated, &cells);
+                let smoothed = cfg.smoothing.apply_in_place(grid, &mut inflated, &cells);
                 cache.inflated = Some((radius, inflated));
                 smoothed
             } else {

@@ -443,7 +443,9 @@ proptest! {
             }
             Err(PlanError::NoPath(stats)) => {
                 prop_assert!(!exists);
-                prop_assert!(stats.fallback_used, "the pruned search failed first");
+                // Unreachable goals are answered by the components check, without a search.
+                prop_assert_eq!(stats.expanded, 0);
+                prop_assert!(!stats.fallback_used);
             }
             Err(e) => prop_assert!(false, "{e}"),
         }

@@ -95,6 +95,40 @@ impl Smoothing {
         self.apply_inflated(grid, &grid.inflate(inflation_radius_m), cells)
     }
 
+    /// [`apply_inflated`](Self::apply_inflated) without copying a grid: `inflated` is cleared
+    /// along the path as [`clearance_grid`] would clear a copy, used, and put back as it was (for
+    /// planners that keep the inflated map across queries).
+    ///
+    /// ```
+    /// use fusionnav::global::smoothing::Smoothing;
+    /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+    /// let mut grid = OccupancyGrid::new(6, 3, 1.0).unwrap();
+    /// grid.set(Cell::new(3, 2), CellState::Occupied);
+    /// let mut inflated = grid.inflate(1.0);
+    /// let before = inflated.clone();
+    /// let path: Vec<Cell> = (0..6).map(|x| Cell::new(x, 1)).collect();
+    /// let a = Smoothing::Fold.apply_in_place(&grid, &mut inflated, &path);
+    /// assert_eq!(a, Smoothing::Fold.apply_inflated(&grid, &before, &path));
+    /// assert_eq!(inflated, before);
+    /// ```
+    pub fn apply_in_place(
+        self,
+        grid: &OccupancyGrid,
+        inflated: &mut OccupancyGrid,
+        cells: &[Cell],
+    ) -> SmoothedPath {
+        let needs = clearance_cells(grid, inflated, cells);
+        let saved: Vec<(Cell, CellState)> = needs.iter().map(|&c| (c, inflated.state(c))).collect();
+        for &c in &needs {
+            inflated.set(c, CellState::Free);
+        }
+        let out = self.apply_inflated(grid, inflated, cells);
+        for &(c, state) in saved.iter().rev() {
+            inflated.set(c, state);
+        }
+        out
+    }
+
     /// [`apply`](Self::apply) with the inflated grid already at hand (`inflated` must have the
     /// size of `grid`; pass `grid` itself for no inflation).
     pub fn apply_inflated(
@@ -157,6 +191,30 @@ pub struct SmoothedPath {
     pub cells: Vec<Cell>,
 }
 
+/// The cells [`clearance_grid`] makes passable: path cells and the side cells of its diagonal
+/// steps that are blocked on `inflated` but free on `grid` (possibly repeated).
+fn clearance_cells(grid: &OccupancyGrid, inflated: &OccupancyGrid, path: &[Cell]) -> Vec<Cell> {
+    let same_size = grid.width() == inflated.width() && grid.height() == inflated.height();
+    let inside = |c: Cell| c.x < grid.width() && c.y < grid.height();
+    // The cells to clear: path cells and the side cells of diagonal steps, free on `grid`.
+    let mut needs = Vec::new();
+    let mut consider = |c: Cell| {
+        if same_size && inside(c) && !grid.is_blocked(c) && inflated.is_blocked(c) {
+            needs.push(c);
+        }
+    };
+    for (i, &c) in path.iter().enumerate() {
+        consider(c);
+        if let Some(&n) = path.get(i + 1) {
+            if c.x != n.x && c.y != n.y && c.x.abs_diff(n.x) == 1 && c.y.abs_diff(n.y) == 1 {
+                consider(Cell::new(n.x, c.y));
+                consider(Cell::new(c.x, n.y));
+            }
+        }
+    }
+    needs
+}
+
 /// The grid on which smoothers check new segments: `inflated`, with the cells of `path` made
 /// passable again, and the side cells of the path's diagonal steps too; but only cells that are
 /// passable on `grid` (the grid the path was searched on), so a real obstacle never becomes
@@ -178,24 +236,7 @@ pub fn clearance_grid<'a>(
     inflated: &'a OccupancyGrid,
     path: &[Cell],
 ) -> Cow<'a, OccupancyGrid> {
-    let same_size = grid.width() == inflated.width() && grid.height() == inflated.height();
-    let inside = |c: Cell| c.x < grid.width() && c.y < grid.height();
-    // The cells to clear: path cells and the side cells of diagonal steps, free on `grid`.
-    let mut needs = Vec::new();
-    let mut consider = |c: Cell| {
-        if same_size && inside(c) && !grid.is_blocked(c) && inflated.is_blocked(c) {
-            needs.push(c);
-        }
-    };
-    for (i, &c) in path.iter().enumerate() {
-        consider(c);
-        if let Some(&n) = path.get(i + 1) {
-            if c.x != n.x && c.y != n.y && c.x.abs_diff(n.x) == 1 && c.y.abs_diff(n.y) == 1 {
-                consider(Cell::new(n.x, c.y));
-                consider(Cell::new(c.x, n.y));
-            }
-        }
-    }
+    let needs = clearance_cells(grid, inflated, path);
     if needs.is_empty() {
         return Cow::Borrowed(inflated);
     }
