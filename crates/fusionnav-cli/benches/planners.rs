@@ -46,7 +46,8 @@ fn cases() -> Vec<Case> {
         .into_iter()
         .map(|f| {
             let scen = movingai::read_scen(&f).expect("scenario");
-            let map = dir.join(&scen.queries[0].map);
+            let name = scen.queries[0].map.replace('\\', "/");
+            let map = dir.join(Path::new(&name).file_name().expect("map name"));
             let grid = movingai::read_map(&map).expect("map");
             let queries = scen
                 .queries

@@ -534,3 +534,119 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--robot-radius"));
 }
+
+#[test]
+fn jps_is_optimal_on_a_scenario_and_reports_unreachable_pairs() {
+    let o = run(&[
+        "scen",
+        data("movingai/den200d.map.scen").to_str().unwrap(),
+        "--planner",
+        "jps",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.last(), Some(&"1047 passed, 0 failed"));
+    assert!(
+        out.contains("10 unreachable pairs reported as no path"),
+        "{out}"
+    );
+    // plan: the arena query of the test above, same optimal length.
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/arena.map").to_str().unwrap(),
+        "--start",
+        "1,13",
+        "--goal",
+        "4,12",
+        "--planner",
+        "jps",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["planner"], "jps");
+    assert!((v["length"].as_f64().unwrap() - 3.41421).abs() < 1e-4);
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/arena.map").to_str().unwrap(),
+        "--start",
+        "1,13",
+        "--goal",
+        "4,12",
+        "--planner",
+        "jps",
+        "--diagonal",
+        "any",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no-corner-cutting"), "{}", stderr(&o));
+}
+
+#[test]
+fn search_limits_give_a_clear_answer_for_every_planner() {
+    for planner in ["astar", "dijkstra", "improved", "jps"] {
+        let o = run(&[
+            "plan",
+            "--map",
+            data("movingai/den312d.map").to_str().unwrap(),
+            "--start",
+            "10,11",
+            "--goal",
+            "60,78",
+            "--planner",
+            planner,
+            "--max-expansions",
+            "2",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{planner}");
+        assert!(
+            stderr(&o).contains("limit of 2 expansions"),
+            "{planner}: {}",
+            stderr(&o)
+        );
+    }
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/den312d.map").to_str().unwrap(),
+        "--start",
+        "10,11",
+        "--goal",
+        "60,78",
+        "--time-limit",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--time-limit"), "{}", stderr(&o));
+}
+
+#[test]
+fn scen_compare_checks_four_planners_side_by_side() {
+    let o = run(&[
+        "scen",
+        data("movingai/room-32-32-4-random-1.scen")
+            .to_str()
+            .unwrap(),
+        "--compare",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for name in [
+        "jps (fusionnav)",
+        "astar (fusionnav)",
+        "pathfinding::astar",
+        "grid_pathfinding JPS",
+    ] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(name))
+            .unwrap_or_else(|| panic!("{out}"));
+        let wrong: usize = line.split_whitespace().last().unwrap().parse().unwrap();
+        if !name.starts_with("grid_pathfinding") {
+            assert_eq!(wrong, 0, "{line}");
+        }
+    }
+}

@@ -125,9 +125,8 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         report.print(planner.name());
         return Ok(ExitCode::SUCCESS);
     }
-    println!(
-        "{passed} passed, {failed} failed ({unreachable_reported} unreachable pairs reported as such)"
-    );
+    println!("{unreachable_reported} unreachable pairs reported as no path");
+    println!("{passed} passed, {failed} failed");
     Ok(if failed == 0 {
         ExitCode::SUCCESS
     } else {

@@ -63,7 +63,7 @@
 
 use super::astar::{Heuristic, DIAG_UNITS, UNIT};
 use super::limits::Budget;
-use super::search::{RadixQueue, SearchWorkspace, NO_PARENT};
+use super::search::{SearchWorkspace, NO_PARENT};
 use super::smoothing::Smoothing;
 use super::{
     cells_of_indices, check_endpoints, pruning, GlobalPlanner, LimitHit, Plan, PlanError,
@@ -261,8 +261,6 @@ pub struct ImprovedAStar {
     config: ImprovedConfig,
     limits: SearchLimits,
     workspace: SearchWorkspace,
-    /// The open list (see [`search`](Self::search)).
-    open: RadixQueue,
     cache: Option<GridCache>,
     /// Distinct cell indices expanded by the last call, in order of first expansion.
     explored: Vec<u32>,
@@ -356,13 +354,6 @@ impl ImprovedAStar {
     }
 
     /// One search pass; `heading` selects (cell, direction) states. Adds to `stats`.
-    ///
-    /// The open list is a [`RadixQueue`] keyed by `f = g' + h'` truncated to whole fixed-point
-    /// units: path costs are whole units, and `h'` never exceeds the remaining cost, so the
-    /// truncation never lets a costlier goal entry come off before a cheaper path's nodes. Where
-    /// `exp(-P)` makes `h'` inconsistent, a key below the last one popped is raised to it and comes
-    /// off next, as it would off a heap (it is the least there). Equal keys come off last in,
-    /// first out.
     #[allow(clippy::too_many_arguments)]
     fn search(
         &mut self,
@@ -409,17 +400,12 @@ impl ImprovedAStar {
         let rule = cfg.diagonal;
 
         let mut ws = std::mem::take(&mut self.workspace);
-        let mut open = std::mem::take(&mut self.open);
         ws.begin_query(states);
-        open.clear();
         ws.set(root, 0.0, NO_PARENT);
-        open.push(h(start) as u64, root);
+        ws.push(root, 0.0, h(start));
         let mut found = Ok(None);
-        while let Some((_, s)) = open.pop() {
-            if ws.is_closed(s) {
-                continue;
-            }
-            let g_s = ws.g(s);
+        while let Some(e) = ws.pop() {
+            let (s, g_s) = (e.state, e.g);
             ws.close(s);
             stats.expanded += 1;
             let ci = if !heading {
@@ -460,16 +446,26 @@ impl ImprovedAStar {
                 0xff
             };
             let (x, y) = (cell.x as i64, cell.y as i64);
+            // The four straight neighbours, each read once: E, N, W, S.
+            let side = [
+                free(x + 1, y),
+                free(x, y + 1),
+                free(x - 1, y),
+                free(x, y - 1),
+            ];
             for (d, &(dx, dy)) in STEPS.iter().enumerate() {
                 if kept & (1 << d) == 0 {
                     continue;
                 }
                 let (nx, ny) = (x + dx as i64, y + dy as i64);
-                if !free(nx, ny) {
-                    continue;
-                }
-                let diagonal = dx != 0 && dy != 0;
-                if diagonal && !rule.allows(free(nx, y), free(x, ny)) {
+                let diagonal = d % 2 == 1;
+                let passable = if diagonal {
+                    // Direction d lies between the straight ones d - 1 and d + 1.
+                    rule.allows(side[d / 2], side[(d / 2 + 1) % 4]) && free(nx, ny)
+                } else {
+                    side[d / 2]
+                };
+                if !passable {
                     continue;
                 }
                 let step = if diagonal { DIAG_UNITS } else { UNIT };
@@ -487,7 +483,7 @@ impl ImprovedAStar {
                 // Re-open closed states too: h' may be inconsistent (module docs).
                 if g < ws.g(ns) {
                     ws.set(ns, g, s);
-                    open.push((g + h(Cell::new(nx as u32, ny as u32))) as u64, ns);
+                    ws.push(ns, g, g + h(Cell::new(nx as u32, ny as u32)));
                     stats.pushed += 1;
                 }
             }
@@ -496,7 +492,6 @@ impl ImprovedAStar {
             ws.path_to(f.goal_state, &mut self.path);
         }
         self.workspace = ws;
-        self.open = open;
         found
     }
 }

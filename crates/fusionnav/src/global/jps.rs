@@ -66,16 +66,21 @@ struct BitLines {
 }
 
 impl BitLines {
-    /// `lines` lines of `len` cells; `free(line, pos)` says which cells are passable.
-    fn new(lines: usize, len: usize, free: impl Fn(usize, usize) -> bool) -> Self {
+    /// The rows (`transpose` false: line `y`, position `x`) or the columns (true: line `x`,
+    /// position `y`) of a `width` x `height` row-major mask of blocked cells. Either way the mask
+    /// is read in order: the columns' words are filled 64 rows at a time.
+    fn new(blocked: &[bool], width: usize, height: usize, transpose: bool) -> Self {
+        let (lines, len) = if transpose {
+            (width, height)
+        } else {
+            (height, width)
+        };
         let words = len.div_ceil(64);
         let mut bits = vec![0u64; lines * words];
-        for line in 0..lines {
-            for pos in 0..len {
-                if free(line, pos) {
-                    bits[line * words + pos / 64] |= 1 << (pos % 64);
-                }
-            }
+        for (i, _) in blocked.iter().enumerate().filter(|(_, &b)| !b) {
+            let (x, y) = (i % width, i / width);
+            let (line, pos) = if transpose { (x, y) } else { (y, x) };
+            bits[line * words + pos / 64] |= 1 << (pos % 64);
         }
         Self {
             lines,
@@ -214,8 +219,8 @@ impl JumpMap {
             revision: grid.revision(),
             width: grid.width(),
             height: grid.height(),
-            rows: BitLines::new(h, w, |y, x| !blocked[y * w + x]),
-            cols: BitLines::new(w, h, |x, y| !blocked[y * w + x]),
+            rows: BitLines::new(&blocked, w, h, false),
+            cols: BitLines::new(&blocked, w, h, true),
             components: Components::new(grid, DiagonalRule::NoCornerCutting),
         }
     }

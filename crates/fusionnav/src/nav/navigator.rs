@@ -103,6 +103,29 @@ impl HeadingSchedule {
 }
 
 /// The global planners a navigator can use.
+///
+/// Any method can be given another planner, e.g. Jump Point Search for fast replanning on large
+/// maps:
+///
+/// ```
+/// use fusionnav::global::JumpPointSearch;
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// use fusionnav::local::{DwaConfig, Pose};
+/// use fusionnav::nav::{Method, MethodSpec, Navigator, NavigatorConfig, Planner};
+/// let mut map = OccupancyGrid::new(20, 10, 1.0).unwrap();
+/// for y in 0..8 {
+///     map.set(Cell::new(10, y), CellState::Occupied);
+/// }
+/// let spec = MethodSpec {
+///     planner: Planner::Jps(JumpPointSearch::default()),
+///     ..Method::AStarDwa.spec(None)
+/// };
+/// let mut nav = Navigator::new(spec, NavigatorConfig::default(), DwaConfig::default(), 0.3).unwrap();
+/// nav.start(&map, Pose::new(1.5, 1.5, 0.0), (18.5, 1.5)).unwrap();
+/// let plan = &nav.plans()[0];
+/// assert!(plan.cells.iter().any(|c| c.y >= 8)); // over the wall's end
+/// assert_eq!(plan.cells.last(), Some(&Cell::new(18, 1)));
+/// ```
 #[derive(Clone, Debug)]
 pub enum Planner {
     /// The conventional A*.
