@@ -11,6 +11,9 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    /// Limits on memory and work (any command).
+    #[command(flatten)]
+    pub limits: LimitArgs,
 }
 
 /// Subcommands.
@@ -370,13 +373,6 @@ pub struct FigureArgs {
     pub force: bool,
 }
 
-impl FigureArgs {
-    /// The figure files asked for.
-    pub fn files(&self) -> impl Iterator<Item = &PathBuf> {
-        self.svg.iter().chain(self.png.iter())
-    }
-}
-
 /// `fusionnav scen`.
 #[derive(Args, Debug)]
 pub struct ScenArgs {
@@ -388,7 +384,7 @@ pub struct ScenArgs {
     /// Planner options.
     #[command(flatten)]
     pub planner: PlannerArgs,
-    /// Print one JSON line per query.
+    /// Print one JSON line per query (only JSON lines on stdout; the summary goes to stderr).
     #[arg(long)]
     pub jsonl: bool,
 }
@@ -403,4 +399,24 @@ pub struct DemoArgs {
     /// the demo's names are overwritten; nothing else is touched).
     #[arg(long)]
     pub force: bool,
+}
+
+/// The budgets of `fusionnav::limits` (defaults there), accepted by every command.
+#[derive(Args, Debug, Clone, Default)]
+pub struct LimitArgs {
+    /// Most cells of a map (default 2^28 = 268435456).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_cells: Option<u64>,
+    /// Most bytes read from one input file (default 2^30).
+    #[arg(long, global = true, value_name = "BYTES")]
+    pub max_input_bytes: Option<u64>,
+    /// Most GA evaluations, population x generations (default 1000000).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_ga_evaluations: Option<u64>,
+    /// Most DWA rollout steps (samples x steps) per control cycle (default 1000000).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_rollout_steps: Option<u64>,
+    /// Most control cycles of one simulated episode (default 1000000).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_sim_steps: Option<u64>,
 }

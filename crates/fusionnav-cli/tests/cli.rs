@@ -3,6 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "cli/hostile.rs"]
+mod hostile;
+
 fn data(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../fusionnav/tests/data")
@@ -145,7 +148,7 @@ fn blocked_or_outside_endpoints_name_the_cell() {
             "--goal",
             goal,
         ]);
-        assert_eq!(o.status.code(), Some(1), "{start} -> {goal}");
+        assert_eq!(o.status.code(), Some(2), "{start} -> {goal}");
         assert!(stderr(&o).contains(named), "{}", stderr(&o));
     }
 }
@@ -178,7 +181,7 @@ fn ros_maps_take_world_coordinates() {
         "--start=1,1",
         "--goal=2,2",
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--world"));
 }
 
@@ -249,7 +252,7 @@ fn figures_are_written_and_never_overwritten_without_force() {
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
     let o = run(&args);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"));
     let mut forced = args.to_vec();
     forced.push("--force");
@@ -327,7 +330,7 @@ fn simulate_reports_the_documented_metrics_and_writes_trace_and_figure() {
 fn simulate_rejects_unknown_methods_and_bad_scenarios() {
     let s = scenario("paper-static.toml");
     let o = run(&["simulate", s.to_str().unwrap(), "--method", "rrt"]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--method"), "{}", stderr(&o));
     let bad = tmp("bad-scenario.toml");
     std::fs::write(
@@ -394,7 +397,7 @@ fn scen_with_the_improved_planner_reports_ratios_to_optimal() {
     ]);
     assert_eq!(
         o.status.code(),
-        Some(1),
+        Some(2),
         "improved-only flags need --planner improved"
     );
 }
@@ -420,11 +423,7 @@ fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
         csv.to_str().unwrap(),
     ];
     let o = run(&args);
-    assert!(
-        o.status.success() || o.status.code() == Some(1),
-        "{}",
-        stderr(&o)
-    );
+    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(
         text.contains("[weights]") && text.contains("heading"),
@@ -432,7 +431,7 @@ fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
     );
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 3); // header + 2 generations
     let o = run(&args);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
     assert_eq!(
         std::fs::read_to_string(&out).unwrap(),
@@ -494,7 +493,7 @@ fn generate_is_deterministic_and_refuses_to_overwrite() {
         "--seeds",
         "5",
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     let o = run(&[
         "generate",
         "--out",
@@ -531,6 +530,6 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
     let mut bad = base.to_vec();
     bad.extend(["--robot-radius", "-1"]);
     let o = run(&bad);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--robot-radius"));
 }

@@ -111,7 +111,7 @@ fn demo_refuses_a_foreign_non_empty_folder() {
     std::fs::create_dir_all(&foreign).unwrap();
     std::fs::write(foreign.join("notes.txt"), "keep me").unwrap();
     let r = fusionnav(&["demo", "--out", "mine"], &cwd);
-    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(r.status.code(), Some(2));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("mine") && err.contains("--force"), "{err}");
     assert_eq!(
@@ -122,7 +122,7 @@ fn demo_refuses_a_foreign_non_empty_folder() {
     // A file in the way is refused too.
     std::fs::write(cwd.join("afile"), "x").unwrap();
     let r = fusionnav(&["demo", "--out", "afile"], &cwd);
-    assert_eq!(r.status.code(), Some(1));
+    assert_eq!(r.status.code(), Some(2));
     // An existing empty folder is fine; --force writes into a foreign one, keeping its files.
     std::fs::create_dir_all(cwd.join("empty")).unwrap();
     assert!(fusionnav(&["demo", "--out", "empty"], &cwd)

@@ -27,6 +27,7 @@ pub mod experiment;
 pub mod global;
 pub mod grid;
 pub mod io;
+pub mod limits;
 pub mod local;
 pub mod nav;
 pub mod sim;

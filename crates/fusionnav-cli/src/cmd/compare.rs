@@ -1,8 +1,10 @@
 //! `fusionnav compare`: the three fusion methods on scenarios, as the paper's Table 9.
 
-use super::{check_outputs, load_scenarios, save_figure};
+use super::{figure_outputs, load_scenarios, save_figure};
 use crate::args::CompareArgs;
+use crate::exit::Exit;
 use crate::output::Table;
+use crate::outputs::Outputs;
 use anyhow::Result;
 use fusionnav::experiment::fusion::{compare, MeanSd, PAPER_TABLE9};
 use fusionnav::nav::{read_weights, Method};
@@ -23,7 +25,8 @@ fn pct(p: Option<f64>) -> String {
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
-    check_outputs(&args.out, [])?;
+    let mut outs = Outputs::new(args.out.force);
+    let figures = figure_outputs(&mut outs, &args.out)?;
     let scenarios = load_scenarios(&args.scenarios)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let pb = super::spinner("running the three methods on every scenario");
@@ -92,15 +95,17 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         }
         print!("{r}");
     }
-    save_figure(&args.out, || {
+    save_figure(&mut outs, &figures, || {
         fusionnav_viz::experiment::table9_time_chart(&report)
     })?;
+    outs.commit()?;
     let all_ok = report
         .method(Method::AStarGaDwa)
         .is_some_and(|m| m.successes == m.runs);
     Ok(if all_ok {
-        ExitCode::SUCCESS
+        Exit::Success
     } else {
-        ExitCode::from(crate::EXIT_NOT_REACHED)
-    })
+        Exit::NotReached
+    }
+    .into())
 }

@@ -10,7 +10,7 @@
 
 use crate::args::DemoArgs;
 use crate::output::Table;
-use anyhow::{bail, Context, Result};
+use anyhow::{Context, Result};
 use fusionnav::experiment::fusion::PAPER_TABLE9;
 use fusionnav::experiment::global::{
     global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap, PaperRow,
@@ -90,7 +90,9 @@ impl Out {
         let svg = format!("{stem}.svg");
         let png = format!("{stem}.png");
         for name in [&svg, &png] {
-            save(&self.dir.join(name))?;
+            crate::outputs::write_atomic(&self.dir.join(name), |t| {
+                save(t).map_err(anyhow::Error::from)
+            })?;
             self.files.push(name.clone());
         }
         Ok((svg, png))
@@ -114,7 +116,10 @@ fn slug(name: &str) -> String {
 fn prepare(dir: &Path, force: bool) -> Result<()> {
     if dir.exists() {
         if !dir.is_dir() {
-            bail!("{} exists and is not a folder", dir.display());
+            return Err(crate::usage!(
+                "--out {}: exists and is not a folder",
+                dir.display()
+            ));
         }
         let ours = dir.join(MARKER).is_file();
         let empty = std::fs::read_dir(dir)
@@ -122,10 +127,10 @@ fn prepare(dir: &Path, force: bool) -> Result<()> {
             .next()
             .is_none();
         if !ours && !empty && !force {
-            bail!(
+            return Err(crate::usage!(
                 "{} is not empty and was not made by `fusionnav demo`; pass --force to write into it anyway, or choose another folder with --out",
                 dir.display()
-            );
+            ));
         }
     } else {
         std::fs::create_dir_all(dir)
@@ -334,7 +339,10 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
     {
         let s = &scenarios[*si];
         let name = format!("animation-{}-{}.svg", s.name, Method::AStarGaDwa.name());
-        save_episode_animation(&out.dir.join(&name), s, e, &AnimationOptions::default())?;
+        crate::outputs::write_atomic(&out.dir.join(&name), |t| {
+            save_episode_animation(t, s, e, &AnimationOptions::default())
+                .map_err(anyhow::Error::from)
+        })?;
         out.files.push(name.clone());
         report.heading("5. An episode, animated");
         report.paragraph(
@@ -353,7 +361,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
     pb.inc(1);
 
     let index = out.dir.join("index.html");
-    report.save(&index)?;
+    crate::outputs::write_atomic(&index, |t| report.save(t).map_err(anyhow::Error::from))?;
     pb.inc(1);
     pb.finish_and_clear();
     println!(

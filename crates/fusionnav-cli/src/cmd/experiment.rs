@@ -18,7 +18,8 @@ pub fn run(args: &ExperimentArgs) -> Result<ExitCode> {
 }
 
 fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
-    super::check_outputs(&args.out, [])?;
+    let mut outs = crate::outputs::Outputs::new(args.out.force);
+    let figures = super::figure_outputs(&mut outs, &args.out)?;
     let maps = match &args.maps {
         Some(dir) => paper_maps(dir)?,
         None => paper_maps_embedded()?,
@@ -42,9 +43,10 @@ fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
         movingai_aggregate_files(&files, &movingai_methods())?
     };
     pb.finish_and_clear();
-    super::save_figure(&args.out, || {
+    super::save_figure(&mut outs, &figures, || {
         fusionnav_viz::experiment::ablation_chart(&reports.iter().collect::<Vec<_>>())
     })?;
+    outs.commit()?;
     if args.json {
         let v = serde_json::json!({
             "repeats": repeats,

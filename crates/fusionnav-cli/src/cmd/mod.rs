@@ -11,19 +11,42 @@ mod simulate;
 mod tune;
 
 use crate::args::{
-    Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, MapArgs, PlannerArg,
+    Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, LimitArgs, MapArgs, PlannerArg,
     PlannerArgs, SmoothArg, UnknownArg,
 };
+use crate::outputs::{Output, Outputs};
+use crate::usage;
 use anyhow::{bail, Context, Result};
 use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
 use fusionnav::global::{GlobalPlanner, ImprovedAStar, ImprovedConfig, Smoothing};
 use fusionnav::grid::{DiagonalRule, UnknownPolicy};
 use fusionnav::io::{self, LoadedMap, MapFormat};
+use fusionnav::limits::Budget;
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
+/// The budgets of this run (set once from the command line by [`run`]).
+static BUDGET: std::sync::OnceLock<Budget> = std::sync::OnceLock::new();
+
+/// The budgets of this run: `fusionnav::limits`'s defaults, raised or lowered by the flags.
+pub fn budget() -> Budget {
+    BUDGET.get().copied().unwrap_or_default()
+}
+
+fn budget_of(a: &LimitArgs) -> Budget {
+    let d = Budget::default();
+    Budget {
+        max_cells: a.max_cells.unwrap_or(d.max_cells),
+        max_input_bytes: a.max_input_bytes.unwrap_or(d.max_input_bytes),
+        max_ga_evaluations: a.max_ga_evaluations.unwrap_or(d.max_ga_evaluations),
+        max_rollout_steps: a.max_rollout_steps.unwrap_or(d.max_rollout_steps),
+        max_sim_steps: a.max_sim_steps.unwrap_or(d.max_sim_steps),
+    }
+}
+
 /// Runs a parsed command line.
 pub fn run(cli: Cli) -> Result<ExitCode> {
+    let _ = BUDGET.set(budget_of(&cli.limits));
     match cli.command {
         Command::Info(a) => info::run(&a),
         Command::Plan(a) => plan::run(&a),
@@ -44,7 +67,7 @@ pub fn load_map(path: &Path, args: &MapArgs) -> Result<LoadedMap> {
         FormatArg::Ros => MapFormat::Ros,
         FormatArg::Ascii => MapFormat::Ascii,
     });
-    let mut map = io::read_map(path, format)?;
+    let mut map = io::read_map_within(path, format, &budget())?;
     map.grid.set_unknown_policy(match args.unknown {
         UnknownArg::Blocked => UnknownPolicy::Blocked,
         UnknownArg::Free => UnknownPolicy::Free,
@@ -56,14 +79,14 @@ pub fn load_map(path: &Path, args: &MapArgs) -> Result<LoadedMap> {
 pub fn parse_pair(flag: &str, text: &str) -> Result<(f64, f64)> {
     let parts: Vec<&str> = text.split(',').map(str::trim).collect();
     if parts.len() != 2 {
-        bail!("{flag} `{text}`: expected X,Y");
+        return Err(usage!("{flag} `{text}`: expected X,Y"));
     }
     let num = |s: &str| -> Result<f64> {
         let v: f64 = s
             .parse()
-            .with_context(|| format!("{flag} `{text}`: `{s}` is not a number"))?;
+            .map_err(|_| usage!("{flag} `{text}`: `{s}` is not a number"))?;
         if !v.is_finite() {
-            bail!("{flag} `{text}`: `{s}` is not finite");
+            return Err(usage!("{flag} `{text}`: `{s}` is not finite"));
         }
         Ok(v)
     };
@@ -74,7 +97,9 @@ pub fn parse_pair(flag: &str, text: &str) -> Result<(f64, f64)> {
 pub fn parse_cell_pair(flag: &str, text: &str) -> Result<(i64, i64)> {
     let (x, y) = parse_pair(flag, text)?;
     if x.fract() != 0.0 || y.fract() != 0.0 || x.abs() > 1e12 || y.abs() > 1e12 {
-        bail!("{flag} `{text}`: cell coordinates must be integers (use --world for metres)");
+        return Err(usage!(
+            "{flag} `{text}`: cell coordinates must be integers (use --world for metres)"
+        ));
     }
     Ok((x as i64, y as i64))
 }
@@ -101,7 +126,7 @@ pub fn heuristic(arg: Option<HeuristicArg>, default: Heuristic) -> Heuristic {
 pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
     let diagonal = diagonal_rule(args.diagonal);
     if args.planner != PlannerArg::Improved && has_improved_options(args) {
-        bail!("--config, --no-prune, --no-adaptive-heuristic, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only");
+        return Err(usage!("--config, --no-prune, --no-adaptive-heuristic, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only"));
     }
     Ok(match args.planner {
         PlannerArg::Astar => Box::new(AStar::new(AStarConfig {
@@ -110,7 +135,7 @@ pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
         })),
         PlannerArg::Dijkstra => {
             if args.heuristic.is_some() {
-                bail!("--heuristic does not apply to dijkstra");
+                return Err(usage!("--heuristic does not apply to dijkstra"));
             }
             Box::new(AStar::dijkstra(diagonal))
         }
@@ -124,7 +149,8 @@ pub fn improved_config(args: &PlannerArgs) -> Result<ImprovedConfig> {
         Some(path) => {
             let text = std::fs::read_to_string(path)
                 .with_context(|| format!("cannot read {}", path.display()))?;
-            ImprovedConfig::from_toml_str(&text).with_context(|| format!("{}", path.display()))?
+            let text = text.strip_prefix('\u{feff}').unwrap_or(&text);
+            ImprovedConfig::from_toml_str(text).with_context(|| format!("{}", path.display()))?
         }
         None => ImprovedConfig::default(),
     };
@@ -150,7 +176,7 @@ pub fn improved_config(args: &PlannerArgs) -> Result<ImprovedConfig> {
             SmoothArg::None => Smoothing::None,
         };
     }
-    c.validate()?;
+    c.validate().map_err(|e| usage!("{e}"))?;
     Ok(c)
 }
 
@@ -167,37 +193,47 @@ pub fn has_improved_options(a: &PlannerArgs) -> bool {
         || a.inflate.is_some()
 }
 
-/// Checks, before any work, that the figure files (and `extra` outputs) may be written.
-pub fn check_outputs<'a>(
-    out: &'a FigureArgs,
-    extra: impl IntoIterator<Item = &'a PathBuf>,
-) -> Result<()> {
-    for p in out.files().chain(extra) {
-        check_writable(p, out.force)?;
-    }
-    Ok(())
+/// The figure files of `--svg` and `--png`, declared in `outs` (checked now).
+pub fn figure_outputs(outs: &mut Outputs, fig: &FigureArgs) -> Result<Vec<Output>> {
+    Ok([
+        outs.declare("--svg", fig.svg.as_deref(), &["svg"])?,
+        outs.declare("--png", fig.png.as_deref(), &["png"])?,
+    ]
+    .into_iter()
+    .flatten()
+    .collect())
 }
 
 /// Draws the picture, built only when a file was asked for, into every file asked for.
 pub fn save_figure<P: fusionnav_viz::Picture>(
-    out: &FigureArgs,
+    outs: &mut Outputs,
+    files: &[Output],
     picture: impl FnOnce() -> P,
 ) -> Result<()> {
-    if out.files().next().is_some() {
+    if !files.is_empty() {
         let pic = picture();
-        for p in out.files() {
-            pic.save(p)?;
+        for f in files {
+            outs.put_with(Some(f), |temp| pic.save(temp).map_err(anyhow::Error::from))?;
         }
     }
     Ok(())
 }
 
-/// Refuses to overwrite an existing file unless `force` is set.
-pub fn check_writable(path: &Path, force: bool) -> Result<()> {
-    if path.exists() && !force {
-        bail!("{} exists; pass --force to overwrite it", path.display());
+/// A planning error with its cells in the map file's convention (`PlanError`'s own text shows
+/// internal cells, row 0 at the bottom).
+pub fn plan_error_text(e: &fusionnav::global::PlanError, map: &LoadedMap) -> String {
+    use fusionnav::global::PlanError as E;
+    let show = |c: fusionnav::grid::Cell| {
+        let (x, y) = map.from_cell(c);
+        format!("({x}, {y})")
+    };
+    match e {
+        E::StartOutside(c) => format!("start cell {} is outside the map", show(*c)),
+        E::GoalOutside(c) => format!("goal cell {} is outside the map", show(*c)),
+        E::StartBlocked(c) => format!("start cell {} is blocked", show(*c)),
+        E::GoalBlocked(c) => format!("goal cell {} is blocked", show(*c)),
+        other => other.to_string(),
     }
-    Ok(())
 }
 
 /// The files named, and the files with extension `ext` (sorted) in the folders named.
@@ -226,8 +262,17 @@ pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
 pub fn load_scenarios(paths: &[PathBuf]) -> Result<Vec<fusionnav::sim::Scenario>> {
     collect_files(paths, "toml")?
         .iter()
-        .map(|p| fusionnav::sim::Scenario::load(p).map_err(anyhow::Error::from))
+        .map(|p| load_scenario(p))
         .collect()
+}
+
+/// Loads one scenario file and checks it against the run's budgets.
+pub fn load_scenario(path: &Path) -> Result<fusionnav::sim::Scenario> {
+    let s = fusionnav::sim::Scenario::load(path)?;
+    budget()
+        .check_scenario(&s)
+        .with_context(|| format!("{}", path.display()))?;
+    Ok(s)
 }
 
 /// A progress bar of `len` steps on stderr, hidden when stderr is not a terminal.

@@ -1,8 +1,13 @@
 //! `fusionnav plan`.
 
-use super::{build_planner, check_outputs, load_map, parse_cell_pair, parse_pair, save_figure};
+use super::{
+    build_planner, figure_outputs, load_map, parse_cell_pair, parse_pair, plan_error_text,
+    save_figure,
+};
 use crate::args::PlanArgs;
-use crate::EXIT_NO_PATH;
+use crate::exit::Exit;
+use crate::outputs::Outputs;
+use crate::usage;
 use anyhow::{bail, Result};
 use fusionnav::global::PlanError;
 use fusionnav::grid::Cell;
@@ -13,17 +18,19 @@ use std::process::ExitCode;
 fn endpoint(map: &LoadedMap, flag: &str, text: &str, world: bool) -> Result<Cell> {
     if world {
         if map.format != MapFormat::Ros {
-            bail!("{flag}: --world needs a ROS map (a map with a resolution and an origin)");
+            return Err(usage!(
+                "{flag}: --world needs a ROS map (a map with a resolution and an origin)"
+            ));
         }
         let (x, y) = parse_pair(flag, text)?;
         return map
             .grid
             .world_to_cell(x, y)
-            .ok_or_else(|| anyhow::anyhow!("{flag} ({x}, {y}) m lies outside the map"));
+            .ok_or_else(|| usage!("{flag} ({x}, {y}) m lies outside the map"));
     }
     let (x, y) = parse_cell_pair(flag, text)?;
     map.to_cell(x, y).ok_or_else(|| {
-        anyhow::anyhow!(
+        usage!(
             "{flag} cell ({x}, {y}) is outside the map ({} x {} cells)",
             map.grid.width(),
             map.grid.height()
@@ -42,18 +49,55 @@ pub fn cells_json(map: &LoadedMap, cells: &[Cell]) -> serde_json::Value {
         .collect()
 }
 
+/// Refuses a start or goal that is free on the map but within the robot radius of an obstacle,
+/// in the units the user gave.
+fn check_clear_of_inflation(
+    args: &PlanArgs,
+    map: &LoadedMap,
+    inflated: &fusionnav::grid::OccupancyGrid,
+    ends: [(&str, &str, Cell); 2],
+) -> Result<()> {
+    let Some(r) = args.robot_radius else {
+        return Ok(());
+    };
+    for (flag, text, c) in ends {
+        if !map.grid.is_blocked(c) && inflated.is_blocked(c) {
+            let unit = if args.world { " m" } else { "" };
+            return Err(usage!(
+                "{flag} {text}{unit} is a free cell, but within --robot-radius {r} m of an obstacle (the inflated map blocks it)"
+            ));
+        }
+    }
+    Ok(())
+}
+
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
-    let mut map = load_map(&args.map, &args.map_args)?;
+    let mut outs = Outputs::new(args.out.force);
+    let figures = figure_outputs(&mut outs, &args.out)?;
     if let Some(r) = args.robot_radius {
         if !(r.is_finite() && r >= 0.0) {
-            bail!("--robot-radius {r}: expected a radius in metres >= 0");
+            return Err(usage!(
+                "--robot-radius {r}: expected a radius in metres >= 0"
+            ));
         }
-        map.grid = map.grid.inflate(r);
     }
+    let mut planner = build_planner(&args.planner)?;
+    let mut map = load_map(&args.map, &args.map_args)?;
     let start = endpoint(&map, "--start", &args.start, args.world)?;
     let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
-    check_outputs(&args.out, [])?;
-    let mut planner = build_planner(&args.planner)?;
+    if let Some(r) = args.robot_radius {
+        let inflated = map.grid.inflate(r);
+        check_clear_of_inflation(
+            args,
+            &map,
+            &inflated,
+            [
+                ("--start", &args.start, start),
+                ("--goal", &args.goal, goal),
+            ],
+        )?;
+        map.grid = inflated;
+    }
     let result = planner.plan(&map.grid, start, goal);
     let file_cell = |c: Cell| map.from_cell(c);
     let (plan, stats) = match result {
@@ -62,13 +106,19 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             (Some(plan), stats)
         }
         Err(PlanError::NoPath(stats)) => (None, stats),
-        Err(e) => {
-            let (sx, sy) = file_cell(start);
-            let (gx, gy) = file_cell(goal);
-            bail!("{e} (start given as ({sx}, {sy}), goal as ({gx}, {gy}) in the map file's convention)")
-        }
+        // The start and goal are command-line values: a blocked one is a usage error.
+        Err(e) => return Err(usage!("{}", plan_error_text(&e, &map))),
     };
     let metrics = plan.as_ref().map(|p| p.metrics(map.grid.resolution()));
+    if let Some(m) = metrics {
+        if !(m.length.is_finite() && m.turning_angle_deg.is_finite()) {
+            bail!(
+                "{}: the path's length is not a finite number (resolution {} m/cell)",
+                args.map.display(),
+                map.grid.resolution()
+            );
+        }
+    }
     if args.json {
         let v = serde_json::json!({
             "planner": planner.name(),
@@ -108,7 +158,7 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     } else {
         println!("no path ({} nodes expanded)", stats.expanded);
     }
-    save_figure(&args.out, || {
+    save_figure(&mut outs, &figures, || {
         fusionnav_viz::search_figure(
             &map.grid,
             planner.explored(),
@@ -118,9 +168,11 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             planner.name(),
         )
     })?;
+    outs.commit()?;
     Ok(if plan.is_some() {
-        ExitCode::SUCCESS
+        Exit::Success
     } else {
-        ExitCode::from(EXIT_NO_PATH)
-    })
+        Exit::NoPath
+    }
+    .into())
 }

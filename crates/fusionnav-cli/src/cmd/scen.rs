@@ -13,6 +13,7 @@ use std::process::ExitCode;
 
 pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     let scen = movingai::read_scen(&args.scen)?;
+    one_map(&args.scen, &scen)?;
     let map_path = match &args.map {
         Some(p) => p.clone(),
         None => default_map_path(&args.scen, &scen)?,
@@ -45,7 +46,12 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         let (length, stats) = match planner.plan(&map.grid, start, goal) {
             Ok(p) => (Some(polyline_length_cells(&p.waypoints)), p.stats),
             Err(PlanError::NoPath(s)) => (None, s),
-            Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
+            Err(e) => anyhow::bail!(
+                "{}:{}: {}",
+                args.scen.display(),
+                q.line,
+                super::plan_error_text(&e, &map)
+            ),
         };
         let ok = match length {
             Some(l) => !q.unreachable() && scen.matches(l, q.optimal),
@@ -55,7 +61,12 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
             let conventional = match reference.plan(&map.grid, start, goal) {
                 Ok(p) => p.stats.expanded,
                 Err(PlanError::NoPath(s)) => s.expanded,
-                Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
+                Err(e) => anyhow::bail!(
+                    "{}:{}: {}",
+                    args.scen.display(),
+                    q.line,
+                    super::plan_error_text(&e, &map)
+                ),
             };
             report.add(q.unreachable(), q.optimal, length, stats, conventional);
         }
@@ -109,15 +120,46 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         expanded_total as f64 / micros_total.max(1e-9)
     );
     if !optimal_planner {
-        report.print(planner.name());
+        let text = report.text(planner.name());
+        if args.jsonl {
+            eprint!("{text}");
+        } else {
+            print!("{text}");
+        }
         return Ok(ExitCode::SUCCESS);
     }
-    println!("{passed} passed, {failed} failed");
+    if args.jsonl {
+        eprintln!("{passed} passed, {failed} failed");
+    } else {
+        println!("{passed} passed, {failed} failed");
+    }
     Ok(if failed == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// Refuses a scenario file whose queries name different maps: they would all run on one.
+fn one_map(path: &std::path::Path, scen: &movingai::Scenario) -> Result<()> {
+    let name = |q: &movingai::ScenQuery| {
+        std::path::Path::new(&q.map)
+            .file_name()
+            .map(|n| n.to_os_string())
+    };
+    if let Some(first) = scen.queries.first() {
+        if let Some(q) = scen.queries.iter().find(|q| name(q) != name(first)) {
+            anyhow::bail!(
+                "{}:{}: names the map `{}`, but line {} names `{}`; one run takes the queries of one map (split the file per map)",
+                path.display(),
+                q.line,
+                q.map,
+                first.line,
+                first.map
+            );
+        }
+    }
+    Ok(())
 }
 
 /// The map named in the scenario's first query, looked for beside the scenario file.
@@ -178,24 +220,29 @@ impl SuboptimalReport {
         }
     }
 
-    fn print(&self, name: &str) {
+    fn text(&self, name: &str) -> String {
+        use std::fmt::Write as _;
         let median = |v: &[f64]| median(v).unwrap_or(f64::NAN);
         let worst = self.ratios.iter().copied().fold(f64::NAN, f64::max);
         let mean_exp = mean(&self.expanded_ratios).unwrap_or(0.0);
-        println!("planner                      {name}");
-        println!("queries                      {}", self.queries);
-        println!(
+        let mut s = String::new();
+        let _ = writeln!(s, "planner                      {name}");
+        let _ = writeln!(s, "queries                      {}", self.queries);
+        let _ = writeln!(
+            s,
             "length / optimal             median {:.4}, worst {:.4}",
             median(&self.ratios),
             worst
         );
-        println!(
+        let _ = writeln!(
+            s,
             "expanded / conventional A*   median {:.3}, mean {:.3}",
             median(&self.expanded_ratios),
             mean_exp
         );
-        println!("fallback to 8 neighbours     {}", self.fallbacks);
-        println!("no path found (path exists)  {}", self.missed);
-        println!("path where none exists       {}", self.false_paths);
+        let _ = writeln!(s, "fallback to 8 neighbours     {}", self.fallbacks);
+        let _ = writeln!(s, "no path found (path exists)  {}", self.missed);
+        let _ = writeln!(s, "path where none exists       {}", self.false_paths);
+        s
     }
 }

@@ -1,22 +1,26 @@
 //! `fusionnav simulate SCENARIO.toml`.
 
-use super::{check_outputs, save_figure};
+use super::{figure_outputs, load_scenario, save_figure};
 use crate::args::SimulateArgs;
+use crate::exit::Exit;
+use crate::outputs::Outputs;
+use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
-use fusionnav::sim::{run_episode, Outcome, Scenario};
+use fusionnav::sim::{run_episode, Outcome};
 use std::process::ExitCode;
 
 /// The method named on the command line.
 pub fn parse_method(name: &str) -> Result<Method> {
-    name.parse::<Method>()
-        .map_err(|e| anyhow::anyhow!("--method: {e}"))
+    name.parse::<Method>().map_err(|e| usage!("--method: {e}"))
 }
 
 pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     let method = parse_method(&args.method)?;
-    check_outputs(&args.out, &args.trace)?;
-    let scenario = Scenario::load(&args.scenario)?;
+    let mut outs = Outputs::new(args.out.force);
+    let trace = outs.declare("--trace", args.trace.as_deref(), &["csv"])?;
+    let figures = figure_outputs(&mut outs, &args.out)?;
+    let scenario = load_scenario(&args.scenario)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.scenario.display()))?;
@@ -45,16 +49,17 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         println!("collisions         {}", m.collisions);
         println!("braking cycles     {} of {}", m.braking_cycles, m.cycles);
     }
-    if let Some(p) = &args.trace {
-        std::fs::write(p, episode.trace_csv())
-            .with_context(|| format!("cannot write {}", p.display()))?;
+    if trace.is_some() {
+        outs.put(trace.as_ref(), episode.trace_csv())?;
     }
-    save_figure(&args.out, || {
+    save_figure(&mut outs, &figures, || {
         fusionnav_viz::episode::episode_figure(&scenario, &episode)
     })?;
+    outs.commit()?;
     Ok(if m.outcome == Outcome::Reached {
-        ExitCode::SUCCESS
+        Exit::Success
     } else {
-        ExitCode::from(crate::EXIT_NOT_REACHED)
-    })
+        Exit::NotReached
+    }
+    .into())
 }

@@ -1,7 +1,10 @@
 //! `fusionnav tune`: offline GA tuning of the DWA weights (paper eq. 23-29).
 
-use super::{check_writable, load_scenarios};
+use super::{budget, load_scenarios};
 use crate::args::{AggregateArg, ObjectiveArg, TuneArgs};
+use crate::exit::Exit;
+use crate::outputs::Outputs;
+use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::local::DwaWeights;
 use fusionnav::tune::{
@@ -45,8 +48,23 @@ fn history_csv(history: &[GenerationStats]) -> String {
 }
 
 pub fn run(args: &TuneArgs) -> Result<ExitCode> {
-    for p in [&args.out, &args.csv, &args.plot].into_iter().flatten() {
-        check_writable(p, args.force)?;
+    let mut outs = Outputs::new(args.force);
+    let out = outs.declare("--out", args.out.as_deref(), &["toml"])?;
+    let csv = outs.declare("--csv", args.csv.as_deref(), &["csv"])?;
+    let plot = outs.declare("--plot", args.plot.as_deref(), &["svg", "png"])?;
+    let config = GaConfig {
+        population: args.population,
+        generations: args.generations,
+        elitism: args.elitism,
+        seed: args.seed,
+        ..GaConfig::default()
+    };
+    config.validate().map_err(|e| usage!("{e}"))?;
+    budget()
+        .check_ga(config.population, config.generations)
+        .map_err(|e| usage!("{e}"))?;
+    if args.threads == Some(0) {
+        return Err(usage!("--threads 0: expected at least 1"));
     }
     let scenarios = load_scenarios(&args.scenarios)?;
     let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
@@ -60,14 +78,6 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
             AggregateArg::AnyFailure => SetAggregate::AnyFailure,
             AggregateArg::MeanWithPenalties => SetAggregate::MeanWithPenalties,
         });
-    let config = GaConfig {
-        population: args.population,
-        generations: args.generations,
-        elitism: args.elitism,
-        seed: args.seed,
-        ..GaConfig::default()
-    };
-    config.validate()?;
     let bar = super::progress(config.generations as u64);
     let started = Instant::now();
     let run_ga = || {
@@ -86,7 +96,7 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
     };
     let result = match args.threads {
         Some(n) => rayon::ThreadPoolBuilder::new()
-            .num_threads(n.max(1))
+            .num_threads(n)
             .build()
             .context("cannot start the worker threads")?
             .install(run_ga)?,
@@ -135,7 +145,21 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
             r.nav_time_s
         );
     }
-    if let Some(p) = &args.out {
+    if detail.failed {
+        let failed: Vec<&str> = detail
+            .runs
+            .iter()
+            .filter(|r| r.outcome != Some(fusionnav::sim::Outcome::Reached))
+            .map(|r| r.scenario.as_str())
+            .collect();
+        eprintln!(
+            "error: the best weights found do not reach the goal on {}; no output written (try more generations or a larger population)",
+            failed.join(", ")
+        );
+        return Ok(Exit::NotReached.into());
+    }
+    if let Some(p) = &out {
+        let p = p.path();
         let provenance = format!(
             "DWA weights of astar-ga-dwa, tuned by `fusionnav tune` (paper eq. 23-29)\nscenarios: {}\npopulation {}, generations {}, seed {}, elitism {}, objective {}, aggregate {}\nbest J {}",
             names.join(", "),
@@ -147,25 +171,20 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
             objective.aggregate().name(),
             result.best_fitness
         );
-        std::fs::write(p, weights_file_text(&weights, &provenance)?)
-            .with_context(|| format!("cannot write {}", p.display()))?;
+        outs.put(out.as_ref(), weights_file_text(&weights, &provenance)?)?;
         println!("weights file       {}", p.display());
     }
-    if let Some(p) = &args.csv {
-        std::fs::write(p, history_csv(&result.history))
-            .with_context(|| format!("cannot write {}", p.display()))?;
-    }
-    if let Some(p) = &args.plot {
-        fusionnav_viz::tuning::convergence_chart(
+    outs.put(csv.as_ref(), history_csv(&result.history))?;
+    if plot.is_some() {
+        let chart = fusionnav_viz::tuning::convergence_chart(
             &result.history,
             config.penalty,
             &format!("J: {}", objective.kind().name()),
-        )
-        .save(p)?;
+        );
+        outs.put_with(plot.as_ref(), |t| {
+            chart.save(t).map_err(anyhow::Error::from)
+        })?;
     }
-    Ok(if detail.failed {
-        ExitCode::FAILURE
-    } else {
-        ExitCode::SUCCESS
-    })
+    outs.commit()?;
+    Ok(Exit::Success.into())
 }

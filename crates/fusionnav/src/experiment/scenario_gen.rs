@@ -307,10 +307,35 @@ pub fn write_set(
     generated.iter().map(|g| g.write(dir, overwrite)).collect()
 }
 
+/// Refuses a file-name prefix that could leave the output folder or break the files it names:
+/// empty, holding `/`, `\\` or a control character, or starting with `.`.
+///
+/// ```
+/// use fusionnav::experiment::scenario_gen::check_prefix;
+/// assert!(check_prefix("train").is_ok() && check_prefix("a\"b").is_ok());
+/// assert!(check_prefix("../x").is_err() && check_prefix("a/b").is_err() && check_prefix("").is_err());
+/// ```
+pub fn check_prefix(prefix: &str) -> Result<(), GenError> {
+    if prefix.is_empty()
+        || prefix.starts_with('.')
+        || prefix
+            .chars()
+            .any(|c| c == '/' || c == '\\' || c.is_control())
+    {
+        return Err(GenError::Invalid {
+            field: "prefix",
+            value: format!("{prefix:?}"),
+            reason: "must be a file-name prefix: not empty, no `/` or `\\`, no control characters, not starting with `.`",
+        });
+    }
+    Ok(())
+}
+
 /// Generates the scenario of `seed` (see the [module docs](self)); its name is
 /// `{prefix}-{seed:03}`.
 pub fn generate(config: &GenConfig, seed: u64, prefix: &str) -> Result<Generated, GenError> {
     config.validate()?;
+    check_prefix(prefix)?;
     let name = format!("{prefix}-{seed:03}");
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for attempt in 1..=config.max_attempts {
@@ -652,9 +677,10 @@ fn scenario_toml(d: &Draw, config: &GenConfig, name: &str, seed: u64, attempt: u
         s,
         "# Paper coordinates: 1-based cells, (1, 1) the bottom-left cell, y up, 1 m cells."
     );
-    let _ = writeln!(s, "name = \"{name}\"");
-    let _ = writeln!(s, "description = \"{}\"", description(config, seed));
-    let _ = writeln!(s, "map = \"{name}.txt\"");
+    let quoted = |t: String| toml::Value::String(t).to_string();
+    let _ = writeln!(s, "name = {}", quoted(name.to_string()));
+    let _ = writeln!(s, "description = {}", quoted(description(config, seed)));
+    let _ = writeln!(s, "map = {}", quoted(format!("{name}.txt")));
     let _ = writeln!(s, "coordinates = \"paper\"");
     let _ = writeln!(s, "seed = {seed}");
     let (sx, sy) = paper(d.start);

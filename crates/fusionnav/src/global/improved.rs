@@ -153,7 +153,7 @@ pub enum ImprovedConfigError {
     #[error("improved A* config: {0}")]
     Toml(String),
     /// A numeric field is out of range.
-    #[error("improved A* config: `{key}` = {value} is not allowed: {reason}")]
+    #[error("improved A* config: `{key}` = {value:?} is not allowed: {reason}")]
     Invalid {
         /// The field's name as in TOML.
         key: &'static str,
@@ -199,6 +199,13 @@ impl ImprovedConfig {
             }
         };
         check("turn_weight", self.turn_weight)?;
+        if self.turn_weight > MAX_TURN_WEIGHT {
+            return Err(ImprovedConfigError::Invalid {
+                key: "turn_weight",
+                value: self.turn_weight,
+                reason: "must be at most 1000 (a turn worth 1000 cells of path; larger weights leave the range of the search's fixed-point costs)",
+            });
+        }
         check("inflation_radius_m", self.inflation_radius_m)
     }
 
@@ -209,6 +216,9 @@ impl ImprovedConfig {
         Ok(c)
     }
 }
+
+/// Largest [`ImprovedConfig::turn_weight`] accepted.
+const MAX_TURN_WEIGHT: f64 = 1000.0;
 
 /// The start state of a heading-aware search: `states - 1`.
 #[inline]

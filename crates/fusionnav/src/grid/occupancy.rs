@@ -37,8 +37,9 @@ pub enum GridError {
         /// Requested height.
         height: u32,
     },
-    /// Resolution is not a positive finite number.
-    #[error("resolution {0} m/cell is not a positive finite number")]
+    /// Resolution is not a positive finite number, or so large that lengths over the map are
+    /// not finite.
+    #[error("resolution {0:?} m/cell is not a positive finite number small enough that lengths over the map are finite")]
     BadResolution(f64),
     /// The number of cells given does not match width x height.
     #[error("expected {expected} cells for the grid, got {got}")]
@@ -94,7 +95,8 @@ impl OccupancyGrid {
         states: Vec<CellState>,
     ) -> Result<Self, GridError> {
         let n = checked_len(width, height)?;
-        if !(resolution.is_finite() && resolution > 0.0) {
+        // Every path length over the map (at most 2 x cells x resolution) must be finite.
+        if !(resolution > 0.0 && (n.max(1) as f64 * resolution * 2.0).is_finite()) {
             return Err(GridError::BadResolution(resolution));
         }
         if states.len() != n {
@@ -175,11 +177,40 @@ impl OccupancyGrid {
         self.contains(x, y).then(|| Cell::new(x as u32, y as u32))
     }
 
-    /// Index of a cell in [`states`](Self::states). The cell must be inside the grid.
+    /// Index of a cell in [`states`](Self::states). The cell must be inside the grid: a cell
+    /// outside panics, in release builds too, rather than alias a cell of the next row (use
+    /// [`try_index`](Self::try_index) for cells that may be outside).
+    ///
+    /// ```should_panic
+    /// use fusionnav::grid::{Cell, OccupancyGrid};
+    /// let g = OccupancyGrid::new(4, 3, 1.0).unwrap();
+    /// g.index(Cell::new(4, 0)); // x past the width: not cell (0, 1)
+    /// ```
     #[inline]
     pub fn index(&self, cell: Cell) -> usize {
-        debug_assert!(cell.x < self.width && cell.y < self.height);
+        assert!(
+            cell.x < self.width && cell.y < self.height,
+            "cell ({}, {}) is outside the {} x {} grid",
+            cell.x,
+            cell.y,
+            self.width,
+            self.height
+        );
         cell.y as usize * self.width as usize + cell.x as usize
+    }
+
+    /// Index of a cell in [`states`](Self::states), `None` outside the grid.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, OccupancyGrid};
+    /// let g = OccupancyGrid::new(4, 3, 1.0).unwrap();
+    /// assert_eq!(g.try_index(Cell::new(1, 1)), Some(5));
+    /// assert_eq!(g.try_index(Cell::new(4, 0)), None);
+    /// ```
+    #[inline]
+    pub fn try_index(&self, cell: Cell) -> Option<usize> {
+        (cell.x < self.width && cell.y < self.height)
+            .then(|| cell.y as usize * self.width as usize + cell.x as usize)
     }
 
     /// The cell with a given index.

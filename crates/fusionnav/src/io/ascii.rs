@@ -24,14 +24,24 @@
 //! assert_eq!(ascii::write(&grid), "....\n.#?.\n#...\n");
 //! ```
 
-use super::{grid_from_rows, numbered_lines, parse_row, read_text, FormatError};
+use super::{check_cells, grid_from_rows, numbered_lines, parse_row, read_text, FormatError};
 use crate::grid::{CellState, OccupancyGrid};
+use crate::limits::Budget;
 use std::path::Path;
 
 const CELL_CHARS: &str = "`.` (free), `#` or `@` (occupied), `?` (unknown)";
 
 /// Parses a text grid; `path` names the file in errors.
 pub fn parse(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> {
+    parse_within(text, path, &Budget::default())
+}
+
+/// [`parse`], refusing a grid of more than `budget.max_cells` cells.
+pub fn parse_within(
+    text: &str,
+    path: &Path,
+    budget: &Budget,
+) -> Result<OccupancyGrid, FormatError> {
     let mut rows: Vec<Vec<CellState>> = Vec::new();
     let mut blank_after: Option<usize> = None;
     for (n, line) in numbered_lines(text) {
@@ -69,6 +79,7 @@ pub fn parse(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> {
                 });
             }
         }
+        check_cells(budget, row.len() as u64, rows.len() as u64 + 1, path)?;
         rows.push(row);
     }
     let Some(width) = rows.first().map(Vec::len) else {

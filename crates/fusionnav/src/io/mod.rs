@@ -36,6 +36,7 @@ pub mod ros;
 pub use raster::{Channels, MapImage};
 
 use crate::grid::{Cell, CellState, GridError, OccupancyGrid};
+use crate::limits::{Budget, LimitError, ReadError};
 use std::fmt;
 use std::path::{Path, PathBuf};
 use std::str::FromStr;
@@ -239,6 +240,14 @@ pub enum FormatError {
         /// The file.
         path: PathBuf,
     },
+    /// The file asks for more than a [`Budget`] limit allows.
+    #[error("{}: {source}", .path.display())]
+    Limit {
+        /// The file.
+        path: PathBuf,
+        /// The limit and the flag that raises it.
+        source: LimitError,
+    },
     /// A writer was asked not to overwrite a file that exists.
     #[error("{}: file exists (allow overwriting to replace it)", .path.display())]
     Exists {
@@ -371,6 +380,25 @@ impl LoadedMap {
 /// Reads a map file. With `format` `None` the format comes from the extension
 /// ([`MapFormat::from_path`]); an unknown one is a [`FormatError::UnknownFormat`] naming the file.
 pub fn read_map(path: &Path, format: Option<MapFormat>) -> Result<LoadedMap, FormatError> {
+    read_map_within(path, format, &Budget::default())
+}
+
+/// [`read_map`] within a [`Budget`]: a file larger than `max_input_bytes` or a map of more than
+/// `max_cells` cells is a [`FormatError::Limit`], found before the grid is allocated.
+///
+/// ```
+/// use fusionnav::io::{read_map_within, FormatError};
+/// use fusionnav::limits::Budget;
+/// use std::path::Path;
+/// let small = Budget { max_cells: 100, ..Budget::default() };
+/// let err = read_map_within(Path::new("/dev/null"), Some(fusionnav::io::MapFormat::Ascii), &small);
+/// assert!(err.is_err());
+/// ```
+pub fn read_map_within(
+    path: &Path,
+    format: Option<MapFormat>,
+    budget: &Budget,
+) -> Result<LoadedMap, FormatError> {
     let format = match format.or_else(|| MapFormat::from_path(path)) {
         Some(f) => f,
         None => {
@@ -380,19 +408,42 @@ pub fn read_map(path: &Path, format: Option<MapFormat>) -> Result<LoadedMap, For
         }
     };
     let grid = match format {
-        MapFormat::MovingAi => movingai::read_map(path)?,
-        MapFormat::Ros => ros::read_map(path)?,
-        MapFormat::Ascii => ascii::read(path)?,
+        MapFormat::MovingAi => {
+            movingai::parse_map_within(&read_text_within(path, budget)?, path, budget)?
+        }
+        MapFormat::Ros => ros::read_map_within(path, budget)?,
+        MapFormat::Ascii => ascii::parse_within(&read_text_within(path, budget)?, path, budget)?,
     };
     Ok(LoadedMap { grid, format })
 }
 
-/// Reads a whole file as UTF-8 text, naming the file (and the line of a bad byte) on failure.
+/// Reads a whole file as UTF-8 text within the default [`Budget`]; see [`read_text_within`].
 pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
-    let bytes = std::fs::read(path).map_err(|source| FormatError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    read_text_within(path, &Budget::default())
+}
+
+/// Reads at most `budget.max_input_bytes` of a file, naming the file on failure.
+pub(crate) fn read_bytes_within(path: &Path, budget: &Budget) -> Result<Vec<u8>, FormatError> {
+    budget.read_file(path).map_err(|e| match e {
+        ReadError::Io(source) => FormatError::Io {
+            path: path.to_path_buf(),
+            source,
+        },
+        ReadError::Limit(source) => FormatError::Limit {
+            path: path.to_path_buf(),
+            source,
+        },
+    })
+}
+
+/// Reads a whole file as UTF-8 text (a leading byte-order mark is dropped), naming the file
+/// (and the line of a bad byte) on failure.
+pub(crate) fn read_text_within(path: &Path, budget: &Budget) -> Result<String, FormatError> {
+    let bytes = read_bytes_within(path, budget)?;
+    let bytes = match bytes.strip_prefix(b"\xef\xbb\xbf") {
+        Some(rest) => rest.to_vec(),
+        None => bytes,
+    };
     String::from_utf8(bytes).map_err(|e| {
         let good = e.utf8_error().valid_up_to();
         let line = 1 + e.as_bytes()[..good].iter().filter(|&&b| b == b'\n').count();
@@ -429,6 +480,21 @@ pub(crate) fn excerpt(s: &str) -> String {
         t.push('…');
         t
     }
+}
+
+/// Refuses a `width` x `height` map over the budget, naming the file.
+pub(crate) fn check_cells(
+    budget: &Budget,
+    width: u64,
+    height: u64,
+    path: &Path,
+) -> Result<(), FormatError> {
+    budget
+        .check_cells(width, height)
+        .map_err(|source| FormatError::Limit {
+            path: path.to_path_buf(),
+            source,
+        })
 }
 
 /// Builds a grid or names the file in the error.

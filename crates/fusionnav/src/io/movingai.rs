@@ -38,8 +38,11 @@
 //! assert_eq!(movingai::write_map(&grid), "type octile\nheight 2\nwidth 3\nmap\n.@.\n...\n");
 //! ```
 
-use super::{excerpt, grid_from_rows, numbered_lines, parse_row, read_text, FormatError};
+use super::{
+    check_cells, excerpt, grid_from_rows, numbered_lines, parse_row, read_text, FormatError,
+};
 use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::limits::Budget;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -47,6 +50,15 @@ const CELL_CHARS: &str = "one of `.` `G` `S` (free) or `@` `O` `T` `W` (blocked)
 
 /// Parses the text of a `.map` file; `path` names the file in errors.
 pub fn parse_map(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> {
+    parse_map_within(text, path, &Budget::default())
+}
+
+/// [`parse_map`], refusing a header of more than `budget.max_cells` cells.
+pub fn parse_map_within(
+    text: &str,
+    path: &Path,
+    budget: &Budget,
+) -> Result<OccupancyGrid, FormatError> {
     let mut lines = numbered_lines(text);
     let mut header = |expected: &str| -> Result<(usize, Vec<&str>), FormatError> {
         match lines.next() {
@@ -79,6 +91,7 @@ pub fn parse_map(text: &str, path: &Path) -> Result<OccupancyGrid, FormatError> 
         *dim = parse_u32(f[1], key, n, path)?;
     }
     let [height, width] = dims;
+    check_cells(budget, width as u64, height as u64, path)?;
     let (n, f) = header("`map`")?;
     if f != ["map"] {
         return Err(syntax(n, "`map`", &f));

@@ -2,6 +2,7 @@
 //! `image` crate for everything else (PNG grey, grey+alpha, RGB, RGBA, palette; PBM, PAM).
 
 use super::FormatError;
+use crate::limits::Budget;
 use std::path::Path;
 
 /// Colour channels of a [`MapImage`], interleaved in this order per pixel.
@@ -113,23 +114,58 @@ impl MapImage {
     /// Decodes image bytes: PNM P2/P3/P5/P6 with the built-in reader, anything else through the
     /// `image` crate. `path` names the file in errors.
     pub fn decode(bytes: &[u8], path: &Path) -> Result<MapImage, FormatError> {
+        Self::decode_within(bytes, path, &Budget::default())
+    }
+
+    /// [`decode`](Self::decode), refusing an image of more than `budget.max_cells` pixels
+    /// (read from the header, before any pixel is decoded).
+    pub fn decode_within(
+        bytes: &[u8],
+        path: &Path,
+        budget: &Budget,
+    ) -> Result<MapImage, FormatError> {
+        let limit = |w: u64, h: u64| super::check_cells(budget, w, h, path);
         let bad = |message: String| FormatError::Image {
             path: path.to_path_buf(),
             message,
         };
         match bytes {
-            [b'P', m @ (b'2' | b'3' | b'5' | b'6'), ..] => decode_pnm(bytes, *m).map_err(bad),
-            _ => decode_other(bytes).map_err(bad),
+            [b'P', m @ (b'2' | b'3' | b'5' | b'6'), ..] => {
+                if let Some((w, h)) = pnm_size(bytes) {
+                    limit(w, h)?;
+                }
+                decode_pnm(bytes, *m).map_err(Refused::Bad)
+            }
+            _ => decode_other(bytes, limit),
         }
+        .map_err(|e| match e {
+            Refused::Bad(message) => bad(message),
+            Refused::Limit(e) => e,
+        })
     }
 
     /// Reads and decodes an image file.
     pub fn read(path: &Path) -> Result<MapImage, FormatError> {
-        let bytes = std::fs::read(path).map_err(|source| FormatError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
-        Self::decode(&bytes, path)
+        let budget = Budget::default();
+        Self::decode_within(&super::read_bytes_within(path, &budget)?, path, &budget)
+    }
+}
+
+/// Why a decoder stopped: malformed data, or a size over the budget.
+enum Refused {
+    Bad(String),
+    Limit(FormatError),
+}
+
+impl From<String> for Refused {
+    fn from(message: String) -> Self {
+        Refused::Bad(message)
+    }
+}
+
+impl From<&str> for Refused {
+    fn from(message: &str) -> Self {
+        Refused::Bad(message.to_string())
     }
 }
 
@@ -191,6 +227,12 @@ impl Header<'_> {
         self.number(what)?
             .ok_or_else(|| format!("header ends before the {what}"))
     }
+}
+
+/// The width and height of a PNM header, when it has them.
+fn pnm_size(bytes: &[u8]) -> Option<(u64, u64)> {
+    let mut h = Header { bytes, pos: 2 };
+    Some((h.required("width").ok()?, h.required("height").ok()?))
 }
 
 fn decode_pnm(bytes: &[u8], magic: u8) -> Result<MapImage, String> {
@@ -270,17 +312,23 @@ fn decode_pnm(bytes: &[u8], magic: u8) -> Result<MapImage, String> {
     })
 }
 
-fn decode_other(bytes: &[u8]) -> Result<MapImage, String> {
-    use image::DynamicImage as D;
+fn decode_other(
+    bytes: &[u8],
+    limit: impl Fn(u64, u64) -> Result<(), FormatError>,
+) -> Result<MapImage, Refused> {
+    use image::{DynamicImage as D, ImageDecoder as _};
     let mut reader = image::ImageReader::new(std::io::Cursor::new(bytes))
         .with_guessed_format()
         .map_err(|e| e.to_string())?;
     if reader.format().is_none() {
         return Err("unknown image format (expected PGM or PNG)".into());
     }
-    // The image crate's default limits (512 MiB of decoded pixels) apply.
+    // The image crate's default limits (512 MiB of decoded pixels) apply too.
     reader.limits(image::Limits::default());
-    let img = reader.decode().map_err(|e| e.to_string())?;
+    let decoder = reader.into_decoder().map_err(|e| e.to_string())?;
+    let (w, h) = decoder.dimensions();
+    limit(w as u64, h as u64).map_err(Refused::Limit)?;
+    let img = D::from_decoder(decoder).map_err(|e| e.to_string())?;
     let (width, height) = (img.width(), img.height());
     let wide = |v: &[u8]| v.iter().map(|&b| b as u16).collect::<Vec<u16>>();
     let (maxval, channels, samples) = match img {
@@ -296,7 +344,8 @@ fn decode_other(bytes: &[u8]) -> Result<MapImage, String> {
             return Err(format!(
                 "unsupported pixel type {:?} (expected 8- or 16-bit integer samples)",
                 other.color()
-            ))
+            )
+            .into())
         }
     };
     let img = MapImage {
@@ -307,7 +356,7 @@ fn decode_other(bytes: &[u8]) -> Result<MapImage, String> {
         samples,
     };
     if width == 0 || height == 0 || !img.is_consistent() {
-        return Err(format!("image size {width} x {height} is not allowed"));
+        return Err(format!("image size {width} x {height} is not allowed").into());
     }
     Ok(img)
 }

@@ -41,8 +41,9 @@
 //! assert_eq!(grid.origin().x, -1.0);
 //! ```
 
-use super::{grid_error, read_text, FormatError, MapImage};
+use super::{grid_error, read_bytes_within, read_text_within, FormatError, MapImage};
 use crate::grid::{CellState, GridError, OccupancyGrid, Origin};
+use crate::limits::{Budget, MAX_YAML_DEPTH};
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use yaml_rust2::{Yaml, YamlLoader};
@@ -153,6 +154,7 @@ impl RosOccupancy {
 
 /// Parses a map YAML; `path` names it in errors and its folder resolves the `image` path.
 pub fn parse_yaml(text: &str, path: &Path) -> Result<RosMapMeta, FormatError> {
+    check_yaml_shape(text, path)?;
     let docs = YamlLoader::load_from_str(text).map_err(|e| FormatError::Yaml {
         path: path.to_path_buf(),
         line: Some(e.marker().line()),
@@ -251,9 +253,52 @@ pub fn parse_yaml(text: &str, path: &Path) -> Result<RosMapMeta, FormatError> {
     })
 }
 
+/// Refuses anchors, aliases and nesting deeper than [`MAX_YAML_DEPTH`] before the YAML is
+/// loaded: alias expansion is exponential (the "billion laughs" file), and a map YAML needs none.
+fn check_yaml_shape(text: &str, path: &Path) -> Result<(), FormatError> {
+    use yaml_rust2::parser::{Event, Parser};
+    let refuse = |line: usize, message: &str| FormatError::Yaml {
+        path: path.to_path_buf(),
+        line: Some(line),
+        message: message.to_string(),
+    };
+    let mut parser = Parser::new_from_str(text);
+    let mut depth = 0usize;
+    loop {
+        let (event, mark) = parser.next_token().map_err(|e| FormatError::Yaml {
+            path: path.to_path_buf(),
+            line: Some(e.marker().line()),
+            message: e.info().to_string(),
+        })?;
+        match event {
+            Event::StreamEnd => return Ok(()),
+            Event::Alias(_)
+            | Event::Scalar(_, _, 1.., _)
+            | Event::SequenceStart(1.., _)
+            | Event::MappingStart(1.., _) => {
+                return Err(refuse(
+                    mark.line(),
+                    "anchors and aliases (`&name`, `*name`) are not allowed in a map YAML",
+                ))
+            }
+            Event::SequenceStart(..) | Event::MappingStart(..) => {
+                depth += 1;
+                if depth > MAX_YAML_DEPTH {
+                    return Err(refuse(
+                        mark.line(),
+                        &format!("nested deeper than {MAX_YAML_DEPTH} levels"),
+                    ));
+                }
+            }
+            Event::SequenceEnd | Event::MappingEnd => depth = depth.saturating_sub(1),
+            _ => {}
+        }
+    }
+}
+
 /// Reads a map YAML (not its image).
 pub fn read_yaml(path: &Path) -> Result<RosMapMeta, FormatError> {
-    parse_yaml(&read_text(path)?, path)
+    parse_yaml(&read_text_within(path, &Budget::default())?, path)
 }
 
 /// The ROS occupancy value of one pixel (index from the top-left), as the Nav2 map server
@@ -354,24 +399,41 @@ pub fn grid_from_image(meta: &RosMapMeta, img: &MapImage) -> Result<OccupancyGri
 /// Reads a map YAML and its image into ROS occupancy values. A missing image is a
 /// [`FormatError::MissingImage`] naming the YAML, its `image` key and the resolved path.
 pub fn read_occupancy(yaml_path: &Path) -> Result<RosOccupancy, FormatError> {
-    let text = read_text(yaml_path)?;
+    read_occupancy_within(yaml_path, &Budget::default())
+}
+
+/// [`read_occupancy`] within a [`Budget`]: files over `max_input_bytes` and images of more than
+/// `max_cells` pixels are refused (the image's size is read from its header, before decoding).
+pub fn read_occupancy_within(
+    yaml_path: &Path,
+    budget: &Budget,
+) -> Result<RosOccupancy, FormatError> {
+    let text = read_text_within(yaml_path, budget)?;
     let meta = parse_yaml(&text, yaml_path)?;
-    let bytes = std::fs::read(&meta.image).map_err(|source| FormatError::MissingImage {
-        path: yaml_path.to_path_buf(),
-        line: key_line(&text, "image"),
-        image: meta.image.clone(),
-        source,
+    let bytes = read_bytes_within(&meta.image, budget).map_err(|e| match e {
+        FormatError::Io { source, .. } => FormatError::MissingImage {
+            path: yaml_path.to_path_buf(),
+            line: key_line(&text, "image"),
+            image: meta.image.clone(),
+            source,
+        },
+        other => other,
     })?;
-    let img = MapImage::decode(&bytes, &meta.image)?;
+    let img = MapImage::decode_within(&bytes, &meta.image, budget)?;
     occupancy_from_image(&meta, &img)
+}
+
+/// [`read_map`] within a [`Budget`] (see [`read_occupancy_within`]).
+pub fn read_map_within(yaml_path: &Path, budget: &Budget) -> Result<OccupancyGrid, FormatError> {
+    read_occupancy_within(yaml_path, budget)?
+        .to_grid()
+        .map_err(grid_error(yaml_path))
 }
 
 /// Reads a map YAML and its image into a grid ([`RosOccupancy::to_grid`]) with the YAML's
 /// resolution and origin.
 pub fn read_map(yaml_path: &Path) -> Result<OccupancyGrid, FormatError> {
-    read_occupancy(yaml_path)?
-        .to_grid()
-        .map_err(grid_error(yaml_path))
+    read_map_within(yaml_path, &Budget::default())
 }
 
 /// The PGM (P5, 8-bit) a map saver writes for a grid: 254 free, 0 occupied, 205 unknown, top

@@ -312,24 +312,50 @@ struct WeightsFile {
     weights: DwaWeights,
 }
 
-/// Parses a weights file: a TOML document with one table `[weights]` holding any of
-/// `heading`, `clearance`, `velocity`, `path` (missing ones take [`DwaWeights::default`]);
-/// `path` names the file in errors.
+/// Parses a weights file: a TOML document with one table `[weights]` holding every weight
+/// (`heading`, `clearance`, `velocity`, `path`: a missing one is an error naming it, not a
+/// silent default); `path` names the file in errors. A leading byte-order mark is accepted.
 ///
 /// ```
 /// use fusionnav::nav::parse_weights;
 /// use std::path::Path;
-/// let w = parse_weights("[weights]\nheading = 0.3\nclearance = 0.5\nvelocity = 0.2\n", Path::new("w.toml")).unwrap();
+/// let w = parse_weights("[weights]\nheading = 0.3\nclearance = 0.5\nvelocity = 0.2\npath = 0.0\n", Path::new("w.toml")).unwrap();
 /// assert_eq!((w.heading, w.clearance, w.velocity, w.path), (0.3, 0.5, 0.2, 0.0));
+/// let err = parse_weights("[weights]\nheading = 0.3\nclearance = 0.5\npath = 0.0\n", Path::new("w.toml")).unwrap_err();
+/// assert!(err.to_string().contains("missing weight `velocity`"));
 /// let err = parse_weights("[weights]\nheadng = 0.3\n", Path::new("w.toml")).unwrap_err();
 /// assert!(err.to_string().contains("w.toml") && err.to_string().contains("headng"));
 /// assert!(parse_weights("[weights]\nvelocity = -1.0\n", Path::new("w.toml")).is_err());
 /// ```
 pub fn parse_weights(text: &str, path: &Path) -> Result<DwaWeights, WeightsError> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     let file: WeightsFile = toml::from_str(text).map_err(|e| WeightsError::Toml {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
+    let table: toml::Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| WeightsError::Toml {
+            path: path.to_path_buf(),
+            message: e.to_string(),
+        })?;
+    let given = table.get("weights").and_then(toml::Value::as_table);
+    let every = toml::Table::try_from(DwaWeights::default()).unwrap_or_default();
+    let missing: Vec<&str> = every
+        .keys()
+        .filter(|k| !given.is_some_and(|g| g.contains_key(*k)))
+        .map(String::as_str)
+        .collect();
+    if !missing.is_empty() {
+        return Err(WeightsError::Toml {
+            path: path.to_path_buf(),
+            message: format!(
+                "missing weight `{}` in [weights] (every weight must be given: {})",
+                missing.join("`, `"),
+                every.keys().cloned().collect::<Vec<_>>().join(", ")
+            ),
+        });
+    }
     file.weights
         .validate()
         .map_err(|source| WeightsError::Invalid {

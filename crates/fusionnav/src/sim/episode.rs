@@ -288,7 +288,9 @@ pub fn run_episode(
     let mut best_time = 0.0;
     let mut in_contact = false;
     let mut cycle_ms_sum = 0.0;
-    let max_steps = (sim.time_limit / dt).ceil() as u64 + 1;
+    // Saturating: a time limit of 1e20 s must not wrap to 0 steps (Budget::check_scenario
+    // refuses such settings before a run).
+    let max_steps = ((sim.time_limit / dt).ceil() as u64).saturating_add(1);
     let mut k: u64 = 0;
     loop {
         let t = k as f64 * dt;

@@ -418,6 +418,7 @@ impl Scenario {
     }
 
     fn parse(text: &str, path: &Path, map: Option<OccupancyGrid>) -> Result<Self, ScenarioError> {
+        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
         let toml_err = |e: toml::de::Error| ScenarioError::Toml {
             path: path.to_path_buf(),
             message: e.to_string().trim_end().to_string(),
