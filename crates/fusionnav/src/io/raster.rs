@@ -379,7 +379,6 @@ mod tests {
             b"P2\n2 1\n0\n0 0\n",
             b"P5\n0 1\n255\n",
             b"P2 2",
-            b"P5\n99999 99999\n255\n",
             b"nothing",
         ] {
             assert!(matches!(
@@ -387,5 +386,10 @@ mod tests {
                 Err(FormatError::Image { .. })
             ));
         }
+        // Over the cell budget: refused from the header, naming the limit.
+        assert!(matches!(
+            MapImage::decode(b"P5\n99999 99999\n255\n", p),
+            Err(FormatError::Limit { .. })
+        ));
     }
 }
