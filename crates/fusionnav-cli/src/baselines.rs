@@ -109,7 +109,7 @@ mod tests {
             grid.set(Cell::new(3, y), CellState::Occupied);
         }
         let (s, t) = (Cell::new(0, 0), Cell::new(5, 0));
-        let expected = 3.0 + 2.0 * 2f64.sqrt() + 2.0;
+        let expected = 5.0 + 3.0 * 2f64.sqrt(); // up, through the gap at the top, down
         let l = pathfinding_astar(&grid, s, t).unwrap();
         assert!((l - expected).abs() < 1e-9, "{l}");
         let l = GridPathfindingJps::new(&grid).plan(s, t).unwrap();

@@ -106,6 +106,8 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             (Some(plan), stats)
         }
         Err(PlanError::NoPath(stats)) => (None, stats),
+        // A bound given by --max-expansions or --time-limit: whether a path exists is not known.
+        Err(e @ PlanError::LimitReached(..)) => bail!("{e}"),
         // The start and goal are command-line values: a blocked one is a usage error.
         Err(e) => return Err(usage!("{}", plan_error_text(&e, &map))),
     };
