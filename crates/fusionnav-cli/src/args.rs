@@ -1,5 +1,6 @@
 //! The raw command line, as typed; `cmd` validates it into library configurations.
 
+use crate::cmd::shard::Shard;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
@@ -34,6 +35,8 @@ pub enum Command {
     Compare(CompareArgs),
     /// Generate random scenarios in the paper's style (map + scenario TOML per seed).
     Generate(GenerateArgs),
+    /// Combine the shard files of a `--shard K/N` run into the report one run prints.
+    Merge(MergeArgs),
 }
 
 /// `fusionnav generate`.
@@ -132,9 +135,24 @@ pub struct CompareArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
-    /// Bar chart of the navigation time per method beside the paper's Table 9.
+    /// Slicing and reproducible output.
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Chart: the navigation time per method beside the paper's Table 9 for the paper's
+    /// scenarios, else astar-ga-dwa's paired ratios to each baseline per scenario.
     #[command(flatten)]
     pub out: FigureArgs,
+}
+
+/// `fusionnav merge`.
+#[derive(Args, Debug)]
+pub struct MergeArgs {
+    /// The shard files (`--shard K/N` output of one `scen` or `compare` run), in any order.
+    #[arg(required = true, num_args = 1..)]
+    pub files: Vec<PathBuf>,
+    /// Print the report as one JSON object (as `--json` of a single run).
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `fusionnav simulate`.
@@ -288,9 +306,20 @@ pub struct PlannerArgs {
     /// Improved A*: keep all eight neighbours (no Table 1 pruning).
     #[arg(long)]
     pub no_prune: bool,
-    /// Improved A*: plain heuristic instead of exp(-P(n)) h(n) (eq. 15).
-    #[arg(long)]
+    /// Improved A*: plain heuristic instead of the adaptive one (eq. 15).
+    #[arg(long, conflicts_with = "adaptive_heuristic")]
     pub no_adaptive_heuristic: bool,
+    /// Improved A*: the adaptive heuristic's sign: exp-neg is eq. 15 as printed, exp(-P) h
+    /// (keeps the optimal cost); exp-pos is exp(+P) h (a weighted A*, cost <= e x optimum;
+    /// the default).
+    #[arg(long, value_enum, value_name = "SIGN")]
+    pub adaptive_heuristic: Option<AdaptiveArg>,
+    /// Improved A*: no detour guard (the paper's behaviour).
+    #[arg(long, conflicts_with = "detour_bound")]
+    pub no_detour_guard: bool,
+    /// Improved A*: the detour guard's bound on length / shortest length (default 1.15).
+    #[arg(long, value_name = "RATIO")]
+    pub detour_bound: Option<f64>,
     /// Improved A*: no turn count in g (eq. 16).
     #[arg(long)]
     pub no_turn_cost: bool,
@@ -309,6 +338,15 @@ pub struct PlannerArgs {
     /// Improved A*: obstacle inflation in metres for the smoothing checks (robot radius + margin).
     #[arg(long, value_name = "METRES")]
     pub inflate: Option<f64>,
+}
+
+/// Signs of the improved A*'s adaptive heuristic.
+#[derive(ValueEnum, Clone, Copy, Debug)]
+pub enum AdaptiveArg {
+    /// exp(-P(n)) h(n): eq. 15 as printed.
+    ExpNeg,
+    /// exp(+P(n)) h(n): the inverted sign.
+    ExpPos,
 }
 
 /// Smoothing of the improved A*'s path.
@@ -389,8 +427,27 @@ pub struct ScenArgs {
     #[command(flatten)]
     pub planner: PlannerArgs,
     /// Print one JSON line per query.
-    #[arg(long)]
+    #[arg(long, conflicts_with = "json")]
     pub jsonl: bool,
+    /// Print one JSON object: inputs, summary and every query.
+    #[arg(long)]
+    pub json: bool,
+    /// Slicing and reproducible output.
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+}
+
+/// Options of the commands that sweep a work list (`scen`, `compare`).
+#[derive(Args, Debug, Clone, Copy, Default)]
+pub struct SweepArgs {
+    /// Run only the K-th of N deterministic slices of the work list and print its shard file
+    /// (JSON) for `fusionnav merge`.
+    #[arg(long, value_name = "K/N")]
+    pub shard: Option<Shard>,
+    /// Write 0 for every time measured, so that the output is the same byte for byte on every
+    /// run (merged shards then compare equal to one run).
+    #[arg(long)]
+    pub no_timings: bool,
 }
 
 /// `fusionnav demo`.

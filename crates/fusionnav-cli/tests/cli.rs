@@ -534,3 +534,161 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--robot-radius"));
 }
+
+/// Runs `args` with `--shard K/3` for K = 1, 2, 3 into files, merges them (out of order) with
+/// `--json`, and returns the merged stdout and that of one run with `--json`.
+fn three_shards_and_one_run(name: &str, args: &[&str]) -> (Vec<u8>, Vec<u8>, Vec<PathBuf>) {
+    let mut files = Vec::new();
+    for k in 1..=3 {
+        let shard = format!("{k}/3");
+        let mut a = args.to_vec();
+        a.extend(["--no-timings", "--shard", &shard]);
+        let o = run(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let f = tmp(&format!("{name}-{k}.json"));
+        std::fs::write(&f, &o.stdout).unwrap();
+        files.push(f);
+    }
+    let order = [&files[2], &files[0], &files[1]];
+    let mut m = vec!["merge", "--json"];
+    m.extend(order.iter().map(|f| f.to_str().unwrap()));
+    let merged = run(&m);
+    assert!(merged.status.success(), "{}", stderr(&merged));
+    let mut a = args.to_vec();
+    a.extend(["--no-timings", "--json"]);
+    let one = run(&a);
+    assert!(one.status.success(), "{}", stderr(&one));
+    (merged.stdout, one.stdout, files)
+}
+
+#[test]
+fn scen_shards_merge_to_the_single_runs_json_byte_for_byte() {
+    let scen = data("movingai/room-32-32-4-random-1.scen");
+    let args = ["scen", scen.to_str().unwrap(), "--planner", "improved"];
+    let (merged, one, files) = three_shards_and_one_run("scen", &args);
+    assert!(!one.is_empty());
+    assert!(merged == one, "merged shards differ from one run");
+    let v: serde_json::Value = serde_json::from_slice(&one).unwrap();
+    assert_eq!(v["queries"].as_array().unwrap().len(), 341);
+    // Missing or repeated shards are refused, naming what is wrong.
+    let o = run(&[
+        "merge",
+        files[0].to_str().unwrap(),
+        files[1].to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("shards 1 to 3"), "{}", stderr(&o));
+    let o = run(&["scen", scen.to_str().unwrap(), "--shard", "4/3"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("K/N"), "{}", stderr(&o));
+}
+
+#[test]
+fn compare_shards_merge_to_the_single_runs_json_byte_for_byte() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/heldout");
+    let s: Vec<String> = ["heldout-101.toml", "heldout-102.toml", "heldout-103.toml"]
+        .iter()
+        .map(|f| dir.join(f).to_str().unwrap().to_string())
+        .collect();
+    let args = ["compare", "--scenarios", &s[0], &s[1], &s[2]];
+    let (merged, one, files) = three_shards_and_one_run("compare", &args);
+    assert!(merged == one, "merged shards differ from one run");
+    let v: serde_json::Value = serde_json::from_slice(&one).unwrap();
+    assert_eq!(v["runs"].as_array().unwrap().len(), 9);
+    assert_eq!(v["paired"].as_array().unwrap().len(), 2);
+    // Not the paper's scenarios: per-scenario paired ratios, no pooled mean ± sd.
+    let o = run(&[
+        "merge",
+        files[0].to_str().unwrap(),
+        files[1].to_str().unwrap(),
+        files[2].to_str().unwrap(),
+    ]);
+    let out = stdout(&o);
+    assert!(
+        out.contains("paired per scenario") && !out.contains("path length/m"),
+        "{out}"
+    );
+    // A scen shard and compare shards do not merge.
+    let scen = tmp("scen-for-mixing.json");
+    let o = run(&[
+        "scen",
+        data("movingai/room-32-32-4-random-1.scen")
+            .to_str()
+            .unwrap(),
+        "--shard",
+        "1/3",
+    ]);
+    std::fs::write(&scen, &o.stdout).unwrap();
+    let o = run(&[
+        "merge",
+        scen.to_str().unwrap(),
+        files[1].to_str().unwrap(),
+        files[2].to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("shard"), "{}", stderr(&o));
+}
+
+#[test]
+fn adaptive_heuristic_sign_from_flags_and_config() {
+    let map = data("movingai/den312d.map");
+    let plan = |extra: &[&str]| {
+        let mut a = vec![
+            "plan",
+            "--map",
+            map.to_str().unwrap(),
+            "--start",
+            "10,11",
+            "--goal",
+            "60,78",
+            "--planner",
+            "improved",
+            "--json",
+        ];
+        a.extend(extra);
+        let o = run(&a);
+        assert!(o.status.success(), "{}", stderr(&o));
+        json(&o)["expanded"].as_u64().unwrap()
+    };
+    let neg = plan(&["--adaptive-heuristic", "exp-neg", "--no-detour-guard"]);
+    let pos = plan(&["--adaptive-heuristic", "exp-pos", "--no-detour-guard"]);
+    assert!(pos < neg, "exp-pos {pos} vs exp-neg {neg}");
+    let cfg = tmp("exp-neg.toml");
+    std::fs::write(
+        &cfg,
+        "adaptive_heuristic = \"exp-neg\"\ndetour_guard = false\n",
+    )
+    .unwrap();
+    assert_eq!(plan(&["--config", cfg.to_str().unwrap()]), neg);
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "10,11",
+        "--goal",
+        "60,78",
+        "--planner",
+        "improved",
+        "--adaptive-heuristic",
+        "exp-pos",
+        "--no-adaptive-heuristic",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    std::fs::write(&cfg, "adaptive_heuristic = \"negative\"\n").unwrap();
+    let o = run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start",
+        "10,11",
+        "--goal",
+        "60,78",
+        "--planner",
+        "improved",
+        "--config",
+        cfg.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("adaptive_heuristic"), "{}", stderr(&o));
+}

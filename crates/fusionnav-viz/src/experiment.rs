@@ -83,3 +83,40 @@ pub fn table9_time_chart(report: &CompareReport) -> BarChart {
     );
     c
 }
+
+/// astar-ga-dwa against each baseline, scenario by scenario: its path length and navigation
+/// time as a ratio to the baseline's on the same scenario (1 = equal, below 1 = better), one
+/// group of bars per scenario. The chart for scenario sets that are not the paper's, where a
+/// pooled mean would mix unlike scenarios.
+pub fn paired_ratio_chart(report: &CompareReport) -> BarChart {
+    let mut c = BarChart::new(
+        "astar-ga-dwa / baseline, per scenario (paired runs)",
+        "ratio to the baseline (1 = equal)",
+        report.scenarios.clone(),
+    );
+    c.value_decimals(2);
+    let mut k = 0;
+    for p in &report.paired {
+        type Pick = fn(&fusionnav::experiment::fusion::ScenarioRatio) -> Option<f64>;
+        let picks: [(&str, Pick); 2] = [("length", |s| s.length_ratio), ("time", |s| s.time_ratio)];
+        for (what, pick) in picks {
+            let values = report
+                .scenarios
+                .iter()
+                .map(|name| {
+                    p.scenarios
+                        .iter()
+                        .find(|s| &s.scenario == name)
+                        .and_then(pick)
+                })
+                .collect();
+            c.series(
+                format!("{what} vs {}", p.baseline.name()),
+                SERIES_COLORS[k % SERIES_COLORS.len()],
+                values,
+            );
+            k += 1;
+        }
+    }
+    c
+}

@@ -3,9 +3,16 @@
 use super::{check_outputs, load_scenarios, save_figure};
 use crate::args::CompareArgs;
 use crate::output::Table;
-use anyhow::Result;
-use fusionnav::experiment::fusion::{compare, MeanSd, PAPER_TABLE9};
-use fusionnav::nav::{read_weights, Method};
+use anyhow::{Context, Result};
+use fusionnav::experiment::fusion::{
+    jobs, report_of_runs, run_jobs, CompareError, CompareReport, MeanSd, RunRecord, BOOTSTRAP_SEED,
+    PAPER_TABLE9,
+};
+use fusionnav::experiment::stats::MedianInterval;
+use fusionnav::local::DwaWeights;
+use fusionnav::nav::{read_weights, Method, Profile};
+use serde::{Deserialize, Serialize};
+use std::path::PathBuf;
 use std::process::ExitCode;
 
 fn mean_sd(m: &Option<MeanSd>, decimals: usize) -> String {
@@ -22,85 +29,204 @@ fn pct(p: Option<f64>) -> String {
     p.map_or("n/a".into(), |p| format!("{p:.2}%"))
 }
 
+/// What a `compare` run was run on: equal in every shard of one run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct CompareInputs {
+    scenarios: Vec<String>,
+    seeds: usize,
+    weights: Option<DwaWeights>,
+    weights_file: Option<PathBuf>,
+    /// Every scenario is one of the paper's (`profile = "paper"`): report Table 9's way.
+    paper: bool,
+}
+
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     check_outputs(&args.out, [])?;
     let scenarios = load_scenarios(&args.scenarios)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
+    if scenarios.is_empty() {
+        return Err(CompareError::NoScenarios.into());
+    }
+    if args.seeds == 0 {
+        return Err(CompareError::NoSeeds.into());
+    }
+    let inputs = CompareInputs {
+        scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
+        seeds: args.seeds,
+        weights,
+        weights_file: args.weights.clone(),
+        paper: scenarios.iter().all(|s| s.profile == Profile::Paper),
+    };
+    let all = jobs(&scenarios, args.seeds);
+    let slice = args
+        .sweep
+        .shard
+        .map_or(0..all.len(), |s| s.range(all.len()));
     let pb = super::spinner("running the three methods on every scenario");
-    let report = compare(&scenarios, weights, args.seeds)?;
+    let mut runs = run_jobs(&scenarios, weights, &all[slice])?;
     pb.finish_and_clear();
-    if args.json {
-        println!("{}", serde_json::to_string(&report)?);
+    if args.sweep.no_timings {
+        for r in &mut runs {
+            r.metrics.planning_ms_total = 0.0;
+            r.metrics.cycle_ms_mean = 0.0;
+            r.metrics.cycle_ms_max = 0.0;
+        }
+    }
+    if let Some(shard) = args.sweep.shard {
+        super::shard::print_shard("compare", shard, all.len(), &inputs, &runs)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    let report = report_of_runs(inputs.scenarios.clone(), weights, args.seeds, runs);
+    print_report(&inputs, &report, args.json)?;
+    save_figure(&args.out, || {
+        if inputs.paper {
+            fusionnav_viz::experiment::table9_time_chart(&report)
+        } else {
+            fusionnav_viz::experiment::paired_ratio_chart(&report)
+        }
+    })?;
+    Ok(exit_code(&report))
+}
+
+/// `fusionnav merge` of `compare` shards.
+pub fn merged(
+    inputs: serde_json::Value,
+    items: Vec<serde_json::Value>,
+    json: bool,
+) -> Result<ExitCode> {
+    let inputs: CompareInputs = serde_json::from_value(inputs).context("the shards' inputs")?;
+    let runs: Vec<RunRecord> = super::shard::typed(items)?;
+    let report = report_of_runs(inputs.scenarios.clone(), inputs.weights, inputs.seeds, runs);
+    print_report(&inputs, &report, json)?;
+    Ok(exit_code(&report))
+}
+
+fn exit_code(report: &CompareReport) -> ExitCode {
+    let all_ok = report
+        .method(Method::AStarGaDwa)
+        .is_some_and(|m| m.successes == m.runs);
+    if all_ok {
+        ExitCode::SUCCESS
     } else {
-        println!(
-            "{} scenario(s), {} run(s) each; astar-ga-dwa weights: {}",
-            report.scenarios.len(),
-            report.seeds,
-            args.weights
-                .as_ref()
-                .map_or("the method's defaults".to_string(), |p| p
-                    .display()
-                    .to_string())
-        );
-        let mut t = Table::new(&[
-            "method",
-            "success",
-            "collisions",
-            "path length/m",
-            "nav time/s",
-            "min clearance/m",
-            "cycle CPU/ms",
-            "paper length/m",
-            "paper time/s",
+        ExitCode::from(crate::EXIT_NOT_REACHED)
+    }
+}
+
+fn ratio_text(r: &Option<MedianInterval>) -> String {
+    r.map_or("n/a".into(), |r| {
+        format!("{:.3} [{:.3}, {:.3}]", r.median, r.low, r.high)
+    })
+}
+
+/// The per-scenario paired ratios of astar-ga-dwa to each baseline.
+fn print_paired(report: &CompareReport) {
+    println!("astar-ga-dwa / baseline, paired per scenario over the runs both completed (median over scenarios, bootstrap 95% interval, seed {BOOTSTRAP_SEED}):");
+    let mut t = Table::new(&["against", "scenarios paired", "length ratio", "time ratio"]);
+    for p in &report.paired {
+        t.row(vec![
+            p.baseline.name().into(),
+            format!(
+                "{}/{}",
+                p.scenarios.iter().filter(|s| s.paired_runs > 0).count(),
+                p.scenarios.len()
+            ),
+            ratio_text(&p.length),
+            ratio_text(&p.time),
         ]);
-        for m in &report.methods {
-            let paper = PAPER_TABLE9.iter().find(|p| p.method == m.method);
-            t.row(vec![
-                m.method.name().into(),
-                format!("{}/{}", m.successes, m.runs),
-                m.collisions.to_string(),
-                mean_sd(&m.path_length, 2),
-                mean_sd(&m.nav_time_s, 1),
-                m.min_clearance_min
-                    .map_or("n/a".into(), |c| format!("{c:.3}")),
-                mean_sd(&m.cycle_ms, 4),
+    }
+    print!("{t}");
+    let mut s = Table::new(&["scenario", "against", "runs", "length ratio", "time ratio"]);
+    for p in &report.paired {
+        for r in &p.scenarios {
+            s.row(vec![
+                r.scenario.clone(),
+                p.baseline.name().into(),
+                r.paired_runs.to_string(),
+                r.length_ratio.map_or("n/a".into(), |x| format!("{x:.3}")),
+                r.time_ratio.map_or("n/a".into(), |x| format!("{x:.3}")),
+            ]);
+        }
+    }
+    print!("{s}");
+}
+
+fn print_report(inputs: &CompareInputs, report: &CompareReport, json: bool) -> Result<()> {
+    if json {
+        println!("{}", serde_json::to_string(report)?);
+        return Ok(());
+    }
+    println!(
+        "{} scenario(s), {} run(s) each; astar-ga-dwa weights: {}",
+        report.scenarios.len(),
+        report.seeds,
+        inputs
+            .weights_file
+            .as_ref()
+            .map_or("the method's defaults".to_string(), |p| p
+                .display()
+                .to_string())
+    );
+    // Pooled mean ± sd only for the paper's scenarios (its Table 9); over unlike scenarios,
+    // the per-scenario paired ratios instead.
+    let pooled = inputs.paper;
+    let mut head = vec!["method", "success", "collisions"];
+    if pooled {
+        head.extend(["path length/m", "nav time/s"]);
+    }
+    head.extend(["min clearance/m", "cycle CPU/ms"]);
+    if pooled {
+        head.extend(["paper length/m", "paper time/s"]);
+    }
+    let mut t = Table::new(&head);
+    for m in &report.methods {
+        let paper = PAPER_TABLE9.iter().find(|p| p.method == m.method);
+        let mut row = vec![
+            m.method.name().into(),
+            format!("{}/{}", m.successes, m.runs),
+            m.collisions.to_string(),
+        ];
+        if pooled {
+            row.extend([mean_sd(&m.path_length, 2), mean_sd(&m.nav_time_s, 1)]);
+        }
+        row.extend([
+            m.min_clearance_min
+                .map_or("n/a".into(), |c| format!("{c:.3}")),
+            mean_sd(&m.cycle_ms, 4),
+        ]);
+        if pooled {
+            row.extend([
                 paper.map_or("".into(), |p| format!("{:.2}", p.path_length)),
                 paper.map_or("".into(), |p| format!("{:.2}", p.nav_time_s)),
             ]);
         }
-        print!("{t}");
-        println!("reductions of astar-ga-dwa (ours from the means; paired over runs both completed; the paper's):");
-        let mut r = Table::new(&[
-            "against",
-            "length",
-            "time",
-            "paired length",
-            "paired time",
-            "paper length",
-            "paper time",
-        ]);
-        for x in &report.reductions {
-            r.row(vec![
-                x.baseline.name().into(),
-                pct(x.path_length_pct),
-                pct(x.nav_time_pct),
-                pct(x.paired_path_length_pct),
-                pct(x.paired_nav_time_pct),
-                format!("{:.2}%", x.paper_quoted_path_length_pct),
-                format!("{:.2}%", x.paper_quoted_nav_time_pct),
-            ]);
-        }
-        print!("{r}");
+        t.row(row);
     }
-    save_figure(&args.out, || {
-        fusionnav_viz::experiment::table9_time_chart(&report)
-    })?;
-    let all_ok = report
-        .method(Method::AStarGaDwa)
-        .is_some_and(|m| m.successes == m.runs);
-    Ok(if all_ok {
-        ExitCode::SUCCESS
-    } else {
-        ExitCode::from(crate::EXIT_NOT_REACHED)
-    })
+    print!("{t}");
+    if !pooled {
+        print_paired(report);
+        return Ok(());
+    }
+    println!("reductions of astar-ga-dwa (ours from the means; paired over runs both completed; the paper's):");
+    let mut r = Table::new(&[
+        "against",
+        "length",
+        "time",
+        "paired length",
+        "paired time",
+        "paper length",
+        "paper time",
+    ]);
+    for x in &report.reductions {
+        r.row(vec![
+            x.baseline.name().into(),
+            pct(x.path_length_pct),
+            pct(x.nav_time_pct),
+            pct(x.paired_path_length_pct),
+            pct(x.paired_nav_time_pct),
+            format!("{:.2}%", x.paper_quoted_path_length_pct),
+            format!("{:.2}%", x.paper_quoted_nav_time_pct),
+        ]);
+    }
+    print!("{r}");
+    Ok(())
 }

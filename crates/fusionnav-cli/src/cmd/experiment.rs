@@ -4,10 +4,11 @@ use crate::args::{ExperimentArgs, ExperimentKind, GlobalExperimentArgs};
 use crate::output::Table;
 use anyhow::Result;
 use fusionnav::experiment::global::{
-    global_report, paper_maps, paper_maps_embedded, MapReport, MethodRow, PaperRow,
+    global_report, paper_maps, paper_maps_embedded, verdict, MapReport, MethodRow, PaperRow,
+    VerdictRow, IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER, RUN_BATCH,
 };
 use fusionnav::experiment::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
-use fusionnav::experiment::stats::PairedTTest;
+use fusionnav::experiment::stats::{MedianInterval, PairedTTest, Wilcoxon};
 use std::path::PathBuf;
 use std::process::ExitCode;
 
@@ -45,9 +46,11 @@ fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
     super::save_figure(&args.out, || {
         fusionnav_viz::experiment::ablation_chart(&reports.iter().collect::<Vec<_>>())
     })?;
+    let verdict_rows = verdict(&reports);
     if args.json {
         let v = serde_json::json!({
             "repeats": repeats,
+            "verdict": verdict_rows,
             "maps": reports,
             "movingai": { "files": files, "rows": aggregate },
         });
@@ -60,6 +63,7 @@ fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
     if !aggregate.is_empty() {
         print_aggregate(&files, &aggregate);
     }
+    print_verdict(&verdict_rows, &aggregate);
     Ok(ExitCode::SUCCESS)
 }
 
@@ -149,13 +153,105 @@ fn print_map_report(r: &MapReport) {
         "  improved vs conventional (same rule):     {}",
         p_text(&r.t_test_same_rule)
     );
-    println!("ablation (improved A* modules; 'none' is the conventional A* with the improved one's heuristic and rule):");
-    let mut a = Table::new(&HEADER);
-    for row in &r.ablation {
-        method_row(&mut a, row);
+    println!(
+        "Table 7 by the Wilcoxon signed-rank test ({} runs of {} plans each; one preempted run cannot flip it):",
+        r.repeats, RUN_BATCH
+    );
+    println!(
+        "  improved (paper) vs conventional (paper): {}",
+        wilcoxon_text(&r.wilcoxon, &r.time_ratio)
+    );
+    for row in r.methods.iter().skip(1) {
+        if row.method != IMPROVED_PAPER {
+            println!(
+                "  {} vs conventional (paper): {}",
+                row.method,
+                wilcoxon_text(&row.vs_first_wilcoxon, &row.time_ratio_vs_first)
+            );
+        }
     }
-    print!("{a}");
+    for (sign, rows) in [("exp-neg", &r.ablation), ("exp-pos", &r.ablation_exp_pos)] {
+        println!("ablation, adaptive heuristic {sign} (improved A* modules; 'none' is the conventional A* with the improved one's heuristic and rule):");
+        let mut a = Table::new(&HEADER);
+        for row in rows {
+            method_row(&mut a, row);
+        }
+        print!("{a}");
+    }
     println!();
+}
+
+fn wilcoxon_text(w: &Option<Wilcoxon>, ratio: &Option<MedianInterval>) -> String {
+    let Some(w) = w else {
+        return "n/a".into();
+    };
+    let ratio = ratio.map_or("n/a".into(), |r| {
+        format!("{:.2}x [{:.2}, {:.2}]", r.median, r.low, r.high)
+    });
+    format!(
+        "W+ = {}, W- = {}, p = {:.3e}{} ({}), rank-biserial r = {:+.2}; time ratio median {ratio} (95% bootstrap)",
+        w.w_plus,
+        w.w_minus,
+        w.p_value,
+        if w.exact { " exact" } else { "" },
+        if w.p_value < 0.05 {
+            "significant at 0.05"
+        } else {
+            "not significant at 0.05"
+        },
+        w.rank_biserial
+    )
+}
+
+fn print_verdict(rows: &[VerdictRow], aggregate: &[AggregateRow]) {
+    println!("== verdict: which sign of eq. 15 reproduces the paper's node reductions, and at what cost in length");
+    let mut t = Table::new(&[
+        "map",
+        "configuration",
+        "nodes vs conventional",
+        "paper",
+        "length vs conventional",
+        "paper",
+        "reduction reproduced",
+    ]);
+    for r in rows {
+        t.row(vec![
+            r.map.clone(),
+            r.method.clone(),
+            format!("{:+.1}%", r.nodes_pct),
+            format!("{:+.1}%", r.paper_nodes_pct),
+            format!("{:+.1}%", r.length_pct),
+            format!("{:+.1}%", r.paper_length_pct),
+            if r.reproduces_reduction { "yes" } else { "no" }.into(),
+        ]);
+    }
+    print!("{t}");
+    let wanted = [IMPROVED_PAPER, IMPROVED_EXP_POS, IMPROVED_DEFAULT];
+    let mine: Vec<&AggregateRow> = aggregate
+        .iter()
+        .filter(|r| wanted.contains(&r.method.as_str()))
+        .collect();
+    if mine.is_empty() {
+        return;
+    }
+    println!("on the Moving AI files (against the optimal conventional A*):");
+    let mut m = Table::new(&[
+        "configuration",
+        "length/optimal median",
+        "worst",
+        "expanded/A* median",
+        "detour guard used",
+    ]);
+    for r in mine {
+        m.row(vec![
+            r.method.clone(),
+            format!("{:.4}", r.length_ratio_median),
+            format!("{:.4}", r.length_ratio_worst),
+            format!("{:.3}", r.expanded_ratio_median),
+            r.detour_guard_used.to_string(),
+        ]);
+    }
+    print!("{m}");
 }
 
 fn print_aggregate(files: &[PathBuf], rows: &[AggregateRow]) {

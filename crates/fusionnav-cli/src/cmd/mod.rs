@@ -7,16 +7,19 @@ mod generate;
 mod info;
 mod plan;
 mod scen;
+pub mod shard;
 mod simulate;
 mod tune;
 
 use crate::args::{
-    Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, MapArgs, PlannerArg,
-    PlannerArgs, SmoothArg, UnknownArg,
+    AdaptiveArg, Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, MapArgs,
+    PlannerArg, PlannerArgs, SmoothArg, UnknownArg,
 };
 use anyhow::{bail, Context, Result};
 use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
-use fusionnav::global::{GlobalPlanner, ImprovedAStar, ImprovedConfig, Smoothing};
+use fusionnav::global::{
+    AdaptiveHeuristic, GlobalPlanner, ImprovedAStar, ImprovedConfig, Smoothing,
+};
 use fusionnav::grid::{DiagonalRule, UnknownPolicy};
 use fusionnav::io::{self, LoadedMap, MapFormat};
 use std::path::{Path, PathBuf};
@@ -34,6 +37,17 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Tune(a) => tune::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Generate(a) => generate::run(&a),
+        Command::Merge(a) => merge(&a),
+    }
+}
+
+/// `fusionnav merge`: the shards' report, by the command that made them.
+fn merge(args: &crate::args::MergeArgs) -> Result<ExitCode> {
+    let (kind, inputs, items) = shard::read_shards(&args.files)?;
+    match kind.as_str() {
+        "scen" => scen::merged(inputs, items, args.json),
+        "compare" => compare::merged(inputs, items, args.json),
+        other => bail!("shards of `{other}` cannot be merged by this version"),
     }
 }
 
@@ -101,7 +115,7 @@ pub fn heuristic(arg: Option<HeuristicArg>, default: Heuristic) -> Heuristic {
 pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
     let diagonal = diagonal_rule(args.diagonal);
     if args.planner != PlannerArg::Improved && has_improved_options(args) {
-        bail!("--config, --no-prune, --no-adaptive-heuristic, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only");
+        bail!("--config, --no-prune, --no-adaptive-heuristic, --adaptive-heuristic, --no-detour-guard, --detour-bound, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only");
     }
     Ok(match args.planner {
         PlannerArg::Astar => Box::new(AStar::new(AStarConfig {
@@ -133,7 +147,19 @@ pub fn improved_config(args: &PlannerArgs) -> Result<ImprovedConfig> {
     }
     c.heuristic = heuristic(args.heuristic, c.heuristic);
     c.prune &= !args.no_prune;
-    c.adaptive_heuristic &= !args.no_adaptive_heuristic;
+    if args.no_adaptive_heuristic {
+        c.adaptive_heuristic = AdaptiveHeuristic::Off;
+    }
+    match args.adaptive_heuristic {
+        Some(AdaptiveArg::ExpNeg) => c.adaptive_heuristic = AdaptiveHeuristic::ExpNeg,
+        Some(AdaptiveArg::ExpPos) => c.adaptive_heuristic = AdaptiveHeuristic::ExpPos,
+        None => {}
+    }
+    c.detour_guard &= !args.no_detour_guard;
+    if let Some(b) = args.detour_bound {
+        c.detour_guard = true;
+        c.detour_bound = b;
+    }
     c.turn_cost &= !args.no_turn_cost;
     c.heading_states |= args.heading_states;
     c.fallback &= !args.no_fallback;
@@ -159,6 +185,9 @@ pub fn has_improved_options(a: &PlannerArgs) -> bool {
     a.config.is_some()
         || a.no_prune
         || a.no_adaptive_heuristic
+        || a.adaptive_heuristic.is_some()
+        || a.no_detour_guard
+        || a.detour_bound.is_some()
         || a.no_turn_cost
         || a.heading_states
         || a.no_fallback

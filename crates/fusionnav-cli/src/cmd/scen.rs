@@ -5,11 +5,42 @@ use crate::args::{MapArgs, PlannerArg, ScenArgs, UnknownArg};
 use anyhow::{Context, Result};
 use fusionnav::experiment::stats::{mean, median};
 use fusionnav::global::astar::{AStar, AStarConfig};
+use fusionnav::global::GlobalPlanner;
 use fusionnav::global::{polyline_length_cells, PlanError};
-use fusionnav::global::{GlobalPlanner, SearchStats};
 use fusionnav::io::movingai;
+use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::process::ExitCode;
+
+/// One query's result: the items of `scen --json` and of its shards.
+#[derive(Clone, Debug, Serialize, Deserialize)]
+pub struct QueryRecord {
+    index: usize,
+    line: usize,
+    start: [u32; 2],
+    goal: [u32; 2],
+    optimal: Option<f64>,
+    length: Option<f64>,
+    expanded: usize,
+    /// Expansions of the conventional A* (octile, same diagonal rule), for planners that need
+    /// not be optimal.
+    conventional_expanded: Option<usize>,
+    micros: f64,
+    ok: bool,
+    fallback_used: bool,
+    detour_guard_used: bool,
+}
+
+/// What a `scen` run was run on: equal in every shard of one run.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ScenInputs {
+    scen: PathBuf,
+    map: PathBuf,
+    planner: String,
+    /// Checked against the optimal lengths (pass/fail) rather than summarised as ratios.
+    optimal_planner: bool,
+    queries: usize,
+}
 
 pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     let scen = movingai::read_scen(&args.scen)?;
@@ -31,11 +62,21 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         diagonal: diagonal_rule(args.planner.diagonal),
         ..AStarConfig::default()
     });
-    let mut report = SuboptimalReport::default();
-    let (mut passed, mut failed) = (0usize, 0usize);
-    let (mut expanded_total, mut micros_total) = (0usize, 0f64);
-    let pb = super::progress(scen.queries.len() as u64);
-    for (index, q) in scen.queries.iter().enumerate() {
+    let inputs = ScenInputs {
+        scen: args.scen.clone(),
+        map: map_path,
+        planner: planner.name().to_string(),
+        optimal_planner,
+        queries: scen.queries.len(),
+    };
+    let range = args
+        .sweep
+        .shard
+        .map_or(0..scen.queries.len(), |s| s.range(scen.queries.len()));
+    let mut records = Vec::with_capacity(range.len());
+    let pb = super::progress(range.len() as u64);
+    for index in range {
+        let q = &scen.queries[index];
         pb.inc(1);
         let start = movingai::cell_of(&map.grid, q.start.0, q.start.1).with_context(|| {
             format!("{}:{}: start outside the map", args.scen.display(), q.line)
@@ -51,73 +92,131 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
             Some(l) => !q.unreachable() && scen.matches(l, q.optimal),
             None => q.unreachable(),
         };
-        if !optimal_planner {
-            let conventional = match reference.plan(&map.grid, start, goal) {
+        let conventional_expanded = if optimal_planner {
+            None
+        } else {
+            Some(match reference.plan(&map.grid, start, goal) {
                 Ok(p) => p.stats.expanded,
                 Err(PlanError::NoPath(s)) => s.expanded,
                 Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
-            };
-            report.add(q.unreachable(), q.optimal, length, stats, conventional);
+            })
+        };
+        records.push(QueryRecord {
+            index,
+            line: q.line,
+            start: [q.start.0, q.start.1],
+            goal: [q.goal.0, q.goal.1],
+            optimal: (!q.unreachable()).then_some(q.optimal),
+            length,
+            expanded: stats.expanded,
+            conventional_expanded,
+            micros: if args.sweep.no_timings {
+                0.0
+            } else {
+                stats.planning_time.as_secs_f64() * 1e6
+            },
+            ok,
+            fallback_used: stats.fallback_used,
+            detour_guard_used: stats.detour_guard_used,
+        });
+    }
+    pb.finish_and_clear();
+    if let Some(shard) = args.sweep.shard {
+        super::shard::print_shard("scen", shard, inputs.queries, &inputs, &records)?;
+        return Ok(ExitCode::SUCCESS);
+    }
+    report(&inputs, &records, args.json, args.jsonl)
+}
+
+/// Prints the report of a run's records (a single run's, or its merged shards'): one JSON
+/// object, JSON lines, or text; exit code 1 when an optimal planner missed an optimum.
+pub fn report(
+    inputs: &ScenInputs,
+    records: &[QueryRecord],
+    json: bool,
+    jsonl: bool,
+) -> Result<ExitCode> {
+    let passed = records.iter().filter(|r| r.ok).count();
+    let failed = records.len() - passed;
+    let mut summary = SuboptimalReport::default();
+    for r in records {
+        if let Some(conventional) = r.conventional_expanded {
+            summary.add(r, conventional);
         }
-        if ok {
-            passed += 1;
-        } else {
-            failed += 1;
+    }
+    let expanded_total: usize = records.iter().map(|r| r.expanded).sum();
+    let micros_total: f64 = records.iter().map(|r| r.micros).sum();
+    let n = records.len();
+    let timing = if micros_total > 0.0 {
+        format!(
+            "{:.1} ms planning in all, {:.1} us per query, {:.2} M expansions/s",
+            micros_total / 1e3,
+            micros_total / n.max(1) as f64,
+            expanded_total as f64 / micros_total
+        )
+    } else {
+        "timings omitted".to_string()
+    };
+    eprintln!(
+        "{}: {} queries with {} on {}; {timing}",
+        inputs.scen.display(),
+        n,
+        inputs.planner,
+        inputs.map.display(),
+    );
+    if json {
+        let v = serde_json::json!({
+            "inputs": inputs,
+            "passed": passed,
+            "failed": failed,
+            "summary": (!inputs.optimal_planner).then(|| summary.json()),
+            "queries": records,
+        });
+        println!("{}", serde_json::to_string(&v)?);
+    } else if jsonl {
+        for r in records {
+            println!("{}", serde_json::to_string(r)?);
         }
-        let micros = stats.planning_time.as_secs_f64() * 1e6;
-        expanded_total += stats.expanded;
-        micros_total += micros;
-        if args.jsonl {
-            let v = serde_json::json!({
-                "index": index,
-                "start": [q.start.0, q.start.1],
-                "goal": [q.goal.0, q.goal.1],
-                "optimal": if q.unreachable() { None } else { Some(q.optimal) },
-                "length": length,
-                "expanded": stats.expanded,
-                "micros": micros,
-                "ok": ok,
-            });
-            println!("{v}");
-        } else if !ok && optimal_planner {
+    } else if inputs.optimal_planner {
+        for r in records.iter().filter(|r| !r.ok) {
             println!(
                 "line {}: start ({}, {}) goal ({}, {}): optimal {} got {}",
-                q.line,
-                q.start.0,
-                q.start.1,
-                q.goal.0,
-                q.goal.1,
-                if q.unreachable() {
-                    "no path".to_string()
-                } else {
-                    q.optimal.to_string()
-                },
-                length.map_or("no path".to_string(), |l| format!("{l:.8}"))
+                r.line,
+                r.start[0],
+                r.start[1],
+                r.goal[0],
+                r.goal[1],
+                r.optimal.map_or("no path".to_string(), |o| o.to_string()),
+                r.length
+                    .map_or("no path".to_string(), |l| format!("{l:.8}"))
             );
         }
     }
-    pb.finish_and_clear();
-    let n = scen.queries.len();
-    eprintln!(
-        "{}: {} queries with {} on {}; {:.1} ms planning in all, {:.1} us per query, {:.2} M expansions/s",
-        args.scen.display(),
-        n,
-        planner.name(),
-        map_path.display(),
-        micros_total / 1e3,
-        micros_total / n.max(1) as f64,
-        expanded_total as f64 / micros_total.max(1e-9)
-    );
-    if !optimal_planner {
-        report.print(planner.name());
+    if !inputs.optimal_planner {
+        if !json && !jsonl {
+            summary.print(&inputs.planner);
+        }
         return Ok(ExitCode::SUCCESS);
     }
-    println!("{passed} passed, {failed} failed");
+    if !json && !jsonl {
+        println!("{passed} passed, {failed} failed");
+    }
     Ok(if failed == 0 {
         ExitCode::SUCCESS
     } else {
         ExitCode::FAILURE
     })
+}
+
+/// `fusionnav merge` of `scen` shards.
+pub fn merged(
+    inputs: serde_json::Value,
+    items: Vec<serde_json::Value>,
+    json: bool,
+) -> Result<ExitCode> {
+    let inputs: ScenInputs = serde_json::from_value(inputs).context("the shards' inputs")?;
+    let records: Vec<QueryRecord> = super::shard::typed(items)?;
+    report(&inputs, &records, json, false)
 }
 
 /// The map named in the scenario's first query, looked for beside the scenario file.
@@ -150,32 +249,41 @@ struct SuboptimalReport {
     ratios: Vec<f64>,
     expanded_ratios: Vec<f64>,
     fallbacks: usize,
+    guards: usize,
     missed: usize,
     false_paths: usize,
     queries: usize,
 }
 
 impl SuboptimalReport {
-    fn add(
-        &mut self,
-        unreachable: bool,
-        optimal: f64,
-        length: Option<f64>,
-        stats: SearchStats,
-        conventional: usize,
-    ) {
+    fn add(&mut self, r: &QueryRecord, conventional: usize) {
         self.queries += 1;
-        self.fallbacks += stats.fallback_used as usize;
-        match (unreachable, length) {
-            (true, Some(_)) => self.false_paths += 1,
-            (false, None) => self.missed += 1,
-            (false, Some(l)) if optimal > 0.0 => self.ratios.push(l / optimal),
+        self.fallbacks += r.fallback_used as usize;
+        self.guards += r.detour_guard_used as usize;
+        match (r.optimal, r.length) {
+            (None, Some(_)) => self.false_paths += 1,
+            (Some(_), None) => self.missed += 1,
+            (Some(o), Some(l)) if o > 0.0 => self.ratios.push(l / o),
             _ => {}
         }
         if conventional > 0 {
             self.expanded_ratios
-                .push(stats.expanded as f64 / conventional as f64);
+                .push(r.expanded as f64 / conventional as f64);
         }
+    }
+
+    fn json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "queries": self.queries,
+            "length_ratio_median": median(&self.ratios),
+            "length_ratio_worst": self.ratios.iter().copied().reduce(f64::max),
+            "expanded_ratio_median": median(&self.expanded_ratios),
+            "expanded_ratio_mean": mean(&self.expanded_ratios),
+            "fallback_used": self.fallbacks,
+            "detour_guard_used": self.guards,
+            "missed": self.missed,
+            "false_paths": self.false_paths,
+        })
     }
 
     fn print(&self, name: &str) {
@@ -195,6 +303,7 @@ impl SuboptimalReport {
             mean_exp
         );
         println!("fallback to 8 neighbours     {}", self.fallbacks);
+        println!("detour guard used            {}", self.guards);
         println!("no path found (path exists)  {}", self.missed);
         println!("path where none exists       {}", self.false_paths);
     }

@@ -40,13 +40,13 @@
 //! assert_eq!(PAPER_TABLE9[2].path_length, 34.76);
 //! ```
 
-use super::stats::{mean, sample_sd};
+use super::stats::{mean, paired_ratio, sample_sd, MedianInterval};
 use crate::local::DwaWeights;
 use crate::nav::Method;
 use crate::sim::{run_episode, Metrics, Outcome, Scenario, SimError};
 use crate::tune::objective::succeeded;
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// One row of the paper's Table 9.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -143,7 +143,7 @@ impl OutcomeCounts {
 }
 
 /// One episode of the comparison.
-#[derive(Clone, Debug, PartialEq, Serialize)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct RunRecord {
     /// The scenario's name.
     pub scenario: String,
@@ -234,9 +234,46 @@ pub struct CompareReport {
     pub reductions: Vec<Reduction>,
     /// The paper's Table 9.
     pub paper: Vec<PaperRow>,
+    /// `astar-ga-dwa` against each baseline, scenario by scenario (the summary to use when the
+    /// scenarios are unlike: no pooling of a 4.5 m scenario with a 46 m one).
+    pub paired: Vec<PairedComparison>,
     /// Every episode, by scenario, seed, then method.
     pub runs: Vec<RunRecord>,
 }
+
+/// `astar-ga-dwa`'s ratio to a baseline on one scenario: the mean over the runs (seeds) both
+/// completed of ours, divided by the same mean of the baseline.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ScenarioRatio {
+    /// The scenario.
+    pub scenario: String,
+    /// Runs both methods completed.
+    pub paired_runs: usize,
+    /// Path length, ours / baseline (`None` when no run was completed by both).
+    pub length_ratio: Option<f64>,
+    /// Navigation time, ours / baseline.
+    pub time_ratio: Option<f64>,
+}
+
+/// `astar-ga-dwa` against one baseline: the per-scenario ratios and their medians with seeded
+/// bootstrap 95% intervals over the scenarios ([`paired_ratio`]).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct PairedComparison {
+    /// The baseline.
+    pub baseline: Method,
+    /// One per scenario, in the order given.
+    pub scenarios: Vec<ScenarioRatio>,
+    /// Median of the length ratios over the scenarios, with its interval.
+    pub length: Option<MedianInterval>,
+    /// Median of the time ratios, with its interval.
+    pub time: Option<MedianInterval>,
+}
+
+/// Seed of the bootstrap intervals of [`PairedComparison`].
+pub const BOOTSTRAP_SEED: u64 = 2026;
+
+/// One episode to run: (scenario index, seed, method).
+pub type Job = (usize, u64, Method);
 
 impl CompareReport {
     /// The summary of one method.
@@ -279,8 +316,16 @@ pub fn compare(
     if seeds == 0 {
         return Err(CompareError::NoSeeds);
     }
-    // Jobs: (scenario, seed, method), in report order.
-    let mut jobs: Vec<(usize, u64, Method)> = Vec::new();
+    let jobs = jobs(scenarios, seeds);
+    let runs = run_jobs(scenarios, weights, &jobs)?;
+    Ok(report(scenarios, weights, seeds, runs))
+}
+
+/// Every episode of [`compare`], in report order: by scenario, seed, then method. A
+/// deterministic list, so that a slice of it (`fusionnav compare --shard K/N`) is the same on
+/// every machine.
+pub fn jobs(scenarios: &[Scenario], seeds: usize) -> Vec<Job> {
+    let mut jobs = Vec::new();
     for (i, s) in scenarios.iter().enumerate() {
         let n = if s.robot.sensor_noise > 0.0 { seeds } else { 1 };
         for k in 0..n as u64 {
@@ -289,6 +334,15 @@ pub fn compare(
             }
         }
     }
+    jobs
+}
+
+/// Runs these episodes (in parallel), returning their records in the jobs' order.
+pub fn run_jobs(
+    scenarios: &[Scenario],
+    weights: Option<DwaWeights>,
+    jobs: &[Job],
+) -> Result<Vec<RunRecord>, CompareError> {
     let results: Vec<Result<RunRecord, CompareError>> = jobs
         .par_iter()
         .map(|&(i, seed, method)| {
@@ -310,21 +364,106 @@ pub fn compare(
             })
         })
         .collect();
-    let runs = results.into_iter().collect::<Result<Vec<_>, _>>()?;
+    results.into_iter().collect()
+}
+
+/// The report of every run of a comparison (from one run of [`compare`], or the runs of its
+/// shards put back in order).
+pub fn report_of_runs(
+    scenario_names: Vec<String>,
+    weights: Option<DwaWeights>,
+    seeds: usize,
+    runs: Vec<RunRecord>,
+) -> CompareReport {
     let methods: Vec<MethodSummary> = Method::ALL.iter().map(|&m| summarise(m, &runs)).collect();
     let reductions = PAPER_QUOTED_REDUCTIONS
         .iter()
         .map(|&(baseline, ql, qt)| reduction(baseline, ql, qt, &methods, &runs))
         .collect();
-    Ok(CompareReport {
-        scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
+    let paired = PAPER_QUOTED_REDUCTIONS
+        .iter()
+        .map(|&(baseline, _, _)| paired_comparison(baseline, &scenario_names, &runs))
+        .collect();
+    CompareReport {
+        scenarios: scenario_names,
         seeds,
         weights,
         methods,
         reductions,
         paper: PAPER_TABLE9.to_vec(),
+        paired,
         runs,
-    })
+    }
+}
+
+fn report(
+    scenarios: &[Scenario],
+    weights: Option<DwaWeights>,
+    seeds: usize,
+    runs: Vec<RunRecord>,
+) -> CompareReport {
+    let names = scenarios.iter().map(|s| s.name.clone()).collect();
+    report_of_runs(names, weights, seeds, runs)
+}
+
+/// The runs (scenario, seed) `ours` and `baseline` both completed, as (baseline, ours) pairs.
+fn completed_pairs<'a>(
+    runs: &'a [RunRecord],
+    baseline: Method,
+    scenario: Option<&'a str>,
+) -> impl Iterator<Item = (&'a RunRecord, &'a RunRecord)> + 'a {
+    runs.iter()
+        .filter(move |r| {
+            r.method == Method::AStarGaDwa && r.success && scenario.is_none_or(|s| r.scenario == s)
+        })
+        .filter_map(move |o| {
+            runs.iter()
+                .find(|r| {
+                    r.method == baseline
+                        && r.success
+                        && r.scenario == o.scenario
+                        && r.seed == o.seed
+                })
+                .map(|b| (b, o))
+        })
+}
+
+fn paired_comparison(
+    baseline: Method,
+    scenario_names: &[String],
+    runs: &[RunRecord],
+) -> PairedComparison {
+    let ratio = |num: &[f64], den: &[f64]| Some(mean(num)? / mean(den)?).filter(|r| r.is_finite());
+    let scenarios: Vec<ScenarioRatio> = scenario_names
+        .iter()
+        .map(|name| {
+            let pairs: Vec<_> = completed_pairs(runs, baseline, Some(name)).collect();
+            let of = |f: fn(&Metrics) -> f64, pick_ours: bool| -> Vec<f64> {
+                pairs
+                    .iter()
+                    .map(|(b, o)| f(if pick_ours { &o.metrics } else { &b.metrics }))
+                    .collect()
+            };
+            ScenarioRatio {
+                scenario: name.clone(),
+                paired_runs: pairs.len(),
+                length_ratio: ratio(&of(|m| m.path_length, true), &of(|m| m.path_length, false)),
+                time_ratio: ratio(&of(|m| m.nav_time_s, true), &of(|m| m.nav_time_s, false)),
+            }
+        })
+        .collect();
+    let ones_and = |f: fn(&ScenarioRatio) -> Option<f64>| -> (Vec<f64>, Vec<f64>) {
+        let r: Vec<f64> = scenarios.iter().filter_map(f).collect();
+        (vec![1.0; r.len()], r)
+    };
+    let (l1, l) = ones_and(|s| s.length_ratio);
+    let (t1, t) = ones_and(|s| s.time_ratio);
+    PairedComparison {
+        baseline,
+        length: paired_ratio(&l1, &l, BOOTSTRAP_SEED),
+        time: paired_ratio(&t1, &t, BOOTSTRAP_SEED),
+        scenarios,
+    }
 }
 
 fn summarise(method: Method, runs: &[RunRecord]) -> MethodSummary {
@@ -399,18 +538,11 @@ fn reduction(
     };
     // Paired: the runs (scenario, seed) both methods completed.
     let (mut bl, mut bt, mut ol, mut ot) = (Vec::new(), Vec::new(), Vec::new(), Vec::new());
-    for o in runs
-        .iter()
-        .filter(|r| r.method == Method::AStarGaDwa && r.success)
-    {
-        if let Some(b) = runs.iter().find(|r| {
-            r.method == baseline && r.success && r.scenario == o.scenario && r.seed == o.seed
-        }) {
-            bl.push(b.metrics.path_length);
-            bt.push(b.metrics.nav_time_s);
-            ol.push(o.metrics.path_length);
-            ot.push(o.metrics.nav_time_s);
-        }
+    for (b, o) in completed_pairs(runs, baseline, None) {
+        bl.push(b.metrics.path_length);
+        bt.push(b.metrics.nav_time_s);
+        ol.push(o.metrics.path_length);
+        ot.push(o.metrics.nav_time_s);
     }
     let table = |m: Method| PAPER_TABLE9.iter().find(|r| r.method == m).copied();
     let (pb, po) = (table(baseline), table(Method::AStarGaDwa));
@@ -460,6 +592,70 @@ mod tests {
         let map = crate::grid::OccupancyGrid::new(6, 4, 1.0).unwrap();
         let s = Scenario::new(map, crate::local::Pose::new(0.5, 1.5, 0.0), (5.5, 1.5));
         assert!(matches!(compare(&[s], None, 0), Err(CompareError::NoSeeds)));
+    }
+
+    fn run(scenario: &str, method: Method, length: f64, time: f64) -> RunRecord {
+        RunRecord {
+            scenario: scenario.into(),
+            seed: 1,
+            method,
+            weights: method.default_weights(),
+            success: true,
+            metrics: Metrics {
+                outcome: Outcome::Reached,
+                path_length: length,
+                nav_time_s: time,
+                planning_ms_total: 0.0,
+                cycle_ms_mean: 0.0,
+                cycle_ms_max: 0.0,
+                min_clearance: f64::INFINITY,
+                replans: 0,
+                collisions: 0,
+                cycles: 1,
+                braking_cycles: 0,
+                replan_failures: 0,
+            },
+        }
+    }
+
+    #[test]
+    fn paired_ratios_by_hand() {
+        // Scenario a: astar-dwa 10 m / 20 s, ours 5 m / 10 s (ratios 0.5); scenario b: 2 m / 4 s
+        // against ours 4 m / 2 s (2.0 and 0.5); scenario c: ours failed, so it has no pair.
+        let mut runs = vec![
+            run("a", Method::AStarDwa, 10.0, 20.0),
+            run("a", Method::AStarGaDwa, 5.0, 10.0),
+            run("b", Method::AStarDwa, 2.0, 4.0),
+            run("b", Method::AStarGaDwa, 4.0, 2.0),
+            run("c", Method::AStarDwa, 1.0, 1.0),
+            run("c", Method::AStarGaDwa, 1.0, 1.0),
+        ];
+        runs[5].success = false;
+        let names = vec!["a".to_string(), "b".to_string(), "c".to_string()];
+        let r = report_of_runs(names, None, 1, runs);
+        let p = &r.paired[0];
+        assert_eq!(p.baseline, Method::AStarDwa);
+        let ratios: Vec<_> = p
+            .scenarios
+            .iter()
+            .map(|s| (s.paired_runs, s.length_ratio, s.time_ratio))
+            .collect();
+        assert_eq!(
+            ratios,
+            vec![
+                (1, Some(0.5), Some(0.5)),
+                (1, Some(2.0), Some(0.5)),
+                (0, None, None)
+            ]
+        );
+        // Medians over the two paired scenarios: length (0.5 + 2.0) / 2, time 0.5; the pooled
+        // mean would say 9 m against 12 m instead.
+        let (l, t) = (p.length.unwrap(), p.time.unwrap());
+        assert_eq!((l.n, l.median), (2, 1.25));
+        assert!(l.low >= 0.5 && l.high <= 2.0);
+        assert_eq!((t.median, t.low, t.high), (0.5, 0.5, 0.5));
+        // No m-astar-dwa runs: nothing paired.
+        assert!(r.paired[1].length.is_none());
     }
 
     #[test]

@@ -30,10 +30,13 @@
 //! assert_eq!(rows[0].turns, 4); // the 10x10 map: 4 turns, like the paper's Table 3
 //! ```
 
-use super::stats::{mean, paired_t_test, sample_sd, PairedTTest};
+use super::stats::{
+    mean, paired_ratio, paired_t_test, sample_sd, wilcoxon_signed_rank, MedianInterval,
+    PairedTTest, Wilcoxon,
+};
 use super::{ExperimentError, PlannerSpec};
 use crate::global::astar::{AStarConfig, Heuristic};
-use crate::global::improved::ImprovedConfig;
+use crate::global::improved::{AdaptiveHeuristic, ImprovedConfig};
 use crate::global::smoothing::Smoothing;
 use crate::global::PlanError;
 use crate::grid::{Cell, DiagonalRule, OccupancyGrid};
@@ -274,16 +277,23 @@ pub const IMPROVED_PAPER: &str = "improved A* (paper)";
 pub const CONVENTIONAL_SAME_RULE: &str = "conventional A* (Euclidean, no corner cutting)";
 /// Method name of the improved A* under the paper's conventional diagonal rule.
 pub const IMPROVED_ANY: &str = "improved A* (any diagonal)";
+/// Method name of the improved A* with the inverted sign of eq. 15 (no detour guard).
+pub const IMPROVED_EXP_POS: &str = "improved A* (exp-pos)";
+/// Method name of the improved A* as this project configures it by default.
+pub const IMPROVED_DEFAULT: &str = "improved A* (default: exp-pos + detour guard)";
 
 /// The methods of Tables 3-6, in this order:
 /// 1. [`CONVENTIONAL_PAPER`]: A* with the Euclidean heuristic (eq. 2) and [`DiagonalRule::Any`]
 ///    (the paper's Figure 7 path touches obstacle corners);
-/// 2. [`IMPROVED_PAPER`]: [`ImprovedConfig::default`] (every module on, no corner cutting);
+/// 2. [`IMPROVED_PAPER`]: [`ImprovedConfig::paper`] (every module on, eq. 15 as printed
+///    (`exp-neg`), no corner cutting);
 /// 3. [`CONVENTIONAL_SAME_RULE`]: the conventional A* under the improved one's rule;
-/// 4. [`IMPROVED_ANY`]: the improved A* under the conventional one's rule.
+/// 4. [`IMPROVED_ANY`]: the paper's improved A* under the conventional one's rule;
+/// 5. [`IMPROVED_EXP_POS`]: the paper's improved A* with the inverted sign (`exp-pos`);
+/// 6. [`IMPROVED_DEFAULT`]: [`ImprovedConfig::default`] (`exp-pos` and the detour guard).
 ///
 /// Rows 1-2 are the paper's comparison; 2 vs 3 and 1 vs 4 separate the modules' effect from
-/// the diagonal rule's.
+/// the diagonal rule's; 5 and 6 against 1 show which sign gives the paper's figures.
 pub fn paper_methods() -> Vec<(String, PlannerSpec)> {
     let conv = |diagonal| {
         PlannerSpec::Astar(AStarConfig {
@@ -295,7 +305,7 @@ pub fn paper_methods() -> Vec<(String, PlannerSpec)> {
         (CONVENTIONAL_PAPER.into(), conv(DiagonalRule::Any)),
         (
             IMPROVED_PAPER.into(),
-            PlannerSpec::Improved(ImprovedConfig::default()),
+            PlannerSpec::Improved(ImprovedConfig::paper()),
         ),
         (
             CONVENTIONAL_SAME_RULE.into(),
@@ -305,8 +315,16 @@ pub fn paper_methods() -> Vec<(String, PlannerSpec)> {
             IMPROVED_ANY.into(),
             PlannerSpec::Improved(ImprovedConfig {
                 diagonal: DiagonalRule::Any,
-                ..ImprovedConfig::default()
+                ..ImprovedConfig::paper()
             }),
+        ),
+        (
+            IMPROVED_EXP_POS.into(),
+            PlannerSpec::Improved(exp_pos_paper()),
+        ),
+        (
+            IMPROVED_DEFAULT.into(),
+            PlannerSpec::Improved(ImprovedConfig::default()),
         ),
     ]
 }
@@ -317,13 +335,14 @@ pub const MODULES: [&str; 4] = ["prune", "adaptive heuristic", "turn cost", "smo
 /// The ablation of the improved A*: `base` with no module (the conventional A* with `base`'s
 /// heuristic and diagonal rule), each module alone, all but one, and all: 1 + 4 + 4 + 1 = 10
 /// configurations, named `none`, `prune only`, ..., `all but smoothing`, `all`. Smoothing "on"
-/// is `base.smoothing`, or [`Smoothing::Fold`] when that is `None`; the other fields (turn
-/// weight, fallback, inflation) are `base`'s.
+/// is `base.smoothing`, or [`Smoothing::Fold`] when that is `None`; the adaptive heuristic "on"
+/// is `base.adaptive_heuristic`, or `exp-neg` when that is `off`; the other fields (turn
+/// weight, fallback, inflation, detour guard) are `base`'s.
 ///
 /// ```
 /// use fusionnav::experiment::global::ablation_configs;
 /// use fusionnav::global::improved::ImprovedConfig;
-/// let a = ablation_configs(&ImprovedConfig::default());
+/// let a = ablation_configs(&ImprovedConfig::paper());
 /// assert_eq!(a.len(), 10);
 /// assert_eq!(a[0].0, "none");
 /// assert_eq!(a[1].0, "prune only");
@@ -335,10 +354,18 @@ pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(String, PlannerSpec)> {
         Smoothing::None => Smoothing::Fold,
         s => s,
     };
+    let adaptive = match base.adaptive_heuristic {
+        AdaptiveHeuristic::Off => AdaptiveHeuristic::ExpNeg,
+        a => a,
+    };
     let with = |on: [bool; 4]| {
         PlannerSpec::Improved(ImprovedConfig {
             prune: on[0],
-            adaptive_heuristic: on[1],
+            adaptive_heuristic: if on[1] {
+                adaptive
+            } else {
+                AdaptiveHeuristic::Off
+            },
             turn_cost: on[2],
             smoothing: if on[3] { smoothing } else { Smoothing::None },
             ..*base
@@ -385,6 +412,12 @@ pub struct MethodRow {
     /// Paired t-test of this method's run times against the first method's (`None` for the
     /// first row and with fewer than two runs).
     pub vs_first: Option<PairedTTest>,
+    /// Wilcoxon signed-rank test of the same pairs, with its effect size (`None` for the first
+    /// row or when every pair ties).
+    pub vs_first_wilcoxon: Option<Wilcoxon>,
+    /// Median over the runs of this method's time / the first method's, with its seeded
+    /// bootstrap 95% interval.
+    pub time_ratio_vs_first: Option<MedianInterval>,
     /// The planning time of every timed run, milliseconds, in run order (not serialised).
     #[serde(skip)]
     pub times_ms: Vec<f64>,
@@ -398,8 +431,13 @@ impl MethodRow {
     }
 }
 
+/// Plans per timed run: a run's time is the mean of this many `plan` calls, each on a fresh
+/// planner, so that one run is a batch and one preemption is diluted within it.
+pub const RUN_BATCH: usize = 5;
+
 /// Runs every configuration on `map` from its start to its goal: one untimed warm-up each,
-/// then `repeats` (at least 1) interleaved timed runs (see the [module docs](self)). One row per
+/// then `repeats` (at least 1) interleaved timed runs of [`RUN_BATCH`] plans (see the
+/// [module docs](self)). One row per
 /// configuration, in order.
 pub fn compare_global(
     map: &PaperMap,
@@ -433,6 +471,8 @@ pub fn compare_on(
                 expanded: 0,
                 fallback_used: false,
                 vs_first: None,
+                vs_first_wilcoxon: None,
+                time_ratio_vs_first: None,
                 times_ms: Vec::with_capacity(repeats.max(1)),
             };
             match result {
@@ -456,11 +496,12 @@ pub fn compare_on(
         .collect();
     for _ in 0..repeats.max(1) {
         for (row, (_, spec)) in rows.iter_mut().zip(configs) {
-            let mut planner = spec.build();
             let t0 = Instant::now();
-            let result = planner.plan(grid, start, goal);
-            let ms = t0.elapsed().as_secs_f64() * 1e3;
-            drop(result);
+            for _ in 0..RUN_BATCH {
+                let mut planner = spec.build();
+                drop(planner.plan(grid, start, goal));
+            }
+            let ms = t0.elapsed().as_secs_f64() * 1e3 / RUN_BATCH as f64;
             row.times_ms.push(ms);
         }
     }
@@ -470,6 +511,8 @@ pub fn compare_on(
         row.planning_ms_sd = sample_sd(&row.times_ms).unwrap_or(0.0);
         if i > 0 {
             row.vs_first = paired_t_test(&first, &row.times_ms);
+            row.vs_first_wilcoxon = wilcoxon_signed_rank(&first, &row.times_ms);
+            row.time_ratio_vs_first = paired_ratio(&first, &row.times_ms, i as u64);
         }
     }
     rows
@@ -490,11 +533,18 @@ pub struct MapReport {
     pub methods: Vec<MethodRow>,
     /// Table 7: paired t-test of planning times, improved (paper) minus conventional (paper).
     pub t_test: Option<PairedTTest>,
+    /// Table 7 by a test one preempted run cannot flip: Wilcoxon signed-rank of the same runs,
+    /// with its rank-biserial effect size.
+    pub wilcoxon: Option<Wilcoxon>,
+    /// Median per-run time ratio improved (paper) / conventional (paper), bootstrap 95%.
+    pub time_ratio: Option<MedianInterval>,
     /// The same with both planners under the improved one's diagonal rule.
     pub t_test_same_rule: Option<PairedTTest>,
-    /// The rows of [`ablation_configs`] of [`ImprovedConfig::default`] (no corner cutting); each
-    /// row's `vs_first` compares it with `none`.
+    /// The rows of [`ablation_configs`] of [`ImprovedConfig::paper`] (`exp-neg`, no corner
+    /// cutting); each row's `vs_first` compares it with `none`.
     pub ablation: Vec<MethodRow>,
+    /// The same ablation with the inverted sign (`exp-pos`).
+    pub ablation_exp_pos: Vec<MethodRow>,
 }
 
 /// Runs [`paper_methods`] and the ablation of [`ImprovedConfig::default`] on one map, `repeats`
@@ -504,8 +554,12 @@ pub fn global_report(map: &PaperMap, repeats: usize) -> MapReport {
     let find = |name: &str| methods.iter().find(|r| r.method == name);
     let pair = |a: &str, b: &str| find(a).zip(find(b)).and_then(|(a, b)| a.t_test(b));
     let t_test = pair(CONVENTIONAL_PAPER, IMPROVED_PAPER);
+    let improved = find(IMPROVED_PAPER);
+    let wilcoxon = improved.and_then(|r| r.vs_first_wilcoxon);
+    let time_ratio = improved.and_then(|r| r.time_ratio_vs_first);
     let t_test_same_rule = pair(CONVENTIONAL_SAME_RULE, IMPROVED_PAPER);
-    let ablation = compare_global(map, repeats, &ablation_configs(&ImprovedConfig::default()));
+    let ablation = compare_global(map, repeats, &ablation_configs(&ImprovedConfig::paper()));
+    let ablation_exp_pos = compare_global(map, repeats, &ablation_configs(&exp_pos_paper()));
     MapReport {
         width: map.grid.width(),
         height: map.grid.height(),
@@ -513,9 +567,68 @@ pub fn global_report(map: &PaperMap, repeats: usize) -> MapReport {
         repeats: repeats.max(1),
         methods,
         t_test,
+        wilcoxon,
+        time_ratio,
         t_test_same_rule,
         ablation,
+        ablation_exp_pos,
     }
+}
+
+/// [`ImprovedConfig::paper`] with the inverted sign of eq. 15 (`exp-pos`), no detour guard.
+pub fn exp_pos_paper() -> ImprovedConfig {
+    ImprovedConfig {
+        adaptive_heuristic: AdaptiveHeuristic::ExpPos,
+        ..ImprovedConfig::paper()
+    }
+}
+
+/// One row of the verdict: a configuration of the improved A* on one map, against the paper's
+/// conventional A* ([`CONVENTIONAL_PAPER`]), beside the paper's own figures.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct VerdictRow {
+    /// The map.
+    pub map: String,
+    /// The configuration ([`IMPROVED_PAPER`], [`IMPROVED_EXP_POS`] or [`IMPROVED_DEFAULT`]).
+    pub method: String,
+    /// Expanded nodes, % change against the conventional A* (negative: fewer).
+    pub nodes_pct: f64,
+    /// The paper's change of expanded nodes, % (Tables 3-6).
+    pub paper_nodes_pct: f64,
+    /// Path length, % change against the conventional A*.
+    pub length_pct: f64,
+    /// The paper's change of path length, %.
+    pub paper_length_pct: f64,
+    /// Whether the node count falls, as the paper's does.
+    pub reproduces_reduction: bool,
+}
+
+/// The verdict table of the reports: for each map, the paper's improved A* (`exp-neg`), the
+/// inverted sign (`exp-pos`) and the default, against the paper's conventional A*.
+pub fn verdict(reports: &[MapReport]) -> Vec<VerdictRow> {
+    let pct = |ours: f64, base: f64| 100.0 * (ours - base) / base;
+    let mut out = Vec::new();
+    for r in reports {
+        let find = |name: &str| r.methods.iter().find(|m| m.method == name);
+        let Some(conv) = find(CONVENTIONAL_PAPER) else {
+            continue;
+        };
+        let (pc, pi) = (&r.map.paper.conventional, &r.map.paper.improved);
+        for name in [IMPROVED_PAPER, IMPROVED_EXP_POS, IMPROVED_DEFAULT] {
+            let Some(m) = find(name) else { continue };
+            let nodes_pct = pct(m.expanded as f64, conv.expanded as f64);
+            out.push(VerdictRow {
+                map: r.map.name.clone(),
+                method: name.to_string(),
+                nodes_pct,
+                paper_nodes_pct: pct(pi.nodes as f64, pc.nodes as f64),
+                length_pct: pct(m.length, conv.length),
+                paper_length_pct: pct(pi.length_m, pc.length_m),
+                reproduces_reduction: nodes_pct < 0.0,
+            });
+        }
+    }
+    out
 }
 
 #[cfg(test)]
@@ -637,7 +750,7 @@ mod tests {
 
     #[test]
     fn ablation_rows_and_none_is_conventional() {
-        let a = ablation_configs(&ImprovedConfig::default());
+        let a = ablation_configs(&ImprovedConfig::paper());
         let names: Vec<&str> = a.iter().map(|(n, _)| n.as_str()).collect();
         assert_eq!(
             names,
@@ -654,7 +767,9 @@ mod tests {
                 "all"
             ]
         );
-        assert_eq!(a[9].1, PlannerSpec::Improved(ImprovedConfig::default()));
+        assert_eq!(a[9].1, PlannerSpec::Improved(ImprovedConfig::paper()));
+        let b = ablation_configs(&exp_pos_paper());
+        assert_eq!(b[9].1, PlannerSpec::Improved(exp_pos_paper()));
         let maps = paper_maps_embedded().unwrap();
         let m = &maps[2];
         let rows = compare_global(m, 1, &a);
@@ -682,13 +797,22 @@ mod tests {
         let maps = paper_maps_embedded().unwrap();
         let strip = |r: &MapReport| {
             let mut r = r.clone();
-            for row in r.methods.iter_mut().chain(r.ablation.iter_mut()) {
+            for row in r
+                .methods
+                .iter_mut()
+                .chain(r.ablation.iter_mut())
+                .chain(r.ablation_exp_pos.iter_mut())
+            {
                 row.planning_ms_mean = 0.0;
                 row.planning_ms_sd = 0.0;
                 row.vs_first = None;
+                row.vs_first_wilcoxon = None;
+                row.time_ratio_vs_first = None;
                 row.times_ms.clear();
             }
             r.t_test = None;
+            r.wilcoxon = None;
+            r.time_ratio = None;
             r.t_test_same_rule = None;
             r
         };
@@ -698,6 +822,17 @@ mod tests {
         assert_eq!(a.repeats, 2);
         assert!(a.t_test.is_some() && a.t_test_same_rule.is_some());
         assert_eq!(a.ablation.len(), 10);
+        assert_eq!(a.ablation_exp_pos.len(), 10);
+        let v = verdict(std::slice::from_ref(&a));
+        assert_eq!(v.len(), 3);
+        assert_eq!(v[0].method, IMPROVED_PAPER);
+        // The paper's 30x30 figures: 278 -> 104 nodes, 38.69 -> 40.83 m.
+        assert!((v[0].paper_nodes_pct - 100.0 * (104.0 - 278.0) / 278.0).abs() < 1e-9);
+        // Eq. 15 as printed expands more than the conventional A*; the inverted sign fewer.
+        assert!(
+            !v[0].reproduces_reduction && v[1].reproduces_reduction,
+            "{v:?}"
+        );
     }
 
     #[test]

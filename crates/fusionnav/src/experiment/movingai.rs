@@ -19,7 +19,9 @@
 //! assert_eq!(rows[0].expanded_ratio_median, 1.0);
 //! ```
 
-use super::global::ablation_configs;
+use super::global::{
+    ablation_configs, exp_pos_paper, IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER,
+};
 use super::stats::{mean, median};
 use super::{ExperimentError, PlannerSpec};
 use crate::global::astar::{AStarConfig, Heuristic};
@@ -67,9 +69,10 @@ pub fn load_scen_set(scen: &Path) -> Result<ScenSet, ExperimentError> {
 
 /// The methods of the aggregate, baseline first: the conventional A* under the Moving AI rule
 /// (octile, no corner cutting: optimal for these files), the paper's conventional A*
-/// (Euclidean, any diagonal), the paper's improved A*, then the ablation of
-/// [`ablation_configs`] without its `all` row (that is the improved A* again), each named
-/// `improved: <row>`.
+/// (Euclidean, any diagonal), the paper's improved A* (`exp-neg`), the same with `exp-pos`, the
+/// default improved A* (`exp-pos` + detour guard), then the ablation of
+/// [`ablation_configs`] of the paper's improved A* without its `all` row (that is the paper's
+/// improved A* again), each named `improved: <row>`, and the `exp-pos` heuristic alone.
 pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
     let mut out = vec![
         (
@@ -84,11 +87,19 @@ pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
             }),
         ),
         (
-            "improved A* (paper)".to_string(),
+            IMPROVED_PAPER.to_string(),
+            PlannerSpec::Improved(ImprovedConfig::paper()),
+        ),
+        (
+            IMPROVED_EXP_POS.to_string(),
+            PlannerSpec::Improved(exp_pos_paper()),
+        ),
+        (
+            IMPROVED_DEFAULT.to_string(),
             PlannerSpec::Improved(ImprovedConfig::default()),
         ),
     ];
-    let ablation = ablation_configs(&ImprovedConfig::default());
+    let ablation = ablation_configs(&ImprovedConfig::paper());
     let n = ablation.len().saturating_sub(1);
     out.extend(
         ablation
@@ -96,6 +107,8 @@ pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
             .take(n)
             .map(|(name, spec)| (format!("improved: {name}"), spec)),
     );
+    let pos_alone = ablation_configs(&exp_pos_paper()).swap_remove(2);
+    out.push((format!("improved: {} (exp-pos)", pos_alone.0), pos_alone.1));
     out
 }
 
@@ -114,6 +127,8 @@ pub struct AggregateRow {
     pub no_path: usize,
     /// Queries where the improved A*'s pruned search failed and the fallback ran.
     pub fallback_used: usize,
+    /// Queries where the improved A*'s detour guard replaced the path.
+    pub detour_guard_used: usize,
     /// Median of length / optimal over the queries with a path of positive optimal length
     /// (0 when there are none).
     pub length_ratio_median: f64,
@@ -142,6 +157,7 @@ pub fn movingai_aggregate(
         found: usize,
         no_path: usize,
         fallback: usize,
+        guard: usize,
         length_ratios: Vec<f64>,
         expanded_ratios: Vec<f64>,
         expanded_total: usize,
@@ -153,6 +169,7 @@ pub fn movingai_aggregate(
             found: 0,
             no_path: 0,
             fallback: 0,
+            guard: 0,
             length_ratios: Vec::new(),
             expanded_ratios: Vec::new(),
             expanded_total: 0,
@@ -180,6 +197,7 @@ pub fn movingai_aggregate(
                     Ok(plan) => {
                         a.found += 1;
                         a.fallback += usize::from(plan.stats.fallback_used);
+                        a.guard += usize::from(plan.stats.detour_guard_used);
                         if q.optimal > 0.0 {
                             let len = plan.metrics(1.0).length;
                             a.length_ratios.push(len / q.optimal);
@@ -217,6 +235,7 @@ pub fn movingai_aggregate(
             found: a.found,
             no_path: a.no_path,
             fallback_used: a.fallback,
+            detour_guard_used: a.guard,
             length_ratio_median: median(&a.length_ratios).unwrap_or(0.0),
             length_ratio_mean: mean(&a.length_ratios).unwrap_or(0.0),
             length_ratio_worst: a.length_ratios.iter().copied().fold(0.0, f64::max),
@@ -262,7 +281,7 @@ mod tests {
         .map(|f| data(f))
         .collect();
         let methods = movingai_methods();
-        assert_eq!(methods.len(), 3 + 9);
+        assert_eq!(methods.len(), 5 + 9 + 1);
         let rows = movingai_aggregate_files(&files, &methods).unwrap();
         assert_eq!(rows.len(), methods.len());
         let total = 409 + 333 + 341 + 160;

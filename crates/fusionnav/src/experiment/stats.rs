@@ -1,5 +1,6 @@
-//! Small statistics for the experiments: mean, sample standard deviation, median and the paired
-//! t-test of the paper's Table 7.
+//! Small statistics for the experiments: mean, sample standard deviation, median, the paired
+//! t-test of the paper's Table 7, and the tests that one outlier cannot flip: the Wilcoxon
+//! signed-rank test with its effect size, and seeded bootstrap intervals of a median.
 //!
 //! The t distribution's tail comes from the regularised incomplete beta function,
 //! `P(|T| > t) = I_{v/(v+t^2)}(v/2, 1/2)` for `v` degrees of freedom, evaluated with the
@@ -16,7 +17,9 @@
 //! assert!(t.p_value < 0.05);
 //! ```
 
-use serde::Serialize;
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
 
 /// Arithmetic mean; `None` for an empty slice.
 pub fn mean(xs: &[f64]) -> Option<f64> {
@@ -242,6 +245,218 @@ fn ln_gamma(x: f64) -> f64 {
     0.5 * (2.0 * std::f64::consts::PI).ln() + (x + 0.5) * t.ln() - t + sum.ln()
 }
 
+/// Result of the Wilcoxon signed-rank test of the differences `b[i] - a[i]` (two-sided).
+///
+/// Zero differences are dropped (Wilcoxon's convention); the others are ranked by absolute
+/// value, ties sharing their mean rank. One preempted run changes one difference, so it moves
+/// one rank: unlike the t-test's mean and sd, it cannot swamp the others.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct Wilcoxon {
+    /// Non-zero differences ranked.
+    pub n: usize,
+    /// Sum of the ranks of the positive differences (`b > a`).
+    pub w_plus: f64,
+    /// Sum of the ranks of the negative differences.
+    pub w_minus: f64,
+    /// Two-sided p-value: exact (every sign pattern counted) without ties for `n <= 60`, else
+    /// the normal approximation with tie and continuity corrections.
+    pub p_value: f64,
+    /// Whether `p_value` is exact.
+    pub exact: bool,
+    /// Effect size, the matched-pairs rank-biserial correlation
+    /// `(w_plus - w_minus) / (w_plus + w_minus)`, in `[-1, 1]`: +1 when every `b` exceeds its `a`.
+    pub rank_biserial: f64,
+}
+
+/// The Wilcoxon signed-rank test of `b[i] - a[i]` (see [`Wilcoxon`]); `None` when the slices
+/// differ in length, a difference is not finite, or every difference is zero.
+///
+/// ```
+/// use fusionnav::experiment::stats::wilcoxon_signed_rank;
+/// // Differences 1, 2, -0.5, 3, 4: |d| ranks 2, 3, 1, 4, 5; W- = 1, W+ = 14.
+/// let w = wilcoxon_signed_rank(&[10.0; 5], &[11.0, 12.0, 9.5, 13.0, 14.0]).unwrap();
+/// assert_eq!((w.w_plus, w.w_minus), (14.0, 1.0));
+/// // P(W- <= 1) = 2 / 32 sign patterns (none or only rank 1 negative), doubled: 0.125.
+/// assert!((w.p_value - 0.125).abs() < 1e-12 && w.exact);
+/// assert!((w.rank_biserial - 13.0 / 15.0).abs() < 1e-12);
+/// ```
+pub fn wilcoxon_signed_rank(a: &[f64], b: &[f64]) -> Option<Wilcoxon> {
+    if a.len() != b.len() {
+        return None;
+    }
+    let d: Vec<f64> = a.iter().zip(b).map(|(x, y)| y - x).collect();
+    if d.iter().any(|x| !x.is_finite()) {
+        return None;
+    }
+    let mut nz: Vec<f64> = d.into_iter().filter(|&x| x != 0.0).collect();
+    if nz.is_empty() {
+        return None;
+    }
+    nz.sort_by(|x, y| x.abs().total_cmp(&y.abs()));
+    let n = nz.len();
+    let (mut w_plus, mut w_minus, mut ties, mut tie_term) = (0.0, 0.0, false, 0.0);
+    let mut i = 0;
+    while i < n {
+        let mut j = i + 1;
+        while j < n && nz[j].abs() == nz[i].abs() {
+            j += 1;
+        }
+        let rank = (i + 1 + j) as f64 / 2.0; // mean of ranks i+1 ..= j
+        let t = (j - i) as f64;
+        if j - i > 1 {
+            ties = true;
+            tie_term += t * t * t - t;
+        }
+        for x in &nz[i..j] {
+            if *x > 0.0 {
+                w_plus += rank;
+            } else {
+                w_minus += rank;
+            }
+        }
+        i = j;
+    }
+    let total = w_plus + w_minus;
+    let exact = !ties && n <= 60;
+    let p_value = if exact {
+        exact_signed_rank_p(n, w_plus.min(w_minus) as usize)
+    } else {
+        let nf = n as f64;
+        let mean = nf * (nf + 1.0) / 4.0;
+        let var = nf * (nf + 1.0) * (2.0 * nf + 1.0) / 24.0 - tie_term / 48.0;
+        if var <= 0.0 {
+            1.0
+        } else {
+            let z = ((w_plus - mean).abs() - 0.5).max(0.0) / var.sqrt();
+            (2.0 * normal_upper_tail(z)).min(1.0)
+        }
+    };
+    Some(Wilcoxon {
+        n,
+        w_plus,
+        w_minus,
+        p_value,
+        exact,
+        rank_biserial: (w_plus - w_minus) / total,
+    })
+}
+
+/// Two-sided exact p-value `2 P(W <= w)` of the signed-rank statistic of `n` untied ranks
+/// (capped at 1): the sign patterns counted by dynamic programming over the rank sums.
+fn exact_signed_rank_p(n: usize, w: usize) -> f64 {
+    let max = n * (n + 1) / 2;
+    let mut ways = vec![0f64; max + 1];
+    ways[0] = 1.0;
+    for r in 1..=n {
+        for s in (r..=max).rev() {
+            ways[s] += ways[s - r];
+        }
+    }
+    let below: f64 = ways[..=w.min(max)].iter().sum();
+    (2.0 * below / 2f64.powi(n as i32)).min(1.0)
+}
+
+/// `P(Z > z)` of the standard normal distribution (`erfc` by its Chebyshev fit, Numerical
+/// Recipes' `erfcc`: relative error below 1.2e-7).
+///
+/// ```
+/// use fusionnav::experiment::stats::normal_upper_tail;
+/// assert!((normal_upper_tail(1.959963984540054) - 0.025).abs() < 1e-8);
+/// assert!((normal_upper_tail(0.0) - 0.5).abs() < 1e-8);
+/// ```
+pub fn normal_upper_tail(z: f64) -> f64 {
+    let x = z / std::f64::consts::SQRT_2;
+    let t = 1.0 / (1.0 + 0.5 * x.abs());
+    let poly = -x * x - 1.265_512_23
+        + t * (1.000_023_68
+            + t * (0.374_091_96
+                + t * (0.096_784_18
+                    + t * (-0.186_288_06
+                        + t * (0.278_868_07
+                            + t * (-1.135_203_98
+                                + t * (1.488_515_87 + t * (-0.822_152_23 + t * 0.170_872_77))))))));
+    let erfc = t * poly.exp();
+    let erfc = if x >= 0.0 { erfc } else { 2.0 - erfc };
+    erfc / 2.0
+}
+
+/// A median with a bootstrap confidence interval.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct MedianInterval {
+    /// Values.
+    pub n: usize,
+    /// The sample's median.
+    pub median: f64,
+    /// Lower end of the percentile bootstrap interval.
+    pub low: f64,
+    /// Upper end.
+    pub high: f64,
+    /// Its level (0.95).
+    pub level: f64,
+}
+
+/// Resamples of [`bootstrap_median`].
+pub const BOOTSTRAP_RESAMPLES: usize = 2000;
+
+/// The median of `xs` and its percentile bootstrap interval at `level` (e.g. 0.95):
+/// [`BOOTSTRAP_RESAMPLES`] resamples with replacement drawn by a `ChaCha8Rng` seeded with
+/// `seed`, so the same values and seed give the same interval. `None` for no values or a NaN.
+///
+/// ```
+/// use fusionnav::experiment::stats::bootstrap_median;
+/// let m = bootstrap_median(&[0.9, 1.1, 1.0, 0.95, 1.2], 0.95, 7).unwrap();
+/// assert_eq!(m.median, 1.0);
+/// assert!(m.low <= m.median && m.median <= m.high);
+/// assert!(m.low >= 0.9 && m.high <= 1.2);
+/// assert_eq!(bootstrap_median(&[0.9, 1.1, 1.0, 0.95, 1.2], 0.95, 7), Some(m));
+/// ```
+pub fn bootstrap_median(xs: &[f64], level: f64, seed: u64) -> Option<MedianInterval> {
+    let m = median(xs)?;
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let mut sample = vec![0.0; xs.len()];
+    let mut medians: Vec<f64> = (0..BOOTSTRAP_RESAMPLES)
+        .map(|_| {
+            for v in sample.iter_mut() {
+                *v = xs[rng.random_range(0..xs.len())];
+            }
+            median(&sample).unwrap_or(m)
+        })
+        .collect();
+    medians.sort_by(f64::total_cmp);
+    let tail = (1.0 - level.clamp(0.0, 1.0)) / 2.0;
+    let at = |q: f64| {
+        medians[((q * (medians.len() - 1) as f64).round() as usize).min(medians.len() - 1)]
+    };
+    Some(MedianInterval {
+        n: xs.len(),
+        median: m,
+        low: at(tail),
+        high: at(1.0 - tail),
+        level,
+    })
+}
+
+/// The paired ratios `b[i] / a[i]` over the pairs with `a[i] > 0` and both finite, summarised by
+/// their median and its bootstrap interval ([`bootstrap_median`], 95%, `seed`): the fair
+/// summary of a method against a baseline over unlike scenarios (each scenario is its own
+/// unit, so a 46 m scenario weighs as much as a 4.5 m one). `None` without a usable pair.
+///
+/// ```
+/// use fusionnav::experiment::stats::paired_ratio;
+/// // Ratios 0.5, 1.0, 2.0 (the pair with a = 0 is left out): median 1.0.
+/// let r = paired_ratio(&[2.0, 3.0, 1.0, 0.0], &[1.0, 3.0, 2.0, 5.0], 1).unwrap();
+/// assert_eq!((r.n, r.median), (3, 1.0));
+/// ```
+pub fn paired_ratio(a: &[f64], b: &[f64], seed: u64) -> Option<MedianInterval> {
+    let ratios: Vec<f64> = a
+        .iter()
+        .zip(b)
+        .filter(|(x, y)| **x > 0.0 && x.is_finite() && y.is_finite())
+        .map(|(x, y)| y / x)
+        .collect();
+    bootstrap_median(&ratios, 0.95, seed)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -359,6 +574,80 @@ mod tests {
         assert_eq!((same.t, same.p_value), (0.0, 1.0));
         let shift = paired_t_test(&[1.0, 2.0, 3.0], &[2.0, 3.0, 4.0]).unwrap();
         assert_eq!((shift.t, shift.p_value), (f64::INFINITY, 0.0));
+    }
+
+    #[test]
+    fn wilcoxon_by_hand_and_one_preempted_run_cannot_flip_it() {
+        // Ten runs, b slower than a by 1..10 ms except run 3 (0.5 ms faster): |d| ranks
+        // 0.5 -> 1, 1 -> 2, 2 -> 3, 4 -> 4, ..., 10 -> 10 (3 is missing); W- = 1, W+ = 54.
+        let a = [5.0; 10];
+        let mut b: Vec<f64> = [1.0, 2.0, -0.5, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0, 10.0]
+            .iter()
+            .map(|d| 5.0 + d)
+            .collect();
+        let w = wilcoxon_signed_rank(&a, &b).unwrap();
+        assert_eq!((w.n, w.w_plus, w.w_minus), (10, 54.0, 1.0));
+        // P(W- <= 1) = 2 / 1024, doubled.
+        assert!(close(w.p_value, 4.0 / 1024.0, 1e-12));
+        assert!(close(w.rank_biserial, 53.0 / 55.0, 1e-12));
+        // Thirty runs (d = -0.5, 2, 3, ..., 30), one of them preempted by 600 ms either way
+        // round: the t-test loses its significance, the signed-rank test cannot (the run moves
+        // to rank 30 at most, so W- <= 30 and p < 1e-5).
+        let a30 = [5.0; 30];
+        let b30: Vec<f64> = (1..=30)
+            .map(|i| 5.0 + if i == 1 { -0.5 } else { i as f64 })
+            .collect();
+        for (i, delta) in [(0, -600.0), (5, -600.0), (29, 600.0)] {
+            let mut hit = b30.clone();
+            hit[i] += delta;
+            let w = wilcoxon_signed_rank(&a30, &hit).unwrap();
+            assert!(w.p_value < 1e-5 && w.rank_biserial > 0.8, "{w:?}");
+            if delta < 0.0 {
+                assert!(!paired_t_test(&a30, &hit).unwrap().significant(0.05));
+            }
+        }
+        // Ties and zeros: d = 0, 1, 1, -2: zero dropped; ranks 1.5, 1.5, 3; W+ = 3, W- = 3.
+        b = vec![5.0, 6.0, 6.0, 3.0];
+        let w = wilcoxon_signed_rank(&a[..4], &b).unwrap();
+        assert_eq!((w.n, w.w_plus, w.w_minus, w.exact), (3, 3.0, 3.0, false));
+        assert_eq!(w.rank_biserial, 0.0);
+        assert!(w.p_value > 0.5);
+        assert_eq!(wilcoxon_signed_rank(&[1.0], &[1.0]), None);
+        assert_eq!(wilcoxon_signed_rank(&[1.0], &[1.0, 2.0]), None);
+    }
+
+    #[test]
+    fn exact_and_normal_signed_rank_agree_for_large_n() {
+        // n = 40 untied: exact vs the normal approximation (continuity-corrected).
+        let a = vec![0.0; 40];
+        let b: Vec<f64> = (1..=40)
+            .map(|i| if i % 3 == 0 { -(i as f64) } else { i as f64 })
+            .collect();
+        let w = wilcoxon_signed_rank(&a, &b).unwrap();
+        assert!(w.exact);
+        let n = 40.0f64;
+        let var = n * (n + 1.0) * (2.0 * n + 1.0) / 24.0;
+        let z = ((w.w_plus - n * (n + 1.0) / 4.0).abs() - 0.5) / var.sqrt();
+        let approx = 2.0 * normal_upper_tail(z);
+        assert!(
+            (w.p_value - approx).abs() < 2e-3,
+            "{} vs {approx}",
+            w.p_value
+        );
+    }
+
+    #[test]
+    fn bootstrap_is_seeded_and_brackets_the_median() {
+        let xs: Vec<f64> = (0..25).map(|i| 1.0 + (i as f64 * 0.37).sin()).collect();
+        let a = bootstrap_median(&xs, 0.95, 3).unwrap();
+        assert_eq!(bootstrap_median(&xs, 0.95, 3).unwrap(), a);
+        assert!(a.low < a.median && a.median < a.high);
+        let narrow = bootstrap_median(&xs, 0.5, 3).unwrap();
+        assert!(narrow.low >= a.low && narrow.high <= a.high);
+        let flat = bootstrap_median(&[2.0; 7], 0.95, 1).unwrap();
+        assert_eq!((flat.low, flat.median, flat.high), (2.0, 2.0, 2.0));
+        assert_eq!(bootstrap_median(&[], 0.95, 1), None);
+        assert_eq!(paired_ratio(&[0.0], &[1.0], 1), None);
     }
 
     #[test]

@@ -7,9 +7,16 @@
 //!   directions of Table 1's row for the sector of the angle from `n` to the goal; the two
 //!   pointing away from the goal are dropped. The search stops when the goal is taken off the
 //!   open list (counted as expanded, as in the conventional A*), so the goal needs no sector.
-//! - **Adaptive heuristic**: `h'(n) = exp(-P(n)) * h(n)` (eq. 15) with `P(n)` the fraction of
-//!   blocked cells in the rectangle spanned by `n` and the goal, both included (eq. 14,
-//!   [`ObstacleCounts::ratio`]) and `h` the Euclidean distance (eq. 2) or the octile distance.
+//! - **Adaptive heuristic** ([`adaptive_heuristic`], [`AdaptiveHeuristic`]): `h'(n) =
+//!   exp(-P(n)) * h(n)` (eq. 15 as printed, `exp-neg`) or `exp(+P(n)) * h(n)` (the inverted sign,
+//!   `exp-pos`), with `P(n)` the fraction of blocked cells in the rectangle spanned by `n` and
+//!   the goal, both included (eq. 14, [`ObstacleCounts::ratio`]) and `h` the Euclidean distance
+//!   (eq. 2) or the octile distance.
+//! - **Detour guard** ([`ImprovedConfig::detour_guard`]): when the final path is longer than
+//!   [`ImprovedConfig::detour_bound`] times the shortest 8-connected path, search again without
+//!   pruning, and if that is still too long take the shortest path (smoothed). The returned
+//!   path is then never longer than `detour_bound` times the shortest path of the 8-connected
+//!   grid under the diagonal rule.
 //! - **Turn cost**: `g'(n) = g(n) + w * M(n)` (eq. 16), `g` the length in cells (1 per straight
 //!   step, `sqrt(2)` per diagonal), `M(n)` the number of direction changes from the start and
 //!   `w` = [`ImprovedConfig::turn_weight`] (the paper: `w = 1`). `M` depends on how a cell was
@@ -20,6 +27,23 @@
 //!   each cell's current parent chain (textbook bookkeeping; no optimality for `g'`).
 //!
 //! # What holds
+//! **"The optimum" of a configuration** is the least cost (`length`, plus `w * turns` with the
+//! turn cost on) over the paths of *the graph that configuration searches*: the 8-connected grid
+//! under the diagonal rule, and with pruning on its sub-graph in which a cell is left only in the
+//! six Table 1 directions of its sector (a directed graph: its optimum can be longer than the
+//! grid's, or not exist, and then the fallback searches the full grid, whose optimum it is).
+//! With heading states off and the turn cost on, the search keeps one state per cell while the
+//! cost depends on the heading: there is no graph whose optimum it finds, and nothing below is
+//! claimed for it. On that graph, with the module's re-opening of closed states:
+//! - `exp-neg` (and `off`): `0 <= h' <= h`: admissible, so the result's cost **equals** the
+//!   optimum;
+//! - `exp-pos`: `h <= h' <= e h`, a weighted A* with a weight in `[1, e]`: the result costs **at
+//!   most `e` times** the optimum (when the goal is taken off the open list, an open state `n` of
+//!   an optimal path has `g(n) = g*(n)`, so `C <= g*(n) + e h*(n) <= e C*`). In exchange it
+//!   heads for the goal much harder and expands far fewer nodes.
+//!
+//! The integration tests check both against a brute-force Dijkstra on random grids.
+//!
 //! Costs are exact fixed point as in [`astar`](super::astar) ([`UNIT`] per cell). A state whose
 //! cost improves after it was expanded is re-opened, so the search returns a path that
 //! **minimises `g' = length + w * turns` (just the length when the turn cost is off) among the
@@ -62,6 +86,8 @@
 //! ```
 
 use super::astar::{Heuristic, DIAG_UNITS, UNIT};
+use super::detour::ShorterPath;
+use super::metrics::polyline_length_cells;
 use super::search::{SearchWorkspace, NO_PARENT};
 use super::smoothing::Smoothing;
 use super::{check_endpoints, pruning, GlobalPlanner, Plan, PlanError, SearchStats};
@@ -69,9 +95,111 @@ use crate::grid::{Cell, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
-/// Configuration of the [`ImprovedAStar`]. `Default` is the paper's method; every switch can be
-/// turned off to measure its effect (with all of them off and [`Heuristic::Octile`] it is the
-/// conventional A*).
+/// Which form of the obstacle-aware heuristic (eq. 14-15) the improved A* uses.
+///
+/// In TOML: `adaptive_heuristic = "exp-neg" | "exp-pos" | "off"`; `false` means `"off"` and
+/// `true` `"exp-neg"` (the keys' older boolean form).
+///
+/// ```
+/// use fusionnav::global::improved::{AdaptiveHeuristic, ImprovedConfig};
+/// let c = ImprovedConfig::from_toml_str("adaptive_heuristic = \"exp-neg\"").unwrap();
+/// assert_eq!(c.adaptive_heuristic, AdaptiveHeuristic::ExpNeg);
+/// let c = ImprovedConfig::from_toml_str("adaptive_heuristic = false").unwrap();
+/// assert_eq!(c.adaptive_heuristic, AdaptiveHeuristic::Off);
+/// let e = ImprovedConfig::from_toml_str("adaptive_heuristic = \"exp\"").unwrap_err();
+/// assert!(e.to_string().contains("exp-neg, exp-pos, off"), "{e}");
+/// assert_eq!("exp-pos".parse::<AdaptiveHeuristic>(), Ok(AdaptiveHeuristic::ExpPos));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "kebab-case", try_from = "AdaptiveHeuristicToml")]
+pub enum AdaptiveHeuristic {
+    /// `h' = h`: the base heuristic unchanged.
+    Off,
+    /// Eq. 15 as printed, `h' = exp(-P) h`: admissible, the result keeps the optimal cost of the
+    /// search graph (see the [module docs](self)); a weaker guide, so more expansions.
+    ExpNeg,
+    /// The inverted sign, `h' = exp(+P) h <= e h`: a weighted A* with weight at most `e`, so the
+    /// result costs at most `e` times the optimum of the search graph; far fewer expansions.
+    ExpPos,
+}
+
+impl AdaptiveHeuristic {
+    /// Every form, in the order the docs list them.
+    pub const ALL: [AdaptiveHeuristic; 3] = [Self::Off, Self::ExpNeg, Self::ExpPos];
+
+    /// The name in TOML and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Self::Off => "off",
+            Self::ExpNeg => "exp-neg",
+            Self::ExpPos => "exp-pos",
+        }
+    }
+}
+
+impl std::fmt::Display for AdaptiveHeuristic {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+impl std::str::FromStr for AdaptiveHeuristic {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        Self::ALL
+            .into_iter()
+            .find(|k| k.name() == s)
+            .ok_or_else(|| {
+                format!("unknown adaptive_heuristic `{s}`: expected exp-neg, exp-pos, off")
+            })
+    }
+}
+
+/// The TOML forms of [`AdaptiveHeuristic`]: a name, or the older boolean.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum AdaptiveHeuristicToml {
+    Bool(bool),
+    Name(String),
+}
+
+impl TryFrom<AdaptiveHeuristicToml> for AdaptiveHeuristic {
+    type Error = String;
+
+    fn try_from(v: AdaptiveHeuristicToml) -> Result<Self, Self::Error> {
+        match v {
+            AdaptiveHeuristicToml::Bool(false) => Ok(Self::Off),
+            AdaptiveHeuristicToml::Bool(true) => Ok(Self::ExpNeg),
+            AdaptiveHeuristicToml::Name(s) => s.parse(),
+        }
+    }
+}
+
+/// Eq. 15 and its inverted sign: the base estimate `h` of a node whose rectangle to the goal has
+/// obstacle ratio `p` (eq. 14), scaled by `exp(-p)` ([`AdaptiveHeuristic::ExpNeg`]) or
+/// `exp(+p)` ([`AdaptiveHeuristic::ExpPos`]).
+///
+/// ```
+/// use fusionnav::global::improved::{adaptive_heuristic, AdaptiveHeuristic};
+/// assert_eq!(adaptive_heuristic(AdaptiveHeuristic::Off, 0.5, 10.0), 10.0);
+/// assert!((adaptive_heuristic(AdaptiveHeuristic::ExpNeg, 0.5, 10.0) - 10.0 * (-0.5f64).exp()).abs() < 1e-12);
+/// assert!(adaptive_heuristic(AdaptiveHeuristic::ExpPos, 1.0, 10.0) <= std::f64::consts::E * 10.0);
+/// ```
+#[inline]
+pub fn adaptive_heuristic(kind: AdaptiveHeuristic, p: f64, h: f64) -> f64 {
+    match kind {
+        AdaptiveHeuristic::Off => h,
+        AdaptiveHeuristic::ExpNeg => (-p).exp() * h,
+        AdaptiveHeuristic::ExpPos => p.exp() * h,
+    }
+}
+
+/// Configuration of the [`ImprovedAStar`]. `Default` is the configuration this project
+/// recommends (the paper's modules with the `exp-pos` heuristic and the detour guard; see
+/// [`ImprovedConfig::default`]); [`ImprovedConfig::paper`] is the method as the paper prints it.
+/// Every switch can be turned off to measure its effect (with all of them off and
+/// [`Heuristic::Octile`] it is the conventional A*).
 ///
 /// In TOML every field is optional (missing ones take the default) and unknown fields are
 /// rejected:
@@ -80,7 +208,7 @@ use std::time::Instant;
 /// use fusionnav::global::improved::ImprovedConfig;
 /// use fusionnav::global::smoothing::Smoothing;
 /// let c = ImprovedConfig::from_toml_str("prune = false\nsmoothing = \"line-of-sight\"").unwrap();
-/// assert!(!c.prune && c.adaptive_heuristic && c.turn_cost);
+/// assert!(!c.prune && c.adaptive_heuristic == Default::default() && c.turn_cost);
 /// assert_eq!(c.smoothing, Smoothing::LineOfSight);
 /// assert_eq!(ImprovedConfig::from_toml_str("").unwrap(), ImprovedConfig::default());
 /// assert!(ImprovedConfig::from_toml_str("weight = 2").is_err());
@@ -91,8 +219,10 @@ use std::time::Instant;
 pub struct ImprovedConfig {
     /// Directional six-neighbour pruning (eq. 12-13, Table 1). Default: true.
     pub prune: bool,
-    /// Obstacle-aware adaptive heuristic `h' = exp(-P) h` (eq. 14-15). Default: true.
-    pub adaptive_heuristic: bool,
+    /// Obstacle-aware adaptive heuristic (eq. 14-15): `exp-neg` as printed, `exp-pos` the
+    /// inverted sign, or `off`. Default: [`AdaptiveHeuristic::ExpPos`] (the paper's node
+    /// reductions; see [`ImprovedConfig::default`]).
+    pub adaptive_heuristic: AdaptiveHeuristic,
     /// Turn cost `g' = g + w M` (eq. 16-17). Default: true.
     pub turn_cost: bool,
     /// With the turn cost on: search over (cell, incoming direction) states, so that the result
@@ -126,13 +256,34 @@ pub struct ImprovedConfig {
     /// directions (and set [`SearchStats::fallback_used`]). Default: true; false is the paper's
     /// exact behaviour (it reports no path).
     pub fallback: bool,
+    /// Bound the pruning's (and the turn cost's) detours: see the [module docs](self) and
+    /// [`detour_bound`](Self::detour_bound). Default: true; the paper has no guard.
+    pub detour_guard: bool,
+    /// With [`detour_guard`](Self::detour_guard): the largest allowed ratio of the returned
+    /// path's length to the shortest 8-connected path under the diagonal rule. Default: 1.15.
+    /// Must be finite and `>= 1`.
+    pub detour_bound: f64,
+}
+
+impl Default for AdaptiveHeuristic {
+    /// [`AdaptiveHeuristic::ExpPos`], the default of [`ImprovedConfig`].
+    fn default() -> Self {
+        Self::ExpPos
+    }
 }
 
 impl Default for ImprovedConfig {
+    /// The paper's modules (pruning, adaptive heuristic, turn cost, folding), with two changes
+    /// chosen from the measurements of `fusionnav experiment global` (README, "The verdict"):
+    /// - the heuristic is `exp-pos`: it is the sign that reproduces the paper's node reductions
+    ///   (eq. 15 as printed expands more nodes than the conventional A*, on every map), at a
+    ///   bounded price in length;
+    /// - the detour guard is on with bound 1.15, so that no path is more than 15% longer than
+    ///   the shortest one (the paper-faithful planner's worst is about 1.5 on the Moving AI maps).
     fn default() -> Self {
         Self {
             prune: true,
-            adaptive_heuristic: true,
+            adaptive_heuristic: AdaptiveHeuristic::ExpPos,
             turn_cost: true,
             heading_states: false,
             turn_weight: 1.0,
@@ -141,6 +292,8 @@ impl Default for ImprovedConfig {
             smoothing: Smoothing::Fold,
             inflation_radius_m: 0.0,
             fallback: true,
+            detour_guard: true,
+            detour_bound: 1.15,
         }
     }
 }
@@ -171,13 +324,14 @@ impl ImprovedConfig {
     /// ```
     /// use fusionnav::global::improved::ImprovedConfig;
     /// let c = ImprovedConfig::conventional(Default::default());
-    /// assert!(!c.prune && !c.adaptive_heuristic && !c.turn_cost);
+    /// assert!(!c.prune && !c.turn_cost && !c.detour_guard);
     /// ```
     pub fn conventional(diagonal: DiagonalRule) -> Self {
         Self {
             prune: false,
-            adaptive_heuristic: false,
+            adaptive_heuristic: AdaptiveHeuristic::Off,
             turn_cost: false,
+            detour_guard: false,
             heuristic: Heuristic::Octile,
             diagonal,
             smoothing: Smoothing::None,
@@ -185,7 +339,26 @@ impl ImprovedConfig {
         }
     }
 
-    /// Checks the numeric fields: `turn_weight` and `inflation_radius_m` finite and `>= 0`.
+    /// The improved A* as the paper prints it: every module on, eq. 15 with its printed sign
+    /// (`exp-neg`), no detour guard (the fallback stays on: without it the paper reports no path
+    /// where one exists).
+    ///
+    /// ```
+    /// use fusionnav::global::improved::{AdaptiveHeuristic, ImprovedConfig};
+    /// let p = ImprovedConfig::paper();
+    /// assert_eq!(p.adaptive_heuristic, AdaptiveHeuristic::ExpNeg);
+    /// assert!(p.prune && p.turn_cost && !p.detour_guard);
+    /// ```
+    pub fn paper() -> Self {
+        Self {
+            adaptive_heuristic: AdaptiveHeuristic::ExpNeg,
+            detour_guard: false,
+            ..Self::default()
+        }
+    }
+
+    /// Checks the numeric fields: `turn_weight` and `inflation_radius_m` finite and `>= 0`,
+    /// `detour_bound` finite and `>= 1`.
     pub fn validate(&self) -> Result<(), ImprovedConfigError> {
         let check = |key: &'static str, value: f64| {
             if value.is_finite() && value >= 0.0 {
@@ -199,7 +372,15 @@ impl ImprovedConfig {
             }
         };
         check("turn_weight", self.turn_weight)?;
-        check("inflation_radius_m", self.inflation_radius_m)
+        check("inflation_radius_m", self.inflation_radius_m)?;
+        if !(self.detour_bound.is_finite() && self.detour_bound >= 1.0) {
+            return Err(ImprovedConfigError::Invalid {
+                key: "detour_bound",
+                value: self.detour_bound,
+                reason: "must be a finite number >= 1",
+            });
+        }
+        Ok(())
     }
 
     /// Parses a TOML table of these fields (all optional) and [validates](Self::validate) it.
@@ -257,6 +438,8 @@ pub struct ImprovedAStar {
     width: u32,
     /// Scratch: the path's states.
     path: Vec<u32>,
+    /// The detour guard's bounded shortest-path search.
+    shorter: Box<ShorterPath>,
 }
 
 /// Outcome of one search pass.
@@ -330,8 +513,8 @@ impl ImprovedAStar {
             let (dx, dy) = (c.x.abs_diff(goal.x), c.y.abs_diff(goal.y));
             // Fixed point as the conventional A* computes it, so octile is exactly consistent.
             let base = cfg.heuristic.estimate_units(dx, dy);
-            if cfg.adaptive_heuristic && base > 0.0 {
-                (-counts.ratio(c, goal)).exp() * base
+            if cfg.adaptive_heuristic != AdaptiveHeuristic::Off && base > 0.0 {
+                adaptive_heuristic(cfg.adaptive_heuristic, counts.ratio(c, goal), base)
             } else {
                 base
             }
@@ -479,33 +662,107 @@ impl ImprovedAStar {
         if found.is_none() {
             return Err(PlanError::NoPath(stats));
         }
+        let inflated = &mut cache.inflated;
+        let plan = self.finish(grid, inflated, start, stats);
+        if !cfg.detour_guard {
+            return Ok(plan);
+        }
+        self.guard_detour(grid, counts, inflated, start, goal, heading, plan)
+    }
+
+    /// The detour guard (see the [module docs](self)): `plan` unless it is longer than
+    /// `detour_bound` times the shortest path (checked by the octile distance, then by a
+    /// [`ShorterPath`] search bounded by `length / detour_bound`); then the unpruned search's
+    /// path if that is short enough, else the shortest path, smoothed. Every search's
+    /// expansions are counted.
+    #[allow(clippy::too_many_arguments)]
+    fn guard_detour(
+        &mut self,
+        grid: &OccupancyGrid,
+        counts: &ObstacleCounts,
+        inflated: &mut Option<(f64, OccupancyGrid)>,
+        start: Cell,
+        goal: Cell,
+        heading: bool,
+        plan: Plan,
+    ) -> Result<Plan, PlanError> {
+        let bound = self.config.detour_bound.max(1.0);
+        let length = polyline_length_cells(&plan.waypoints);
+        let slack = 1e-9 * length.max(1.0);
+        let (dx, dy) = (start.x.abs_diff(goal.x), start.y.abs_diff(goal.y));
+        // The octile distance is a lower bound of the shortest path: most paths stop here.
+        if length <= bound * Heuristic::Octile.estimate(dx, dy) + slack {
+            return Ok(plan);
+        }
+        let mut stats = plan.stats;
+        let limit = length / bound - slack;
+        let diagonal = self.config.diagonal;
+        let shorter = self.shorter.below(grid, start, goal, diagonal, limit);
+        stats.expanded += self.shorter.expanded;
+        let Some((cells, best)) = shorter else {
+            return Ok(Plan { stats, ..plan });
+        };
+        stats.detour_guard_used = true;
+        if self.config.prune {
+            let found = self.search(grid, counts, start, goal, false, heading, &mut stats);
+            if found.is_some() {
+                let retry = self.finish(grid, inflated, start, stats);
+                if polyline_length_cells(&retry.waypoints) <= bound * best + slack {
+                    return Ok(retry);
+                }
+                stats = retry.stats;
+            }
+        }
+        Ok(self.smooth(grid, inflated, cells, stats))
+    }
+
+    /// The plan of the last search's path (`self.path`), smoothed.
+    fn finish(
+        &mut self,
+        grid: &OccupancyGrid,
+        inflated: &mut Option<(f64, OccupancyGrid)>,
+        start: Cell,
+        stats: SearchStats,
+    ) -> Plan {
+        let heading =
+            self.config.turn_cost && self.config.heading_states && grid.len() <= MAX_HEADING_CELLS;
         let cells: Vec<Cell> = self
             .path
             .iter()
             .map(|&s| cell_of_state(grid, heading, start, s))
             .collect();
-        let plan = if cfg.smoothing == Smoothing::None {
-            Plan::from_cells(cells, stats)
-        } else {
-            let radius = cfg.inflation_radius_m;
-            let smoothed = if radius.is_finite() && radius > 0.0 {
-                let inflated = match cache.inflated.take() {
-                    Some((r, g)) if r == radius => g,
-                    _ => grid.inflate(radius),
-                };
-                let smoothed = cfg.smoothing.apply_inflated(grid, &inflated, &cells);
-                cache.inflated = Some((radius, inflated));
-                smoothed
-            } else {
-                cfg.smoothing.apply_inflated(grid, grid, &cells)
+        self.smooth(grid, inflated, cells, stats)
+    }
+
+    /// `cells` smoothed as configured (on the inflated map when a radius is set).
+    fn smooth(
+        &self,
+        grid: &OccupancyGrid,
+        inflated: &mut Option<(f64, OccupancyGrid)>,
+        cells: Vec<Cell>,
+        stats: SearchStats,
+    ) -> Plan {
+        let cfg = self.config;
+        if cfg.smoothing == Smoothing::None {
+            return Plan::from_cells(cells, stats);
+        }
+        let radius = cfg.inflation_radius_m;
+        let smoothed = if radius.is_finite() && radius > 0.0 {
+            let map = match inflated.take() {
+                Some((r, g)) if r == radius => g,
+                _ => grid.inflate(radius),
             };
-            Plan {
-                cells: smoothed.cells,
-                waypoints: smoothed.waypoints,
-                stats,
-            }
+            let smoothed = cfg.smoothing.apply_inflated(grid, &map, &cells);
+            *inflated = Some((radius, map));
+            smoothed
+        } else {
+            cfg.smoothing.apply_inflated(grid, grid, &cells)
         };
-        Ok(plan)
+        Plan {
+            cells: smoothed.cells,
+            waypoints: smoothed.waypoints,
+            stats,
+        }
     }
 }
 
@@ -543,9 +800,11 @@ mod tests {
     }
 
     #[test]
-    fn default_is_the_papers_method() {
+    fn default_is_the_papers_modules_with_exp_pos_and_the_guard() {
         let c = ImprovedConfig::default();
-        assert!(c.prune && c.adaptive_heuristic && c.turn_cost && c.fallback);
+        assert!(c.prune && c.turn_cost && c.fallback && c.detour_guard);
+        assert_eq!(c.adaptive_heuristic, AdaptiveHeuristic::ExpPos);
+        assert_eq!(c.detour_bound, 1.15);
         assert_eq!(c.turn_weight, 1.0);
         assert_eq!(c.heuristic, Heuristic::Euclidean);
         assert_eq!(c.diagonal, DiagonalRule::NoCornerCutting);

@@ -4,6 +4,7 @@
 //! the functions of [`metrics`], the same for every planner.
 
 pub mod astar;
+pub mod detour;
 pub mod improved;
 pub mod metrics;
 pub mod pruning;
@@ -14,7 +15,7 @@ use crate::grid::{Cell, OccupancyGrid};
 use std::time::Duration;
 
 pub use astar::{AStar, AStarConfig, Heuristic};
-pub use improved::{ImprovedAStar, ImprovedConfig, ImprovedConfigError};
+pub use improved::{AdaptiveHeuristic, ImprovedAStar, ImprovedConfig, ImprovedConfigError};
 pub use metrics::{polyline_length_cells, PathMetrics};
 pub use search::SearchWorkspace;
 pub use smoothing::Smoothing;
@@ -30,6 +31,9 @@ pub struct SearchStats {
     pub planning_time: Duration,
     /// True when a pruned search found nothing and the full eight-neighbour search was run.
     pub fallback_used: bool,
+    /// True when the improved A*'s detour guard replaced a path that was too long
+    /// ([`ImprovedConfig::detour_guard`]).
+    pub detour_guard_used: bool,
 }
 
 /// A planned path.

@@ -159,7 +159,9 @@ impl Method {
                 heading: Some(MASTAR_HEADING),
             },
             Method::AStarGaDwa => MethodSpec {
-                planner: Planner::Improved(ImprovedAStar::new(ImprovedConfig::default())),
+                // The paper's improved A* as printed (exp-neg, no detour guard): the tuned DWA
+                // weights and every navigation result were measured with it.
+                planner: Planner::Improved(ImprovedAStar::new(ImprovedConfig::paper())),
                 guidance: Guidance::KeyNodes,
                 weights,
                 heading: None,
@@ -204,6 +206,13 @@ impl std::str::FromStr for Method {
 impl serde::Serialize for Method {
     fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         s.serialize_str(self.name())
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Method {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let name = String::deserialize(d)?;
+        name.parse().map_err(serde::de::Error::custom)
     }
 }
 

@@ -32,12 +32,12 @@ use crate::local::{integrate, Circle, ConfigError, DwaWeights, Pose, RobotState,
 use crate::nav::{Method, NavCommand, Perception, PlanRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
-use serde::Serialize;
+use serde::{Deserialize, Deserializer, Serialize};
 use std::fmt::Write as _;
 use std::time::Instant;
 
 /// How an episode ended.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Outcome {
     /// The robot reached the goal.
@@ -71,8 +71,8 @@ impl std::fmt::Display for Outcome {
     }
 }
 
-/// The metrics of an episode, serialised with these names.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+/// The metrics of an episode, serialised with these names (read back by `fusionnav merge`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Metrics {
     /// How it ended.
     pub outcome: Outcome,
@@ -89,7 +89,8 @@ pub struct Metrics {
     /// Largest navigator CPU time of a control cycle, ms. Not deterministic.
     pub cycle_ms_max: f64,
     /// Smallest gap (m) between the robot's disc and a true obstacle over the episode (negative
-    /// when they overlapped; `f64::INFINITY` in an empty world).
+    /// when they overlapped; `f64::INFINITY` in an empty world, written `null` in JSON).
+    #[serde(deserialize_with = "null_as_infinity")]
     pub min_clearance: f64,
     /// Successful global replans.
     pub replans: usize,
@@ -101,6 +102,11 @@ pub struct Metrics {
     pub braking_cycles: usize,
     /// Replans that found no path (the old path was kept).
     pub replan_failures: usize,
+}
+
+/// A number, or `null` (how JSON writes an infinite clearance) as `f64::INFINITY`.
+fn null_as_infinity<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))
 }
 
 /// One control cycle of the trace.

@@ -11,7 +11,7 @@
 //! - determinism.
 
 use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
-use fusionnav::global::improved::{ImprovedAStar, ImprovedConfig};
+use fusionnav::global::improved::{AdaptiveHeuristic, ImprovedAStar, ImprovedConfig};
 use fusionnav::global::pruning::{discarded_directions, kept_directions, sector};
 use fusionnav::global::smoothing::{clearance_grid, supercover, Smoothing};
 use fusionnav::global::{polyline_length_cells, GlobalPlanner, PlanError};
@@ -385,14 +385,17 @@ proptest! {
         (grid, start, goal) in arb_case(20),
         rule_index in 0usize..3,
         prune in any::<bool>(),
-        adaptive in any::<bool>(),
+        adaptive in 0usize..3,
         euclid in any::<bool>(),
         w in prop_oneof![Just(0.0), Just(1.0), Just(0.5), Just(2.5)],
     ) {
+        // "Optimal" is the least length + w * turns over the graph this configuration searches
+        // (pruned or not, no fallback): exp-neg and off reach it, exp-pos is within e of it.
         let rule = RULES[rule_index];
+        let kind = AdaptiveHeuristic::ALL[adaptive];
         let cfg = ImprovedConfig {
             prune,
-            adaptive_heuristic: adaptive,
+            adaptive_heuristic: kind,
             turn_cost: true,
             heading_states: true,
             turn_weight: w,
@@ -401,14 +404,22 @@ proptest! {
             smoothing: Smoothing::None,
             inflation_radius_m: 0.0,
             fallback: false,
+            detour_guard: false,
+            detour_bound: 1.15,
         };
         let truth = brute_min_cost(&grid, rule, start, goal, prune, w);
         match (ImprovedAStar::new(cfg).plan(&grid, start, goal), truth) {
             (Ok(p), Some(best)) => {
                 check_grid_path(&grid, rule, start, goal, &p.cells);
                 let got = turn_cost(&p.cells, w);
-                prop_assert!((got - best).abs() <= 1e-6 * best.max(1.0),
-                    "{cfg:?}: cost {got} vs best {best}\n{grid:?}");
+                let slack = 1e-6 * best.max(1.0);
+                if kind == AdaptiveHeuristic::ExpPos {
+                    prop_assert!(got >= best - slack && got <= std::f64::consts::E * best + slack,
+                        "{cfg:?}: cost {got} vs best {best}\n{grid:?}");
+                } else {
+                    prop_assert!((got - best).abs() <= slack,
+                        "{cfg:?}: cost {got} vs best {best}\n{grid:?}");
+                }
                 if prune {
                     for (c, d) in p.cells.iter().zip(steps(&p.cells)) {
                         prop_assert!(kept_directions(sector(*c, goal)).contains(&d));
@@ -417,6 +428,37 @@ proptest! {
             }
             (Err(PlanError::NoPath(_)), None) => {}
             (x, y) => prop_assert!(false, "{cfg:?}: planner {x:?} vs brute force {y:?}\n{grid:?}"),
+        }
+    }
+
+    #[test]
+    fn the_detour_guard_bounds_the_length(
+        (grid, start, goal) in arb_case(24),
+        rule_index in 0usize..3,
+        adaptive in 0usize..3,
+        bound in prop_oneof![Just(1.0), Just(1.05), Just(1.15), Just(1.5)],
+        smooth in any::<bool>(),
+    ) {
+        let rule = RULES[rule_index];
+        let cfg = ImprovedConfig {
+            diagonal: rule,
+            adaptive_heuristic: AdaptiveHeuristic::ALL[adaptive],
+            detour_bound: bound,
+            smoothing: if smooth { Smoothing::Fold } else { Smoothing::None },
+            ..ImprovedConfig::default()
+        };
+        let mut conventional = AStar::new(AStarConfig { heuristic: Heuristic::Octile, diagonal: rule });
+        match (ImprovedAStar::new(cfg).plan(&grid, start, goal), conventional.plan(&grid, start, goal)) {
+            (Ok(p), Ok(_)) => {
+                let best = conventional.last_cost().unwrap();
+                let got = polyline_length_cells(&p.waypoints);
+                prop_assert!(got <= bound * best + 1e-6 * best.max(1.0),
+                    "{cfg:?}: length {got} vs shortest {best}\n{grid:?}");
+                prop_assert_eq!(p.waypoints.first(), Some(&start));
+                prop_assert_eq!(p.waypoints.last(), Some(&goal));
+            }
+            (Err(PlanError::NoPath(_)), Err(PlanError::NoPath(_))) => {}
+            (x, y) => prop_assert!(false, "{cfg:?}: improved {x:?} vs A* {y:?}"),
         }
     }
 
@@ -456,7 +498,13 @@ proptest! {
         radius in prop_oneof![Just(0.0), Just(0.5), Just(1.0), Just(1.5)],
     ) {
         let rule = RULES[rule_index];
-        let base = ImprovedConfig { diagonal: rule, smoothing: Smoothing::None, ..ImprovedConfig::default() };
+        // No detour guard: it may replace the raw and the smoothed path differently.
+        let base = ImprovedConfig {
+            diagonal: rule,
+            smoothing: Smoothing::None,
+            detour_guard: false,
+            ..ImprovedConfig::default()
+        };
         let Ok(raw) = ImprovedAStar::new(base).plan(&grid, start, goal) else {
             return Ok(());
         };
