@@ -21,7 +21,7 @@
 //! | `~robot/sensor_range` | 5.0 m | scan returns farther than this are ignored |
 //! | `~dwa/*` | Table 8 | velocity and acceleration limits, sampling, `control_period` (s; the control rate is its inverse) |
 //! | `~navigator/d_th`, `replan`, `lookahead` | 1.0 m, true, 2.0 m | key-node switching, replanning |
-//! | `~improved/*` | paper | the improved A*, e.g. `inflation_radius_m` (0.0 m) |
+//! | `~improved/*` | `ImprovedConfig::default()` | the improved A* (exp-pos heuristic, detour guard 1.15), e.g. `inflation_radius_m` (0.0 m), `adaptive_heuristic` (`exp-neg` for the paper's) |
 //!
 //! ```
 //! use fusionnav_ros::params::NavParams;

@@ -289,3 +289,27 @@ fn report_links_only_to_files_it_was_given() {
     }
     assert!(!html.contains("http"));
 }
+
+#[test]
+fn paired_ratio_chart_has_one_group_per_scenario_and_a_series_per_ratio() {
+    use fusionnav::experiment::fusion::compare;
+    let mut a = Scenario::new(
+        OccupancyGrid::new(14, 6, 1.0).unwrap(),
+        Pose::new(1.5, 3.0, 0.0),
+        (12.5, 3.0),
+    );
+    a.name = "open-a".into();
+    let mut b = a.clone();
+    b.name = "open-b".into();
+    b.goal = (10.5, 2.0);
+    let report = compare(&[a, b], None, 1).unwrap();
+    let svg = fusionnav_viz::experiment::paired_ratio_chart(&report).to_svg();
+    for text in [
+        "open-a",
+        "open-b",
+        "length vs astar-dwa",
+        "time vs m-astar-dwa",
+    ] {
+        assert!(svg.contains(text), "{text} missing");
+    }
+}

@@ -18,7 +18,7 @@
 //! let m = plan.metrics(grid.resolution());
 //! assert_eq!(m.length, 7.0); // round the wall: diagonals may not cut its corners
 //!
-//! let mut improved = ImprovedAStar::new(ImprovedConfig::default()); // the paper's modules, all on
+//! let mut improved = ImprovedAStar::new(ImprovedConfig::default()); // the paper's modules, exp-pos + detour guard
 //! let smooth = improved.plan(&grid, start, goal).unwrap();
 //! assert!(smooth.metrics(grid.resolution()).turns <= m.turns);
 //! ```

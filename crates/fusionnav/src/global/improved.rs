@@ -279,7 +279,8 @@ impl Default for ImprovedConfig {
     ///   (eq. 15 as printed expands more nodes than the conventional A*, on every map), at a
     ///   bounded price in length;
     /// - the detour guard is on with bound 1.15, so that no path is more than 15% longer than
-    ///   the shortest one (the paper-faithful planner's worst is about 1.5 on the Moving AI maps).
+    ///   the shortest one (the paper-faithful planner's worst is 1.45 on the Moving AI maps of
+    ///   the tests, from the pruning; the default's 1.1497).
     fn default() -> Self {
         Self {
             prune: true,
