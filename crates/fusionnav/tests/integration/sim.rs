@@ -207,7 +207,8 @@ fn a_replan_goes_round_a_pillar_in_a_corridor() {
 #[test]
 fn key_nodes_of_the_improved_path_on_the_paper_map() {
     let s = load("paper-static");
-    let mut planner = ImprovedAStar::new(ImprovedConfig::default());
+    // astar-ga-dwa plans with the paper's improved A*.
+    let mut planner = ImprovedAStar::new(ImprovedConfig::paper());
     let start = s.map.world_to_cell(s.start.x, s.start.y).unwrap();
     let goal = s.map.world_to_cell(s.goal.0, s.goal.1).unwrap();
     assert_eq!((start, goal), (Cell::new(0, 29), Cell::new(23, 4)));
