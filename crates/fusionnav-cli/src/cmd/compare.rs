@@ -1,8 +1,10 @@
 //! `fusionnav compare`: the three fusion methods on scenarios, as the paper's Table 9.
 
-use super::{check_outputs, load_scenarios, save_figure};
+use super::{figure_outputs, load_scenarios, save_figure};
 use crate::args::CompareArgs;
+use crate::exit::Exit;
 use crate::output::Table;
+use crate::outputs::Outputs;
 use anyhow::{Context, Result};
 use fusionnav::experiment::fusion::{
     jobs, report_of_runs, run_jobs, CompareError, CompareReport, MeanSd, RunRecord, BOOTSTRAP_SEED,
@@ -41,7 +43,8 @@ pub struct CompareInputs {
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
-    check_outputs(&args.out, [])?;
+    let mut outs = Outputs::new(args.out.force);
+    let figures = figure_outputs(&mut outs, &args.out)?;
     let scenarios = load_scenarios(&args.scenarios)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     if scenarios.is_empty() {
@@ -78,13 +81,14 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     }
     let report = report_of_runs(inputs.scenarios.clone(), weights, args.seeds, runs);
     print_report(&inputs, &report, args.json)?;
-    save_figure(&args.out, || {
+    save_figure(&mut outs, &figures, || {
         if inputs.paper {
             fusionnav_viz::experiment::table9_time_chart(&report)
         } else {
             fusionnav_viz::experiment::paired_ratio_chart(&report)
         }
     })?;
+    outs.commit()?;
     Ok(exit_code(&report))
 }
 
@@ -106,10 +110,11 @@ fn exit_code(report: &CompareReport) -> ExitCode {
         .method(Method::AStarGaDwa)
         .is_some_and(|m| m.successes == m.runs);
     if all_ok {
-        ExitCode::SUCCESS
+        Exit::Success
     } else {
-        ExitCode::from(crate::EXIT_NOT_REACHED)
+        Exit::NotReached
     }
+    .into()
 }
 
 fn ratio_text(r: &Option<MedianInterval>) -> String {

@@ -44,6 +44,7 @@ pub struct ScenInputs {
 
 pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     let scen = movingai::read_scen(&args.scen)?;
+    one_map(&args.scen, &scen)?;
     let map_path = match &args.map {
         Some(p) => p.clone(),
         None => default_map_path(&args.scen, &scen)?,
@@ -86,7 +87,12 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
         let (length, stats) = match planner.plan(&map.grid, start, goal) {
             Ok(p) => (Some(polyline_length_cells(&p.waypoints)), p.stats),
             Err(PlanError::NoPath(s)) => (None, s),
-            Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
+            Err(e) => anyhow::bail!(
+                "{}:{}: {}",
+                args.scen.display(),
+                q.line,
+                super::plan_error_text(&e, &map)
+            ),
         };
         let ok = match length {
             Some(l) => !q.unreachable() && scen.matches(l, q.optimal),
@@ -98,7 +104,12 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
             Some(match reference.plan(&map.grid, start, goal) {
                 Ok(p) => p.stats.expanded,
                 Err(PlanError::NoPath(s)) => s.expanded,
-                Err(e) => anyhow::bail!("{}:{}: {e}", args.scen.display(), q.line),
+                Err(e) => anyhow::bail!(
+                    "{}:{}: {}",
+                    args.scen.display(),
+                    q.line,
+                    super::plan_error_text(&e, &map)
+                ),
             })
         };
         records.push(QueryRecord {
@@ -192,13 +203,18 @@ pub fn report(
             );
         }
     }
+    // With --jsonl stdout holds only JSON lines: the summary goes to stderr.
     if !inputs.optimal_planner {
-        if !json && !jsonl {
-            summary.print(&inputs.planner);
+        if jsonl {
+            eprint!("{}", summary.text(&inputs.planner));
+        } else if !json {
+            print!("{}", summary.text(&inputs.planner));
         }
         return Ok(ExitCode::SUCCESS);
     }
-    if !json && !jsonl {
+    if jsonl {
+        eprintln!("{passed} passed, {failed} failed");
+    } else if !json {
         println!("{passed} passed, {failed} failed");
     }
     Ok(if failed == 0 {
@@ -286,25 +302,52 @@ impl SuboptimalReport {
         })
     }
 
-    fn print(&self, name: &str) {
+    fn text(&self, name: &str) -> String {
+        use std::fmt::Write as _;
+        let mut s = String::new();
         let median = |v: &[f64]| median(v).unwrap_or(f64::NAN);
         let worst = self.ratios.iter().copied().fold(f64::NAN, f64::max);
         let mean_exp = mean(&self.expanded_ratios).unwrap_or(0.0);
-        println!("planner                      {name}");
-        println!("queries                      {}", self.queries);
-        println!(
+        let _ = writeln!(s, "planner                      {name}");
+        let _ = writeln!(s, "queries                      {}", self.queries);
+        let _ = writeln!(
+            s,
             "length / optimal             median {:.4}, worst {:.4}",
             median(&self.ratios),
             worst
         );
-        println!(
+        let _ = writeln!(
+            s,
             "expanded / conventional A*   median {:.3}, mean {:.3}",
             median(&self.expanded_ratios),
             mean_exp
         );
-        println!("fallback to 8 neighbours     {}", self.fallbacks);
-        println!("detour guard used            {}", self.guards);
-        println!("no path found (path exists)  {}", self.missed);
-        println!("path where none exists       {}", self.false_paths);
+        let _ = writeln!(s, "fallback to 8 neighbours     {}", self.fallbacks);
+        let _ = writeln!(s, "detour guard used            {}", self.guards);
+        let _ = writeln!(s, "no path found (path exists)  {}", self.missed);
+        let _ = writeln!(s, "path where none exists       {}", self.false_paths);
+        s
     }
+}
+
+/// Refuses a scenario file whose queries name different maps: they would all run on one.
+fn one_map(path: &std::path::Path, scen: &movingai::Scenario) -> Result<()> {
+    let name = |q: &movingai::ScenQuery| {
+        std::path::Path::new(&q.map)
+            .file_name()
+            .map(|n| n.to_os_string())
+    };
+    if let Some(first) = scen.queries.first() {
+        if let Some(q) = scen.queries.iter().find(|q| name(q) != name(first)) {
+            anyhow::bail!(
+                "{}:{}: names the map `{}`, but line {} names `{}`; one run takes the queries of one map (split the file per map)",
+                path.display(),
+                q.line,
+                q.map,
+                first.line,
+                first.map
+            );
+        }
+    }
+    Ok(())
 }
