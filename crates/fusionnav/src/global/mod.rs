@@ -4,6 +4,7 @@
 //! the functions of [`metrics`], the same for every planner.
 
 pub mod astar;
+pub mod detour;
 pub mod improved;
 pub mod jps;
 pub mod limits;
@@ -16,7 +17,7 @@ use crate::grid::{Cell, OccupancyGrid};
 use std::time::Duration;
 
 pub use astar::{AStar, AStarConfig, Heuristic};
-pub use improved::{ImprovedAStar, ImprovedConfig, ImprovedConfigError};
+pub use improved::{AdaptiveHeuristic, ImprovedAStar, ImprovedConfig, ImprovedConfigError};
 pub use jps::JumpPointSearch;
 pub use limits::{LimitHit, SearchLimits};
 pub use metrics::{polyline_length_cells, PathMetrics};
@@ -34,6 +35,9 @@ pub struct SearchStats {
     pub planning_time: Duration,
     /// True when a pruned search found nothing and the full eight-neighbour search was run.
     pub fallback_used: bool,
+    /// True when the improved A*'s detour guard replaced a path that was too long
+    /// ([`ImprovedConfig::detour_guard`]).
+    pub detour_guard_used: bool,
 }
 
 /// A planned path.
