@@ -34,6 +34,34 @@ pub enum Command {
     Compare(CompareArgs),
     /// Generate random scenarios in the paper's style (map + scenario TOML per seed).
     Generate(GenerateArgs),
+    /// Play an episode in the browser: serves one self-contained page on 127.0.0.1.
+    View(ViewArgs),
+}
+
+/// `fusionnav view`.
+#[derive(Args, Debug)]
+pub struct ViewArgs {
+    /// A scenario file (TOML; the episode is simulated first) or a folder written by
+    /// `simulate --episode DIR` (its `episode.json`).
+    pub episode: PathBuf,
+    /// The fusion method, for a scenario: astar-dwa, m-astar-dwa or astar-ga-dwa.
+    #[arg(long, default_value = "astar-ga-dwa")]
+    pub method: String,
+    /// DWA weights file, for a scenario (as `simulate --weights`).
+    #[arg(long, value_name = "FILE.toml")]
+    pub weights: Option<PathBuf>,
+    /// Port on 127.0.0.1 (0: any free port; the port is printed).
+    #[arg(long, default_value_t = 0)]
+    pub port: u16,
+    /// Open the page in the desktop's browser (xdg-open, open or start).
+    #[arg(long)]
+    pub open: bool,
+    /// Write the page to this file and exit instead of serving it.
+    #[arg(long, value_name = "FILE.html")]
+    pub html: Option<PathBuf>,
+    /// Overwrite the --html file if it exists.
+    #[arg(long)]
+    pub force: bool,
 }
 
 /// `fusionnav generate`.
@@ -154,6 +182,10 @@ pub struct SimulateArgs {
     /// Write the per-cycle trace (time, pose, command, sub-goal) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,
+    /// Write the episode for `fusionnav view DIR` into this folder (`episode.json`, and
+    /// `viewer.html`, the page itself, which opens without a server).
+    #[arg(long, value_name = "DIR")]
+    pub episode: Option<PathBuf>,
     /// Figure (map, obstacles, global path, key nodes, trajectory) and overwrite options.
     #[command(flatten)]
     pub out: FigureArgs,
@@ -362,9 +394,12 @@ pub struct FigureArgs {
     /// Draw the figure into this SVG file.
     #[arg(long)]
     pub svg: Option<PathBuf>,
-    /// Draw the same figure into this PNG file.
+    /// Draw the same figure into this PNG file (rasterised from the SVG, text included).
     #[arg(long)]
     pub png: Option<PathBuf>,
+    /// Draw the whole map, not only its known part (maps: cropped to the known cells by default).
+    #[arg(long)]
+    pub full_map: bool,
     /// Overwrite output files that exist.
     #[arg(long)]
     pub force: bool,

@@ -10,11 +10,13 @@
 //!   for `predict_time` from the robot's pose, in `rollout_dt` Euler steps, exactly the rollout
 //!   the DWA scored for that sample. The trace does not record the other rollouts of a cycle, so
 //!   they are not drawn;
-//! - the current sub-goal (the key node, or the look-ahead point of the baselines): a blue square;
-//! - the current global path (red): each plan of the episode from the cycle it was made at;
+//! - the current sub-goal (the key node, or the look-ahead point of the baselines): a cyan diamond;
+//! - the current global path (red) and its key nodes (orange squares): each plan of the episode
+//!   from the cycle it was made at;
 //! - the moving obstacles at their true positions (yellow discs);
 //! - the unknown static obstacles: gray until the robot first sees them, then black;
-//! - the driven trajectory so far (purple), and a progress bar along the bottom edge.
+//! - the driven trajectory so far (purple), a progress bar along the bottom edge, and a clock
+//!   (simulated seconds) in the map's top-right corner.
 //!
 //! Frames are control cycles, subsampled evenly to at most [`AnimationOptions::max_frames`];
 //! the times between them are kept (the animation's clock is the simulated one, scaled to
@@ -33,7 +35,7 @@
 //! ```
 
 use crate::{palette, Color, Figure, Marker, VizError};
-use fusionnav::local::{integrate, Pose};
+use fusionnav::local::{integrate, DwaConfig, Pose, Twist};
 use fusionnav::sim::{Episode, Scenario};
 use std::fmt::Write as _;
 use std::path::Path;
@@ -75,8 +77,24 @@ struct Frame {
     subgoal: (f64, f64),
 }
 
+/// The DWA's chosen rollout of a cycle (world metres, from the pose): the commanded twist held for
+/// `predict_time` in `rollout_dt` Euler steps, exactly as the DWA rolled it out. Rebuilt from the
+/// trace's pose and command, which is all the trace records of the cycle's rollouts.
+pub fn chosen_rollout(dwa: &DwaConfig, pose: Pose, twist: Twist) -> Vec<(f64, f64)> {
+    let steps = ((dwa.predict_time / dwa.rollout_dt).round() as usize).clamp(1, 200);
+    let step_dt = dwa.predict_time / steps as f64;
+    let mut p = pose;
+    let mut out = Vec::with_capacity(steps + 1);
+    out.push((p.x, p.y));
+    for _ in 0..steps {
+        p = integrate(p, twist, step_dt);
+        out.push((p.x, p.y));
+    }
+    out
+}
+
 /// The trace indices shown: evenly spaced, first and last included, at most `max` (>= 2).
-fn frame_indices(n: usize, max: usize) -> Vec<usize> {
+pub(crate) fn frame_indices(n: usize, max: usize) -> Vec<usize> {
     let max = max.max(2);
     if n <= max {
         return (0..n).collect();
@@ -154,30 +172,27 @@ pub fn episode_animation_svg(
     if !scenario.moving_obstacles.is_empty() {
         fig.legend_entry("moving obstacle", palette::MOVING);
     }
-    fig.legend_entry("global path", palette::PATH);
-    fig.legend_entry("robot and trajectory", palette::TRAJECTORY);
-    fig.legend_entry("DWA chosen trajectory", CHOSEN);
-    fig.legend_entry("sub-goal", palette::PATH_B);
+    if !episode.plans.is_empty() {
+        fig.legend_entry("global path", palette::PATH);
+        fig.legend_entry("key node", palette::KEY_NODE);
+    }
+    if !episode.trace.is_empty() {
+        fig.legend_entry("robot and trajectory", palette::TRAJECTORY);
+        fig.legend_entry("DWA chosen trajectory", CHOSEN);
+        fig.legend_entry("sub-goal", palette::SUBGOAL);
+    }
 
     // Frames.
     let dwa = &scenario.dwa;
-    let steps = ((dwa.predict_time / dwa.rollout_dt).round() as usize).clamp(1, 200);
-    let step_dt = dwa.predict_time / steps as f64;
     let mut frames: Vec<Frame> = frame_indices(episode.trace.len(), options.max_frames)
         .into_iter()
         .map(|i| {
             let r = &episode.trace[i];
-            let mut p = r.pose;
-            let mut chosen = vec![(p.x, p.y)];
-            for _ in 0..steps {
-                p = integrate(p, r.twist, step_dt);
-                chosen.push((p.x, p.y));
-            }
             Frame {
                 row: i,
                 time: r.time,
                 pose: r.pose,
-                chosen,
+                chosen: chosen_rollout(dwa, r.pose, r.twist),
                 subgoal: r.subgoal,
             }
         })
@@ -284,7 +299,7 @@ pub fn episode_animation_svg(
                 y - h,
                 2.0 * h,
                 2.0 * h,
-                palette::PATH_B.hex(),
+                palette::KEY_NODE.hex(),
                 if i == 0 { 1 } else { 0 }
             );
             o.push_str(&shown);
@@ -342,17 +357,15 @@ pub fn episode_animation_svg(
             format!("{x:.1},{y:.1}")
         })
         .collect();
-    let h = (s * 0.3).max(3.0);
+    let h = (s * 0.35).clamp(4.0, 7.0);
     let _ = writeln!(
         o,
-        r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="discrete" {timing}/><rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="{}" stroke="white"/></g>"#,
+        r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="discrete" {timing}/><polygon points="0,{:.1} {h:.1},0 0,{h:.1} {:.1},0" fill="{}" stroke="white"/></g>"#,
         sub[0],
         sub.join(";"),
         -h,
         -h,
-        2.0 * h,
-        2.0 * h,
-        palette::PATH_B.hex(),
+        palette::SUBGOAL.hex(),
     );
 
     // Moving obstacles at their true positions.
@@ -408,13 +421,50 @@ pub fn episode_animation_svg(
     );
 
     // Progress bar along the bottom edge of the map.
-    let (w_px, h_px) = (map.width() as f64 * s, map.height() as f64 * s);
+    let mb = fig.map_bounds();
     let _ = writeln!(
         o,
-        r#"<rect x="0" y="{:.1}" width="0" height="4" fill="{}"><animate attributeName="width" values="0;{w_px:.1}" dur="{dur:.2}s" repeatCount="indefinite"/></rect>"#,
-        h_px - 4.0,
-        palette::TRAJECTORY.hex()
+        r#"<rect x="{:.1}" y="{:.1}" width="0" height="4" fill="{}"><animate attributeName="width" values="0;{:.1}" dur="{dur:.2}s" repeatCount="indefinite"/></rect>"#,
+        mb.x0,
+        mb.y1 - 4.0,
+        palette::TRAJECTORY.hex(),
+        mb.x1 - mb.x0
     );
+
+    // The clock: simulated time in tenths of a second, one text per frame, each shown from
+    // its frame until the next.
+    let clock_w = crate::svg::text_width("t = 000.0 s", 12.0) + 8.0;
+    let _ = writeln!(
+        o,
+        r#"<rect x="{:.1}" y="{:.1}" width="{clock_w:.1}" height="18" fill="white" fill-opacity="0.85"/>"#,
+        mb.x1 - clock_w - 2.0,
+        mb.y0 + 2.0
+    );
+    let clock_frames = frame_indices(frames.len(), 150);
+    for (k, &fi) in clock_frames.iter().enumerate() {
+        let from = if k == 0 {
+            0.0
+        } else {
+            (frames[fi].time / t_end).clamp(0.0, 1.0)
+        };
+        let until = clock_frames
+            .get(k + 1)
+            .map(|&n| (frames[n].time / t_end).clamp(0.0, 1.0));
+        let anim = match (k, until) {
+            (0, Some(u)) => format!(r#"values="1;0" keyTimes="0;{u:.5}""#),
+            (_, Some(u)) => format!(r#"values="0;1;0" keyTimes="0;{from:.5};{u:.5}""#),
+            (0, None) => r#"values="1" keyTimes="0""#.to_string(),
+            (_, None) => format!(r#"values="0;1" keyTimes="0;{from:.5}""#),
+        };
+        let _ = writeln!(
+            o,
+            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end" opacity="{}">t = {:.1} s<animate attributeName="opacity" {anim} calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/></text>"#,
+            mb.x1 - 6.0,
+            mb.y0 + 15.0,
+            if k == 0 { 1 } else { 0 },
+            frames[fi].time
+        );
+    }
     fig.to_svg_with(&o)
 }
 

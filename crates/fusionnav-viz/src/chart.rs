@@ -1,9 +1,5 @@
-//! Bar charts and line charts, as SVG (with title, axis labels, tick labels, value labels and a
-//! legend) and PNG (the same shapes without any text, so no font is needed).
-//!
-//! Both charts lay themselves out as a list of primitive shapes once, and both renderers draw
-//! that list, so the PNG shows exactly the bars, lines, axes, ticks and legend swatches of the
-//! SVG.
+//! Bar charts and line charts, each one SVG document (title, axes, tick labels, value labels and
+//! a legend) whose PNG is the same document rasterised: the same picture, text included.
 //!
 //! ```
 //! use fusionnav_viz::chart::{BarChart, LineChart};
@@ -15,17 +11,17 @@
 //! bars.value_decimals(2);
 //! let svg = bars.to_svg();
 //! assert!(svg.contains(">40.46<") && svg.contains(">paper<") && svg.contains(">n/a<"));
-//! assert_eq!(bars.to_png().dimensions(), bars.size());
+//! assert_eq!(bars.to_png().unwrap().dimensions(), bars.size());
 //!
 //! let mut lines = LineChart::new("GA convergence", "generation", "fitness");
 //! lines.series("best", palette::GOAL, vec![(0.0, 5.0), (1.0, 4.0), (2.0, 3.5)]);
 //! assert!(lines.to_svg().contains("<polyline"));
-//! assert_eq!(lines.to_png().dimensions(), lines.size());
+//! assert_eq!(lines.to_png().unwrap().dimensions(), lines.size());
 //! ```
 
-use crate::{escape, save_svg_or_png, Color, VizError};
+use crate::svg::{text_width, Anchor, Bounds, Svg};
+use crate::{save_document, Color, VizError};
 use image::RgbImage;
-use std::fmt::Write as _;
 use std::path::Path;
 
 /// Colours for series, in order, when the caller has no better choice.
@@ -41,268 +37,8 @@ pub const SERIES_COLORS: [Color; 6] = [
 const AXIS: Color = Color(60, 60, 60);
 const GRID: Color = Color(225, 225, 225);
 const WHITE: Color = Color(255, 255, 255);
-const CHAR_W: f64 = 6.6;
 
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Anchor {
-    Start,
-    Middle,
-    End,
-}
-
-#[derive(Clone, Debug)]
-enum Shape {
-    Rect {
-        x: f64,
-        y: f64,
-        w: f64,
-        h: f64,
-        fill: Color,
-    },
-    Line {
-        a: (f64, f64),
-        b: (f64, f64),
-        color: Color,
-        width: f64,
-    },
-    Polyline {
-        points: Vec<(f64, f64)>,
-        color: Color,
-        width: f64,
-        clip: (f64, f64, f64, f64),
-    },
-    Dot {
-        at: (f64, f64),
-        r: f64,
-        color: Color,
-    },
-    Text {
-        at: (f64, f64),
-        text: String,
-        size: f64,
-        anchor: Anchor,
-        rotate: f64,
-    },
-}
-
-/// A laid-out chart: its size and shapes.
-#[derive(Clone, Debug)]
-struct Scene {
-    width: u32,
-    height: u32,
-    shapes: Vec<Shape>,
-}
-
-impl Scene {
-    fn to_svg(&self) -> String {
-        let mut out = String::new();
-        let _ = writeln!(
-            out,
-            r##"<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}" viewBox="0 0 {w} {h}" font-family="sans-serif" font-size="12">"##,
-            w = self.width,
-            h = self.height
-        );
-        let _ = writeln!(
-            out,
-            r##"<rect width="{}" height="{}" fill="#ffffff"/>"##,
-            self.width, self.height
-        );
-        let mut clips = 0;
-        for s in &self.shapes {
-            match s {
-                Shape::Rect { x, y, w, h, fill } => {
-                    let _ = writeln!(
-                        out,
-                        r##"<rect x="{x:.2}" y="{y:.2}" width="{w:.2}" height="{h:.2}" fill="{}"/>"##,
-                        fill.hex()
-                    );
-                }
-                Shape::Line { a, b, color, width } => {
-                    let _ = writeln!(
-                        out,
-                        r##"<line x1="{:.2}" y1="{:.2}" x2="{:.2}" y2="{:.2}" stroke="{}" stroke-width="{width}"/>"##,
-                        a.0,
-                        a.1,
-                        b.0,
-                        b.1,
-                        color.hex()
-                    );
-                }
-                Shape::Polyline {
-                    points,
-                    color,
-                    width,
-                    clip,
-                } => {
-                    clips += 1;
-                    let pts: Vec<String> = points
-                        .iter()
-                        .map(|p| format!("{:.2},{:.2}", p.0, p.1))
-                        .collect();
-                    let _ = writeln!(
-                        out,
-                        r##"<clipPath id="clip{clips}"><rect x="{:.2}" y="{:.2}" width="{:.2}" height="{:.2}"/></clipPath><polyline clip-path="url(#clip{clips})" points="{}" fill="none" stroke="{}" stroke-width="{width}" stroke-linejoin="round"/>"##,
-                        clip.0,
-                        clip.1,
-                        clip.2 - clip.0,
-                        clip.3 - clip.1,
-                        pts.join(" "),
-                        color.hex()
-                    );
-                }
-                Shape::Dot { at, r, color } => {
-                    let _ = writeln!(
-                        out,
-                        r##"<circle cx="{:.2}" cy="{:.2}" r="{r}" fill="{}"/>"##,
-                        at.0,
-                        at.1,
-                        color.hex()
-                    );
-                }
-                Shape::Text {
-                    at,
-                    text,
-                    size,
-                    anchor,
-                    rotate,
-                } => {
-                    let anchor = match anchor {
-                        Anchor::Start => "start",
-                        Anchor::Middle => "middle",
-                        Anchor::End => "end",
-                    };
-                    let transform = if *rotate != 0.0 {
-                        format!(r##" transform="rotate({rotate} {:.2} {:.2})""##, at.0, at.1)
-                    } else {
-                        String::new()
-                    };
-                    let _ = writeln!(
-                        out,
-                        r##"<text x="{:.2}" y="{:.2}" font-size="{size}" text-anchor="{anchor}"{transform}>{}</text>"##,
-                        at.0,
-                        at.1,
-                        escape(text)
-                    );
-                }
-            }
-        }
-        out.push_str("</svg>\n");
-        out
-    }
-
-    fn to_png(&self) -> RgbImage {
-        use imageproc::drawing::{draw_filled_circle_mut, draw_line_segment_mut};
-        let mut img = RgbImage::from_pixel(self.width, self.height, WHITE.rgb());
-        let (iw, ih) = (self.width as f64, self.height as f64);
-        let thick = |img: &mut RgbImage, a: (f64, f64), b: (f64, f64), c: Color, w: f64| {
-            let half = ((w - 1.0) / 2.0).round().max(0.0) as i32;
-            for ox in -half..=half {
-                for oy in -half..=half {
-                    draw_line_segment_mut(
-                        img,
-                        ((a.0 + ox as f64) as f32, (a.1 + oy as f64) as f32),
-                        ((b.0 + ox as f64) as f32, (b.1 + oy as f64) as f32),
-                        c.rgb(),
-                    );
-                }
-            }
-        };
-        for s in &self.shapes {
-            match s {
-                Shape::Rect { x, y, w, h, fill } => {
-                    let x0 = x.round().clamp(0.0, iw) as u32;
-                    let x1 = (x + w).round().clamp(0.0, iw) as u32;
-                    let y0 = y.round().clamp(0.0, ih) as u32;
-                    let y1 = (y + h).round().clamp(0.0, ih) as u32;
-                    for py in y0..y1 {
-                        for px in x0..x1 {
-                            img.put_pixel(px, py, fill.rgb());
-                        }
-                    }
-                }
-                Shape::Line { a, b, color, width } => thick(&mut img, *a, *b, *color, *width),
-                Shape::Polyline {
-                    points,
-                    color,
-                    width,
-                    clip,
-                } => {
-                    for seg in points.windows(2) {
-                        if let Some((a, b)) = clip_segment(seg[0], seg[1], *clip) {
-                            thick(&mut img, a, b, *color, *width);
-                        }
-                    }
-                }
-                Shape::Dot { at, r, color } => draw_filled_circle_mut(
-                    &mut img,
-                    (at.0.round() as i32, at.1.round() as i32),
-                    r.round() as i32,
-                    color.rgb(),
-                ),
-                Shape::Text { .. } => {}
-            }
-        }
-        img
-    }
-}
-
-/// Liang-Barsky: the part of segment `a`-`b` inside the rectangle `(x0, y0, x1, y1)`.
-fn clip_segment(
-    a: (f64, f64),
-    b: (f64, f64),
-    (x0, y0, x1, y1): (f64, f64, f64, f64),
-) -> Option<((f64, f64), (f64, f64))> {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let (mut t0, mut t1) = (0.0f64, 1.0f64);
-    for (p, q) in [
-        (-dx, a.0 - x0),
-        (dx, x1 - a.0),
-        (-dy, a.1 - y0),
-        (dy, y1 - a.1),
-    ] {
-        if p == 0.0 {
-            if q < 0.0 {
-                return None;
-            }
-        } else {
-            let r = q / p;
-            if p < 0.0 {
-                t0 = t0.max(r);
-            } else {
-                t1 = t1.min(r);
-            }
-        }
-    }
-    (t0 <= t1).then_some((
-        (a.0 + t0 * dx, a.1 + t0 * dy),
-        (a.0 + t1 * dx, a.1 + t1 * dy),
-    ))
-}
-
-/// Writes SVG or PNG by the extension.
-fn save_scene(scene: &Scene, path: &Path) -> Result<(), VizError> {
-    save_svg_or_png(path, || scene.to_svg(), || scene.to_png())
-}
-
-/// A "nice" tick step (1, 2 or 5 times a power of ten) giving about `n` ticks over `range`.
-fn nice_step(range: f64, n: f64) -> f64 {
-    if !(range.is_finite() && range > 0.0) {
-        return 1.0;
-    }
-    let raw = range / n;
-    let mag = 10f64.powf(raw.log10().floor());
-    let f = raw / mag;
-    let nice = if f <= 1.0 {
-        1.0
-    } else if f <= 2.0 {
-        2.0
-    } else if f <= 5.0 {
-        5.0
-    } else {
-        10.0
-    };
-    nice * mag
-}
+use crate::nice_step;
 
 /// The axis range `(lo, hi, step)` covering `lo..hi` with nice ticks.
 fn nice_range(lo: f64, hi: f64) -> (f64, f64, f64) {
@@ -331,43 +67,50 @@ pub fn format_value(v: f64) -> String {
     }
 }
 
-fn text(at: (f64, f64), s: &str, size: f64, anchor: Anchor, rotate: f64) -> Shape {
-    Shape::Text {
-        at,
-        text: s.to_string(),
-        size,
-        anchor,
-        rotate,
-    }
-}
-
 /// A one-pixel line in the axis colour.
-fn axis_line(a: (f64, f64), b: (f64, f64)) -> Shape {
-    Shape::Line {
-        a,
-        b,
-        color: AXIS,
-        width: 1.0,
-    }
+fn axis_line(doc: &mut Svg, a: (f64, f64), b: (f64, f64)) {
+    doc.line(a, b, AXIS, 1.0);
 }
 
-/// The title and, below it, the legend from `left`, wrapping at `plot_w`; returns the top of
-/// the plot area.
-fn header(
-    shapes: &mut Vec<Shape>,
-    title: &str,
-    entries: &[(&str, Color)],
-    left: f64,
-    plot_w: f64,
-) -> f64 {
-    shapes.push(text((left, 20.0), title, 15.0, Anchor::Start, 0.0));
-    36.0 + legend(shapes, entries, left, 30.0, plot_w) + 8.0
+/// Legend rows: the (x, y offset) of each entry from `x`, wrapping at `max_w`, and the height.
+fn legend_layout(entries: &[(&str, Color)], x: f64, max_w: f64) -> (Vec<(f64, f64)>, f64) {
+    if entries.is_empty() {
+        return (Vec::new(), 0.0);
+    }
+    let (mut lx, mut ly) = (x, 0.0);
+    let mut out = Vec::with_capacity(entries.len());
+    for (name, _) in entries {
+        let w = 20.0 + text_width(name, 12.0) + 14.0;
+        if lx > x && lx + w > x + max_w {
+            lx = x;
+            ly += 18.0;
+        }
+        out.push((lx, ly));
+        lx += w;
+    }
+    (out, ly + 18.0)
+}
+
+/// The top of the plot area below a title and a legend of `entries` wrapping at `plot_w`.
+fn header_height(entries: &[(&str, Color)], left: f64, plot_w: f64) -> f64 {
+    36.0 + legend_layout(entries, left, plot_w).1 + 8.0
+}
+
+/// Draws the title and, below it, the legend from `left`, wrapping at `plot_w`.
+fn header(doc: &mut Svg, title: &str, entries: &[(&str, Color)], left: f64, plot_w: f64) {
+    doc.text((left.min(8.0), 20.0), title, 15.0, Anchor::Start);
+    let (pos, _) = legend_layout(entries, left, plot_w);
+    for ((name, color), (lx, dy)) in entries.iter().zip(pos) {
+        let ly = 30.0 + dy;
+        doc.rect(lx, ly, 14.0, 12.0, *color);
+        doc.text((lx + 19.0, ly + 10.5), name, 12.0, Anchor::Start);
+    }
 }
 
 /// The y axis of the plot area `(left, width, top, height)` over `(lo, hi, step)`: a grid line,
 /// a tick and a label per step, and the rotated axis label at the left.
 fn y_axis(
-    shapes: &mut Vec<Shape>,
+    doc: &mut Svg,
     (left, plot_w, top, plot_h): (f64, f64, f64, f64),
     (lo, hi, step): (f64, f64, f64),
     label: &str,
@@ -376,54 +119,18 @@ fn y_axis(
     let mut t = lo;
     while t <= hi + step * 1e-6 {
         let y = bottom - (t - lo) / (hi - lo) * plot_h;
-        shapes.push(Shape::Line {
-            a: (left, y),
-            b: (left + plot_w, y),
-            color: GRID,
-            width: 1.0,
-        });
-        shapes.push(axis_line((left - 5.0, y), (left, y)));
-        shapes.push(text(
-            (left - 8.0, y + 4.0),
-            &format_value(t),
-            11.0,
-            Anchor::End,
-            0.0,
-        ));
+        doc.line((left, y), (left + plot_w, y), GRID, 1.0);
+        axis_line(doc, (left - 5.0, y), (left, y));
+        doc.text((left - 8.0, y + 4.0), &format_value(t), 11.0, Anchor::End);
         t += step;
     }
-    shapes.push(text(
+    doc.text_rotated(
         (16.0, top + plot_h / 2.0),
         label,
         12.0,
         Anchor::Middle,
         -90.0,
-    ));
-}
-
-/// Legend swatches in rows of at most `max_w` pixels from `(x, y)`; returns the height used.
-fn legend(shapes: &mut Vec<Shape>, entries: &[(&str, Color)], x: f64, y: f64, max_w: f64) -> f64 {
-    if entries.is_empty() {
-        return 0.0;
-    }
-    let (mut lx, mut ly) = (x, y);
-    for (name, color) in entries {
-        let w = 20.0 + CHAR_W * name.chars().count() as f64 + 14.0;
-        if lx > x && lx + w > x + max_w {
-            lx = x;
-            ly += 18.0;
-        }
-        shapes.push(Shape::Rect {
-            x: lx,
-            y: ly,
-            w: 14.0,
-            h: 12.0,
-            fill: *color,
-        });
-        shapes.push(text((lx + 19.0, ly + 11.0), name, 12.0, Anchor::Start, 0.0));
-        lx += w;
-    }
-    ly + 18.0 - y
+    );
 }
 
 /// One series of a [`BarChart`]: a value (or none) per category.
@@ -493,8 +200,7 @@ impl BarChart {
 
     /// Width and height in pixels (the same for SVG and PNG).
     pub fn size(&self) -> (u32, u32) {
-        let s = self.layout();
-        (s.width, s.height)
+        self.layout().size()
     }
 
     fn value(&self, s: usize, c: usize) -> Option<f64> {
@@ -506,39 +212,57 @@ impl BarChart {
             .filter(|v| v.is_finite())
     }
 
-    fn layout(&self) -> Scene {
+    fn value_text(&self, v: f64) -> String {
+        match self.decimals {
+            Some(d) => format!("{v:.d$}"),
+            None => format_value(v),
+        }
+    }
+
+    /// The chart drawn into an SVG document. Bars are at least as wide as their value labels,
+    /// so the labels of neighbouring bars never overlap; category labels too long for their
+    /// group are set vertically.
+    pub fn layout(&self) -> Svg {
+        const VALUE_SIZE: f64 = 9.0;
         let ns = self.series.len().max(1) as f64;
         let nc = self.categories.len().max(1) as f64;
-        let bar_w = if ns <= 2.0 { 26.0 } else { 18.0 };
+        let widest_value = if self.value_labels {
+            (0..self.series.len())
+                .flat_map(|s| (0..self.categories.len()).map(move |c| (s, c)))
+                .map(|(s, c)| match self.value(s, c) {
+                    Some(v) => text_width(&self.value_text(v), VALUE_SIZE),
+                    None => text_width("n/a", VALUE_SIZE),
+                })
+                .fold(0.0, f64::max)
+        } else {
+            0.0
+        };
+        let bar_w = (if ns <= 2.0 { 26.0 } else { 18.0f64 }).max(widest_value + 3.0);
         let group_w = ns * bar_w + 22.0;
         let plot_w = (nc * group_w).max(420.0);
         let group_w = plot_w / nc;
         let longest = self
             .categories
             .iter()
-            .map(|c| c.chars().count())
-            .max()
-            .unwrap_or(0) as f64
-            * CHAR_W;
-        let rotate = longest > group_w - 4.0;
-        let label_h = if rotate {
-            longest * 0.574 + 16.0 // sin 35°
-        } else {
-            20.0
-        };
+            .map(|c| text_width(c, 11.0))
+            .fold(0.0, f64::max);
+        let vertical = longest > group_w - 6.0;
+        let label_h = if vertical { longest + 14.0 } else { 20.0 };
         let left = 72.0;
         let right = 16.0;
-        let width = (left + plot_w + right).ceil();
-        let mut shapes = Vec::new();
         let entries: Vec<(&str, Color)> = self
             .series
             .iter()
             .map(|s| (s.name.as_str(), s.color))
             .collect();
-        let top = header(&mut shapes, &self.title, &entries, left, plot_w);
+        let top = header_height(&entries, left, plot_w);
         let plot_h = 260.0;
         let bottom = top + plot_h;
-        let height = (bottom + label_h + 12.0).ceil();
+        let width = (left + plot_w + right).max(text_width(&self.title, 15.0) + 16.0);
+        let height = bottom + label_h + 12.0;
+        let mut doc = Svg::new(width, height);
+        doc.rect(0.0, 0.0, width.ceil(), height.ceil(), WHITE);
+        header(&mut doc, &self.title, &entries, left, plot_w);
         let (mut lo, mut hi) = (0.0f64, 0.0f64);
         for s in 0..self.series.len() {
             for c in 0..self.categories.len() {
@@ -551,7 +275,7 @@ impl BarChart {
         let (lo, hi, step) = nice_range(lo, hi * 1.08);
         let y_of = |v: f64| bottom - (v - lo) / (hi - lo) * plot_h;
         y_axis(
-            &mut shapes,
+            &mut doc,
             (left, plot_w, top, plot_h),
             (lo, hi, step),
             &self.y_label,
@@ -569,62 +293,40 @@ impl BarChart {
                         } else {
                             (zero, y_of(v) - zero)
                         };
-                        shapes.push(Shape::Rect {
-                            x: x + 1.0,
-                            y,
-                            w: bar_w - 2.0,
-                            h: h.max(1.0),
-                            fill: series.color,
-                        });
+                        doc.rect(x + 1.0, y, bar_w - 2.0, h.max(1.0), series.color);
                         if self.value_labels {
                             let ly = if v >= 0.0 { y - 3.0 } else { y + h + 10.0 };
-                            let label = match self.decimals {
-                                Some(d) => format!("{v:.d$}"),
-                                None => format_value(v),
-                            };
-                            shapes.push(text(
+                            doc.text(
                                 (x + bar_w / 2.0, ly),
-                                &label,
-                                9.0,
+                                &self.value_text(v),
+                                VALUE_SIZE,
                                 Anchor::Middle,
-                                0.0,
-                            ));
+                            );
                         }
                     }
                     None => {
                         if self.value_labels {
-                            shapes.push(text(
+                            doc.text(
                                 (x + bar_w / 2.0, zero - 3.0),
                                 "n/a",
-                                9.0,
+                                VALUE_SIZE,
                                 Anchor::Middle,
-                                0.0,
-                            ));
+                            );
                         }
                     }
                 }
             }
             let cx = gx + group_w / 2.0;
-            if rotate {
-                shapes.push(text(
-                    (cx + 4.0, bottom + 14.0),
-                    name,
-                    11.0,
-                    Anchor::End,
-                    -35.0,
-                ));
+            if vertical {
+                doc.text_rotated((cx + 4.0, bottom + 10.0), name, 11.0, Anchor::End, -90.0);
             } else {
-                shapes.push(text((cx, bottom + 16.0), name, 11.0, Anchor::Middle, 0.0));
+                doc.text((cx, bottom + 16.0), name, 11.0, Anchor::Middle);
             }
-            shapes.push(axis_line((cx, bottom), (cx, bottom + 4.0)));
+            axis_line(&mut doc, (cx, bottom), (cx, bottom + 4.0));
         }
-        shapes.push(axis_line((left, top), (left, bottom)));
-        shapes.push(axis_line((left, zero), (left + plot_w, zero)));
-        Scene {
-            width: width as u32,
-            height: height as u32,
-            shapes,
-        }
+        axis_line(&mut doc, (left, top), (left, bottom));
+        axis_line(&mut doc, (left, zero), (left + plot_w, zero));
+        doc
     }
 
     /// The chart as an SVG document.
@@ -632,14 +334,14 @@ impl BarChart {
         self.layout().to_svg()
     }
 
-    /// The chart's shapes as an RGB image of [`size`](Self::size), without text.
-    pub fn to_png(&self) -> RgbImage {
+    /// The chart rasterised (the SVG document's picture, text included).
+    pub fn to_png(&self) -> Result<RgbImage, VizError> {
         self.layout().to_png()
     }
 
     /// Writes SVG or PNG, chosen by the extension (`.svg` or `.png`).
     pub fn save(&self, path: &Path) -> Result<(), VizError> {
-        save_scene(&self.layout(), path)
+        save_document(path, &self.layout())
     }
 }
 
@@ -705,22 +407,24 @@ impl LineChart {
 
     /// Width and height in pixels (the same for SVG and PNG).
     pub fn size(&self) -> (u32, u32) {
-        let s = self.layout();
-        (s.width, s.height)
+        self.layout().size()
     }
 
-    fn layout(&self) -> Scene {
+    /// The chart drawn into an SVG document.
+    pub fn layout(&self) -> Svg {
         let (left, right, plot_w, plot_h) = (72.0, 20.0, 520.0, 280.0);
-        let mut shapes = Vec::new();
         let entries: Vec<(&str, Color)> = self
             .series
             .iter()
             .map(|s| (s.name.as_str(), s.color))
             .collect();
-        let top = header(&mut shapes, &self.title, &entries, left, plot_w);
+        let top = header_height(&entries, left, plot_w);
         let bottom = top + plot_h;
-        let width = left + plot_w + right;
+        let width = (left + plot_w + right).max(text_width(&self.title, 15.0) + 16.0);
         let height = bottom + 44.0;
+        let mut doc = Svg::new(width, height);
+        doc.rect(0.0, 0.0, width.ceil(), height.ceil(), WHITE);
+        header(&mut doc, &self.title, &entries, left, plot_w);
         let pts = || self.series.iter().flat_map(|s| s.points.iter());
         let fold = |f: fn(&(f64, f64)) -> f64| {
             pts()
@@ -750,7 +454,7 @@ impl LineChart {
         let x_of = |x: f64| left + (x - x_lo) / (x_hi - x_lo) * plot_w;
         let y_of = |y: f64| bottom - (y - y_lo) / (y_hi - y_lo) * plot_h;
         y_axis(
-            &mut shapes,
+            &mut doc,
             (left, plot_w, top, plot_h),
             (y_lo, y_hi, y_step),
             &self.y_label,
@@ -758,49 +462,41 @@ impl LineChart {
         let mut t = x_lo;
         while t <= x_hi + x_step * 1e-6 {
             let x = x_of(t);
-            shapes.push(axis_line((x, bottom), (x, bottom + 5.0)));
-            shapes.push(text(
-                (x, bottom + 18.0),
-                &format_value(t),
-                11.0,
-                Anchor::Middle,
-                0.0,
-            ));
+            axis_line(&mut doc, (x, bottom), (x, bottom + 5.0));
+            doc.text((x, bottom + 18.0), &format_value(t), 11.0, Anchor::Middle);
             t += x_step;
         }
-        shapes.push(text(
+        doc.text(
             (left + plot_w / 2.0, bottom + 36.0),
             &self.x_label,
             12.0,
             Anchor::Middle,
-            0.0,
+        );
+        axis_line(&mut doc, (left, top), (left, bottom));
+        axis_line(&mut doc, (left, bottom), (left + plot_w, bottom));
+        let clip = Bounds {
+            x0: left,
+            y0: top,
+            x1: left + plot_w,
+            y1: bottom,
+        };
+        doc.raw(&format!(
+            r#"<clipPath id="plot-area"><rect x="{:.2}" y="{:.2}" width="{plot_w:.2}" height="{plot_h:.2}"/></clipPath>
+<g clip-path="url(#plot-area)">
+"#,
+            clip.x0, clip.y0
         ));
-        shapes.push(axis_line((left, top), (left, bottom)));
-        shapes.push(axis_line((left, bottom), (left + plot_w, bottom)));
-        let clip = (left, top, left + plot_w, bottom);
         for s in &self.series {
             let points: Vec<(f64, f64)> = s.points.iter().map(|p| (x_of(p.0), y_of(p.1))).collect();
             for &p in &points {
                 if p.1 >= top - 0.5 && p.1 <= bottom + 0.5 {
-                    shapes.push(Shape::Dot {
-                        at: p,
-                        r: 3.0,
-                        color: s.color,
-                    });
+                    doc.circle(p, 3.0, Some(s.color), None);
                 }
             }
-            shapes.push(Shape::Polyline {
-                points,
-                color: s.color,
-                width: 2.0,
-                clip,
-            });
+            doc.polyline(&points, s.color, 2.0, 1.0);
         }
-        Scene {
-            width: width as u32,
-            height: height as u32,
-            shapes,
-        }
+        doc.raw("</g>\n");
+        doc
     }
 
     /// The chart as an SVG document.
@@ -808,14 +504,14 @@ impl LineChart {
         self.layout().to_svg()
     }
 
-    /// The chart's shapes as an RGB image of [`size`](Self::size), without text.
-    pub fn to_png(&self) -> RgbImage {
+    /// The chart rasterised (the SVG document's picture, text included).
+    pub fn to_png(&self) -> Result<RgbImage, VizError> {
         self.layout().to_png()
     }
 
     /// Writes SVG or PNG, chosen by the extension (`.svg` or `.png`).
     pub fn save(&self, path: &Path) -> Result<(), VizError> {
-        save_scene(&self.layout(), path)
+        save_document(path, &self.layout())
     }
 }
 
@@ -832,20 +528,10 @@ mod tests {
     }
 
     #[test]
-    fn clipping() {
-        let r = (0.0, 0.0, 10.0, 10.0);
-        assert_eq!(
-            clip_segment((-5.0, 5.0), (15.0, 5.0), r),
-            Some(((0.0, 5.0), (10.0, 5.0)))
-        );
-        assert_eq!(clip_segment((-5.0, -5.0), (-1.0, 20.0), r), None);
-    }
-
-    #[test]
     fn bars_are_drawn_in_their_colour_and_none_is_no_bar() {
         let mut c = BarChart::new("t", "y", vec!["a".into(), "b".into()]);
         c.series("s", Color(200, 0, 0), vec![Some(10.0), None]);
-        let img = c.to_png();
+        let img = c.to_png().unwrap();
         let red = img.pixels().filter(|p| p.0 == [200, 0, 0]).count();
         assert!(red > 100);
         // Only category a has a bar: every red pixel lies in the left half of the plot.
@@ -855,5 +541,36 @@ mod tests {
             .filter(|(_, _, p)| p.0 == [200, 0, 0])
             .all(|(x, _, _)| (x as f64) < 72.0 + (w as f64 - 88.0) / 2.0));
         assert!(c.to_svg().contains("n/a"));
+    }
+
+    #[test]
+    fn value_labels_of_neighbouring_bars_never_overlap() {
+        let mut c = BarChart::new(
+            "Table 9",
+            "time / s",
+            vec![
+                "astar-dwa".into(),
+                "m-astar-dwa".into(),
+                "astar-ga-dwa".into(),
+            ],
+        );
+        c.value_decimals(2);
+        c.series(
+            "paper",
+            SERIES_COLORS[0],
+            vec![Some(1234.56), Some(40.46), Some(34.76)],
+        );
+        c.series(
+            "ours",
+            SERIES_COLORS[1],
+            vec![Some(1233.21), Some(39.99), None],
+        );
+        c.series(
+            "third",
+            SERIES_COLORS[2],
+            vec![Some(1200.0), Some(41.0), Some(35.5)],
+        );
+        let doc = c.layout();
+        assert!(crate::svg::overlapping(doc.labels(), 0.0).is_empty());
     }
 }

@@ -35,6 +35,10 @@ enum Block {
         caption: String,
         link: Option<String>,
     },
+    Link {
+        href: String,
+        text: String,
+    },
 }
 
 /// An HTML report, built block by block.
@@ -128,15 +132,30 @@ impl Report {
         Ok(self)
     }
 
+    /// A paragraph that is one link to a file (relative, inside the report's folder).
+    pub fn link(&mut self, href: &str, text: impl Into<String>) -> Result<&mut Self, VizError> {
+        check(href)?;
+        self.blocks.push(Block::Link {
+            href: href.to_string(),
+            text: text.into(),
+        });
+        Ok(self)
+    }
+
     /// Every file the report references, in order of appearance, without repeats.
     pub fn links(&self) -> Vec<&str> {
         let mut out: Vec<&str> = Vec::new();
         for b in &self.blocks {
-            if let Block::Image { src, link, .. } = b {
-                for s in std::iter::once(src.as_str()).chain(link.as_deref()) {
-                    if !out.contains(&s) {
-                        out.push(s);
-                    }
+            let refs: Vec<&str> = match b {
+                Block::Image { src, link, .. } => std::iter::once(src.as_str())
+                    .chain(link.as_deref())
+                    .collect(),
+                Block::Link { href, .. } => vec![href.as_str()],
+                _ => Vec::new(),
+            };
+            for s in refs {
+                if !out.contains(&s) {
+                    out.push(s);
                 }
             }
         }
@@ -187,6 +206,9 @@ impl Report {
                         o.push_str("</tr>\n");
                     }
                     o.push_str("</table>\n");
+                }
+                Block::Link { href, text } => {
+                    let _ = writeln!(o, "<p><a href=\"{href}\">{}</a></p>", escape(text));
                 }
                 Block::Image { src, caption, link } => {
                     let _ = write!(

@@ -69,14 +69,102 @@ fn figure_files_decode_at_the_expected_size() {
     fig.save(&png).unwrap();
     fig.save(&svg).unwrap();
     let img = image::open(&png).unwrap();
-    assert_eq!((img.width(), img.height()), (24 * 9, 14 * 9));
+    assert_eq!((img.width(), img.height()), fig.size());
     let text = std::fs::read_to_string(&svg).unwrap();
-    // One legend row (24 px) below the map, no title.
-    assert_eq!(svg_size(&text), (24.0 * 9.0, 14.0 * 9.0 + 24.0));
+    assert_eq!(svg_size(&text), (fig.size().0 as f64, fig.size().1 as f64));
+    // The map area is 24 x 14 cells of 9 px; a title adds a row above it.
+    let b = fig.map_bounds();
+    assert_eq!((b.x1 - b.x0, b.y1 - b.y0), (24.0 * 9.0, 14.0 * 9.0));
+    let (_, h) = fig.size();
     fig.title("a title");
-    let (w, h) = svg_size(&fig.to_svg());
-    assert_eq!((w, h), (24.0 * 9.0, 14.0 * 9.0 + 24.0 + 28.0));
+    assert_eq!(fig.size().1, h + 26);
     assert!(fig.save(&dir.join("map.jpg")).is_err());
+}
+
+/// Pixels with every channel below 100: text and black shapes.
+fn dark_pixels(img: &image::RgbImage, x0: u32, y0: u32, x1: u32, y1: u32) -> usize {
+    let mut n = 0;
+    for y in y0..y1.min(img.height()) {
+        for x in x0..x1.min(img.width()) {
+            if img.get_pixel(x, y).0.iter().all(|&c| c < 100) {
+                n += 1;
+            }
+        }
+    }
+    n
+}
+
+#[test]
+fn png_and_svg_of_a_figure_show_the_same_picture_text_included() {
+    let dir = tmp("agree");
+    let grid = walled_map();
+    let mut a = AStar::new(AStarConfig {
+        heuristic: Heuristic::Octile,
+        diagonal: DiagonalRule::NoCornerCutting,
+    });
+    let (start, goal) = (Cell::new(1, 1), Cell::new(22, 12));
+    let plan = a.plan(&grid, start, goal).unwrap();
+    let fig = fusionnav_viz::search_figure(
+        &grid,
+        a.explored(),
+        Some(&plan.waypoints),
+        start,
+        goal,
+        "A* on two walls",
+    );
+    let (png_file, svg_file) = (dir.join("f.png"), dir.join("f.svg"));
+    fig.save(&png_file).unwrap();
+    fig.save(&svg_file).unwrap();
+    let png = image::open(&png_file).unwrap().to_rgb8();
+    // The SVG file, read back and rasterised on its own, is the PNG (resvg is deterministic).
+    let svg_text = std::fs::read_to_string(&svg_file).unwrap();
+    let again = fusionnav_viz::svg::rasterise(&svg_text).unwrap();
+    assert_eq!(again.dimensions(), png.dimensions());
+    let differing = png
+        .pixels()
+        .zip(again.pixels())
+        .filter(|(a, b)| a != b)
+        .count();
+    assert_eq!(differing, 0);
+    // A few pixels where the SVG says what is there.
+    let s = fig.cell_px() as f64;
+    let at = |p: (f64, f64)| {
+        let (x, y) = fig.grid_to_px(p);
+        png.get_pixel(x as u32, y as u32).0
+    };
+    assert_eq!(at((7.5, 5.5)), [0, 0, 0], "an obstacle cell is black");
+    assert_eq!(
+        at((20.5, 6.5)),
+        [255, 255, 255],
+        "a free cell far from the path is white"
+    );
+    let c = plan.cells[plan.cells.len() / 2];
+    assert_eq!(
+        at((c.x as f64 + 0.5, c.y as f64 + 0.5)),
+        [palette::PATH.0, palette::PATH.1, palette::PATH.2]
+    );
+    assert!(s >= 9.0);
+    // Text: the title's glyphs in the title row (and only there, left of its measured end),
+    // legend and axis labels below the map.
+    let title_w = fusionnav_viz::svg::text_width("A* on two walls", 15.0) as u32;
+    assert!(
+        dark_pixels(&png, 0, 0, title_w + 6, 26) > 60,
+        "no title text in the PNG"
+    );
+    assert_eq!(dark_pixels(&png, title_w + 10, 0, png.width(), 26), 0);
+    let mb = fig.map_bounds();
+    assert!(
+        dark_pixels(&png, 0, mb.y1 as u32 + 2, png.width(), png.height()) > 200,
+        "no labels below the map"
+    );
+    // The text boxes resvg lays out do not overlap.
+    let boxes: Vec<_> = fusionnav_viz::svg::rendered_text_boxes(&svg_text)
+        .unwrap()
+        .into_iter()
+        .map(|(_, b)| b)
+        .collect();
+    assert!(boxes.len() > 8);
+    assert!(fusionnav_viz::svg::overlapping(&boxes, 0.5).is_empty());
 }
 
 /// Every path cell's centre has the path's colour and no obstacle cell has it anywhere.
@@ -84,12 +172,13 @@ fn check_path_png(grid: &OccupancyGrid, cells: &[Cell], waypoints: &[Cell], name
     let dir = tmp(name);
     let s = 10;
     let mut fig = Figure::map(grid);
+    fig.set_axes(false);
     fig.set_cell_px(s);
     fig.path(waypoints, palette::PATH, "path");
     let file = dir.join("path.png");
     fig.save(&file).unwrap();
     let img = image::open(&file).unwrap().to_rgb8();
-    assert_eq!(img.dimensions(), (grid.width() * s, grid.height() * s));
+    assert_eq!(img.dimensions(), fig.size());
     let px = |c: Cell, dx: u32, dy: u32| {
         img.get_pixel(c.x * s + dx, (grid.height() - 1 - c.y) * s + dy)
             .0
@@ -223,8 +312,9 @@ fn animation_is_a_valid_animated_svg() {
     let svg = std::fs::read_to_string(&file).unwrap();
     let fig = episode_figure(&scenario, &episode);
     let (w, h) = svg_size(&svg);
-    assert_eq!(w, (16 * fig.cell_px()) as f64);
+    assert!(w >= (16 * fig.cell_px()) as f64);
     assert!(h > (8 * fig.cell_px()) as f64);
+    assert!(svg.contains(">t = 0.0 s<"), "no clock");
     for element in [
         "<animateTransform attributeName=\"transform\" type=\"translate\"",
         "type=\"rotate\"",

@@ -81,7 +81,8 @@ struct Out {
 }
 
 impl Out {
-    /// Writes `stem.svg` and `stem.png` through `save`.
+    /// Writes `stem.svg` and `stem.png` (the same picture, rasterised) through `save`; returns
+    /// the PNG's name (shown in the report) and the SVG's (linked).
     fn both(
         &mut self,
         stem: &str,
@@ -93,7 +94,7 @@ impl Out {
             save(&self.dir.join(name))?;
             self.files.push(name.clone());
         }
-        Ok((svg, png))
+        Ok((png, svg))
     }
 }
 
@@ -340,11 +341,22 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
         report.paragraph(
             "astar-ga-dwa on the dynamic scenario. Shown: the robot (disc of its radius, heading, dashed DWA \
              collision radius), the DWA's chosen trajectory each cycle (green: the commanded velocities held over \
-             the prediction horizon; the other rollouts are not recorded), the current sub-goal (key node, blue), \
-             the current global path (red), the moving obstacle (yellow), unknown obstacles (gray, black once seen) \
-             and the trajectory so far. At most 300 frames.",
+             the prediction horizon; the other rollouts are not recorded), the current sub-goal (cyan diamond), \
+             the current global path (red) and its key nodes (orange squares), the moving obstacle (yellow), \
+             unknown obstacles (gray, black once seen), the trajectory so far and the simulated clock. At most \
+             300 frames.",
         );
         report.image(&name, "animated SVG (plays in a browser)")?;
+        let viewer = format!("viewer-{}-{}.html", s.name, Method::AStarGaDwa.name());
+        let page = fusionnav_viz::viewer::page(&fusionnav_viz::viewer::episode_data(s, e));
+        std::fs::write(out.dir.join(&viewer), page)
+            .with_context(|| format!("cannot write {}", out.dir.join(&viewer).display()))?;
+        out.files.push(viewer.clone());
+        report.link(
+            &viewer,
+            "the same episode in the viewer: a time slider over the map, the costmap, every plan, the rollout, \
+             the moving obstacle and plots of speed, clearance and the critics (no network needed)",
+        )?;
         say(
             &pb,
             format!("5. Animation of astar-ga-dwa on {}: {name}\n", s.name),
@@ -429,7 +441,7 @@ fn ablation(
         )
     });
     let chart = fusionnav_viz::experiment::ablation_chart(reports);
-    let (svg, png) = out.both("ablation", |p| chart.save(p))?;
+    let (shown, link) = out.both("ablation", |p| chart.save(p))?;
     report.heading("2. Ablation of the improved A*'s modules");
     report.paragraph(
         "Each module alone, all but one, none and all, on each map. 'none' is the conventional A* with the \
@@ -437,9 +449,9 @@ fn ablation(
     );
     report.table(&header_ref, rows);
     report.image_with_link(
-        &svg,
+        &shown,
         "ablation: expanded nodes, turning angle and length, % of 'none'",
-        &png,
+        &link,
     )?;
     Ok(())
 }
@@ -583,20 +595,21 @@ fn fusion(
                 .collect();
             c.series(format!("ours: {}", s.name), SERIES_COLORS[si % 4], values);
         }
-        let (svg, png) = out.both(stem, |p| c.save(p))?;
+        let (shown, link) = out.both(stem, |p| c.save(p))?;
         report.image_with_link(
-            &svg,
+            &shown,
             format!("{title}: the paper's vs ours (reached runs only)"),
-            &png,
+            &link,
         )?;
     }
     // Trajectory figures.
     for (si, m, e) in episodes {
         let s = &scenarios[*si];
         let fig = episode_figure(s, e);
-        let (svg, png) = out.both(&format!("fusion-{}-{}", s.name, m.name()), |p| fig.save(p))?;
+        let (shown, link) =
+            out.both(&format!("fusion-{}-{}", s.name, m.name()), |p| fig.save(p))?;
         report.image_with_link(
-            &svg,
+            &shown,
             format!(
                 "{}: {} ({}, {:.2} m, {:.1} s)",
                 s.name,
@@ -605,7 +618,7 @@ fn fusion(
                 e.metrics.path_length,
                 e.metrics.nav_time_s
             ),
-            &png,
+            &link,
         )?;
     }
     Ok(())
@@ -627,7 +640,7 @@ fn ga_section(pb: &ProgressBar, out: &mut Out, report: &mut Report, ga: &GaResul
     let penalty = GaConfig::default().penalty;
     let hist = &ga.history;
     let c = fusionnav_viz::tuning::convergence_chart(hist, penalty, "fitness: time/s + length/m");
-    let (svg, png) = out.both("ga-convergence", |p| c.save(p))?;
+    let (shown, link) = out.both("ga-convergence", |p| c.save(p))?;
     let failures: usize = hist.iter().map(|g| g.failures).sum();
     let first = hist.first().map_or(f64::NAN, |g| g.best);
     let line = format!(
@@ -644,6 +657,6 @@ fn ga_section(pb: &ProgressBar, out: &mut Out, report: &mut Report, ga: &GaResul
         "{} Failed runs cost the penalty {penalty:.0e}; lines above the plot's top are clipped.",
         line.trim_start_matches("4. ").trim()
     ));
-    report.image_with_link(&svg, "best, mean and worst fitness per generation", &png)?;
+    report.image_with_link(&shown, "best, mean and worst fitness per generation", &link)?;
     Ok(())
 }

@@ -18,6 +18,7 @@ pub fn run(args: &InfoArgs) -> Result<ExitCode> {
             "height": g.height(),
             "resolution": g.resolution(),
             "origin": [o.x, o.y, o.yaw],
+            "origin_yaw_applied": true,
             "free": c.free,
             "occupied": c.occupied,
             "unknown": c.unknown,
@@ -29,6 +30,15 @@ pub fn run(args: &InfoArgs) -> Result<ExitCode> {
         println!("size        {} x {} cells", g.width(), g.height());
         println!("resolution  {} m/cell", g.resolution());
         println!("origin      [{}, {}, {}]", o.x, o.y, o.yaw);
+        if o.yaw != 0.0 {
+            println!(
+                "origin yaw  {} rad ({:.2} deg), applied: world = origin + R(yaw) * cell offset; --world positions are in this rotated frame",
+                o.yaw,
+                o.yaw.to_degrees()
+            );
+        } else {
+            println!("origin yaw  0 rad (applied; the grid is aligned with the map frame)");
+        }
         println!("free        {}", c.free);
         println!("occupied    {}", c.occupied);
         println!("unknown     {}", c.unknown);

@@ -9,6 +9,7 @@ mod plan;
 mod scen;
 mod simulate;
 mod tune;
+mod view;
 
 use crate::args::{
     Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, MapArgs, PlannerArg,
@@ -34,6 +35,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Tune(a) => tune::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Generate(a) => generate::run(&a),
+        Command::View(a) => view::run(&a),
     }
 }
 

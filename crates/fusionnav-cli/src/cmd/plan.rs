@@ -31,6 +31,21 @@ fn endpoint(map: &LoadedMap, flag: &str, text: &str, world: bool) -> Result<Cell
     })
 }
 
+/// World metres (map frame) of cell centres as `[[x, y], ...]`, rounded to a micrometre.
+pub fn world_json(map: &LoadedMap, cells: &[Cell]) -> serde_json::Value {
+    cells
+        .iter()
+        .map(|&c| {
+            let (x, y) = map.grid.cell_center(c);
+            serde_json::json!([round_um(x), round_um(y)])
+        })
+        .collect()
+}
+
+fn round_um(v: f64) -> f64 {
+    (v * 1e6).round() / 1e6
+}
+
 /// Cells as `[[x, y], ...]` in the map file's convention.
 pub fn cells_json(map: &LoadedMap, cells: &[Cell]) -> serde_json::Value {
     cells
@@ -44,6 +59,8 @@ pub fn cells_json(map: &LoadedMap, cells: &[Cell]) -> serde_json::Value {
 
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let mut map = load_map(&args.map, &args.map_args)?;
+    // The map as read, for the figure (the inflation is drawn as its own layer).
+    let as_read = map.grid.clone();
     if let Some(r) = args.robot_radius {
         if !(r.is_finite() && r >= 0.0) {
             bail!("--robot-radius {r}: expected a radius in metres >= 0");
@@ -80,8 +97,26 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             "planning_ms": stats.planning_time.as_secs_f64() * 1e3,
             "fallback_used": stats.fallback_used,
             "cells": plan.as_ref().map(|p| cells_json(&map, &p.cells)),
-            "waypoints": plan.as_ref().map(|p| cells_json(&map, &p.waypoints)),
         });
+        let mut v = v;
+        if args.world {
+            // Positions in metres (map frame), the cells beside them.
+            v["frame"] = serde_json::json!("map (metres)");
+            v["start"] = world_json(&map, &[start])[0].clone();
+            v["goal"] = world_json(&map, &[goal])[0].clone();
+            v["start_cell"] = cells_json(&map, &[start])[0].clone();
+            v["goal_cell"] = cells_json(&map, &[goal])[0].clone();
+            v["path"] = serde_json::json!(plan.as_ref().map(|p| world_json(&map, &p.cells)));
+            v["waypoints"] =
+                serde_json::json!(plan.as_ref().map(|p| world_json(&map, &p.waypoints)));
+            v["waypoint_cells"] =
+                serde_json::json!(plan.as_ref().map(|p| cells_json(&map, &p.waypoints)));
+        } else {
+            v["start"] = cells_json(&map, &[start])[0].clone();
+            v["goal"] = cells_json(&map, &[goal])[0].clone();
+            v["waypoints"] =
+                serde_json::json!(plan.as_ref().map(|p| cells_json(&map, &p.waypoints)));
+        }
         println!("{v}");
     } else if let (Some(p), Some(m)) = (&plan, metrics) {
         println!("planner            {}", planner.name());
@@ -96,27 +131,46 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         if stats.fallback_used {
             println!("fallback           eight-neighbour search was needed");
         }
-        let wp: Vec<String> = p
-            .waypoints
-            .iter()
-            .map(|&c| {
-                let (x, y) = file_cell(c);
-                format!("({x},{y})")
-            })
-            .collect();
-        println!("waypoints          {}", wp.join(" "));
+        if args.world {
+            let wp: Vec<String> = p
+                .waypoints
+                .iter()
+                .map(|&c| {
+                    let (x, y) = map.grid.cell_center(c);
+                    format!("({x:.3},{y:.3})")
+                })
+                .collect();
+            println!("waypoints (m)      {}", wp.join(" "));
+        } else {
+            let wp: Vec<String> = p
+                .waypoints
+                .iter()
+                .map(|&c| {
+                    let (x, y) = file_cell(c);
+                    format!("({x},{y})")
+                })
+                .collect();
+            println!("waypoints          {}", wp.join(" "));
+        }
     } else {
         println!("no path ({} nodes expanded)", stats.expanded);
     }
     save_figure(&args.out, || {
-        fusionnav_viz::search_figure(
-            &map.grid,
+        let mut fig = fusionnav_viz::search_figure(
+            &as_read,
             planner.explored(),
             plan.as_ref().map(|p| &p.waypoints[..]),
             start,
             goal,
             planner.name(),
-        )
+        );
+        if let Some(r) = args.robot_radius.filter(|&r| r > 0.0) {
+            fig.inflation(&as_read, r, r);
+        }
+        if args.out.full_map {
+            fig.full_extent();
+        }
+        fig
     })?;
     Ok(if plan.is_some() {
         ExitCode::SUCCESS

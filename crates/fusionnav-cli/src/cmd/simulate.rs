@@ -1,6 +1,6 @@
 //! `fusionnav simulate SCENARIO.toml`.
 
-use super::{check_outputs, save_figure};
+use super::{check_outputs, check_writable, save_figure};
 use crate::args::SimulateArgs;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
@@ -16,6 +16,11 @@ pub fn parse_method(name: &str) -> Result<Method> {
 pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     let method = parse_method(&args.method)?;
     check_outputs(&args.out, &args.trace)?;
+    if let Some(dir) = &args.episode {
+        for f in [super::view::EPISODE_FILE, "viewer.html"] {
+            check_writable(&dir.join(f), args.out.force)?;
+        }
+    }
     let scenario = Scenario::load(&args.scenario)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
@@ -49,8 +54,22 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         std::fs::write(p, episode.trace_csv())
             .with_context(|| format!("cannot write {}", p.display()))?;
     }
+    if let Some(dir) = &args.episode {
+        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+        let data = fusionnav_viz::viewer::episode_data(&scenario, &episode);
+        let file = dir.join(super::view::EPISODE_FILE);
+        std::fs::write(&file, data.to_string())
+            .with_context(|| format!("cannot write {}", file.display()))?;
+        let page = dir.join("viewer.html");
+        std::fs::write(&page, fusionnav_viz::viewer::page(&data))
+            .with_context(|| format!("cannot write {}", page.display()))?;
+    }
     save_figure(&args.out, || {
-        fusionnav_viz::episode::episode_figure(&scenario, &episode)
+        let mut fig = fusionnav_viz::episode::episode_figure(&scenario, &episode);
+        if args.out.full_map {
+            fig.full_extent();
+        }
+        fig
     })?;
     Ok(if m.outcome == Outcome::Reached {
         ExitCode::SUCCESS

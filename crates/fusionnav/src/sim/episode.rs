@@ -28,7 +28,9 @@ use super::scenario::Scenario;
 use super::sensor::{line_of_sight, Knowledge};
 use super::world::World;
 use crate::grid::Cell;
-use crate::local::{integrate, Circle, ConfigError, DwaWeights, Pose, RobotState, Twist};
+use crate::local::{
+    integrate, Circle, ConfigError, Critic, CriticScores, Dwa, DwaWeights, Pose, RobotState, Twist,
+};
 use crate::nav::{Method, NavCommand, Perception, PlanRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -116,6 +118,9 @@ pub struct TraceRow {
     pub subgoal: (f64, f64),
     /// The DWA braked (no admissible sample).
     pub braking: bool,
+    /// Each critic's part of the chosen sample's score `G` (weight times the score normalised
+    /// over the cycle's admissible samples; they sum to `G`); zero when braking.
+    pub critics: CriticScores,
 }
 
 /// A seen unknown obstacle cell and when it was first seen.
@@ -185,6 +190,33 @@ impl Episode {
     pub fn key_nodes(&self) -> &[(f64, f64)] {
         self.plans.last().map_or(&[], |p| &p.key_nodes[..])
     }
+}
+
+/// Each critic's weighted, normalised part of the score of the sample the DWA chose in its last
+/// cycle (the admissible sample with this twist); zero when it braked.
+fn chosen_critics(dwa: &Dwa, twist: Twist, braking: bool) -> CriticScores {
+    if braking {
+        return CriticScores::default();
+    }
+    let evals = dwa.last_evaluations();
+    let mut sums = CriticScores::default();
+    for e in evals.iter().filter(|e| e.illegal.is_none()) {
+        sums.add(&e.raw);
+    }
+    let w = dwa.weights();
+    evals
+        .iter()
+        .find(|e| e.illegal.is_none() && e.twist == twist)
+        .map(|e| {
+            let n = e.raw.normalised_by(&sums);
+            CriticScores {
+                velocity: w.get(Critic::Velocity) * n.velocity,
+                heading: w.get(Critic::Heading) * n.heading,
+                clearance: w.get(Critic::Clearance) * n.clearance,
+                path: w.get(Critic::Path) * n.path,
+            }
+        })
+        .unwrap_or_default()
 }
 
 /// Why an episode could not run.
@@ -365,6 +397,7 @@ pub fn run_episode(
             twist: cmd.twist,
             subgoal: cmd.subgoal,
             braking: cmd.braking,
+            critics: chosen_critics(nav.dwa(), cmd.twist, cmd.braking),
         });
 
         // 4. Move.
