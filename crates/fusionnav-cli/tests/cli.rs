@@ -534,3 +534,161 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--robot-radius"));
 }
+
+#[test]
+fn world_positions_come_back_in_metres_with_the_cells_beside_them() {
+    let map = data("ros/tb3_sandbox.yaml");
+    let args = [
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--world",
+        "--start=-1.5,-0.5",
+        "--goal=1.5,0.5",
+    ];
+    let mut with_json = args.to_vec();
+    with_json.push("--json");
+    let v = json(&run(&with_json));
+    assert_eq!(v["frame"], "map (metres)");
+    // Cell centres: origin -10 m, 0.05 m cells, ROS cells from the lower-left.
+    assert_eq!(v["start"], serde_json::json!([-1.475, -0.475]));
+    assert_eq!(v["start_cell"], serde_json::json!([170, 190]));
+    let wp = v["waypoints"].as_array().unwrap();
+    let cells = v["waypoint_cells"].as_array().unwrap();
+    assert_eq!(wp.len(), cells.len());
+    for (w, c) in wp.iter().zip(cells) {
+        for k in 0..2 {
+            let m = w[k].as_f64().unwrap();
+            let cell = c[k].as_f64().unwrap();
+            assert!(
+                (m - (-10.0 + (cell + 0.5) * 0.05)).abs() < 1e-9,
+                "{w} vs {c}"
+            );
+        }
+    }
+    assert_eq!(
+        v["path"].as_array().unwrap().len(),
+        v["cells"].as_array().unwrap().len()
+    );
+    let text = stdout(&run(&args));
+    assert!(
+        text.contains("waypoints (m)      (-1.475,-0.475) "),
+        "{text}"
+    );
+    assert!(text.trim_end().ends_with("(1.525,0.525)"), "{text}");
+    // Without --world, cells in the file's convention.
+    let cells_only = json(&run(&[
+        "plan",
+        "--map",
+        map.to_str().unwrap(),
+        "--start=170,190",
+        "--goal=230,210",
+        "--json",
+    ]));
+    assert_eq!(cells_only["start"], serde_json::json!([170, 190]));
+    assert!(cells_only.get("waypoint_cells").is_none());
+}
+
+#[test]
+fn info_says_the_origin_yaw_is_applied() {
+    let map = data("ros/testmap.yaml");
+    let o = run(&["info", map.to_str().unwrap()]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = stdout(&o);
+    assert!(
+        text.contains("origin yaw  1 rad (57.30 deg), applied"),
+        "{text}"
+    );
+    let v = json(&run(&["info", map.to_str().unwrap(), "--json"]));
+    assert_eq!(v["origin_yaw_applied"], true);
+    let flat = stdout(&run(&[
+        "info",
+        data("ros/tb3_sandbox.yaml").to_str().unwrap(),
+    ]));
+    assert!(flat.contains("origin yaw  0 rad (applied"), "{flat}");
+}
+
+/// One HTTP/1.0 GET on 127.0.0.1:port: (status line, body).
+fn http_get(port: u16, path: &str) -> (String, String) {
+    use std::io::{Read, Write};
+    let mut s = std::net::TcpStream::connect(("127.0.0.1", port)).unwrap();
+    s.set_read_timeout(Some(std::time::Duration::from_secs(30)))
+        .unwrap();
+    write!(s, "GET {path} HTTP/1.0\r\nHost: 127.0.0.1\r\n\r\n").unwrap();
+    let mut reply = String::new();
+    s.read_to_string(&mut reply).unwrap();
+    let status = reply.lines().next().unwrap_or("").to_string();
+    let body = reply
+        .split_once("\r\n\r\n")
+        .map_or(String::new(), |(_, b)| b.to_string());
+    (status, body)
+}
+
+#[test]
+fn view_serves_the_episode_page_on_loopback_and_writes_it_on_request() {
+    let dir = tmp("view-episode");
+    let _ = std::fs::remove_dir_all(&dir);
+    let scen = scenario("paper-static-blocked.toml");
+    let o = run(&[
+        "simulate",
+        scen.to_str().unwrap(),
+        "--episode",
+        dir.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(dir.join("episode.json").is_file() && dir.join("viewer.html").is_file());
+    // --html: the page of a scenario, simulated now; self-contained.
+    let page = fresh("view.html");
+    let o = run(&[
+        "view",
+        scen.to_str().unwrap(),
+        "--html",
+        page.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let html = std::fs::read_to_string(&page).unwrap();
+    assert!(html.contains("id=\"episode-data\"") && html.contains("fusionnavViewer"));
+    assert!(!html.contains("http://") && !html.contains("https://") && !html.contains("src=\""));
+    let o = run(&[
+        "view",
+        scen.to_str().unwrap(),
+        "--html",
+        page.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1), "overwrote without --force");
+    // Serving the recorded folder: the port is printed, / is the page, the rest is 404.
+    let mut child = Command::new(env!("CARGO_BIN_EXE_fusionnav"))
+        .args(["view", dir.to_str().unwrap(), "--port", "0"])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut line = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stdout.take().unwrap()),
+        &mut line,
+    )
+    .unwrap();
+    let port: u16 = line
+        .trim()
+        .strip_prefix("serving http://127.0.0.1:")
+        .and_then(|r| r.split('/').next())
+        .and_then(|p| p.parse().ok())
+        .unwrap_or_else(|| panic!("no port in {line:?}"));
+    let (status, body) = http_get(port, "/");
+    let (json_status, data) = http_get(port, "/episode.json");
+    let (missing, _) = http_get(port, "/nothing");
+    let _ = child.kill();
+    let _ = child.wait();
+    assert!(status.contains("200"), "{status}");
+    assert!(body.contains("<input type=\"range\" id=\"slider\""));
+    assert!(json_status.contains("200"), "{json_status}");
+    let v: serde_json::Value = serde_json::from_str(&data).unwrap();
+    assert_eq!(v["plans"].as_array().unwrap().len(), 3);
+    assert!(missing.contains("404"), "{missing}");
+    // A folder without an episode names the file it needs.
+    let empty = tmp("view-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = run(&["view", empty.to_str().unwrap()]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("episode.json"), "{}", stderr(&o));
+}

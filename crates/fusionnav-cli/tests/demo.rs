@@ -88,12 +88,49 @@ fn demo_writes_a_report_whose_links_are_files_it_wrote() {
         assert!(refs.iter().any(|r| r == f), "{f} is not in the report");
     }
     let png = image_size(&out.join("search-10x10-conventional.png"));
-    assert!(png.0 >= 100 && png.0 == png.1, "{png:?}");
+    assert!(png.0 >= 240 && png.1 >= 240, "{png:?}");
+    check_report_pictures(&out, &html, &refs);
     // The folder is the demo's now: a second run may overwrite it without --force.
     assert!(out.join(".fusionnav-demo").is_file());
     let again = fusionnav(&["demo", "--out", out.to_str().unwrap()], &cwd);
     assert!(again.status.success());
     let _ = std::fs::remove_dir_all(&cwd);
+}
+
+/// The report shows PNGs and links each to its SVG; every PNG has text in its title row (it is
+/// its SVG rasterised with the embedded font), and no two text boxes of any picture, as resvg
+/// lays them out, overlap.
+fn check_report_pictures(out: &Path, html: &str, refs: &[String]) {
+    let pngs: Vec<&String> = refs.iter().filter(|r| r.ends_with(".png")).collect();
+    assert!(pngs.len() >= 20, "{pngs:?}");
+    for png in pngs {
+        assert!(
+            html.contains(&format!("<img src=\"{png}\"")),
+            "{png} is linked, not shown"
+        );
+        let svg_name = png.replace(".png", ".svg");
+        assert!(refs.contains(&svg_name), "{png} has no SVG link");
+        let img = image::open(out.join(png)).unwrap().to_rgb8();
+        let svg = std::fs::read_to_string(out.join(&svg_name)).unwrap();
+        let again = fusionnav_viz::svg::rasterise(&svg).unwrap();
+        assert_eq!(again.dimensions(), img.dimensions(), "{png}");
+        let dark = (0..26.min(img.height()))
+            .flat_map(|y| (0..img.width()).map(move |x| (x, y)))
+            .filter(|&(x, y)| img.get_pixel(x, y).0.iter().all(|&c| c < 100))
+            .count();
+        assert!(
+            dark > 40,
+            "{png}: no text in the title row ({dark} dark pixels)"
+        );
+        let boxes = fusionnav_viz::svg::rendered_text_boxes(&svg).unwrap();
+        assert!(boxes.len() >= 5, "{png}: {} labels", boxes.len());
+        let b: Vec<_> = boxes.iter().map(|(_, b)| *b).collect();
+        let over: Vec<_> = fusionnav_viz::svg::overlapping(&b, 0.5)
+            .into_iter()
+            .map(|(i, j)| (&boxes[i].0, &boxes[j].0))
+            .collect();
+        assert!(over.is_empty(), "{png}: overlapping labels {over:?}");
+    }
 }
 
 /// Width and height from a PNG's IHDR chunk.

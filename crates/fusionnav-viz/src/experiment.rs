@@ -83,3 +83,52 @@ pub fn table9_time_chart(report: &CompareReport) -> BarChart {
     );
     c
 }
+
+/// Navigation time per scenario and method of a comparison: each bar the mean over the seeds
+/// the method reached the goal in ("n/a" when it never did), grouped by scenario so the methods
+/// are compared on the same scenario and seeds. For scenario sets that are not the paper's,
+/// where the paper's Table 9 values do not apply.
+///
+/// ```
+/// use fusionnav::experiment::fusion::compare;
+/// use fusionnav::grid::OccupancyGrid;
+/// use fusionnav::local::Pose;
+/// use fusionnav::sim::Scenario;
+/// let mut s = Scenario::new(OccupancyGrid::new(12, 6, 1.0).unwrap(), Pose::new(1.5, 3.0, 0.0), (10.5, 3.0));
+/// s.name = "open".into();
+/// let report = compare(&[s], None, 1).unwrap();
+/// let svg = fusionnav_viz::experiment::per_scenario_time_chart(&report).to_svg();
+/// assert!(svg.contains(">open<") && svg.contains(">astar-ga-dwa<"));
+/// ```
+pub fn per_scenario_time_chart(report: &CompareReport) -> BarChart {
+    let mut c = BarChart::new(
+        format!(
+            "Navigation time per scenario ({} seed(s), reached runs)",
+            report.seeds
+        ),
+        "navigation time / s",
+        report.scenarios.clone(),
+    );
+    c.value_decimals(1);
+    for (k, m) in report.methods.iter().enumerate() {
+        let values = report
+            .scenarios
+            .iter()
+            .map(|s| {
+                let t: Vec<f64> = report
+                    .runs
+                    .iter()
+                    .filter(|r| &r.scenario == s && r.method == m.method && r.success)
+                    .map(|r| r.metrics.nav_time_s)
+                    .collect();
+                (!t.is_empty()).then(|| t.iter().sum::<f64>() / t.len() as f64)
+            })
+            .collect();
+        c.series(
+            m.method.name(),
+            SERIES_COLORS[k % SERIES_COLORS.len()],
+            values,
+        );
+    }
+    c
+}

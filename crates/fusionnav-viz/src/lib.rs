@@ -533,8 +533,10 @@ impl Figure {
 
     fn margins(&self) -> (f64, f64) {
         let left = if self.axes { AXIS_LEFT } else { 0.0 };
-        let top = if self.title.is_some() { TITLE_H } else { 0.0 };
-        (left, top)
+        let title = if self.title.is_some() { TITLE_H } else { 0.0 };
+        // Room above the map for the half of the top tick label that sticks out.
+        let pad = if self.axes { 8.0 } else { 0.0 };
+        (left, title + pad)
     }
 
     fn map_px(&self) -> (f64, f64) {

@@ -92,8 +92,16 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         }
         print!("{r}");
     }
+    // The paper's scenarios beside its Table 9; any other set per scenario, paired.
+    let papers = scenarios
+        .iter()
+        .all(|s| s.profile == fusionnav::nav::Profile::Paper);
     save_figure(&args.out, || {
-        fusionnav_viz::experiment::table9_time_chart(&report)
+        if papers {
+            fusionnav_viz::experiment::table9_time_chart(&report)
+        } else {
+            fusionnav_viz::experiment::per_scenario_time_chart(&report)
+        }
     })?;
     let all_ok = report
         .method(Method::AStarGaDwa)
