@@ -509,28 +509,29 @@ fn generate_is_deterministic_and_refuses_to_overwrite() {
     assert_eq!(std::fs::read(dir.join("g-005.toml")).unwrap(), first);
 }
 
-#[test]
-fn robot_radius_keeps_the_path_away_from_obstacles() {
+/// `plan` on the TurtleBot3 sandbox from (-1.5, -0.5) m to (1.5, 0.5) m, with more flags.
+fn sandbox_world_plan(extra: &[&str]) -> Output {
     let map = data("ros/tb3_sandbox.yaml");
-    let base = [
+    let mut args = vec![
         "plan",
         "--map",
         map.to_str().unwrap(),
         "--world",
         "--start=-1.5,-0.5",
         "--goal=1.5,0.5",
-        "--json",
     ];
-    let plain = json(&run(&base));
-    let mut wide = base.to_vec();
-    wide.extend(["--robot-radius", "0.2"]);
-    let o = run(&wide);
+    args.extend(extra);
+    run(&args)
+}
+
+#[test]
+fn robot_radius_keeps_the_path_away_from_obstacles() {
+    let plain = json(&sandbox_world_plan(&["--json"]));
+    let o = sandbox_world_plan(&["--json", "--robot-radius", "0.2"]);
     assert!(o.status.success(), "{}", stderr(&o));
     let inflated = json(&o);
     assert!(inflated["length"].as_f64().unwrap() >= plain["length"].as_f64().unwrap());
-    let mut bad = base.to_vec();
-    bad.extend(["--robot-radius", "-1"]);
-    let o = run(&bad);
+    let o = sandbox_world_plan(&["--json", "--robot-radius", "-1"]);
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("--robot-radius"));
 }
@@ -538,17 +539,7 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
 #[test]
 fn world_positions_come_back_in_metres_with_the_cells_beside_them() {
     let map = data("ros/tb3_sandbox.yaml");
-    let args = [
-        "plan",
-        "--map",
-        map.to_str().unwrap(),
-        "--world",
-        "--start=-1.5,-0.5",
-        "--goal=1.5,0.5",
-    ];
-    let mut with_json = args.to_vec();
-    with_json.push("--json");
-    let v = json(&run(&with_json));
+    let v = json(&sandbox_world_plan(&["--json"]));
     assert_eq!(v["frame"], "map (metres)");
     // Cell centres: origin -10 m, 0.05 m cells, ROS cells from the lower-left.
     assert_eq!(v["start"], serde_json::json!([-1.475, -0.475]));
@@ -570,7 +561,7 @@ fn world_positions_come_back_in_metres_with_the_cells_beside_them() {
         v["path"].as_array().unwrap().len(),
         v["cells"].as_array().unwrap().len()
     );
-    let text = stdout(&run(&args));
+    let text = stdout(&sandbox_world_plan(&[]));
     assert!(
         text.contains("waypoints (m)      (-1.475,-0.475) "),
         "{text}"
