@@ -1,5 +1,6 @@
 // fusionnav episode viewer: plays the episode embedded in the page (#episode-data) with a time
 // slider. Positions in the data are grid units (cells from the lower-left, y up). No network.
+// Tolerant of what a frame lacks (no rollout, no critic scores, no sub-goal): it draws what exists.
 "use strict";
 (function () {
   const data = JSON.parse(document.getElementById("episode-data").textContent);
@@ -59,7 +60,7 @@
   })();
 
   function line(points, color, width, alpha) {
-    if (points.length < 2) return;
+    if (!points || points.length < 2) return;
     ctx.save();
     ctx.globalAlpha = alpha === undefined ? 1 : alpha;
     ctx.strokeStyle = color;
@@ -125,6 +126,7 @@
     if (f.sub) marker(f.sub, "diamond", COLORS.subgoal, 12);
     // Moving obstacles now.
     for (const m of data.movers) {
+      if (!m.track || !m.track[k]) continue;
       const [x, y] = px(m.track[k]);
       ctx.beginPath();
       ctx.arc(x, y, Math.max(2, m.radius * scale), 0, 2 * Math.PI);
