@@ -1,27 +1,42 @@
 //! `fusionnav simulate SCENARIO.toml`.
 
-use super::{check_outputs, check_writable, save_figure};
+use super::{figure_outputs, load_scenario, save_figure};
 use crate::args::SimulateArgs;
+use crate::exit::Exit;
+use crate::outputs::Outputs;
+use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
-use fusionnav::sim::{run_episode, Outcome, Scenario};
+use fusionnav::sim::{run_episode, Outcome};
 use std::process::ExitCode;
 
 /// The method named on the command line.
 pub fn parse_method(name: &str) -> Result<Method> {
-    name.parse::<Method>()
-        .map_err(|e| anyhow::anyhow!("--method: {e}"))
+    name.parse::<Method>().map_err(|e| usage!("--method: {e}"))
 }
 
 pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     let method = parse_method(&args.method)?;
-    check_outputs(&args.out, &args.trace)?;
-    if let Some(dir) = &args.episode {
-        for f in [super::view::EPISODE_FILE, "viewer.html"] {
-            check_writable(&dir.join(f), args.out.force)?;
+    let mut outs = Outputs::new(args.out.force);
+    let trace = outs.declare("--trace", args.trace.as_deref(), &["csv"])?;
+    let figures = figure_outputs(&mut outs, &args.out)?;
+    // --episode DIR: the folder is made now, its two files are declared like any output.
+    let (episode_json, episode_page) = match &args.episode {
+        Some(dir) => {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("--episode: cannot create {}", dir.display()))?;
+            (
+                outs.declare(
+                    "--episode",
+                    Some(&dir.join(super::view::EPISODE_FILE)),
+                    &["json"],
+                )?,
+                outs.declare("--episode", Some(&dir.join("viewer.html")), &["html"])?,
+            )
         }
-    }
-    let scenario = Scenario::load(&args.scenario)?;
+        None => (None, None),
+    };
+    let scenario = load_scenario(&args.scenario)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.scenario.display()))?;
@@ -50,30 +65,26 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         println!("collisions         {}", m.collisions);
         println!("braking cycles     {} of {}", m.braking_cycles, m.cycles);
     }
-    if let Some(p) = &args.trace {
-        std::fs::write(p, episode.trace_csv())
-            .with_context(|| format!("cannot write {}", p.display()))?;
+    if trace.is_some() {
+        outs.put(trace.as_ref(), episode.trace_csv())?;
     }
-    if let Some(dir) = &args.episode {
-        std::fs::create_dir_all(dir).with_context(|| format!("cannot create {}", dir.display()))?;
+    if episode_json.is_some() {
         let data = fusionnav_viz::viewer::episode_data(&scenario, &episode);
-        let file = dir.join(super::view::EPISODE_FILE);
-        std::fs::write(&file, data.to_string())
-            .with_context(|| format!("cannot write {}", file.display()))?;
-        let page = dir.join("viewer.html");
-        std::fs::write(&page, fusionnav_viz::viewer::page(&data))
-            .with_context(|| format!("cannot write {}", page.display()))?;
+        outs.put(episode_json.as_ref(), data.to_string())?;
+        outs.put(episode_page.as_ref(), fusionnav_viz::viewer::page(&data))?;
     }
-    save_figure(&args.out, || {
+    save_figure(&mut outs, &figures, || {
         let mut fig = fusionnav_viz::episode::episode_figure(&scenario, &episode);
         if args.out.full_map {
             fig.full_extent();
         }
         fig
     })?;
+    outs.commit()?;
     Ok(if m.outcome == Outcome::Reached {
-        ExitCode::SUCCESS
+        Exit::Success
     } else {
-        ExitCode::from(crate::EXIT_NOT_REACHED)
-    })
+        Exit::NotReached
+    }
+    .into())
 }

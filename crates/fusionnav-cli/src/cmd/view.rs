@@ -1,11 +1,13 @@
 //! `fusionnav view EPISODE_DIR|SCENARIO`: the episode viewer, served on 127.0.0.1.
 
-use super::check_writable;
+use super::load_scenario;
 use super::simulate::parse_method;
 use crate::args::ViewArgs;
+use crate::exit::Exit;
+use crate::outputs::Outputs;
 use anyhow::{bail, Context, Result};
 use fusionnav::nav::read_weights;
-use fusionnav::sim::{run_episode, Scenario};
+use fusionnav::sim::run_episode;
 use serde_json::Value;
 use std::io::Write as _;
 use std::path::Path;
@@ -46,7 +48,7 @@ fn load(args: &ViewArgs) -> Result<Value> {
         return read_episode_dir(&args.episode);
     }
     let method = parse_method(&args.method)?;
-    let scenario = Scenario::load(&args.episode)?;
+    let scenario = load_scenario(&args.episode)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.episode.display()))?;
@@ -68,19 +70,24 @@ fn open_browser(url: &str) -> std::io::Result<()> {
 }
 
 pub fn run(args: &ViewArgs) -> Result<ExitCode> {
-    if let Some(p) = &args.html {
-        check_writable(p, args.force)?;
-    }
+    let mut outs = Outputs::new(args.force);
+    let html = outs.declare("--html", args.html.as_deref(), &["html", "htm"])?;
     let data = load(args)?;
     let page = fusionnav_viz::viewer::page(&data);
-    if let Some(p) = &args.html {
-        std::fs::write(p, &page).with_context(|| format!("cannot write {}", p.display()))?;
-        println!("wrote {}", p.display());
-        return Ok(ExitCode::SUCCESS);
+    if let Some(h) = &html {
+        outs.put(Some(h), &page)?;
+        outs.commit()?;
+        println!("wrote {}", h.path().display());
+        return Ok(Exit::Success.into());
     }
     let json = data.to_string();
-    let server = tiny_http::Server::http(("127.0.0.1", args.port))
-        .map_err(|e| anyhow::anyhow!("cannot listen on 127.0.0.1:{}: {e}", args.port))?;
+    let server = tiny_http::Server::http(("127.0.0.1", args.port)).map_err(|e| {
+        crate::usage!(
+            "--port {}: cannot listen on 127.0.0.1:{}: {e}",
+            args.port,
+            args.port
+        )
+    })?;
     let port = server
         .server_addr()
         .to_ip()
@@ -115,5 +122,5 @@ pub fn run(args: &ViewArgs) -> Result<ExitCode> {
             eprintln!("warning: {path}: {e}");
         }
     }
-    Ok(ExitCode::SUCCESS)
+    Ok(Exit::Success.into())
 }
