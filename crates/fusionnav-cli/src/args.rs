@@ -283,6 +283,8 @@ pub enum PlannerArg {
     Dijkstra,
     /// The paper's improved A*.
     Improved,
+    /// Jump Point Search: A*'s optimal lengths (no-corner-cutting rule only), much faster.
+    Jps,
 }
 
 /// Diagonal rules.
@@ -344,6 +346,12 @@ pub struct PlannerArgs {
     /// Improved A*: obstacle inflation in metres for the smoothing checks (robot radius + margin).
     #[arg(long, value_name = "METRES")]
     pub inflate: Option<f64>,
+    /// Stop a search after this many expanded nodes (any planner; Nav2: max_iterations).
+    #[arg(long, value_name = "N")]
+    pub max_expansions: Option<usize>,
+    /// Stop a search after this many seconds (any planner; Nav2: max_planning_time).
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
 }
 
 /// Smoothing of the improved A*'s path.
@@ -422,6 +430,10 @@ pub struct ScenArgs {
     /// Print one JSON line per query (only JSON lines on stdout; the summary goes to stderr).
     #[arg(long)]
     pub jsonl: bool,
+    /// Also run our JPS, our A*, the `pathfinding` crate's A* and the `grid_pathfinding` crate's
+    /// JPS on every query, check their lengths and print their times side by side.
+    #[arg(long)]
+    pub compare: bool,
 }
 
 /// `fusionnav demo`.

@@ -3,6 +3,7 @@
 //! Exit codes: the table of [`exit`], the same for every command.
 
 mod args;
+mod baselines;
 mod cmd;
 mod exit;
 mod output;

@@ -4,5 +4,6 @@ mod astar;
 mod fuzz;
 mod improved;
 mod io;
+mod jps;
 mod sim;
 mod tune;
