@@ -10,6 +10,7 @@ mod scen;
 pub mod shard;
 mod simulate;
 mod tune;
+mod view;
 
 use crate::args::{
     AdaptiveArg, Cli, Command, DiagonalArg, FigureArgs, FormatArg, HeuristicArg, LimitArgs,
@@ -62,6 +63,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Tune(a) => tune::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Generate(a) => generate::run(&a),
+        Command::View(a) => view::run(&a),
         Command::Merge(a) => merge(&a),
     }
 }

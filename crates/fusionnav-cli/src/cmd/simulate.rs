@@ -20,6 +20,22 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.out.force);
     let trace = outs.declare("--trace", args.trace.as_deref(), &["csv"])?;
     let figures = figure_outputs(&mut outs, &args.out)?;
+    // --episode DIR: the folder is made now, its two files are declared like any output.
+    let (episode_json, episode_page) = match &args.episode {
+        Some(dir) => {
+            std::fs::create_dir_all(dir)
+                .with_context(|| format!("--episode: cannot create {}", dir.display()))?;
+            (
+                outs.declare(
+                    "--episode",
+                    Some(&dir.join(super::view::EPISODE_FILE)),
+                    &["json"],
+                )?,
+                outs.declare("--episode", Some(&dir.join("viewer.html")), &["html"])?,
+            )
+        }
+        None => (None, None),
+    };
     let scenario = load_scenario(&args.scenario)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
@@ -52,8 +68,17 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     if trace.is_some() {
         outs.put(trace.as_ref(), episode.trace_csv())?;
     }
+    if episode_json.is_some() {
+        let data = fusionnav_viz::viewer::episode_data(&scenario, &episode);
+        outs.put(episode_json.as_ref(), data.to_string())?;
+        outs.put(episode_page.as_ref(), fusionnav_viz::viewer::page(&data))?;
+    }
     save_figure(&mut outs, &figures, || {
-        fusionnav_viz::episode::episode_figure(&scenario, &episode)
+        let mut fig = fusionnav_viz::episode::episode_figure(&scenario, &episode);
+        if args.out.full_map {
+            fig.full_extent();
+        }
+        fig
     })?;
     outs.commit()?;
     Ok(if m.outcome == Outcome::Reached {
