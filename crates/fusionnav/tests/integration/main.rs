@@ -3,5 +3,6 @@
 mod astar;
 mod improved;
 mod io;
+mod paper_profile;
 mod sim;
 mod tune;
