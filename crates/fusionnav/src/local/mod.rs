@@ -1,5 +1,6 @@
 //! The local stage: the unicycle model ([`kinematics`], eq. 4-6), the Dynamic Window Approach
-//! ([`dwa`], eq. 7-11) and its scoring terms ([`critics`]).
+//! ([`dwa`], eq. 7-11: the trajectory generator and eq. 11's evaluation), its scoring terms
+//! ([`critics`], one file each, Nav2 DWB style) and what the planner sees ([`view`]).
 //!
 //! A local planner maps (robot state, sub-goal, what the robot knows) to a velocity command:
 //!
@@ -22,9 +23,11 @@
 pub mod critics;
 pub mod dwa;
 pub mod kinematics;
+pub mod view;
 
-pub use critics::{Critic, CriticScores, IllegalCounts, IllegalReason};
-pub use dwa::{
-    Circle, ConfigError, Dwa, DwaConfig, DwaOutput, DwaWeights, Evaluation, LocalPlanner, LocalView,
+pub use critics::{
+    Critic, CriticKind, CriticScores, IllegalCounts, IllegalReason, Trajectory, CRITIC_COUNT,
 };
+pub use dwa::{ConfigError, Dwa, DwaConfig, DwaOutput, DwaWeights, Evaluation, LocalPlanner};
 pub use kinematics::{integrate, normalize_angle, Pose, RobotState, Twist};
+pub use view::{Circle, LocalView};

@@ -49,6 +49,7 @@ pub const CLASSIC_WEIGHTS: DwaWeights = DwaWeights {
     clearance: 0.2,
     velocity: 0.1,
     path: 0.0,
+    time_to_collision: 0.0,
 };
 
 /// `m-astar-dwa`'s weights: the classic ones plus the global-path term at 0.1.
@@ -57,6 +58,7 @@ pub const MASTAR_WEIGHTS: DwaWeights = DwaWeights {
     clearance: 0.2,
     velocity: 0.1,
     path: 0.1,
+    time_to_collision: 0.0,
 };
 
 /// `m-astar-dwa`'s distance-dependent heading weight: up to 3x at the goal, decaying over 2 m.
@@ -81,6 +83,7 @@ pub const GA_DEFAULT_WEIGHTS: DwaWeights = DwaWeights {
     clearance: 0.3,
     velocity: 0.3,
     path: 0.0,
+    time_to_collision: 0.0,
 };
 
 /// A navigation method.

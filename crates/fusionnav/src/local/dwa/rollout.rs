@@ -1,0 +1,300 @@
+//! Rollouts: constant-velocity trajectories over the horizon (eq. 4-6) checked against the
+//! distance field and the moving obstacles.
+//!
+//! A rollout holds `(v, omega)` for the horizon in `n` equal Euler steps of `h` (the same
+//! positions as `n` calls of [`integrate`](crate::local::integrate)) and stops at the first pose
+//! that comes closer than the collision radius to a known obstacle cell (distance field), to a
+//! moving obstacle's disc, or leaves the map. The moving obstacles are checked where they are now
+//! (the paper: standing still over the horizon) or, with [`LocalView::predict`], where their
+//! constant-velocity prediction puts them at the time of each pose, `k h` seconds ahead.
+
+use super::super::critics::IllegalReason;
+use super::super::kinematics::{normalize_angle, Pose};
+use super::super::view::{Circle, LocalView};
+use crate::grid::{DistanceField, OccupancyGrid};
+
+/// Cheap squared-distance lookups in the distance field at world points.
+pub(super) struct FieldLookup<'a> {
+    field: &'a DistanceField,
+    ox: f64,
+    oy: f64,
+    cos: f64,
+    sin: f64,
+    inv_res: f64,
+    pub(super) res2: f64,
+    width: usize,
+    wf: f64,
+    hf: f64,
+}
+
+impl<'a> FieldLookup<'a> {
+    pub(super) fn new(field: &'a DistanceField, grid: &OccupancyGrid) -> Self {
+        let o = grid.origin();
+        let (sin, cos) = o.yaw.sin_cos();
+        let res = grid.resolution();
+        Self {
+            field,
+            ox: o.x,
+            oy: o.y,
+            cos,
+            sin,
+            inv_res: 1.0 / res,
+            res2: res * res,
+            width: field.width() as usize,
+            wf: field.width().min(grid.width()) as f64,
+            hf: field.height().min(grid.height()) as f64,
+        }
+    }
+
+    /// A world displacement in grid cell units (rotated into the grid frame).
+    #[inline]
+    pub(super) fn rotate(&self, dx: f64, dy: f64) -> (f64, f64) {
+        (
+            (self.cos * dx + self.sin * dy) * self.inv_res,
+            (-self.sin * dx + self.cos * dy) * self.inv_res,
+        )
+    }
+
+    /// A world point in fractional cell units.
+    #[inline]
+    pub(super) fn to_grid(&self, x: f64, y: f64) -> (f64, f64) {
+        self.rotate(x - self.ox, y - self.oy)
+    }
+
+    /// Squared distance in cells^2 at a point in fractional cell units; `None` off the map.
+    #[inline]
+    fn squared_cells(&self, gx: f64, gy: f64) -> Option<f64> {
+        if !(gx >= 0.0 && gy >= 0.0 && gx < self.wf && gy < self.hf) {
+            return None;
+        }
+        let index = gy as usize * self.width + gx as usize;
+        Some(self.field.squared_cells_at_index(index))
+    }
+
+    /// Squared distance (m^2) to the nearest known obstacle cell centre; `None` off the map.
+    #[inline]
+    pub(super) fn squared(&self, x: f64, y: f64) -> Option<f64> {
+        let (gx, gy) = self.to_grid(x, y);
+        self.squared_cells(gx, gy).map(|d2| d2 * self.res2)
+    }
+}
+
+/// What a rollout found.
+pub(super) struct RolloutResult {
+    pub illegal: Option<IllegalReason>,
+    pub end: Pose,
+    pub clearance: f64,
+    /// Margin to the (possibly escape-lowered) thresholds at the end pose.
+    pub end_margin: f64,
+    /// First time (s) within `collision_radius + clearance_cap` of a moving obstacle.
+    pub time_to_collision: f64,
+}
+
+/// Per-cycle constants of the rollouts.
+pub(super) struct RolloutCtx<'a> {
+    pub lookup: FieldLookup<'a>,
+    pub circles: &'a [Circle],
+    pub circle_thr2: &'a [f64],
+    /// `(collision_radius + radius + clearance_cap)^2` per circle: the time-to-collision zone.
+    pub circle_near2: &'a [f64],
+    /// Static threshold, squared, in cells^2.
+    pub static_thr2_cells: f64,
+    pub start: Pose,
+    /// The start in fractional cell units.
+    pub g0: (f64, f64),
+    pub h: f64,
+    /// Move the circles along their velocities over the horizon.
+    pub predict: bool,
+}
+
+impl<'a> RolloutCtx<'a> {
+    /// The per-cycle context; `circle_thr2` and `circle_near2` are filled here (escape rule:
+    /// an obstacle already inside the collision radius is held to the current distance).
+    /// Returns it with the start's clearance (m).
+    #[allow(clippy::too_many_arguments)]
+    pub fn new(
+        view: &LocalView<'a>,
+        start: Pose,
+        radius: f64,
+        cap: f64,
+        h: f64,
+        circle_thr2: &'a mut Vec<f64>,
+        circle_near2: &'a mut Vec<f64>,
+    ) -> (Self, f64) {
+        let lookup = FieldLookup::new(view.field, view.grid);
+        let r = radius;
+        let start_static2 = lookup.squared(start.x, start.y);
+        let static_thr2 = (r * r).min(start_static2.unwrap_or(f64::INFINITY));
+        let mut start_clearance = start_static2.unwrap_or(0.0).sqrt();
+        circle_thr2.clear();
+        circle_near2.clear();
+        for o in view.dynamic {
+            let rad = circle_radius(o);
+            let (dx, dy) = (start.x - o.x, start.y - o.y);
+            let d2 = dx * dx + dy * dy;
+            let reach = r + rad;
+            let thr2 = if d2.is_nan() {
+                f64::NEG_INFINITY
+            } else {
+                (reach * reach).min(d2)
+            };
+            circle_thr2.push(thr2);
+            circle_near2.push((reach + cap).powi(2));
+            if d2.is_finite() {
+                start_clearance = start_clearance.min(d2.sqrt() - rad);
+            }
+        }
+        let ctx = RolloutCtx {
+            circles: view.dynamic,
+            circle_thr2,
+            circle_near2,
+            static_thr2_cells: static_thr2 / lookup.res2,
+            g0: lookup.to_grid(start.x, start.y),
+            lookup,
+            start,
+            h,
+            predict: view.predict,
+        };
+        (ctx, start_clearance)
+    }
+
+    /// The centre of circle `o` at rollout step `k` (0-based: time `(k + 1) h`).
+    #[inline]
+    fn circle_at(&self, o: &Circle, k: usize) -> (f64, f64) {
+        if self.predict {
+            o.at(self.h * (k + 1) as f64)
+        } else {
+            (o.x, o.y)
+        }
+    }
+
+    /// Rolls (v, omega) out along `unit` (see [`unit_offsets`]), stopping at the first
+    /// violation; `circle_min2` is scratch.
+    pub fn run(
+        &self,
+        v: f64,
+        omega: f64,
+        unit: &[[f64; 4]],
+        circle_min2: &mut [f64],
+    ) -> RolloutResult {
+        let (mut x, mut y) = (self.start.x, self.start.y);
+        let mut min_static2 = f64::INFINITY;
+        let mut last_static2 = f64::INFINITY;
+        circle_min2.fill(f64::INFINITY);
+        let mut illegal = None;
+        let mut k_done = 0;
+        let mut ttc = f64::INFINITY;
+        for (k, &[ux, uy, gux, guy]) in unit.iter().enumerate() {
+            x = self.start.x + v * ux;
+            y = self.start.y + v * uy;
+            k_done = k + 1;
+            let gx = self.g0.0 + v * gux;
+            let gy = self.g0.1 + v * guy;
+            let Some(d2) = self.lookup.squared_cells(gx, gy) else {
+                illegal = Some(IllegalReason::OffMap);
+                break;
+            };
+            if d2 < self.static_thr2_cells {
+                illegal = Some(IllegalReason::Obstacle);
+                last_static2 = d2;
+                min_static2 = d2;
+                break;
+            }
+            if d2 < min_static2 {
+                min_static2 = d2;
+            }
+            last_static2 = d2;
+            let mut hit = false;
+            for (((o, &thr2), &near2), m) in self
+                .circles
+                .iter()
+                .zip(self.circle_thr2)
+                .zip(self.circle_near2)
+                .zip(circle_min2.iter_mut())
+            {
+                let (ox, oy) = self.circle_at(o, k);
+                let (dx, dy) = (x - ox, y - oy);
+                let c2 = dx * dx + dy * dy;
+                if c2 < *m {
+                    *m = c2;
+                }
+                if c2 < thr2 {
+                    hit = true;
+                }
+                if c2 < near2 && ttc.is_infinite() {
+                    ttc = self.h * (k + 1) as f64;
+                }
+            }
+            if hit {
+                illegal = Some(IllegalReason::DynamicObstacle);
+                break;
+            }
+        }
+        let end = Pose::new(
+            x,
+            y,
+            normalize_angle(self.start.theta + omega * self.h * k_done as f64),
+        );
+        let res2 = self.lookup.res2;
+        let mut clearance = (min_static2 * res2).sqrt();
+        let mut end_margin = (last_static2 * res2).sqrt() - (self.static_thr2_cells * res2).sqrt();
+        for ((o, &thr2), &m) in self
+            .circles
+            .iter()
+            .zip(self.circle_thr2)
+            .zip(circle_min2.iter())
+        {
+            clearance = clearance.min(m.sqrt() - circle_radius(o));
+            if illegal.is_none() {
+                let (ox, oy) = self.circle_at(o, k_done.saturating_sub(1));
+                let (dx, dy) = (x - ox, y - oy);
+                end_margin = end_margin.min((dx * dx + dy * dy).sqrt() - thr2.sqrt());
+            }
+        }
+        RolloutResult {
+            illegal,
+            end,
+            clearance,
+            end_margin: end_margin.max(0.0),
+            time_to_collision: ttc,
+        }
+    }
+}
+
+/// A circle's radius, sanitised (non-finite or negative radii count as 0).
+#[inline]
+pub(super) fn circle_radius(c: &Circle) -> f64 {
+    if c.radius.is_finite() {
+        c.radius.max(0.0)
+    } else {
+        0.0
+    }
+}
+
+/// Unit-speed offsets of a constant-`omega` rollout from `theta0`: entry `k - 1` is
+/// `h * sum_{i<k} (cos, sin)(theta0 + i omega h)` in world metres, then the same in grid cells,
+/// so the pose after `k` steps at speed `v` is the start plus `v` times it (the same positions as
+/// `k` calls of `integrate`). Shared by every `v` of the same `omega`, which removes the
+/// step-to-step dependency chain and the world-to-grid transform from the rollouts.
+pub(super) fn unit_offsets(
+    theta0: f64,
+    omega: f64,
+    h: f64,
+    steps: usize,
+    lookup: &FieldLookup,
+    out: &mut Vec<[f64; 4]>,
+) {
+    out.clear();
+    let (mut s, mut c) = theta0.sin_cos();
+    let (sw, cw) = (omega * h).sin_cos();
+    let (mut ux, mut uy) = (0.0, 0.0);
+    for _ in 0..steps {
+        ux += h * c;
+        uy += h * s;
+        let (gx, gy) = lookup.rotate(ux, uy);
+        out.push([ux, uy, gx, gy]);
+        let nc = c * cw - s * sw;
+        s = s * cw + c * sw;
+        c = nc;
+    }
+}
