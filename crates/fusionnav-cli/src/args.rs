@@ -3,6 +3,11 @@
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
+/// A `--profile` value.
+fn parse_profile(s: &str) -> Result<fusionnav::nav::Profile, String> {
+    s.parse()
+}
+
 /// Navigation for mobile robots on occupancy-grid maps: the paper's improved A*, DWA and their
 /// fusion, with the baselines, on ROS map_server maps, Moving AI maps and text grids.
 #[derive(Parser, Debug)]
@@ -103,6 +108,10 @@ pub struct TuneArgs {
     /// Worker threads for the evaluations (default: one per core); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
+    /// and values) or `robust` (following without orbiting, prediction, recovery).
+    #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
+    pub profile: Option<fusionnav::nav::Profile>,
     /// Write the tuned weights here (the file `simulate --weights` and `compare --weights` read).
     #[arg(long, value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
@@ -129,6 +138,10 @@ pub struct CompareArgs {
     /// Runs per scenario with seeds seed, seed+1, ... (only scenarios with sensor noise differ).
     #[arg(long, default_value_t = 1)]
     pub seeds: usize,
+    /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
+    /// and values) or `robust` (following without orbiting, prediction, recovery).
+    #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
+    pub profile: Option<fusionnav::nav::Profile>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -148,6 +161,10 @@ pub struct SimulateArgs {
     /// DWA weights file (`[weights]` heading, clearance, velocity, path), e.g. from `tune`.
     #[arg(long, value_name = "FILE.toml")]
     pub weights: Option<PathBuf>,
+    /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
+    /// and values) or `robust` (following without orbiting, prediction, recovery).
+    #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
+    pub profile: Option<fusionnav::nav::Profile>,
     /// Print one JSON object with the metrics.
     #[arg(long)]
     pub json: bool,

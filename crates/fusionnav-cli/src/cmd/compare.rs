@@ -24,7 +24,7 @@ fn pct(p: Option<f64>) -> String {
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     check_outputs(&args.out, [])?;
-    let scenarios = load_scenarios(&args.scenarios)?;
+    let scenarios = load_scenarios(&args.scenarios, args.profile)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let pb = super::spinner("running the three methods on every scenario");
     let report = compare(&scenarios, weights, args.seeds)?;

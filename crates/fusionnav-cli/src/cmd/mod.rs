@@ -223,11 +223,26 @@ pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
 }
 
 /// Loads scenario files (or folders of them).
-pub fn load_scenarios(paths: &[PathBuf]) -> Result<Vec<fusionnav::sim::Scenario>> {
+pub fn load_scenarios(
+    paths: &[PathBuf],
+    profile: Option<fusionnav::nav::Profile>,
+) -> Result<Vec<fusionnav::sim::Scenario>> {
     collect_files(paths, "toml")?
         .iter()
-        .map(|p| fusionnav::sim::Scenario::load(p).map_err(anyhow::Error::from))
+        .map(|p| load_scenario(p, profile))
         .collect()
+}
+
+/// One scenario file, with `--profile` (when given) replacing its `profile`.
+pub fn load_scenario(
+    path: &std::path::Path,
+    profile: Option<fusionnav::nav::Profile>,
+) -> Result<fusionnav::sim::Scenario> {
+    let mut s = fusionnav::sim::Scenario::load(path)?;
+    if let Some(p) = profile {
+        s.profile = p;
+    }
+    Ok(s)
 }
 
 /// A progress bar of `len` steps on stderr, hidden when stderr is not a terminal.

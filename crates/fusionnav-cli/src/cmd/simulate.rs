@@ -4,7 +4,7 @@ use super::{check_outputs, save_figure};
 use crate::args::SimulateArgs;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
-use fusionnav::sim::{run_episode, Outcome, Scenario};
+use fusionnav::sim::{run_episode, Outcome};
 use std::process::ExitCode;
 
 /// The method named on the command line.
@@ -16,7 +16,7 @@ pub fn parse_method(name: &str) -> Result<Method> {
 pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
     let method = parse_method(&args.method)?;
     check_outputs(&args.out, &args.trace)?;
-    let scenario = Scenario::load(&args.scenario)?;
+    let scenario = super::load_scenario(&args.scenario, args.profile)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.scenario.display()))?;
@@ -26,6 +26,9 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         v["method"] = serde_json::json!(method.name());
         v["scenario"] = serde_json::json!(args.scenario.display().to_string());
         v["weights"] = serde_json::to_value(episode.weights)?;
+        v["profile"] = serde_json::json!(scenario.profile.name());
+        v["reason"] = serde_json::json!(episode.reason);
+        v["events"] = serde_json::to_value(&episode.events)?;
         println!("{v}");
     } else {
         println!("scenario           {}", args.scenario.display());
@@ -44,6 +47,15 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         println!("global replans     {}", m.replans);
         println!("collisions         {}", m.collisions);
         println!("braking cycles     {} of {}", m.braking_cycles, m.cycles);
+        println!("profile            {}", scenario.profile);
+        println!("recoveries         {}", m.recoveries);
+        for e in &episode.events {
+            println!(
+                "  {:>7.1} s  {:<16} at ({:.2}, {:.2}): {}",
+                e.time, e.kind, e.at.0, e.at.1, e.reason
+            );
+        }
+        println!("why it ended       {}", episode.reason);
     }
     if let Some(p) = &args.trace {
         std::fs::write(p, episode.trace_csv())

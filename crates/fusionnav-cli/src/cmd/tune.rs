@@ -48,7 +48,7 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
     for p in [&args.out, &args.csv, &args.plot].into_iter().flatten() {
         check_writable(p, args.force)?;
     }
-    let scenarios = load_scenarios(&args.scenarios)?;
+    let scenarios = load_scenarios(&args.scenarios, args.profile)?;
     let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
     let objective = DwaObjective::new(scenarios)?
         .with_kind(match args.objective {

@@ -41,11 +41,14 @@
 //! assert!(cmd.twist.v <= 0.03 + 1e-9); // one control period of acceleration
 //! ```
 
+pub mod following;
 pub mod key_nodes;
 pub mod methods;
 pub mod navigator;
 pub mod polyline;
 pub mod profile;
+pub mod recovery;
+pub mod tracker;
 
 pub use key_nodes::key_nodes;
 pub use methods::{

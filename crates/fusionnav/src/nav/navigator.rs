@@ -1,12 +1,22 @@
-//! The navigator of section 3.3: global plan, sub-goals, the local planner, and replanning.
+//! The navigator of section 3.3: global plan, sub-goals, the local planner, and replanning; in the
+//! robust profile also the following rules of [`following`](super::following), the obstacle
+//! tracker of [`tracker`](super::tracker) with prediction in the DWA, and the recovery behaviours
+//! of [`recovery`](super::recovery).
 
+use super::following::{
+    approach_speed, corner_speed, heading_error, passed_node, push_clear, segment_is_clear,
+    turn_angle,
+};
 use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
+use super::profile::Profile;
+use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
+use super::tracker::{Tracker, TrackerConfig};
 use crate::global::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, DistanceField, OccupancyGrid};
 use crate::local::{
-    Circle, ConfigError, Dwa, DwaConfig, DwaWeights, LocalPlanner, LocalView, Pose, RobotState,
-    Twist,
+    normalize_angle, Circle, ConfigError, Dwa, DwaConfig, DwaWeights, IllegalReason, LocalPlanner,
+    LocalView, Pose, RobotState, Twist,
 };
 use serde::{Deserialize, Serialize};
 
@@ -33,6 +43,23 @@ pub struct NavigatorConfig {
     /// point that the look-ahead methods (`astar-dwa`, `m-astar-dwa`) drive to (a pure-pursuit
     /// style carrot). Default 2.0 (two cells). Must be positive.
     pub lookahead: f64,
+    /// Robust profile: the speed cap of the approach schedule never goes below this, m/s (Nav2
+    /// Regulated Pure Pursuit's `min_approach_linear_velocity`). Default 0.1.
+    pub min_approach_linear_velocity: f64,
+    /// Robust profile: how far (m) a turn at a corner of the path may swing out; the speed at the
+    /// corner is capped so that turning at `max_yaw_rate` stays within it (after Nav2 Regulated
+    /// Pure Pursuit's `regulated_linear_scaling_min_radius`). Default 0.9.
+    pub regulated_linear_scaling_min_radius: f64,
+    /// Robust profile: rotate in place while the sub-goal lies more than this off the heading,
+    /// deg (Nav2 Rotation Shim's `angular_dist_threshold`, 45 deg there). Default 60.
+    pub angular_dist_threshold_deg: f64,
+    /// Robust profile: whether the robot may rotate in place (a differential drive can). Default
+    /// true.
+    pub rotate_in_place: bool,
+    /// Robust profile: the recovery behaviours.
+    pub recovery: RecoveryConfig,
+    /// Robust profile: the moving-obstacle tracker.
+    pub tracker: TrackerConfig,
 }
 
 impl Default for NavigatorConfig {
@@ -41,6 +68,12 @@ impl Default for NavigatorConfig {
             d_th: 1.0,
             replan: true,
             lookahead: 2.0,
+            min_approach_linear_velocity: 0.1,
+            regulated_linear_scaling_min_radius: 0.9,
+            angular_dist_threshold_deg: 60.0,
+            rotate_in_place: true,
+            recovery: RecoveryConfig::default(),
+            tracker: TrackerConfig::default(),
         }
     }
 }
@@ -54,12 +87,27 @@ impl NavigatorConfig {
     /// assert_eq!(c.validate().unwrap_err().0, "d_th");
     /// ```
     pub fn validate(&self) -> Result<(), (&'static str, f64)> {
-        for (field, v) in [("d_th", self.d_th), ("lookahead", self.lookahead)] {
+        for (field, v) in [
+            ("d_th", self.d_th),
+            ("lookahead", self.lookahead),
+            (
+                "min_approach_linear_velocity",
+                self.min_approach_linear_velocity,
+            ),
+            (
+                "regulated_linear_scaling_min_radius",
+                self.regulated_linear_scaling_min_radius,
+            ),
+            (
+                "angular_dist_threshold_deg",
+                self.angular_dist_threshold_deg,
+            ),
+        ] {
             if !(v.is_finite() && v > 0.0) {
                 return Err((field, v));
             }
         }
-        Ok(())
+        self.recovery.validate()
     }
 }
 
@@ -197,6 +245,8 @@ pub struct NavCommand {
     pub braking: bool,
     /// A global replan happened in this cycle.
     pub replanned: bool,
+    /// The recovery behaviour that commanded this cycle, if one did.
+    pub recovery: Option<Behaviour>,
 }
 
 /// The navigator: a global plan, the current sub-goal, the DWA, and replanning when a newly
@@ -221,6 +271,14 @@ pub struct Navigator {
     replans: usize,
     replan_failures: usize,
     path_buf: Vec<(f64, f64)>,
+    profile: Profile,
+    tracker: Tracker,
+    recovery: Recovery,
+    events: Vec<NavEvent>,
+    rotating: bool,
+    braking_since: Option<f64>,
+    last_illegal: Option<IllegalReason>,
+    impassable: Vec<Cell>,
 }
 
 impl Navigator {
@@ -265,7 +323,27 @@ impl Navigator {
             replans: 0,
             replan_failures: 0,
             path_buf: Vec::new(),
+            profile: Profile::default(),
+            tracker: Tracker::new(config.tracker),
+            recovery: Recovery::default(),
+            events: Vec::new(),
+            rotating: false,
+            braking_since: None,
+            last_illegal: None,
+            impassable: Vec::new(),
         })
+    }
+
+    /// The same navigator with this behaviour profile (default [`Profile::Robust`]);
+    /// [`Profile::Paper`] switches off the following rules, tracking, prediction and recovery.
+    pub fn with_profile(mut self, profile: Profile) -> Self {
+        self.profile = profile;
+        self
+    }
+
+    /// The behaviour profile.
+    pub fn profile(&self) -> Profile {
+        self.profile
     }
 
     /// Plans the first global path from `start` to `goal` (world metres) on the known map.
@@ -278,13 +356,30 @@ impl Navigator {
         self.goal = goal;
         let goal_cell = cell_at(known, goal.0, goal.1).map_err(PlanError::GoalOutside)?;
         self.goal_cell = goal_cell;
+        self.recovery = Recovery::default();
+        self.recovery
+            .checker
+            .reset(0.0, (start.x, start.y), start.distance_to(goal.0, goal.1));
         self.plan_from(known, start, 0.0)
     }
 
     /// Plans from `pose` to the goal and makes it the current path.
     fn plan_from(&mut self, known: &OccupancyGrid, pose: Pose, time: f64) -> Result<(), PlanError> {
         let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside)?;
-        let plan = self.spec.planner.plan(known, from, self.goal_cell)?;
+        let marked;
+        let grid = if self.impassable.is_empty() {
+            known
+        } else {
+            let mut g = known.clone();
+            for &c in &self.impassable {
+                if c != from && c != self.goal_cell {
+                    g.set(c, crate::grid::CellState::Occupied);
+                }
+            }
+            marked = g;
+            &marked
+        };
+        let plan = self.spec.planner.plan(grid, from, self.goal_cell)?;
         let mut waypoints: Vec<(f64, f64)> = plan
             .waypoints
             .iter()
@@ -362,12 +457,10 @@ impl Navigator {
             }
         }
         self.track(p.known, pose.x, pose.y);
+        let robust = self.profile == Profile::Robust;
         let subgoal = match self.spec.guidance {
             Guidance::KeyNodes => {
-                while self.node_index + 1 < self.nodes.len()
-                    && pose
-                        .distance_to(self.nodes[self.node_index].0, self.nodes[self.node_index].1)
-                        < self.config.d_th
+                while self.node_index + 1 < self.nodes.len() && self.should_advance(pose, p, robust)
                 {
                     self.node_index += 1;
                 }
@@ -385,25 +478,409 @@ impl Navigator {
                 }
             }
         };
+        let subgoal = if robust {
+            self.reachable_subgoal(pose, p, subgoal)
+        } else {
+            subgoal
+        };
+        if robust {
+            let plans_before = self.plans.len();
+            let commanded = self.recover(time, state, p, subgoal);
+            replanned |= self.plans.len() > plans_before;
+            if let Some(twist) = commanded {
+                return NavCommand {
+                    twist,
+                    subgoal,
+                    braking: false,
+                    replanned,
+                    recovery: self
+                        .recovery
+                        .active
+                        .map(|a| a.behaviour)
+                        .or(Some(Behaviour::Wait)),
+                };
+            }
+        }
         if let Some(schedule) = self.spec.heading {
             let mut w = self.spec.weights;
             w.heading *= schedule.factor(pose.distance_to(self.goal.0, self.goal.1));
             // Valid by construction: a non-negative weight times a factor >= 1.
             let _ = self.dwa.set_weights(w);
         }
-        let mut view = LocalView::new(p.field, p.fine).with_dynamic(p.dynamic);
+        let limit = if robust {
+            Some(self.speed_limit(pose, subgoal))
+        } else {
+            None
+        };
+        self.dwa.set_speed_limit(limit);
+        let dynamic: &[Circle] = if robust {
+            self.tracker.update(time, p.dynamic);
+            self.tracker.circles()
+        } else {
+            p.dynamic
+        };
+        let mut view = LocalView::new(p.field, p.fine)
+            .with_dynamic(dynamic)
+            .with_prediction(robust);
         if self.dwa.weights().path > 0.0 {
             self.polyline
                 .remaining_from(self.segment, self.arc, &mut self.path_buf);
             view = view.with_path(&self.path_buf);
         }
         let out = self.dwa.compute(state, subgoal, &view);
+        if out.braking {
+            self.braking_since.get_or_insert(time);
+            self.last_illegal = out.illegal.dominant();
+        } else {
+            self.braking_since = None;
+        }
         NavCommand {
             twist: out.twist,
             subgoal,
             braking: out.braking,
             replanned,
+            recovery: None,
         }
+    }
+
+    /// Whether to switch from the current key node to the next: inside `d_th` (eq. 31); in the
+    /// robust profile also when the robot has passed the node, or the next one is in line of
+    /// sight and the current one within `lookahead`.
+    fn should_advance(&self, pose: Pose, p: &Perception, robust: bool) -> bool {
+        let node = self.nodes[self.node_index];
+        let d = pose.distance_to(node.0, node.1);
+        if d < self.config.d_th {
+            return true;
+        }
+        if !robust {
+            return false;
+        }
+        let prev = match self.node_index {
+            0 => self.polyline.points().first().copied().unwrap_or(node),
+            i => self.nodes[i - 1],
+        };
+        let pos = (pose.x, pose.y);
+        if passed_node(prev, node, pos) {
+            return true;
+        }
+        let next = self.nodes[self.node_index + 1];
+        d < self.config.lookahead
+            && segment_is_clear(
+                p.field,
+                p.fine,
+                pos,
+                next,
+                self.dwa.config().collision_radius,
+            )
+    }
+
+    /// The robust profile's sub-goal: the chosen one when the straight way to it keeps the DWA's
+    /// collision radius; otherwise the farthest point along the remaining path (sampled every
+    /// half map cell, up to the chosen sub-goal or three look-ahead distances), each pushed off
+    /// the obstacles by [`push_clear`], that the robot can drive to in a straight line. The grid
+    /// path hugs obstacle corners closer than the collision radius; this keeps the sub-goal one
+    /// the DWA can reach.
+    fn reachable_subgoal(&self, pose: Pose, p: &Perception, chosen: (f64, f64)) -> (f64, f64) {
+        let r = self.dwa.config().collision_radius;
+        let margin = r + p.known.resolution().min(4.0 * r).max(p.fine.resolution());
+        let pos = (pose.x, pose.y);
+        let target = push_clear(p.field, p.fine, chosen, margin, 2.0 * p.known.resolution());
+        if segment_is_clear(p.field, p.fine, pos, target, r) {
+            return target;
+        }
+        let step = 0.5 * p.known.resolution();
+        let end = self
+            .polyline
+            .length()
+            .min(self.arc + 3.0 * self.config.lookahead);
+        let mut best = None;
+        let mut s = self.arc + step;
+        while s <= end + 1e-9 {
+            let q = push_clear(
+                p.field,
+                p.fine,
+                self.polyline.point_at(s),
+                margin,
+                2.0 * p.known.resolution(),
+            );
+            if segment_is_clear(p.field, p.fine, pos, q, r) {
+                best = Some(q);
+            } else if best.is_some() {
+                break;
+            }
+            let near_chosen = (q.0 - chosen.0).hypot(q.1 - chosen.1) < step;
+            if near_chosen {
+                break;
+            }
+            s += step;
+        }
+        best.unwrap_or(target)
+    }
+
+    /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next
+    /// corner of the path, and 0 while rotating in place toward the sub-goal.
+    fn speed_limit(&mut self, pose: Pose, subgoal: (f64, f64)) -> f64 {
+        let c = self.dwa.config();
+        let (accel, w_max) = (c.max_accel, c.max_yaw_rate_deg.to_radians());
+        let floor = self.config.min_approach_linear_velocity;
+        let mut cap = approach_speed(pose.distance_to(self.goal.0, self.goal.1), 0.0, accel);
+        let pts = self.polyline.points();
+        if let (Some(&a), Some(&b), Some(&n)) = (
+            pts.get(self.segment),
+            pts.get(self.segment + 1),
+            pts.get(self.segment + 2),
+        ) {
+            let v_turn = corner_speed(
+                turn_angle(a, b, n),
+                w_max,
+                self.config.regulated_linear_scaling_min_radius,
+            );
+            cap = cap.min(approach_speed(pose.distance_to(b.0, b.1), v_turn, accel));
+        }
+        let cap = cap.max(floor);
+        if self.config.rotate_in_place {
+            let err = heading_error(pose, subgoal);
+            let thr = self.config.angular_dist_threshold_deg.to_radians();
+            if err > thr {
+                self.rotating = true;
+            } else if err < thr / 3.0 {
+                self.rotating = false;
+            }
+            if self.rotating {
+                return 0.0;
+            }
+        }
+        cap
+    }
+
+    /// Why the robot is not getting on, in words (for events and the episode's outcome).
+    pub fn diagnose(&self, time: f64, pose: Pose, p: &Perception, subgoal: (f64, f64)) -> String {
+        let at = format!("at ({:.2}, {:.2})", pose.x, pose.y);
+        let mut s = match self.braking_since {
+            Some(t0) => format!("no admissible velocity for {:.1} s {at}", time - t0),
+            None => format!(
+                "no progress for {:.1} s {at}",
+                self.recovery.checker.stalled_for(time)
+            ),
+        };
+        let pos = (pose.x, pose.y);
+        let near_mover = self
+            .tracker
+            .circles()
+            .iter()
+            .any(|c| (c.x - pos.0).hypot(c.y - pos.1) - c.radius < 2.0 * self.config.lookahead);
+        if !segment_is_clear(p.field, p.fine, pos, subgoal, 0.5 * p.fine.resolution()) {
+            s.push_str("; the sub-goal is behind an obstacle");
+        } else if near_mover || self.last_illegal == Some(IllegalReason::DynamicObstacle) {
+            s.push_str("; a moving obstacle is in the way");
+        } else if self.last_illegal == Some(IllegalReason::Obstacle) {
+            s.push_str("; the way is narrower than the collision radius");
+        }
+        s
+    }
+
+    /// The recovery hook (robust profile): runs the progress checker and the recovery in
+    /// progress; `Some(twist)` when a recovery commands this cycle.
+    fn recover(
+        &mut self,
+        time: f64,
+        state: &RobotState,
+        p: &Perception,
+        subgoal: (f64, f64),
+    ) -> Option<Twist> {
+        let pose = state.pose;
+        let pos = (pose.x, pose.y);
+        let goal_dist = pose.distance_to(self.goal.0, self.goal.1);
+        let rc = self.config.recovery;
+        if self.recovery.gave_up.is_some() {
+            return Some(self.ramp(state.twist, Twist::ZERO));
+        }
+        if let Some(mut a) = self.recovery.active {
+            let (twist, done) = self.run_behaviour(&mut a, time, state, p);
+            if done {
+                self.recovery.active = None;
+                self.recovery.checker.reset(time, pos, goal_dist);
+            } else {
+                self.recovery.active = Some(a);
+            }
+            return Some(twist);
+        }
+        if !self.recovery.checker.failed(time, pos, goal_dist, &rc) {
+            return None;
+        }
+        let reason = self.diagnose(time, pose, p, subgoal);
+        if self.recovery.fired >= rc.number_of_retries {
+            let why = format!(
+                "stuck: {reason}; gave up after {} recoveries",
+                self.recovery.fired
+            );
+            self.events.push(NavEvent {
+                time,
+                at: pos,
+                kind: "gave-up".into(),
+                reason: why.clone(),
+            });
+            self.recovery.gave_up = Some(why);
+            return Some(self.ramp(state.twist, Twist::ZERO));
+        }
+        let can_reverse = self.dwa.config().min_speed < 0.0;
+        let mut behaviour = Recovery::behaviour_for(self.recovery.fired, can_reverse);
+        if behaviour == Behaviour::BackUp && !self.backup_is_clear(pose, p) {
+            behaviour = Behaviour::Wait;
+        }
+        self.recovery.fired += 1;
+        self.events.push(NavEvent {
+            time,
+            at: pos,
+            kind: behaviour.name().into(),
+            reason,
+        });
+        self.recovery.checker.reset(time, pos, goal_dist);
+        if behaviour == Behaviour::ClearAndReplan {
+            self.tracker = Tracker::new(self.config.tracker);
+            self.mark_narrow_cells_ahead(p);
+            match self.plan_from(p.known, pose, time) {
+                Ok(()) => self.replans += 1,
+                Err(_) => self.replan_failures += 1,
+            }
+            return None;
+        }
+        let direction = self.spin_direction(pose);
+        let mut a = Active {
+            behaviour,
+            started: time,
+            from: pos,
+            heading: pose.theta,
+            turned: 0.0,
+            direction,
+        };
+        let (twist, done) = self.run_behaviour(&mut a, time, state, p);
+        self.recovery.active = (!done).then_some(a);
+        Some(twist)
+    }
+
+    /// Marks the path cells just ahead of the robot (up to two look-ahead distances) whose
+    /// centres lie closer than the collision radius to a known obstacle as impassable for the
+    /// plans that follow: a grid path may squeeze through a gap narrower than the DWA's
+    /// collision diameter, which the robot has just failed to pass.
+    fn mark_narrow_cells_ahead(&mut self, p: &Perception) {
+        let r = self.dwa.config().collision_radius;
+        let reach = 2.0 * self.config.lookahead;
+        let Some(&first) = self.cells.get(self.cell_index) else {
+            return;
+        };
+        let origin = p.known.cell_center(first);
+        for &c in &self.cells[self.cell_index..] {
+            let centre = p.known.cell_center(c);
+            if (centre.0 - origin.0).hypot(centre.1 - origin.1) > reach {
+                break;
+            }
+            let (gx, gy) = p.fine.world_to_grid(centre.0, centre.1);
+            let narrow = p.field.at_grid_point(gx, gy).is_some_and(|d| d < r);
+            if narrow && !self.impassable.contains(&c) {
+                self.impassable.push(c);
+            }
+        }
+    }
+
+    /// Counter-clockwise (+1) when the remaining path lies to the left of the heading, else -1.
+    fn spin_direction(&self, pose: Pose) -> f64 {
+        let target = self
+            .nodes
+            .get(self.node_index)
+            .copied()
+            .unwrap_or(self.goal);
+        let err = normalize_angle((target.1 - pose.y).atan2(target.0 - pose.x) - pose.theta);
+        if err >= 0.0 {
+            1.0
+        } else {
+            -1.0
+        }
+    }
+
+    /// Whether the straight line `backup_dist` behind the robot keeps the collision radius.
+    fn backup_is_clear(&self, pose: Pose, p: &Perception) -> bool {
+        let d = self.config.recovery.backup_dist;
+        let back = (pose.x - d * pose.theta.cos(), pose.y - d * pose.theta.sin());
+        segment_is_clear(
+            p.field,
+            p.fine,
+            (pose.x, pose.y),
+            back,
+            self.dwa.config().collision_radius,
+        )
+    }
+
+    /// One cycle of a running recovery: the twist and whether it has finished.
+    fn run_behaviour(
+        &self,
+        a: &mut Active,
+        time: f64,
+        state: &RobotState,
+        p: &Perception,
+    ) -> (Twist, bool) {
+        let rc = &self.config.recovery;
+        let c = self.dwa.config();
+        let pose = state.pose;
+        let elapsed = time - a.started;
+        match a.behaviour {
+            Behaviour::ClearAndReplan => (state.twist, true),
+            Behaviour::Spin => {
+                a.turned += normalize_angle(pose.theta - a.heading).abs();
+                a.heading = pose.theta;
+                let done = a.turned >= rc.spin_dist_deg.to_radians() || elapsed >= rc.spin_time;
+                let w = 0.5 * c.max_yaw_rate_deg.to_radians() * a.direction;
+                let target = if done {
+                    Twist::ZERO
+                } else {
+                    Twist::new(0.0, w)
+                };
+                (self.ramp(state.twist, target), done)
+            }
+            Behaviour::BackUp => {
+                let moved = (pose.x - a.from.0).hypot(pose.y - a.from.1);
+                let done = moved >= rc.backup_dist
+                    || elapsed >= rc.backup_time
+                    || !self.backup_is_clear(pose, p);
+                let v = rc.backup_speed.max(c.min_speed);
+                let target = if done {
+                    Twist::ZERO
+                } else {
+                    Twist::new(v, 0.0)
+                };
+                (self.ramp(state.twist, target), done)
+            }
+            Behaviour::Wait => (
+                self.ramp(state.twist, Twist::ZERO),
+                elapsed >= rc.wait_duration,
+            ),
+        }
+    }
+
+    /// `target`, approached from `current` within one control period of the DWA's accelerations.
+    fn ramp(&self, current: Twist, target: Twist) -> Twist {
+        let c = self.dwa.config();
+        let dv = c.max_accel * c.control_period;
+        let dw = c.max_yaw_accel_deg.to_radians() * c.control_period;
+        Twist::new(
+            current.v + (target.v - current.v).clamp(-dv, dv),
+            current.omega + (target.omega - current.omega).clamp(-dw, dw),
+        )
+    }
+
+    /// Recovery events and the give-up, in order.
+    pub fn events(&self) -> &[NavEvent] {
+        &self.events
+    }
+
+    /// The reason the navigator gave up, once it has.
+    pub fn gave_up(&self) -> Option<&str> {
+        self.recovery.gave_up.as_deref()
+    }
+
+    /// Recoveries started so far.
+    pub fn recoveries(&self) -> usize {
+        self.recovery.fired
     }
 
     /// Every global plan so far, the first one first.

@@ -28,7 +28,10 @@ use super::scenario::Scenario;
 use super::sensor::{line_of_sight, Knowledge};
 use super::world::World;
 use crate::grid::Cell;
-use crate::local::{integrate, Circle, ConfigError, DwaWeights, Pose, RobotState, Twist};
+use crate::local::{
+    integrate, Circle, ConfigError, DwaWeights, LocalPlanner, Pose, RobotState, Twist,
+};
+use crate::nav::recovery::NavEvent;
 use crate::nav::{Method, NavCommand, Perception, PlanRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -101,6 +104,11 @@ pub struct Metrics {
     pub braking_cycles: usize,
     /// Replans that found no path (the old path was kept).
     pub replan_failures: usize,
+    /// Recovery behaviours started (robust profile; 0 in the paper's).
+    pub recoveries: usize,
+    /// Contacts in which the robot was moving (a commanded speed other than 0): those it caused
+    /// or could have avoided; the rest are moving obstacles running into a robot at rest.
+    pub moving_collisions: usize,
 }
 
 /// One control cycle of the trace.
@@ -146,6 +154,14 @@ pub struct Episode {
     pub plans: Vec<PlanRecord>,
     /// Unknown obstacle cells as they were first seen.
     pub discoveries: Vec<Discovery>,
+    /// Recovery behaviours and the give-up, as the navigator recorded them (with reasons).
+    pub events: Vec<NavEvent>,
+    /// Why the episode ended, in words (e.g. `stuck: no admissible velocity for 12.0 s at
+    /// (3.50, 4.20); the sub-goal is behind an obstacle`).
+    pub reason: String,
+    /// The DWA's chosen rollout of every cycle (positions, current one first; empty when the
+    /// DWA braked or a recovery commanded), so pictures draw what the planner predicted.
+    pub rollouts: Vec<Vec<(f64, f64)>>,
 }
 
 impl Episode {
@@ -229,12 +245,14 @@ pub fn run_episode(
         Method::AStarGaDwa => scenario.dwa_weights,
         _ => None,
     });
-    let mut nav = method.navigator(
-        weights,
-        scenario.navigator,
-        scenario.dwa.clone(),
-        scenario.robot.radius,
-    )?;
+    let mut nav = method
+        .navigator(
+            weights,
+            scenario.navigator,
+            scenario.dwa.clone(),
+            scenario.robot.radius,
+        )?
+        .with_profile(scenario.profile);
     let used_weights = nav.spec().weights;
     let mut knowledge = Knowledge::new(
         &scenario.map,
@@ -261,6 +279,8 @@ pub fn run_episode(
         cycles: 0,
         braking_cycles: 0,
         replan_failures: 0,
+        recoveries: 0,
+        moving_collisions: 0,
     };
     let mut trace = Vec::new();
     let mut discoveries = Vec::new();
@@ -268,7 +288,7 @@ pub fn run_episode(
     let t0 = Instant::now();
     let started = nav.start(knowledge.grid(), state.pose, goal);
     metrics.planning_ms_total = t0.elapsed().as_secs_f64() * 1e3;
-    if started.is_err() {
+    if let Err(e) = started {
         metrics.outcome = Outcome::NoPath;
         return Ok(Episode {
             method,
@@ -278,8 +298,14 @@ pub fn run_episode(
             final_pose: state.pose,
             plans: nav.plans().to_vec(),
             discoveries,
+            events: Vec::new(),
+            reason: format!("no path: {e}"),
+            rollouts: Vec::new(),
         });
     }
+    let reason: String;
+    let mut rollouts: Vec<Vec<(f64, f64)>> = Vec::new();
+    let mut recoveries_seen = 0;
 
     let mut pending: Vec<Cell> = scenario.unknown_obstacles.clone();
     let mut seen_now: Vec<Cell> = Vec::new();
@@ -328,12 +354,25 @@ pub fn run_episode(
         if dist <= sim.goal_tolerance {
             metrics.outcome = Outcome::Reached;
             metrics.nav_time_s = t;
+            reason = format!("reached the goal at {t:.1} s");
             break;
         }
         if k >= max_steps || t >= sim.time_limit {
             metrics.outcome = Outcome::Timeout;
             metrics.nav_time_s = t;
+            reason = format!("timeout: the time limit of {} s passed", sim.time_limit);
             break;
+        }
+        if let Some(why) = nav.gave_up() {
+            metrics.outcome = Outcome::Stuck;
+            metrics.nav_time_s = t;
+            reason = why.to_string();
+            break;
+        }
+        // A recovery that starts is the robot trying something: the stuck clock restarts.
+        if nav.recoveries() > recoveries_seen {
+            recoveries_seen = nav.recoveries();
+            best_time = t;
         }
         if dist < best_dist - sim.stuck_distance || best_dist == f64::INFINITY {
             best_dist = dist;
@@ -341,6 +380,20 @@ pub fn run_episode(
         } else if t - best_time >= sim.stuck_time {
             metrics.outcome = Outcome::Stuck;
             metrics.nav_time_s = t;
+            let perception = Perception {
+                known: knowledge.grid(),
+                fine: knowledge.fine(),
+                field: knowledge.field(),
+                dynamic: &circles,
+                generation: knowledge.generation(),
+            };
+            let subgoal = trace.last().map_or(goal, |r: &TraceRow| r.subgoal);
+            reason = format!(
+                "stuck: not {} m closer to the goal for {} s; {}",
+                sim.stuck_distance,
+                sim.stuck_time,
+                nav.diagnose(t, state.pose, &perception, subgoal)
+            );
             break;
         }
 
@@ -366,6 +419,15 @@ pub fn run_episode(
             subgoal: cmd.subgoal,
             braking: cmd.braking,
         });
+        rollouts.push(if cmd.braking || cmd.recovery.is_some() {
+            Vec::new()
+        } else {
+            nav.dwa()
+                .last_best_rollout()
+                .iter()
+                .map(|p| (p.x, p.y))
+                .collect()
+        });
 
         // 4. Move.
         let next = integrate(state.pose, cmd.twist, dt);
@@ -385,11 +447,23 @@ pub fn run_episode(
         k += 1;
         if contact && !in_contact {
             metrics.collisions += 1;
+            metrics.moving_collisions += (cmd.twist.v.abs() > 1e-9) as usize;
         }
         in_contact = contact;
         if contact && sim.stop_on_collision {
             metrics.outcome = Outcome::Collision;
             metrics.nav_time_s = k as f64 * dt;
+            reason = format!(
+                "collision at {:.1} s at ({:.2}, {:.2}) while {}",
+                metrics.nav_time_s,
+                next.x,
+                next.y,
+                if cmd.twist.v.abs() > 1e-9 {
+                    format!("moving at {:.2} m/s", cmd.twist.v)
+                } else {
+                    "standing still".to_string()
+                }
+            );
             break;
         }
     }
@@ -399,6 +473,7 @@ pub fn run_episode(
     }
     metrics.replans = nav.replans();
     metrics.replan_failures = nav.replan_failures();
+    metrics.recoveries = nav.recoveries();
     Ok(Episode {
         method,
         weights: used_weights,
@@ -407,5 +482,8 @@ pub fn run_episode(
         final_pose: state.pose,
         plans: nav.plans().to_vec(),
         discoveries,
+        events: nav.events().to_vec(),
+        reason,
+        rollouts,
     })
 }

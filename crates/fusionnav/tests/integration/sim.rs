@@ -189,6 +189,10 @@ fn a_replan_goes_round_a_pillar_in_a_corridor() {
     s.unknown_obstacles = vec![Cell::new(10, 1)];
     // Slow enough to stop within the 5 m sensor range (from 3 m/s at 0.3 m/s^2: 15 m).
     s.dwa.max_speed = 1.0;
+    // The paper's navigator: this checks the replan itself. (The robust profile's replan comes
+    // at another place and takes the 1 m gap below the pillar, narrower than the DWA's 1.3 m
+    // collision diameter; its recovery then marks that gap impassable.)
+    s.profile = fusionnav::nav::Profile::Paper;
     let on = run_episode(&s, Method::AStarGaDwa, None).unwrap();
     assert_eq!(on.metrics.outcome, Outcome::Reached);
     assert_eq!(on.metrics.replans, 1);

@@ -180,6 +180,7 @@ pub struct Dwa {
     best: Vec<Pose>,
     critics: Vec<Box<dyn Critic>>,
     weights: [f64; CRITIC_COUNT],
+    speed_limit: Option<f64>,
 }
 
 impl Dwa {
@@ -198,6 +199,7 @@ impl Dwa {
             best: Vec::new(),
             critics: standard_critics(),
             weights: config.weights.to_critic_vector(),
+            speed_limit: None,
             config,
         })
     }
@@ -218,6 +220,22 @@ impl Dwa {
         self.config.weights = weights;
         self.weights = weights.to_critic_vector();
         Ok(())
+    }
+
+    /// Caps the linear speed of V_s for the next cycles (m/s; `None` lifts the cap): a speed
+    /// schedule of the navigator (braking toward the goal, slowing before a corner, 0 to rotate in
+    /// place). Above the cap the window holds the slowest reachable speed, so the robot brakes as
+    /// hard as it may.
+    ///
+    /// ```
+    /// use fusionnav::local::{Dwa, DwaConfig, Twist};
+    /// let mut dwa = Dwa::new(DwaConfig::default()).unwrap();
+    /// dwa.set_speed_limit(Some(0.5));
+    /// let ((lo, hi), _) = dwa.window(Twist::new(1.0, 0.0));
+    /// assert!((lo - 0.97).abs() < 1e-12 && lo == hi);
+    /// ```
+    pub fn set_speed_limit(&mut self, limit: Option<f64>) {
+        self.speed_limit = limit.filter(|v| v.is_finite());
     }
 
     /// The critics, in the order of the weight vector.
@@ -250,7 +268,13 @@ impl Dwa {
     pub fn window(&self, current: Twist) -> ((f64, f64), (f64, f64)) {
         let l = &self.limits;
         (
-            window(current.v, l.v_min, l.v_max, l.accel * l.dt),
+            window(
+                current.v,
+                l.v_min,
+                self.speed_limit
+                    .map_or(l.v_max, |cap| cap.clamp(l.v_min.max(0.0), l.v_max)),
+                l.accel * l.dt,
+            ),
             window(current.omega, -l.w_max, l.w_max, l.yaw_accel * l.dt),
         )
     }

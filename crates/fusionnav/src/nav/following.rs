@@ -1,0 +1,190 @@
+//! Following the global path without orbiting (the robust profile): when to switch to the next
+//! key node, how fast to go so that the robot can stop at the goal and turn at corners, and when
+//! to rotate in place first.
+//!
+//! The paper switches sub-goals only inside `d_th` (eq. 31). A robot that comes in fast (Table 8's
+//! robot needs 15 m to stop from 3 m/s) cannot turn inside `d_th` and circles the node. Here:
+//! - **Switching** ([`passed_node`], [`segment_is_clear`]): the robot also moves on when it has
+//!   passed the current node (it is beyond the line through the node perpendicular to the path
+//!   segment arriving there), or when the node after it is in line of sight with the DWA's
+//!   collision radius of room and the current one is within reach (`lookahead`).
+//! - **Speed schedule** ([`approach_speed`], [`corner_speed`]): the speed cap is the speed from
+//!   which the robot can still brake to the target speed at the target, `sqrt(v_t^2 + 2 a d)`,
+//!   for the goal (`v_t = 0`) and for the current corner (`v_t` the speed at which a turn of the
+//!   corner's angle at `max_yaw_rate` swings out at most `regulated_linear_scaling_min_radius`),
+//!   never below `min_approach_linear_velocity`.
+//! - **Rotate in place** ([`heading_error`]): while the sub-goal lies more than
+//!   `angular_dist_threshold_deg` off the robot's heading, the speed cap is 0, so the DWA brakes
+//!   and turns on the spot; it drives again once the error is below a third of the threshold.
+//!
+//! ```
+//! use fusionnav::nav::following::{approach_speed, corner_speed, passed_node};
+//! // 15 m from the goal at 0.3 m/s^2: at most 3 m/s.
+//! assert!((approach_speed(15.0, 0.0, 0.3) - 3.0).abs() < 1e-12);
+//! // A right-angle corner at 40 deg/s, 0.9 m swing-out allowed: about 0.63 m/s.
+//! assert!((corner_speed(90f64.to_radians(), 40f64.to_radians(), 0.9) - 0.628).abs() < 1e-3);
+//! // Path segment (0,0) -> (5,0): the robot at (5.2, 1) has passed the node (5, 0).
+//! assert!(passed_node((0.0, 0.0), (5.0, 0.0), (5.2, 1.0)));
+//! assert!(!passed_node((0.0, 0.0), (5.0, 0.0), (4.8, 1.0)));
+//! ```
+
+use crate::grid::{DistanceField, OccupancyGrid};
+use crate::local::{normalize_angle, Pose};
+
+/// Whether `pos` lies beyond the line through `node` perpendicular to the segment `prev -> node`.
+pub fn passed_node(prev: (f64, f64), node: (f64, f64), pos: (f64, f64)) -> bool {
+    let (ex, ey) = (node.0 - prev.0, node.1 - prev.1);
+    if ex == 0.0 && ey == 0.0 {
+        return false;
+    }
+    (pos.0 - node.0) * ex + (pos.1 - node.1) * ey > 0.0
+}
+
+/// Whether every point of the segment `a -> b` keeps at least `radius` (m) from the known
+/// obstacles of `field` (the distance field of `grid`), sampled every half cell; off the map is
+/// not clear.
+pub fn segment_is_clear(
+    field: &DistanceField,
+    grid: &OccupancyGrid,
+    a: (f64, f64),
+    b: (f64, f64),
+    radius: f64,
+) -> bool {
+    let len = (b.0 - a.0).hypot(b.1 - a.1);
+    let n = ((len / (0.5 * grid.resolution())).ceil() as usize).max(1);
+    (0..=n).all(|i| {
+        let s = i as f64 / n as f64;
+        let (gx, gy) = grid.world_to_grid(a.0 + s * (b.0 - a.0), a.1 + s * (b.1 - a.1));
+        field.at_grid_point(gx, gy).is_some_and(|d| d >= radius)
+    })
+}
+
+/// Moves `p` up the distance field's gradient (steps of one cell of `grid`) until it keeps
+/// `clearance` (m) from the known obstacles, for at most `max_shift` metres; where the field has
+/// no slope or the point leaves the map, the last good point. Key nodes and path points sit on
+/// obstacle corners (a grid path hugs them); the DWA, which keeps its collision radius, can
+/// reach the pushed point where it could not reach the corner.
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, DistanceField, OccupancyGrid};
+/// use fusionnav::nav::following::push_clear;
+/// let mut grid = OccupancyGrid::new(40, 40, 0.1).unwrap();
+/// for x in 0..40 { grid.set(Cell::new(x, 20), CellState::Occupied); } // a wall at y = 2.05
+/// let field = DistanceField::new(&grid);
+/// let p = push_clear(&field, &grid, (2.0, 1.8), 0.6, 1.0);
+/// assert!(p.1 <= 2.05 - 0.6 + 1e-9 && (p.0 - 2.0).abs() < 0.2);
+/// ```
+pub fn push_clear(
+    field: &DistanceField,
+    grid: &OccupancyGrid,
+    p: (f64, f64),
+    clearance: f64,
+    max_shift: f64,
+) -> (f64, f64) {
+    let res = grid.resolution();
+    let at = |q: (f64, f64)| {
+        let (gx, gy) = grid.world_to_grid(q.0, q.1);
+        field.at_grid_point(gx, gy)
+    };
+    let mut q = p;
+    let steps = (max_shift / res).ceil() as usize;
+    for _ in 0..steps {
+        let Some(d) = at(q) else { break };
+        if d >= clearance {
+            break;
+        }
+        let diff = |dx: f64, dy: f64| {
+            let a = at((q.0 + dx, q.1 + dy)).unwrap_or(0.0);
+            let b = at((q.0 - dx, q.1 - dy)).unwrap_or(0.0);
+            a - b
+        };
+        let (gx, gy) = (diff(res, 0.0), diff(0.0, res));
+        let norm = gx.hypot(gy);
+        if norm <= 1e-12 {
+            break;
+        }
+        let next = (q.0 + res * gx / norm, q.1 + res * gy / norm);
+        match at(next) {
+            Some(dn) if dn > d => q = next,
+            _ => break,
+        }
+    }
+    q
+}
+
+/// The highest speed (m/s) from which braking at `accel` reaches `v_target` within `distance`:
+/// `sqrt(v_target^2 + 2 accel distance)`.
+pub fn approach_speed(distance: f64, v_target: f64, accel: f64) -> f64 {
+    (v_target * v_target + 2.0 * accel * distance.max(0.0)).sqrt()
+}
+
+/// The speed (m/s) at which turning by `angle` (rad) at `max_yaw_rate` (rad/s) swings out at most
+/// `swing` metres: the arc of radius `v / max_yaw_rate` leaves the line by `r (1 - cos angle)`.
+/// Unbounded (`f64::INFINITY`) for a straight continuation.
+pub fn corner_speed(angle: f64, max_yaw_rate: f64, swing: f64) -> f64 {
+    let bend = 1.0 - angle.abs().min(std::f64::consts::PI / 2.0).cos();
+    if bend <= 1e-12 {
+        f64::INFINITY
+    } else {
+        max_yaw_rate * swing / bend
+    }
+}
+
+/// The turn (rad, in `[0, pi]`) at `b` of the polyline `a -> b -> c`; 0 when a segment is empty.
+pub fn turn_angle(a: (f64, f64), b: (f64, f64), c: (f64, f64)) -> f64 {
+    let (ux, uy) = (b.0 - a.0, b.1 - a.1);
+    let (vx, vy) = (c.0 - b.0, c.1 - b.1);
+    if (ux == 0.0 && uy == 0.0) || (vx == 0.0 && vy == 0.0) {
+        return 0.0;
+    }
+    normalize_angle(vy.atan2(vx) - uy.atan2(ux)).abs()
+}
+
+/// The angle (rad, in `[0, pi]`) between the robot's heading and the direction to `target`.
+pub fn heading_error(pose: Pose, target: (f64, f64)) -> f64 {
+    let (dx, dy) = (target.0 - pose.x, target.1 - pose.y);
+    if dx == 0.0 && dy == 0.0 {
+        return 0.0;
+    }
+    normalize_angle(dy.atan2(dx) - pose.theta).abs()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::{Cell, CellState};
+
+    #[test]
+    fn a_wall_blocks_the_line_of_sight() {
+        let mut grid = OccupancyGrid::new(10, 10, 1.0).unwrap();
+        for y in 0..8 {
+            grid.set(Cell::new(5, y), CellState::Occupied);
+        }
+        let field = DistanceField::new(&grid);
+        assert!(!segment_is_clear(
+            &field,
+            &grid,
+            (2.5, 2.5),
+            (8.5, 2.5),
+            0.3
+        ));
+        assert!(segment_is_clear(&field, &grid, (2.5, 9.0), (8.5, 9.0), 0.3));
+        assert!(!segment_is_clear(
+            &field,
+            &grid,
+            (2.5, 9.0),
+            (12.5, 9.0),
+            0.3
+        ));
+    }
+
+    #[test]
+    fn corners_and_headings() {
+        assert_eq!(corner_speed(0.0, 0.7, 1.0), f64::INFINITY);
+        assert!(corner_speed(3.0, 0.7, 1.0) < corner_speed(0.5, 0.7, 1.0));
+        let right = turn_angle((0.0, 0.0), (1.0, 0.0), (1.0, -1.0));
+        assert!((right - std::f64::consts::FRAC_PI_2).abs() < 1e-12);
+        let e = heading_error(Pose::new(0.0, 0.0, 0.0), (-1.0, 0.0));
+        assert!((e - std::f64::consts::PI).abs() < 1e-12);
+    }
+}
