@@ -39,6 +39,47 @@ pub enum Command {
     Compare(CompareArgs),
     /// Generate random scenarios in the paper's style (map + scenario TOML per seed).
     Generate(GenerateArgs),
+    /// The navigation benchmark: make a set (`--make`), or run every method in both profiles
+    /// on a folder of scenarios and print reached / collision / stuck / timeout with 95% Wilson
+    /// intervals, paired time ratios and the recoveries that fired.
+    BenchNav(BenchNavArgs),
+}
+
+/// `fusionnav bench-nav`.
+#[derive(Args, Debug)]
+pub struct BenchNavArgs {
+    /// Folder of scenarios (written there with `--make`).
+    pub dir: PathBuf,
+    /// Make the set instead of running it: six map families x two scales x `--per-cell`.
+    #[arg(long)]
+    pub make: bool,
+    /// With `--make`: seed of the first scenario of each (family, scale).
+    #[arg(long, default_value_t = 1000)]
+    pub first_seed: u64,
+    /// With `--make`: scenarios per (family, scale).
+    #[arg(long, default_value_t = 9)]
+    pub per_cell: usize,
+    /// With `--make`: put this before every scenario name.
+    #[arg(long, default_value = "")]
+    pub prefix: String,
+    /// With `--make`: the folder of the Moving AI maps the families are cut from.
+    #[arg(long, default_value = "crates/fusionnav/tests/data/movingai")]
+    pub maps: PathBuf,
+    /// With `--make`: replace files that exist.
+    #[arg(long)]
+    pub force: bool,
+    /// Profiles to run (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "paper,robust", value_parser = parse_profile)]
+    pub profiles: Vec<fusionnav::nav::Profile>,
+    /// Weights of astar-ga-dwa (from `tune`); default: the method's own.
+    #[arg(long, value_name = "FILE.toml")]
+    pub weights: Option<PathBuf>,
+    /// Print the failed episodes with why they ended.
+    #[arg(long)]
+    pub failures: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `fusionnav generate`.

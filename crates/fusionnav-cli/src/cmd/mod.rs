@@ -1,5 +1,6 @@
 //! Subcommands: each turns validated arguments into library calls and prints the results.
 
+mod bench_nav;
 mod compare;
 mod demo;
 mod experiment;
@@ -34,6 +35,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Tune(a) => tune::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Generate(a) => generate::run(&a),
+        Command::BenchNav(a) => bench_nav::run(&a),
     }
 }
 

@@ -100,6 +100,15 @@ pub struct GenConfig {
     pub obstacle_inset: f64,
     /// Draws before giving up on a seed. Default 200.
     pub max_attempts: usize,
+    /// A map to take the known map from instead of random blocks (any format
+    /// [`read_map`](crate::io::read_map) reads; its cells are taken as 1 m cells): a
+    /// `width x height` window at a uniform position (the whole map where it is smaller), every
+    /// cell not free an obstacle; `obstacle_density` and `max_block` are then unused, and start
+    /// and goal are uniform free cells of one connected region. Default none.
+    pub base_map: Option<PathBuf>,
+    /// With a value above `moving_speed`, each moving obstacle's speed is uniform in
+    /// `[moving_speed, moving_speed_max]`, m/s. Default 0 (all at `moving_speed`).
+    pub moving_speed_max: f64,
 }
 
 impl Default for GenConfig {
@@ -120,6 +129,8 @@ impl Default for GenConfig {
             sensor_range: 10.0,
             obstacle_inset: 0.5,
             max_attempts: 200,
+            base_map: None,
+            moving_speed_max: 0.0,
         }
     }
 }
@@ -151,6 +162,9 @@ pub enum GenError {
         /// The file.
         path: PathBuf,
     },
+    /// The base map could not be read.
+    #[error("base map: {0}")]
+    Map(#[from] crate::io::FormatError),
     /// A file or folder could not be written.
     #[error("{}: {source}", .path.display())]
     Io {
@@ -311,10 +325,18 @@ pub fn write_set(
 /// `{prefix}-{seed:03}`.
 pub fn generate(config: &GenConfig, seed: u64, prefix: &str) -> Result<Generated, GenError> {
     config.validate()?;
+    let base = match &config.base_map {
+        Some(p) => Some(crate::io::read_map(p, None)?.grid),
+        None => None,
+    };
     let name = format!("{prefix}-{seed:03}");
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
     for attempt in 1..=config.max_attempts {
-        let Some(draw) = draw(config, &mut rng) else {
+        let drawn = match &base {
+            Some(b) => draw_on(config, b, &mut rng),
+            None => draw(config, &mut rng),
+        };
+        let Some(draw) = drawn else {
             continue;
         };
         let scenario = draw.scenario(config, &name, seed);
@@ -355,8 +377,8 @@ struct Draw {
     yaw_deg: f64,
     /// Rectangles `(min, max)`, inclusive.
     unknown: Vec<(Cell, Cell)>,
-    /// Segments `(a, b)` between cell centres.
-    moving: Vec<(Cell, Cell)>,
+    /// Segments `(a, b)` between cell centres, and the speed.
+    moving: Vec<(Cell, Cell, f64)>,
 }
 
 impl Draw {
@@ -386,10 +408,10 @@ impl Draw {
         s.moving_obstacles = self
             .moving
             .iter()
-            .map(|&(a, b)| {
+            .map(|&(a, b, speed)| {
                 MovingObstacle::new(
                     vec![c(a), c(b)],
-                    config.moving_speed,
+                    speed,
                     config.moving_radius,
                     PathEnd::Reverse,
                 )
@@ -470,6 +492,53 @@ fn draw(config: &GenConfig, rng: &mut ChaCha8Rng) -> Option<Draw> {
     if count < target {
         return None;
     }
+    place_obstacles(config, map, start, goal, rng)
+}
+
+/// A draw on a window of `base` (see [`GenConfig::base_map`]).
+fn draw_on(config: &GenConfig, base: &OccupancyGrid, rng: &mut ChaCha8Rng) -> Option<Draw> {
+    let (w, h) = (
+        config.width.min(base.width()),
+        config.height.min(base.height()),
+    );
+    let x0 = rng.random_range(0..=base.width() - w);
+    let y0 = rng.random_range(0..=base.height() - h);
+    let mut map = OccupancyGrid::new(w, h, 1.0).ok()?;
+    let mut free = Vec::new();
+    for y in 0..h {
+        for x in 0..w {
+            let c = Cell::new(x, y);
+            if base.state(Cell::new(x0 + x, y0 + y)) == CellState::Free {
+                free.push(c);
+            } else {
+                map.set(c, CellState::Occupied);
+            }
+        }
+    }
+    if (free.len() as f64) < 0.3 * (w * h) as f64 {
+        return None;
+    }
+    let (start, goal) = (0..1000).find_map(|_| {
+        let a = free[rng.random_range(0..free.len())];
+        let b = free[rng.random_range(0..free.len())];
+        let d = (a.x as f64 - b.x as f64).hypot(a.y as f64 - b.y as f64);
+        (d >= config.min_start_goal_distance && d > 0.0 && connected(&map, a, b)).then_some((a, b))
+    })?;
+    place_obstacles(config, map, start, goal, rng)
+}
+
+/// Steps 3-5 of a draw: the known path, the moving and the unknown obstacles.
+fn place_obstacles(
+    config: &GenConfig,
+    map: OccupancyGrid,
+    start: Cell,
+    goal: Cell,
+    rng: &mut ChaCha8Rng,
+) -> Option<Draw> {
+    let near = |c: Cell, r: u32| {
+        let cheb = |p: Cell| c.x.abs_diff(p.x).max(c.y.abs_diff(p.y));
+        cheb(start) <= r || cheb(goal) <= r
+    };
     // 3. The known shortest path.
     let path = AStar::new(AStarConfig::default())
         .plan(&map, start, goal)
@@ -485,7 +554,7 @@ fn draw(config: &GenConfig, rng: &mut ChaCha8Rng) -> Option<Draw> {
         .round();
     let centre = |c: Cell| (c.x as f64 + 0.5, c.y as f64 + 0.5);
     // 4. Moving obstacles crossing the path.
-    let mut moving: Vec<(Cell, Cell)> = Vec::new();
+    let mut moving: Vec<(Cell, Cell, f64)> = Vec::new();
     for _ in 0..config.moving_obstacles {
         let found = (0..50).find_map(|_| {
             let lo = path.len() * 3 / 10;
@@ -524,7 +593,13 @@ fn draw(config: &GenConfig, rng: &mut ChaCha8Rng) -> Option<Draw> {
                 && dg >= 1.5 + config.moving_radius)
                 .then_some((a, b))
         });
-        moving.push(found?);
+        let (a, b) = found?;
+        let speed = if config.moving_speed_max > config.moving_speed {
+            rng.random_range(config.moving_speed..=config.moving_speed_max)
+        } else {
+            config.moving_speed
+        };
+        moving.push((a, b, speed));
     }
     // 5. Unknown static obstacles on or beside the path.
     let mut truth = map.clone();
@@ -548,7 +623,7 @@ fn draw(config: &GenConfig, rng: &mut ChaCha8Rng) -> Option<Draw> {
                 .flat_map(|y| (lo_c.x..=hi_c.x).map(move |x| Cell::new(x, y)))
                 .collect();
             let clear_of_moving = |c: Cell| {
-                moving.iter().all(|&(a, b)| {
+                moving.iter().all(|&(a, b, _)| {
                     seg_dist(centre(c), centre(a), centre(b))
                         > config.moving_radius + std::f64::consts::FRAC_1_SQRT_2
                 })
@@ -673,12 +748,12 @@ fn scenario_toml(d: &Draw, config: &GenConfig, name: &str, seed: u64, attempt: u
             a.0, a.1, b.0, b.1
         );
     }
-    for &(a, b) in &d.moving {
+    for &(a, b, speed) in &d.moving {
         let (a, b) = (paper(a), paper(b));
         let _ = writeln!(
             s,
             "\n[[moving_obstacles]]\npath = [[{}, {}], [{}, {}]]\nspeed = {:?}\nradius = {:?}\nend = \"reverse\"",
-            a.0, a.1, b.0, b.1, config.moving_speed, config.moving_radius
+            a.0, a.1, b.0, b.1, speed, config.moving_radius
         );
     }
     let _ = writeln!(

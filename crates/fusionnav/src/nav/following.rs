@@ -72,7 +72,9 @@ pub fn segment_is_clear(
 /// for x in 0..40 { grid.set(Cell::new(x, 20), CellState::Occupied); } // a wall at y = 2.05
 /// let field = DistanceField::new(&grid);
 /// let p = push_clear(&field, &grid, (2.0, 1.8), 0.6, 1.0);
-/// assert!(p.1 <= 2.05 - 0.6 + 1e-9 && (p.0 - 2.0).abs() < 0.2);
+/// let (gx, gy) = grid.world_to_grid(p.0, p.1);
+/// assert!(field.at_grid_point(gx, gy).unwrap() >= 0.6); // the cell it lands in is clear
+/// assert!(p.1 < 1.8 && p.0 == 2.0); // straight away from the wall
 /// ```
 pub fn push_clear(
     field: &DistanceField,
@@ -105,7 +107,7 @@ pub fn push_clear(
         }
         let next = (q.0 + res * gx / norm, q.1 + res * gy / norm);
         match at(next) {
-            Some(dn) if dn > d => q = next,
+            Some(dn) if dn >= d => q = next,
             _ => break,
         }
     }

@@ -478,14 +478,15 @@ impl Navigator {
                 }
             }
         };
+        let chosen = subgoal;
         let subgoal = if robust {
-            self.reachable_subgoal(pose, p, subgoal)
+            self.reachable_subgoal(pose, p, chosen)
         } else {
-            subgoal
+            chosen
         };
         if robust {
             let plans_before = self.plans.len();
-            let commanded = self.recover(time, state, p, subgoal);
+            let commanded = self.recover(time, state, p, chosen);
             replanned |= self.plans.len() > plans_before;
             if let Some(twist) = commanded {
                 return NavCommand {

@@ -306,6 +306,7 @@ pub fn run_episode(
     let reason: String;
     let mut rollouts: Vec<Vec<(f64, f64)>> = Vec::new();
     let mut recoveries_seen = 0;
+    let mut replanned_last = false;
 
     let mut pending: Vec<Cell> = scenario.unknown_obstacles.clone();
     let mut seen_now: Vec<Cell> = Vec::new();
@@ -369,10 +370,12 @@ pub fn run_episode(
             reason = why.to_string();
             break;
         }
-        // A recovery that starts is the robot trying something: the stuck clock restarts.
-        if nav.recoveries() > recoveries_seen {
+        // A recovery that starts is the robot trying something, and a new global path may lead
+        // away from the goal before it comes back: either restarts the stuck clock, from here.
+        if nav.recoveries() > recoveries_seen || replanned_last {
             recoveries_seen = nav.recoveries();
             best_time = t;
+            best_dist = dist;
         }
         if dist < best_dist - sim.stuck_distance || best_dist == f64::INFINITY {
             best_dist = dist;
@@ -412,6 +415,7 @@ pub fn run_episode(
         metrics.cycle_ms_max = metrics.cycle_ms_max.max(ms);
         metrics.cycles += 1;
         metrics.braking_cycles += cmd.braking as usize;
+        replanned_last = cmd.replanned;
         trace.push(TraceRow {
             time: t,
             pose: state.pose,

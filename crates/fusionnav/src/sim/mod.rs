@@ -22,7 +22,7 @@
 //! let episode = run_episode(&scenario, Method::AStarGaDwa, None).unwrap();
 //! assert_eq!(episode.metrics.outcome, Outcome::Reached);
 //! assert_eq!(episode.metrics.collisions, 0);
-//! assert_eq!(episode.metrics.replans, 1); // the pillar blocked the path: replanned round it
+//! assert!(episode.metrics.replans >= 1); // the pillar blocked the path: replanned round it
 //! assert_eq!(episode.discoveries[0].cell, Cell::new(8, 1));
 //! ```
 

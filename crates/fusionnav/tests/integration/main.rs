@@ -3,6 +3,7 @@
 mod astar;
 mod improved;
 mod io;
+mod navigation;
 mod paper_profile;
 mod sim;
 mod tune;

@@ -1,0 +1,94 @@
+//! `fusionnav bench-nav DIR`: the navigation benchmark.
+
+use super::load_scenarios;
+use crate::args::BenchNavArgs;
+use crate::output::Table;
+use anyhow::Result;
+use fusionnav::experiment::nav_bench::{make_set, run_benchmark, Proportion, SetSpec};
+use fusionnav::nav::read_weights;
+use std::process::ExitCode;
+
+fn prop(p: &Proportion) -> String {
+    format!(
+        "{}/{} [{:.0}-{:.0}%]",
+        p.count,
+        p.total,
+        100.0 * p.low,
+        100.0 * p.high
+    )
+}
+
+pub fn run(args: &BenchNavArgs) -> Result<ExitCode> {
+    if args.make {
+        let spec = SetSpec {
+            first_seed: args.first_seed,
+            per_cell: args.per_cell,
+            prefix: args.prefix.clone(),
+        };
+        let pb = super::spinner("generating and checking the scenarios");
+        let files = make_set(&args.maps, &args.dir, &spec, args.force)?;
+        pb.finish_and_clear();
+        println!(
+            "{} scenario(s) written to {}",
+            files.len(),
+            args.dir.display()
+        );
+        return Ok(ExitCode::SUCCESS);
+    }
+    let scenarios = load_scenarios(std::slice::from_ref(&args.dir), None)?;
+    let weights = args.weights.as_deref().map(read_weights).transpose()?;
+    let pb = super::spinner("running every method in every profile on every scenario");
+    let report = run_benchmark(&scenarios, &args.profiles, weights)?;
+    pb.finish_and_clear();
+    if args.json {
+        println!("{}", serde_json::to_string(&report)?);
+        return Ok(ExitCode::SUCCESS);
+    }
+    println!(
+        "{} scenario(s) in {}; time ratio: median over scenarios both reached of time / {}'s",
+        report.scenarios.len(),
+        args.dir.display(),
+        report.reference
+    );
+    let mut t = Table::new(&[
+        "method",
+        "profile",
+        "reached [95% CI]",
+        "collision",
+        "(moving)",
+        "stuck",
+        "timeout",
+        "time ratio",
+        "recoveries fired",
+    ]);
+    for r in &report.rows {
+        let rec: Vec<String> = r
+            .recoveries
+            .iter()
+            .map(|(k, n)| format!("{k} {n}"))
+            .collect();
+        t.row(vec![
+            r.method.clone(),
+            r.profile.to_string(),
+            prop(&r.reached),
+            prop(&r.collision),
+            r.moving_collisions.to_string(),
+            prop(&r.stuck),
+            prop(&r.timeout),
+            r.median_time_ratio
+                .map_or("n/a".into(), |x| format!("{x:.3} ({})", r.paired)),
+            if rec.is_empty() {
+                "-".into()
+            } else {
+                rec.join(", ")
+            },
+        ]);
+    }
+    print!("{t}");
+    if args.failures {
+        for f in &report.failures {
+            println!("{f}");
+        }
+    }
+    Ok(ExitCode::SUCCESS)
+}

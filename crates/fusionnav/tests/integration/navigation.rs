@@ -1,0 +1,135 @@
+//! The robust navigator (following without orbiting, moving obstacles predicted, recovery) on
+//! scenarios built to provoke each failure the paper's navigator shows.
+
+use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+use fusionnav::local::Pose;
+use fusionnav::nav::{Method, Profile};
+use fusionnav::sim::{run_episode, Episode, MovingObstacle, Outcome, PathEnd, Scenario};
+
+/// A `w` x `h` map of 1 m cells, every cell occupied except those `free` says.
+fn carve(w: u32, h: u32, free: impl Fn(u32, u32) -> bool) -> OccupancyGrid {
+    let mut g = OccupancyGrid::new(w, h, 1.0).unwrap();
+    for y in 0..h {
+        for x in 0..w {
+            if !free(x, y) {
+                g.set(Cell::new(x, y), CellState::Occupied);
+            }
+        }
+    }
+    g
+}
+
+/// Total heading change (rad) over the trace: one orbit adds 2 pi.
+fn turning(e: &Episode) -> f64 {
+    e.trace
+        .windows(2)
+        .map(|w| fusionnav::local::normalize_angle(w[1].pose.theta - w[0].pose.theta).abs())
+        .sum()
+}
+
+fn run(s: &Scenario, profile: Profile) -> Episode {
+    let mut s = s.clone();
+    s.profile = profile;
+    run_episode(&s, Method::AStarGaDwa, None).unwrap()
+}
+
+#[test]
+fn a_sharp_key_node_approached_at_full_speed_is_passed_without_orbiting() {
+    // 43 m straight east along a 5 m corridor (Table 8's robot reaches 3 m/s, from which it
+    // needs 15 m to stop), then a right angle north up a 5 m corridor.
+    let map = carve(50, 50, |x, y| y < 5 || x >= 45);
+    let mut s = Scenario::new(map, Pose::new(2.5, 2.5, 0.0), (47.5, 45.5));
+    s.robot.sensor_range = 10.0;
+    let e = run(&s, Profile::Robust);
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    assert_eq!(e.metrics.collisions, 0);
+    let top = e.trace.iter().map(|r| r.twist.v).fold(0.0, f64::max);
+    assert!(top > 2.0, "came in at speed: {top} m/s");
+    // No orbit: the heading turns through the corner's quarter turn and little else, and the
+    // robot drives hardly more than the 86 m of the path.
+    let turned = turning(&e);
+    assert!(turned < std::f64::consts::PI, "turned {turned} rad");
+    assert!(
+        e.metrics.path_length < 1.1 * 86.0,
+        "{}",
+        e.metrics.path_length
+    );
+    assert_eq!(e.metrics.recoveries, 0);
+}
+
+#[test]
+fn a_mover_crossing_a_narrow_passage_at_1_m_s_is_waited_for_or_passed_without_collision() {
+    // A 3 m corridor north, crossed at its middle by a 3 m corridor east-west in which an
+    // obstacle walks back and forth at 1 m/s.
+    let map = carve(31, 21, |x, y| {
+        (14..=16).contains(&x) || (9..=11).contains(&y)
+    });
+    let mut s = Scenario::new(map, Pose::new(15.5, 1.5, 90f64.to_radians()), (15.5, 19.5));
+    s.robot.sensor_range = 10.0;
+    s.sim.obstacle_inset = 0.5;
+    s.moving_obstacles = vec![MovingObstacle::new(
+        vec![(1.5, 10.5), (29.5, 10.5)],
+        1.0,
+        0.4,
+        PathEnd::Reverse,
+    )];
+    for phase in 0..6 {
+        // Shift the walk so that the robot meets the obstacle at different moments.
+        let mut s = s.clone();
+        let x0 = 1.5 + 4.5 * phase as f64;
+        s.moving_obstacles[0].path = vec![(x0, 10.5), (29.5, 10.5), (1.5, 10.5)];
+        s.moving_obstacles[0].end = PathEnd::Loop;
+        let e = run(&s, Profile::Robust);
+        assert_eq!(
+            e.metrics.moving_collisions, 0,
+            "phase {phase}: {}",
+            e.reason
+        );
+        assert_eq!(
+            e.metrics.outcome,
+            Outcome::Reached,
+            "phase {phase}: {}",
+            e.reason
+        );
+    }
+}
+
+#[test]
+fn a_sub_goal_behind_a_newly_seen_wall_makes_a_recovery_fire_then_the_goal_is_reached() {
+    // An unknown U-shaped wall, open toward the robot, across the straight path; the navigator's
+    // blocked-path replanning is off, so only a recovery can get the robot out.
+    let map = OccupancyGrid::new(32, 17, 1.0).unwrap();
+    let mut s = Scenario::new(map, Pose::new(3.5, 8.5, 0.0), (28.5, 8.5));
+    s.robot.sensor_range = 10.0;
+    s.navigator.replan = false;
+    s.dwa.max_speed = 1.0;
+    // The way round the U leads away from the goal for longer than the default 30 s.
+    s.sim.stuck_time = 90.0;
+    let mut wall: Vec<Cell> = (3..=13).map(|y| Cell::new(17, y)).collect();
+    for x in 13..17 {
+        wall.push(Cell::new(x, 3));
+        wall.push(Cell::new(x, 13));
+    }
+    s.unknown_obstacles = wall;
+    let robust = run(&s, Profile::Robust);
+    let kinds: Vec<&str> = robust.events.iter().map(|e| e.kind.as_str()).collect();
+    assert!(
+        kinds.contains(&"clear-and-replan"),
+        "{kinds:?}: {}",
+        robust.reason
+    );
+    let first = &robust.events[0];
+    assert!(first.reason.contains("behind an obstacle"), "{first:?}");
+    assert_eq!(
+        robust.metrics.outcome,
+        Outcome::Reached,
+        "{}",
+        robust.reason
+    );
+    assert!(robust.metrics.recoveries >= 1);
+    // The paper's navigator stays in the U, and the episode says why.
+    let paper = run(&s, Profile::Paper);
+    assert_ne!(paper.metrics.outcome, Outcome::Reached);
+    assert!(paper.reason.starts_with("stuck"), "{}", paper.reason);
+    assert_eq!(paper.metrics.recoveries, 0);
+}
