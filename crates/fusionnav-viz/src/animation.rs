@@ -167,12 +167,20 @@ pub fn episode_animation_svg(
         .into_iter()
         .map(|i| {
             let r = &episode.trace[i];
-            let mut p = r.pose;
-            let mut chosen = vec![(p.x, p.y)];
-            for _ in 0..steps {
-                p = integrate(p, r.twist, step_dt);
-                chosen.push((p.x, p.y));
-            }
+            // The DWA's own chosen rollout where the episode recorded one; else the command
+            // held over the horizon (braking, or a recovery behaviour commanding).
+            let chosen = match episode.rollouts.get(i) {
+                Some(rollout) if !rollout.is_empty() => rollout.clone(),
+                _ => {
+                    let mut p = r.pose;
+                    let mut chosen = vec![(p.x, p.y)];
+                    for _ in 0..steps {
+                        p = integrate(p, r.twist, step_dt);
+                        chosen.push((p.x, p.y));
+                    }
+                    chosen
+                }
+            };
             Frame {
                 row: i,
                 time: r.time,

@@ -11,6 +11,9 @@
 //! - `nav2-20x20-1.7s`: a Nav2-DWB-like sampling: 20 x 20 samples over a wide window (acc_lim_x 2.5
 //!   m/s^2, acc_lim_theta 3.2 rad/s^2, max_vel_theta 1 rad/s) plus the current velocity (21 x 21 =
 //!   441 rollouts) over a 1.7 s horizon at 0.1 s (17 steps).
+//! - `table8+prediction`, `nav2-20x20-1.7s+prediction`: the same with the robust profile's
+//!   moving-obstacle prediction (the obstacle tracked at 1 m/s, checked at its predicted
+//!   position at every rollout step) and the time-to-collision critic on.
 //! - `20x20-3s`: the same 441 samples over the 3 s / 0.1 s horizon of the common Python DWA (which
 //!   takes about 35 ms for 400 rollouts).
 //!
@@ -47,7 +50,8 @@ fn map() -> OccupancyGrid {
     g
 }
 
-fn configs() -> Vec<(&'static str, DwaConfig, bool)> {
+/// `(name, settings, path term on, prediction on)`.
+fn configs() -> Vec<(&'static str, DwaConfig, bool, bool)> {
     let table8 = DwaConfig::default();
     let nav2 = DwaConfig {
         max_speed: 3.0,
@@ -73,11 +77,20 @@ fn configs() -> Vec<(&'static str, DwaConfig, bool)> {
         },
         ..table8.clone()
     };
+    let with_ttc = |c: &DwaConfig| DwaConfig {
+        weights: DwaWeights {
+            time_to_collision: 0.1,
+            ..c.weights
+        },
+        ..c.clone()
+    };
     vec![
-        ("table8", table8, false),
-        ("table8+path", with_path, true),
-        ("nav2-20x20-1.7s", nav2, false),
-        ("20x20-3s", long, false),
+        ("table8", table8.clone(), false, false),
+        ("table8+prediction", with_ttc(&table8), false, true),
+        ("table8+path", with_path, true, false),
+        ("nav2-20x20-1.7s", nav2.clone(), false, false),
+        ("nav2-20x20-1.7s+prediction", with_ttc(&nav2), false, true),
+        ("20x20-3s", long, false, false),
     ]
 }
 
@@ -85,6 +98,8 @@ fn bench(c: &mut Criterion) {
     let grid = map();
     let field = DistanceField::new(&grid);
     let circles = [Circle::new(17.0, 16.0, 0.5)];
+    // The same obstacle as the tracker would give it: walking at 1 m/s across the robot's way.
+    let moving = [Circle::new(17.0, 16.0, 0.5).with_velocity(-0.7, -0.7)];
     // A remaining global path from the robot toward the goal, 40 vertices.
     let path: Vec<(f64, f64)> = (0..40)
         .map(|i| {
@@ -98,9 +113,15 @@ fn bench(c: &mut Criterion) {
     );
     let goal = (27.0, 27.0);
     let mut group = c.benchmark_group("dwa");
-    for (name, config, use_path) in configs() {
+    for (name, config, use_path, predict) in configs() {
         let mut dwa = Dwa::new(config).expect("valid config");
-        let view = LocalView::new(&field, &grid).with_dynamic(&circles);
+        let view = if predict {
+            LocalView::new(&field, &grid)
+                .with_dynamic(&moving)
+                .with_prediction(true)
+        } else {
+            LocalView::new(&field, &grid).with_dynamic(&circles)
+        };
         let view = if use_path {
             view.with_path(&path)
         } else {

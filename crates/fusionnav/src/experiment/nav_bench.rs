@@ -12,11 +12,12 @@
 //!   the paper's physics (Table 8, a 0.1 m robot, a 10 m sensor, obstacle cells drawn as their
 //!   centres, as `paper-dynamic.toml`).
 //! - **0.05 m cells, SLAM-style** (`{family}-5cm-{seed}`): the same draw with every map cell
-//!   split into 20 x 20 cells of 0.05 m, written as a ROS `map_server` map (YAML + PGM, as a
-//!   SLAM map saver writes it), positions in world metres, and a small indoor robot whose values
+//!   split into 20 x 20 cells of 0.05 m, written as a ROS `map_server` map (YAML + PNG, the
+//!   pixel values a SLAM map saver writes), positions in world metres, and a small indoor robot whose values
 //!   are all set in the file ([`SLAM_ROBOT`]): radius 0.15 m, 0.5 m/s, 0.5 m/s^2, 90 deg/s, a
 //!   3.5 m sensor; the moving obstacle is a 0.3 m disc.
 //!
+//! A seed for which the generator finds no valid draw is left out (the names show the gaps).
 //! A draw is kept when at least one method, in either profile, reaches its goal without a
 //! collision (the generator's check, at each scale). The training set and the held-out set are
 //! the same recipe with disjoint seeds: no map window, start, goal or obstacle is shared.
@@ -26,7 +27,7 @@
 //! use std::path::Path;
 //! let spec = SetSpec { first_seed: 1000, per_cell: 9, prefix: String::new() };
 //! let files = make_set(Path::new("crates/fusionnav/tests/data/movingai"), Path::new("bench"), &spec, false).unwrap();
-//! assert_eq!(files.len(), 6 * 2 * 9);
+//! assert!(files.len() <= 6 * 2 * 9);
 //! ```
 
 use super::scenario_gen::{generate, GenConfig, GenError, Generated};
@@ -208,18 +209,31 @@ pub fn make_set(
             })
         })
         .collect();
-    let made: Vec<Result<PathBuf, BenchError>> = jobs
+    let made: Vec<Result<Option<PathBuf>, BenchError>> = jobs
         .par_iter()
         .map(|&(f, scale, seed)| {
             let prefix = format!("{}{}-{}", spec.prefix, f.name, scale.tag());
             let config = family_config(movingai_dir, &f);
-            match scale {
-                Scale::Grid1m => Ok(generate(&config, seed, &prefix)?.write(out, overwrite)?),
+            let made = match scale {
+                Scale::Grid1m => generate(&config, seed, &prefix)
+                    .and_then(|g| g.write(out, overwrite))
+                    .map_err(BenchError::from),
                 Scale::Slam5cm => write_slam(&config, seed, &prefix, out, overwrite),
+            };
+            match made {
+                Ok(p) => Ok(Some(p)),
+                // A seed without a valid draw is left out (the set says which by its names).
+                Err(BenchError::Gen(GenError::Exhausted { .. })) => Ok(None),
+                Err(e) => Err(e),
             }
         })
         .collect();
-    made.into_iter().collect()
+    Ok(made
+        .into_iter()
+        .collect::<Result<Vec<_>, _>>()?
+        .into_iter()
+        .flatten()
+        .collect())
 }
 
 /// The 0.05 m version of a draw: generated at 1 m, split 20 x 20, checked and written.
@@ -245,12 +259,7 @@ fn write_slam(
             message,
         };
         std::fs::create_dir_all(&dir).map_err(|e| file(&dir, e.to_string()))?;
-        crate::io::ros::write_map(
-            &fine,
-            &dir.join(format!("{name}.yaml")),
-            &format!("{name}.pgm"),
-            true,
-        )?;
+        write_png_map(&fine, &dir, &name)?;
         let toml_path = dir.join(format!("{name}.toml"));
         std::fs::write(&toml_path, &toml).map_err(|e| file(&toml_path, e.to_string()))?;
         let scenario = Scenario::load(&toml_path).map_err(|e| file(&toml_path, e.to_string()))?;
@@ -261,18 +270,49 @@ fn write_slam(
             if !overwrite && target.exists() {
                 return Err(GenError::Exists { path: target }.into());
             }
-            crate::io::ros::write_map(
-                &fine,
-                &out.join(format!("{name}.yaml")),
-                &format!("{name}.pgm"),
-                overwrite,
-            )?;
+            if !overwrite && out.join(format!("{name}.yaml")).exists() {
+                return Err(GenError::Exists {
+                    path: out.join(format!("{name}.yaml")),
+                }
+                .into());
+            }
+            write_png_map(&fine, out, &name)?;
             std::fs::write(&target, &toml).map_err(|e| file(&target, e.to_string()))?;
             return Ok(target);
         }
         attempt_seed += 10_000;
     }
     Err(GenError::Exhausted { seed, attempts: 20 }.into())
+}
+
+/// Writes `grid` as `{name}.yaml` and `{name}.png` in `dir`: a ROS map with a PNG image (254
+/// free, 0 occupied, 205 unknown, as `map_saver` writes its PGM), which compresses the large
+/// flat areas of these maps about 25-fold against a PGM.
+fn write_png_map(grid: &OccupancyGrid, dir: &Path, name: &str) -> Result<(), BenchError> {
+    let file = |path: PathBuf, message: String| BenchError::File { path, message };
+    let w = grid.width() as usize;
+    let pixels: Vec<u8> = grid
+        .states()
+        .chunks(w)
+        .rev()
+        .flatten()
+        .map(|s| match s {
+            CellState::Free => 254u8,
+            CellState::Occupied => 0,
+            CellState::Unknown => 205,
+        })
+        .collect();
+    let png = dir.join(format!("{name}.png"));
+    let img = image::GrayImage::from_raw(grid.width(), grid.height(), pixels)
+        .ok_or_else(|| file(png.clone(), "image size mismatch".into()))?;
+    img.save(&png)
+        .map_err(|e| file(png.clone(), e.to_string()))?;
+    let yaml = dir.join(format!("{name}.yaml"));
+    std::fs::write(
+        &yaml,
+        crate::io::ros::yaml_text(grid, &format!("{name}.png")),
+    )
+    .map_err(|e| file(yaml, e.to_string()))
 }
 
 /// At least one method, in either profile, reaches the goal without a collision.

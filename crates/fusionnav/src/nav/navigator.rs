@@ -578,14 +578,16 @@ impl Navigator {
     /// The robust profile's sub-goal: the chosen one when the straight way to it keeps the DWA's
     /// collision radius; otherwise the farthest point along the remaining path (sampled every
     /// half map cell, up to the chosen sub-goal or three look-ahead distances), each pushed off
-    /// the obstacles by [`push_clear`], that the robot can drive to in a straight line. The grid
+    /// the obstacles by [`push_clear`], that the robot can drive to in a straight line, when it
+    /// is at least `d_th` away (else the pushed chosen sub-goal). The grid
     /// path hugs obstacle corners closer than the collision radius; this keeps the sub-goal one
     /// the DWA can reach.
     fn reachable_subgoal(&self, pose: Pose, p: &Perception, chosen: (f64, f64)) -> (f64, f64) {
         let r = self.dwa.config().collision_radius;
         let margin = r + p.known.resolution().min(4.0 * r).max(p.fine.resolution());
         let pos = (pose.x, pose.y);
-        let target = push_clear(p.field, p.fine, chosen, margin, 2.0 * p.known.resolution());
+        let shift = (2.0 * p.known.resolution()).max(4.0 * r);
+        let target = push_clear(p.field, p.fine, chosen, margin, shift);
         if segment_is_clear(p.field, p.fine, pos, target, r) {
             return target;
         }
@@ -597,13 +599,7 @@ impl Navigator {
         let mut best = None;
         let mut s = self.arc + step;
         while s <= end + 1e-9 {
-            let q = push_clear(
-                p.field,
-                p.fine,
-                self.polyline.point_at(s),
-                margin,
-                2.0 * p.known.resolution(),
-            );
+            let q = push_clear(p.field, p.fine, self.polyline.point_at(s), margin, shift);
             if segment_is_clear(p.field, p.fine, pos, q, r) {
                 best = Some(q);
             } else if best.is_some() {
@@ -615,7 +611,9 @@ impl Navigator {
             }
             s += step;
         }
-        best.unwrap_or(target)
+        // A point the robot is already at is no sub-goal: then the DWA tries the chosen one.
+        best.filter(|q| (q.0 - pos.0).hypot(q.1 - pos.1) >= self.config.d_th)
+            .unwrap_or(target)
     }
 
     /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next

@@ -350,6 +350,14 @@ pub fn run_episode(
             }
         }
 
+        let perception = Perception {
+            known: knowledge.grid(),
+            fine: knowledge.fine(),
+            field: knowledge.field(),
+            dynamic: &circles,
+            generation: knowledge.generation(),
+        };
+
         // 2. End?
         let dist = state.pose.distance_to(goal.0, goal.1);
         if dist <= sim.goal_tolerance {
@@ -383,13 +391,6 @@ pub fn run_episode(
         } else if t - best_time >= sim.stuck_time {
             metrics.outcome = Outcome::Stuck;
             metrics.nav_time_s = t;
-            let perception = Perception {
-                known: knowledge.grid(),
-                fine: knowledge.fine(),
-                field: knowledge.field(),
-                dynamic: &circles,
-                generation: knowledge.generation(),
-            };
             let subgoal = trace.last().map_or(goal, |r: &TraceRow| r.subgoal);
             reason = format!(
                 "stuck: not {} m closer to the goal for {} s; {}",
@@ -401,13 +402,6 @@ pub fn run_episode(
         }
 
         // 3. Plan.
-        let perception = Perception {
-            known: knowledge.grid(),
-            fine: knowledge.fine(),
-            field: knowledge.field(),
-            dynamic: &circles,
-            generation: knowledge.generation(),
-        };
         let c0 = Instant::now();
         let cmd: NavCommand = nav.step(t, &state, &perception);
         let ms = c0.elapsed().as_secs_f64() * 1e3;
