@@ -16,6 +16,9 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+    /// Limits on memory and work (any command).
+    #[command(flatten)]
+    pub limits: LimitArgs,
 }
 
 /// Subcommands.
@@ -306,6 +309,8 @@ pub enum PlannerArg {
     Dijkstra,
     /// The paper's improved A*.
     Improved,
+    /// Jump Point Search: A*'s optimal lengths (no-corner-cutting rule only), much faster.
+    Jps,
 }
 
 /// Diagonal rules.
@@ -367,6 +372,12 @@ pub struct PlannerArgs {
     /// Improved A*: obstacle inflation in metres for the smoothing checks (robot radius + margin).
     #[arg(long, value_name = "METRES")]
     pub inflate: Option<f64>,
+    /// Stop a search after this many expanded nodes (any planner; Nav2: max_iterations).
+    #[arg(long, value_name = "N")]
+    pub max_expansions: Option<usize>,
+    /// Stop a search after this many seconds (any planner; Nav2: max_planning_time).
+    #[arg(long, value_name = "SECONDS")]
+    pub time_limit: Option<f64>,
 }
 
 /// Smoothing of the improved A*'s path.
@@ -428,13 +439,6 @@ pub struct FigureArgs {
     pub force: bool,
 }
 
-impl FigureArgs {
-    /// The figure files asked for.
-    pub fn files(&self) -> impl Iterator<Item = &PathBuf> {
-        self.svg.iter().chain(self.png.iter())
-    }
-}
-
 /// `fusionnav scen`.
 #[derive(Args, Debug)]
 pub struct ScenArgs {
@@ -446,9 +450,13 @@ pub struct ScenArgs {
     /// Planner options.
     #[command(flatten)]
     pub planner: PlannerArgs,
-    /// Print one JSON line per query.
+    /// Print one JSON line per query (only JSON lines on stdout; the summary goes to stderr).
     #[arg(long)]
     pub jsonl: bool,
+    /// Also run our JPS, our A*, the `pathfinding` crate's A* and the `grid_pathfinding` crate's
+    /// JPS on every query, check their lengths and print their times side by side.
+    #[arg(long)]
+    pub compare: bool,
 }
 
 /// `fusionnav demo`.
@@ -461,4 +469,24 @@ pub struct DemoArgs {
     /// the demo's names are overwritten; nothing else is touched).
     #[arg(long)]
     pub force: bool,
+}
+
+/// The budgets of `fusionnav::limits` (defaults there), accepted by every command.
+#[derive(Args, Debug, Clone, Default)]
+pub struct LimitArgs {
+    /// Most cells of a map (default 2^28 = 268435456).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_cells: Option<u64>,
+    /// Most bytes read from one input file (default 2^30).
+    #[arg(long, global = true, value_name = "BYTES")]
+    pub max_input_bytes: Option<u64>,
+    /// Most GA evaluations, population x generations (default 1000000).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_ga_evaluations: Option<u64>,
+    /// Most DWA rollout steps (samples x steps) per control cycle (default 1000000).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_rollout_steps: Option<u64>,
+    /// Most control cycles of one simulated episode (default 1000000).
+    #[arg(long, global = true, value_name = "N")]
+    pub max_sim_steps: Option<u64>,
 }

@@ -3,6 +3,9 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "cli/hostile.rs"]
+mod hostile;
+
 fn data(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../fusionnav/tests/data")
@@ -145,7 +148,7 @@ fn blocked_or_outside_endpoints_name_the_cell() {
             "--goal",
             goal,
         ]);
-        assert_eq!(o.status.code(), Some(1), "{start} -> {goal}");
+        assert_eq!(o.status.code(), Some(2), "{start} -> {goal}");
         assert!(stderr(&o).contains(named), "{}", stderr(&o));
     }
 }
@@ -178,7 +181,7 @@ fn ros_maps_take_world_coordinates() {
         "--start=1,1",
         "--goal=2,2",
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--world"));
 }
 
@@ -249,7 +252,7 @@ fn figures_are_written_and_never_overwritten_without_force() {
     assert!(std::fs::read_to_string(&svg).unwrap().starts_with("<svg"));
     assert_eq!(&std::fs::read(&png).unwrap()[1..4], b"PNG");
     let o = run(&args);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"));
     let mut forced = args.to_vec();
     forced.push("--force");
@@ -327,7 +330,7 @@ fn simulate_reports_the_documented_metrics_and_writes_trace_and_figure() {
 fn simulate_rejects_unknown_methods_and_bad_scenarios() {
     let s = scenario("paper-static.toml");
     let o = run(&["simulate", s.to_str().unwrap(), "--method", "rrt"]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--method"), "{}", stderr(&o));
     let bad = tmp("bad-scenario.toml");
     std::fs::write(
@@ -394,7 +397,7 @@ fn scen_with_the_improved_planner_reports_ratios_to_optimal() {
     ]);
     assert_eq!(
         o.status.code(),
-        Some(1),
+        Some(2),
         "improved-only flags need --planner improved"
     );
 }
@@ -420,11 +423,7 @@ fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
         csv.to_str().unwrap(),
     ];
     let o = run(&args);
-    assert!(
-        o.status.success() || o.status.code() == Some(1),
-        "{}",
-        stderr(&o)
-    );
+    assert!(o.status.success(), "{}", stderr(&o));
     let text = std::fs::read_to_string(&out).unwrap();
     assert!(
         text.contains("[weights]") && text.contains("heading"),
@@ -432,7 +431,7 @@ fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
     );
     assert_eq!(std::fs::read_to_string(&csv).unwrap().lines().count(), 3); // header + 2 generations
     let o = run(&args);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--force"), "{}", stderr(&o));
     assert_eq!(
         std::fs::read_to_string(&out).unwrap(),
@@ -494,7 +493,7 @@ fn generate_is_deterministic_and_refuses_to_overwrite() {
         "--seeds",
         "5",
     ]);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     let o = run(&[
         "generate",
         "--out",
@@ -531,6 +530,122 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
     let mut bad = base.to_vec();
     bad.extend(["--robot-radius", "-1"]);
     let o = run(&bad);
-    assert_eq!(o.status.code(), Some(1));
+    assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("--robot-radius"));
+}
+
+#[test]
+fn jps_is_optimal_on_a_scenario_and_reports_unreachable_pairs() {
+    let o = run(&[
+        "scen",
+        data("movingai/den200d.map.scen").to_str().unwrap(),
+        "--planner",
+        "jps",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.last(), Some(&"1047 passed, 0 failed"));
+    assert!(
+        out.contains("10 unreachable pairs reported as no path"),
+        "{out}"
+    );
+    // plan: the arena query of the test above, same optimal length.
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/arena.map").to_str().unwrap(),
+        "--start",
+        "1,13",
+        "--goal",
+        "4,12",
+        "--planner",
+        "jps",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["planner"], "jps");
+    assert!((v["length"].as_f64().unwrap() - 3.41421).abs() < 1e-4);
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/arena.map").to_str().unwrap(),
+        "--start",
+        "1,13",
+        "--goal",
+        "4,12",
+        "--planner",
+        "jps",
+        "--diagonal",
+        "any",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("no-corner-cutting"), "{}", stderr(&o));
+}
+
+#[test]
+fn search_limits_give_a_clear_answer_for_every_planner() {
+    for planner in ["astar", "dijkstra", "improved", "jps"] {
+        let o = run(&[
+            "plan",
+            "--map",
+            data("movingai/den312d.map").to_str().unwrap(),
+            "--start",
+            "10,11",
+            "--goal",
+            "60,78",
+            "--planner",
+            planner,
+            "--max-expansions",
+            "2",
+        ]);
+        assert_eq!(o.status.code(), Some(1), "{planner}");
+        assert!(
+            stderr(&o).contains("limit of 2 expansions"),
+            "{planner}: {}",
+            stderr(&o)
+        );
+    }
+    let o = run(&[
+        "plan",
+        "--map",
+        data("movingai/den312d.map").to_str().unwrap(),
+        "--start",
+        "10,11",
+        "--goal",
+        "60,78",
+        "--time-limit",
+        "0",
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(stderr(&o).contains("--time-limit"), "{}", stderr(&o));
+}
+
+#[test]
+fn scen_compare_checks_four_planners_side_by_side() {
+    let o = run(&[
+        "scen",
+        data("movingai/room-32-32-4-random-1.scen")
+            .to_str()
+            .unwrap(),
+        "--compare",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    for name in [
+        "jps (fusionnav)",
+        "astar (fusionnav)",
+        "pathfinding::astar",
+        "grid_pathfinding JPS",
+    ] {
+        let line = out
+            .lines()
+            .find(|l| l.starts_with(name))
+            .unwrap_or_else(|| panic!("{out}"));
+        let wrong: usize = line.split_whitespace().last().unwrap().parse().unwrap();
+        if !name.starts_with("grid_pathfinding") {
+            assert_eq!(wrong, 0, "{line}");
+        }
+    }
 }

@@ -18,6 +18,7 @@ pub mod movingai;
 pub mod nav_bench;
 pub mod scenario_gen;
 pub mod stats;
+pub mod stress;
 
 use crate::global::astar::{AStar, AStarConfig};
 use crate::global::improved::{ImprovedAStar, ImprovedConfig};
@@ -41,6 +42,9 @@ pub enum PlannerSpec {
     Astar(AStarConfig),
     /// The paper's improved A* ([`ImprovedAStar`]).
     Improved(ImprovedConfig),
+    /// Jump Point Search ([`JumpPointSearch`](crate::global::JumpPointSearch)): the conventional
+    /// A*'s lengths under the Moving AI rule, found faster.
+    Jps,
 }
 
 impl PlannerSpec {
@@ -49,6 +53,7 @@ impl PlannerSpec {
         match *self {
             PlannerSpec::Astar(c) => Box::new(AStar::new(c)),
             PlannerSpec::Improved(c) => Box::new(ImprovedAStar::new(c)),
+            PlannerSpec::Jps => Box::new(crate::global::JumpPointSearch::default()),
         }
     }
 }

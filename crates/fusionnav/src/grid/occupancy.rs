@@ -37,8 +37,9 @@ pub enum GridError {
         /// Requested height.
         height: u32,
     },
-    /// Resolution is not a positive finite number.
-    #[error("resolution {0} m/cell is not a positive finite number")]
+    /// Resolution is not a positive finite number, or so large that lengths over the map are
+    /// not finite.
+    #[error("resolution {0:?} m/cell is not a positive finite number small enough that lengths over the map are finite")]
     BadResolution(f64),
     /// The number of cells given does not match width x height.
     #[error("expected {expected} cells for the grid, got {got}")]
@@ -69,7 +70,7 @@ pub enum GridError {
 /// assert!(grid.is_blocked(Cell::new(3, 1))); // unknown is blocked by default
 /// assert_eq!(grid.cell_center(Cell::new(1, 0)), (0.75, 0.25));
 /// ```
-#[derive(Clone, PartialEq)]
+#[derive(Clone)]
 pub struct OccupancyGrid {
     width: u32,
     height: u32,
@@ -77,6 +78,26 @@ pub struct OccupancyGrid {
     origin: Origin,
     unknown: UnknownPolicy,
     states: Vec<CellState>,
+    /// See [`revision`](Self::revision).
+    revision: u64,
+}
+
+/// Equal when size, resolution, origin, policy and every cell agree (revisions are ignored).
+impl PartialEq for OccupancyGrid {
+    fn eq(&self, other: &Self) -> bool {
+        self.width == other.width
+            && self.height == other.height
+            && self.resolution == other.resolution
+            && self.origin == other.origin
+            && self.unknown == other.unknown
+            && self.states == other.states
+    }
+}
+
+/// A number never handed out before in this process.
+fn fresh_revision() -> u64 {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(1);
+    NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed)
 }
 
 impl OccupancyGrid {
@@ -94,7 +115,8 @@ impl OccupancyGrid {
         states: Vec<CellState>,
     ) -> Result<Self, GridError> {
         let n = checked_len(width, height)?;
-        if !(resolution.is_finite() && resolution > 0.0) {
+        // Every path length over the map (at most 2 x cells x resolution) must be finite.
+        if !(resolution > 0.0 && (n.max(1) as f64 * resolution * 2.0).is_finite()) {
             return Err(GridError::BadResolution(resolution));
         }
         if states.len() != n {
@@ -110,6 +132,7 @@ impl OccupancyGrid {
             origin: Origin::default(),
             unknown: UnknownPolicy::default(),
             states,
+            revision: fresh_revision(),
         })
     }
 
@@ -121,13 +144,37 @@ impl OccupancyGrid {
 
     /// The same grid with another policy for unknown cells.
     pub fn with_unknown_policy(mut self, policy: UnknownPolicy) -> Self {
-        self.unknown = policy;
+        self.set_unknown_policy(policy);
         self
     }
 
     /// Sets the policy for unknown cells.
     pub fn set_unknown_policy(&mut self, policy: UnknownPolicy) {
-        self.unknown = policy;
+        if self.unknown != policy {
+            self.unknown = policy;
+            self.revision = fresh_revision();
+        }
+    }
+
+    /// A number that identifies what blocks motion on this grid: equal revisions mean equal
+    /// cells and unknown policy (a clone keeps the revision; every change through
+    /// [`set`](Self::set) or [`set_unknown_policy`](Self::set_unknown_policy) takes a number no
+    /// grid of this process had before). Planners key what they derive from a grid (bit rows,
+    /// obstacle counts, components) on it, so a query on an unchanged grid does no work over the
+    /// whole grid to find out that it is unchanged.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+    /// let mut grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
+    /// let copy = grid.clone();
+    /// assert_eq!(copy.revision(), grid.revision());
+    /// grid.set(Cell::new(1, 1), CellState::Occupied);
+    /// assert_ne!(copy.revision(), grid.revision());
+    /// assert_ne!(OccupancyGrid::new(3, 3, 1.0).unwrap().revision(), copy.revision());
+    /// ```
+    #[inline]
+    pub fn revision(&self) -> u64 {
+        self.revision
     }
 
     /// Columns.
@@ -175,11 +222,40 @@ impl OccupancyGrid {
         self.contains(x, y).then(|| Cell::new(x as u32, y as u32))
     }
 
-    /// Index of a cell in [`states`](Self::states). The cell must be inside the grid.
+    /// Index of a cell in [`states`](Self::states). The cell must be inside the grid: a cell
+    /// outside panics, in release builds too, rather than alias a cell of the next row (use
+    /// [`try_index`](Self::try_index) for cells that may be outside).
+    ///
+    /// ```should_panic
+    /// use fusionnav::grid::{Cell, OccupancyGrid};
+    /// let g = OccupancyGrid::new(4, 3, 1.0).unwrap();
+    /// g.index(Cell::new(4, 0)); // x past the width: not cell (0, 1)
+    /// ```
     #[inline]
     pub fn index(&self, cell: Cell) -> usize {
-        debug_assert!(cell.x < self.width && cell.y < self.height);
+        assert!(
+            cell.x < self.width && cell.y < self.height,
+            "cell ({}, {}) is outside the {} x {} grid",
+            cell.x,
+            cell.y,
+            self.width,
+            self.height
+        );
         cell.y as usize * self.width as usize + cell.x as usize
+    }
+
+    /// Index of a cell in [`states`](Self::states), `None` outside the grid.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, OccupancyGrid};
+    /// let g = OccupancyGrid::new(4, 3, 1.0).unwrap();
+    /// assert_eq!(g.try_index(Cell::new(1, 1)), Some(5));
+    /// assert_eq!(g.try_index(Cell::new(4, 0)), None);
+    /// ```
+    #[inline]
+    pub fn try_index(&self, cell: Cell) -> Option<usize> {
+        (cell.x < self.width && cell.y < self.height)
+            .then(|| cell.y as usize * self.width as usize + cell.x as usize)
     }
 
     /// The cell with a given index.
@@ -199,7 +275,10 @@ impl OccupancyGrid {
     #[inline]
     pub fn set(&mut self, cell: Cell, state: CellState) {
         let i = self.index(cell);
-        self.states[i] = state;
+        if self.states[i] != state {
+            self.states[i] = state;
+            self.revision = fresh_revision();
+        }
     }
 
     /// Whether a state blocks motion under this grid's unknown policy.
