@@ -4,6 +4,11 @@ use crate::cmd::shard::Shard;
 use clap::{Args, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
+/// A `--profile` value.
+fn parse_profile(s: &str) -> Result<fusionnav::nav::Profile, String> {
+    s.parse()
+}
+
 /// Navigation for mobile robots on occupancy-grid maps: the paper's improved A*, DWA and their
 /// fusion, with the baselines, on ROS map_server maps, Moving AI maps and text grids.
 #[derive(Parser, Debug)]
@@ -42,6 +47,10 @@ pub enum Command {
     Merge(MergeArgs),
     /// Play an episode in the browser: serves one self-contained page on 127.0.0.1.
     View(ViewArgs),
+    /// The navigation benchmark: make a set (`--make`), or run every method in both profiles
+    /// on a folder of scenarios and print reached / collision / stuck / timeout with 95% Wilson
+    /// intervals, paired time ratios and the recoveries that fired.
+    BenchNav(BenchNavArgs),
 }
 
 /// `fusionnav view`.
@@ -68,6 +77,43 @@ pub struct ViewArgs {
     /// Overwrite the --html file if it exists.
     #[arg(long)]
     pub force: bool,
+}
+
+/// `fusionnav bench-nav`.
+#[derive(Args, Debug)]
+pub struct BenchNavArgs {
+    /// Folder of scenarios (written there with `--make`).
+    pub dir: PathBuf,
+    /// Make the set instead of running it: six map families x two scales x `--per-cell`.
+    #[arg(long)]
+    pub make: bool,
+    /// With `--make`: seed of the first scenario of each (family, scale).
+    #[arg(long, default_value_t = 1000)]
+    pub first_seed: u64,
+    /// With `--make`: scenarios per (family, scale).
+    #[arg(long, default_value_t = 9)]
+    pub per_cell: usize,
+    /// With `--make`: put this before every scenario name.
+    #[arg(long, default_value = "")]
+    pub prefix: String,
+    /// With `--make`: the folder of the Moving AI maps the families are cut from.
+    #[arg(long, default_value = "crates/fusionnav/tests/data/movingai")]
+    pub maps: PathBuf,
+    /// With `--make`: replace files that exist.
+    #[arg(long)]
+    pub force: bool,
+    /// Profiles to run (comma-separated).
+    #[arg(long, value_delimiter = ',', default_value = "paper,robust", value_parser = parse_profile)]
+    pub profiles: Vec<fusionnav::nav::Profile>,
+    /// Weights of astar-ga-dwa (from `tune`); default: the method's own.
+    #[arg(long, value_name = "FILE.toml")]
+    pub weights: Option<PathBuf>,
+    /// Print the failed episodes with why they ended.
+    #[arg(long)]
+    pub failures: bool,
+    /// Print one JSON object.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// `fusionnav generate`.
@@ -137,6 +183,10 @@ pub struct TuneArgs {
     /// Worker threads for the evaluations (default: one per core); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
+    /// and values) or `robust` (following without orbiting, prediction, recovery).
+    #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
+    pub profile: Option<fusionnav::nav::Profile>,
     /// Write the tuned weights here (the file `simulate --weights` and `compare --weights` read).
     #[arg(long, value_name = "FILE.toml")]
     pub out: Option<PathBuf>,
@@ -163,6 +213,10 @@ pub struct CompareArgs {
     /// Runs per scenario with seeds seed, seed+1, ... (only scenarios with sensor noise differ).
     #[arg(long, default_value_t = 1)]
     pub seeds: usize,
+    /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
+    /// and values) or `robust` (following without orbiting, prediction, recovery).
+    #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
+    pub profile: Option<fusionnav::nav::Profile>,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -197,6 +251,10 @@ pub struct SimulateArgs {
     /// DWA weights file (`[weights]` heading, clearance, velocity, path), e.g. from `tune`.
     #[arg(long, value_name = "FILE.toml")]
     pub weights: Option<PathBuf>,
+    /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
+    /// and values) or `robust` (following without orbiting, prediction, recovery).
+    #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
+    pub profile: Option<fusionnav::nav::Profile>,
     /// Print one JSON object with the metrics.
     #[arg(long)]
     pub json: bool,

@@ -188,11 +188,17 @@ pub fn episode_animation_svg(
         .into_iter()
         .map(|i| {
             let r = &episode.trace[i];
+            // The DWA's own chosen rollout where the episode recorded one; else the command
+            // held over the horizon (braking, or a recovery behaviour commanding).
+            let chosen = match episode.rollouts.get(i) {
+                Some(rollout) if !rollout.is_empty() => rollout.clone(),
+                _ => chosen_rollout(dwa, r.pose, r.twist),
+            };
             Frame {
                 row: i,
                 time: r.time,
                 pose: r.pose,
-                chosen: chosen_rollout(dwa, r.pose, r.twist),
+                chosen,
                 subgoal: r.subgoal,
             }
         })

@@ -171,7 +171,7 @@ pub fn episode_data(scenario: &Scenario, episode: &Episode) -> Value {
             "collision_radius": r3(scenario.dwa.collision_radius / map.resolution()),
             "max_speed": scenario.dwa.max_speed,
         },
-        "critic_names": fusionnav::local::Critic::ALL.iter().map(|c| c.name()).collect::<Vec<_>>(),
+        "critic_names": fusionnav::local::CriticKind::ALL.iter().map(|c| c.name()).collect::<Vec<_>>(),
         "weights": episode.weights,
         "start": g((scenario.start.x, scenario.start.y)),
         "goal": g(scenario.goal),

@@ -45,7 +45,7 @@ pub struct CompareInputs {
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.out.force);
     let figures = figure_outputs(&mut outs, &args.out)?;
-    let scenarios = load_scenarios(&args.scenarios)?;
+    let scenarios = load_scenarios(&args.scenarios, args.profile)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     if scenarios.is_empty() {
         return Err(CompareError::NoScenarios.into());

@@ -1,5 +1,6 @@
 //! Subcommands: each turns validated arguments into library calls and prints the results.
 
+mod bench_nav;
 mod compare;
 mod demo;
 mod experiment;
@@ -63,6 +64,7 @@ pub fn run(cli: Cli) -> Result<ExitCode> {
         Command::Tune(a) => tune::run(&a),
         Command::Compare(a) => compare::run(&a),
         Command::Generate(a) => generate::run(&a),
+        Command::BenchNav(a) => bench_nav::run(&a),
         Command::View(a) => view::run(&a),
         Command::Merge(a) => merge(&a),
     }
@@ -319,16 +321,26 @@ pub fn collect_files(paths: &[PathBuf], ext: &str) -> Result<Vec<PathBuf>> {
 }
 
 /// Loads scenario files (or folders of them).
-pub fn load_scenarios(paths: &[PathBuf]) -> Result<Vec<fusionnav::sim::Scenario>> {
+pub fn load_scenarios(
+    paths: &[PathBuf],
+    profile: Option<fusionnav::nav::Profile>,
+) -> Result<Vec<fusionnav::sim::Scenario>> {
     collect_files(paths, "toml")?
         .iter()
-        .map(|p| load_scenario(p))
+        .map(|p| load_scenario(p, profile))
         .collect()
 }
 
-/// Loads one scenario file and checks it against the run's budgets.
-pub fn load_scenario(path: &Path) -> Result<fusionnav::sim::Scenario> {
-    let s = fusionnav::sim::Scenario::load(path)?;
+/// Loads one scenario file, with `--profile` (when given) replacing its `profile`, and checks
+/// it against the run's budgets.
+pub fn load_scenario(
+    path: &Path,
+    profile: Option<fusionnav::nav::Profile>,
+) -> Result<fusionnav::sim::Scenario> {
+    let mut s = fusionnav::sim::Scenario::load(path)?;
+    if let Some(p) = profile {
+        s.profile = p;
+    }
     budget()
         .check_scenario(&s)
         .with_context(|| format!("{}", path.display()))?;

@@ -36,7 +36,7 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         }
         None => (None, None),
     };
-    let scenario = load_scenario(&args.scenario)?;
+    let scenario = load_scenario(&args.scenario, args.profile)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.scenario.display()))?;
@@ -46,6 +46,9 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         v["method"] = serde_json::json!(method.name());
         v["scenario"] = serde_json::json!(args.scenario.display().to_string());
         v["weights"] = serde_json::to_value(episode.weights)?;
+        v["profile"] = serde_json::json!(scenario.profile.name());
+        v["reason"] = serde_json::json!(episode.reason);
+        v["events"] = serde_json::to_value(&episode.events)?;
         println!("{v}");
     } else {
         println!("scenario           {}", args.scenario.display());
@@ -64,6 +67,15 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         println!("global replans     {}", m.replans);
         println!("collisions         {}", m.collisions);
         println!("braking cycles     {} of {}", m.braking_cycles, m.cycles);
+        println!("profile            {}", scenario.profile);
+        println!("recoveries         {}", m.recoveries);
+        for e in &episode.events {
+            println!(
+                "  {:>7.1} s  {:<16} at ({:.2}, {:.2}): {}",
+                e.time, e.kind, e.at.0, e.at.1, e.reason
+            );
+        }
+        println!("why it ended       {}", episode.reason);
     }
     if trace.is_some() {
         outs.put(trace.as_ref(), episode.trace_csv())?;

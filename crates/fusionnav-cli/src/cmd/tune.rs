@@ -66,7 +66,7 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
     if args.threads == Some(0) {
         return Err(usage!("--threads 0: expected at least 1"));
     }
-    let scenarios = load_scenarios(&args.scenarios)?;
+    let scenarios = load_scenarios(&args.scenarios, args.profile)?;
     let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
     let objective = DwaObjective::new(scenarios)?
         .with_kind(match args.objective {

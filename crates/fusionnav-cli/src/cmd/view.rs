@@ -48,7 +48,7 @@ fn load(args: &ViewArgs) -> Result<Value> {
         return read_episode_dir(&args.episode);
     }
     let method = parse_method(&args.method)?;
-    let scenario = load_scenario(&args.episode)?;
+    let scenario = load_scenario(&args.episode, None)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.episode.display()))?;

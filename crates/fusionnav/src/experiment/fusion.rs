@@ -614,6 +614,8 @@ mod tests {
                 cycles: 1,
                 braking_cycles: 0,
                 replan_failures: 0,
+                recoveries: 0,
+                moving_collisions: 0,
             },
         }
     }

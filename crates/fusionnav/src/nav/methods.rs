@@ -49,6 +49,7 @@ pub const CLASSIC_WEIGHTS: DwaWeights = DwaWeights {
     clearance: 0.2,
     velocity: 0.1,
     path: 0.0,
+    time_to_collision: 0.0,
 };
 
 /// `m-astar-dwa`'s weights: the classic ones plus the global-path term at 0.1.
@@ -57,6 +58,7 @@ pub const MASTAR_WEIGHTS: DwaWeights = DwaWeights {
     clearance: 0.2,
     velocity: 0.1,
     path: 0.1,
+    time_to_collision: 0.0,
 };
 
 /// `m-astar-dwa`'s distance-dependent heading weight: up to 3x at the goal, decaying over 2 m.
@@ -81,6 +83,7 @@ pub const GA_DEFAULT_WEIGHTS: DwaWeights = DwaWeights {
     clearance: 0.3,
     velocity: 0.3,
     path: 0.0,
+    time_to_collision: 0.0,
 };
 
 /// A navigation method.
@@ -327,7 +330,7 @@ struct WeightsFile {
 }
 
 /// Parses a weights file: a TOML document with one table `[weights]` holding every weight
-/// (`heading`, `clearance`, `velocity`, `path`: a missing one is an error naming it, not a
+/// (`heading`, `clearance`, `velocity`, `path`; `time_to_collision` may be left out and is then 0: a missing one is an error naming it, not a
 /// silent default); `path` names the file in errors. A leading byte-order mark is accepted.
 ///
 /// ```
@@ -354,7 +357,10 @@ pub fn parse_weights(text: &str, path: &Path) -> Result<DwaWeights, WeightsError
             message: e.to_string(),
         })?;
     let given = table.get("weights").and_then(toml::Value::as_table);
-    let every = toml::Table::try_from(DwaWeights::default()).unwrap_or_default();
+    let mut every = toml::Table::try_from(DwaWeights::default()).unwrap_or_default();
+    // The time-to-collision critic came after the weights files of the paper's protocol; it
+    // defaults to 0 (off), as those files were tuned without it.
+    every.remove("time_to_collision");
     let missing: Vec<&str> = every
         .keys()
         .filter(|k| !given.is_some_and(|g| g.contains_key(*k)))

@@ -5,5 +5,7 @@ mod fuzz;
 mod improved;
 mod io;
 mod jps;
+mod navigation;
+mod paper_profile;
 mod sim;
 mod tune;
