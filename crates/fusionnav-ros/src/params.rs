@@ -44,6 +44,8 @@ use std::path::PathBuf;
 pub struct NavParams {
     /// The navigation method's name.
     pub method: String,
+    /// The behaviour profile (`paper` or `robust`, as a scenario's `profile`). Default robust.
+    pub profile: fusionnav::nav::Profile,
     /// DWA weights file; none = the method's own weights (for `astar-ga-dwa`, `[dwa.weights]`
     /// when given, as in a scenario).
     pub weights: Option<PathBuf>,
@@ -73,6 +75,7 @@ impl Default for NavParams {
     fn default() -> Self {
         Self {
             method: Method::AStarGaDwa.name().to_string(),
+            profile: fusionnav::nav::Profile::default(),
             weights: None,
             goal_tolerance: 0.5,
             local_resolution: 0.1,

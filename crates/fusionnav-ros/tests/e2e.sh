@@ -20,8 +20,9 @@ SCENARIO="${1:-$REPO/experiments/scenarios/paper-dynamic.toml}"
 # The paper-dynamic goal, paper cell (24, 5) = the centre of 0-based cell (23, 4) on 1 m cells.
 GOAL_X="${GOAL_X:-23.5}"
 GOAL_Y="${GOAL_Y:-4.5}"
-# The scenario's settings the navigator must share (robot radius, local-map obstacle inset).
-NAV_PARAMS=(${NAV_PARAMS:-_robot/radius:=0.1 _obstacle_inset:=0.5})
+# The scenario's settings the navigator must share (robot radius, local-map obstacle inset, the
+# paper profile and the paper's improved A*, as the scenario file says `profile = "paper"`).
+NAV_PARAMS=(${NAV_PARAMS:-_robot/radius:=0.1 _obstacle_inset:=0.5 _profile:=paper _improved/adaptive_heuristic:=exp-neg _improved/detour_guard:=false})
 MAP="${MAP:-$REPO/experiments/maps/paper-30x30.txt}"
 
 log() { printf '[e2e] %s\n' "$*"; }

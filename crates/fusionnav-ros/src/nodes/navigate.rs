@@ -90,6 +90,7 @@ impl Resolved {
             self.params.dwa.clone(),
             self.params.robot.radius,
         )
+        .map(|nav| nav.with_profile(self.params.profile))
         .map_err(|e| anyhow!("invalid navigator settings: {e}"))
     }
 }
