@@ -854,7 +854,17 @@ fn compare_shards_merge_to_the_single_runs_json_byte_for_byte() {
         .iter()
         .map(|f| dir.join(f).to_str().unwrap().to_string())
         .collect();
-    let args = ["compare", "--scenarios", &s[0], &s[1], &s[2]];
+    // The paper profile: this test is about sharding, and these scenarios' Table 9 figures in the
+    // README are the paper navigator's (the robust one is measured by `bench-nav`).
+    let args = [
+        "compare",
+        "--scenarios",
+        &s[0],
+        &s[1],
+        &s[2],
+        "--profile",
+        "paper",
+    ];
     let (merged, one, files) = three_shards_and_one_run("compare", &args);
     assert!(merged == one, "merged shards differ from one run");
     let v: serde_json::Value = serde_json::from_slice(&one).unwrap();

@@ -38,14 +38,22 @@ pub struct CompareInputs {
     seeds: usize,
     weights: Option<DwaWeights>,
     weights_file: Option<PathBuf>,
-    /// Every scenario is one of the paper's (`profile = "paper"`): report Table 9's way.
+    /// Every scenario is one of the paper's (`profile = "paper"` in its file): report Table 9's way.
     paper: bool,
 }
 
 pub fn run(args: &CompareArgs) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.out.force);
     let figures = figure_outputs(&mut outs, &args.out)?;
-    let scenarios = load_scenarios(&args.scenarios, args.profile)?;
+    // Whether these are the paper's scenarios is what their files say; `--profile` then only
+    // chooses the navigator they are run with.
+    let mut scenarios = load_scenarios(&args.scenarios, None)?;
+    let paper = scenarios.iter().all(|s| s.profile == Profile::Paper);
+    if let Some(p) = args.profile {
+        for s in &mut scenarios {
+            s.profile = p;
+        }
+    }
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     if scenarios.is_empty() {
         return Err(CompareError::NoScenarios.into());
@@ -58,7 +66,7 @@ pub fn run(args: &CompareArgs) -> Result<ExitCode> {
         seeds: args.seeds,
         weights,
         weights_file: args.weights.clone(),
-        paper: scenarios.iter().all(|s| s.profile == Profile::Paper),
+        paper,
     };
     let all = jobs(&scenarios, args.seeds);
     let slice = args
