@@ -30,8 +30,8 @@
 use super::limits::{search_outcome, Budget};
 use super::search::{RadixQueue, SearchWorkspace, NO_PARENT};
 use super::{
-    cells_of_indices, check_endpoints, GlobalPlanner, LimitHit, Plan, PlanError, SearchLimits,
-    SearchStats,
+    cells_of_indices, check_endpoints, exact_plan, GlobalPlanner, LimitHit, Plan, PlanError,
+    SearchLimits, SearchStats,
 };
 use crate::grid::{Cell, CellState, DiagonalRule, OccupancyGrid, UnknownPolicy};
 use serde::{Deserialize, Serialize};
@@ -389,22 +389,14 @@ impl GlobalPlanner for AStar {
         let budget = Budget::new(self.limits, t0);
         search_outcome(self.search(grid, s, g, budget, &mut stats), stats, t0)?;
         self.workspace.path_to(g, &mut self.path);
-        // Exact step counts: a diagonal step changes both the column and the row.
-        let w = grid.width();
-        let diagonal = self
-            .path
-            .windows(2)
-            .filter(|p| p[0] % w != p[1] % w && p[0] / w != p[1] / w)
-            .count();
-        let straight = self.path.len().saturating_sub(1) - diagonal;
-        self.cost = Some(straight as f64 + diagonal as f64 * SQRT_2);
         let cells = self
             .path
             .iter()
             .map(|&i| grid.cell_of(i as usize))
             .collect();
-        stats.planning_time = t0.elapsed();
-        Ok(Plan::from_cells(cells, stats))
+        let (plan, cost) = exact_plan(cells, stats, t0);
+        self.cost = Some(cost);
+        Ok(plan)
     }
 
     fn explored(&self) -> Vec<Cell> {

@@ -89,16 +89,13 @@ use super::astar::{Heuristic, DIAG_UNITS, UNIT};
 use super::detour::ShorterPath;
 use super::limits::Budget;
 use super::metrics::polyline_length_cells;
-use super::search::{SearchWorkspace, NO_PARENT};
+use super::search::{move_masks, step_offsets, SearchWorkspace, NO_PARENT};
 use super::smoothing::Smoothing;
 use super::{
     cells_of_indices, check_endpoints, pruning, GlobalPlanner, LimitHit, Plan, PlanError,
     SearchLimits, SearchStats,
 };
-use crate::grid::{
-    Cell, CellState, Components, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid,
-    UnknownPolicy,
-};
+use crate::grid::{Cell, Components, DiagonalRule, ObstacleCounts, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -434,15 +431,23 @@ const MAX_HEADING_CELLS: usize = (u32::MAX as usize - 1) / 8;
 /// What the improved A* derives from the last grid planned on, kept while its
 /// [`revision`](OccupancyGrid::revision) is the same (so a query never compares or copies the
 /// grid): the connected components under the diagonal rule (an unreachable goal is answered
-/// without a search), the obstacle counts when the adaptive heuristic is on, the inflated map
-/// when smoothing inflates.
+/// without a search), each cell's allowed steps ([`move_masks`]), the obstacle counts when the
+/// adaptive heuristic is on, the inflated map when smoothing inflates.
 #[derive(Clone, Debug)]
 struct GridCache {
     revision: u64,
     diagonal: DiagonalRule,
     components: Components,
+    moves: Vec<u8>,
     counts: Option<ObstacleCounts>,
     inflated: Option<(f64, OccupancyGrid)>,
+}
+
+/// What a search pass reads from the [`GridCache`].
+#[derive(Clone, Copy)]
+struct Derived<'a> {
+    moves: &'a [u8],
+    counts: Option<&'a ObstacleCounts>,
 }
 
 /// The paper's improved A* (see the [module docs](self)), a [`GlobalPlanner`] named
@@ -462,6 +467,10 @@ pub struct ImprovedAStar {
     width: u32,
     /// Scratch: the path's states.
     path: Vec<u32>,
+    /// With one state per cell: the direction (index) of the step by which each cell reached
+    /// this pass got its current cost, 8 for the start. Written with the cost, so it is never
+    /// read stale.
+    entered: Vec<u8>,
     /// The detour guard's bounded shortest-path search.
     shorter: Box<ShorterPath>,
 }
@@ -534,6 +543,7 @@ impl ImprovedAStar {
                 revision: grid.revision(),
                 diagonal,
                 components: Components::new(grid, diagonal),
+                moves: move_masks(grid, diagonal),
                 counts: None,
                 inflated: None,
             },
@@ -559,7 +569,7 @@ impl ImprovedAStar {
     fn search(
         &mut self,
         grid: &OccupancyGrid,
-        counts: Option<&ObstacleCounts>,
+        derived: Derived,
         start: Cell,
         goal: Cell,
         prune: bool,
@@ -569,15 +579,14 @@ impl ImprovedAStar {
     ) -> Result<Option<Found>, LimitHit> {
         let cfg = self.config;
         let n = grid.len();
-        let (width, height) = (grid.width(), grid.height());
-        let w = width as i64;
+        let width = grid.width();
         let turn_units = if cfg.turn_cost && cfg.turn_weight.is_finite() && cfg.turn_weight > 0.0 {
             cfg.turn_weight * UNIT
         } else {
             0.0
         };
         let counts = if cfg.adaptive_heuristic != AdaptiveHeuristic::Off {
-            counts
+            derived.counts
         } else {
             None
         };
@@ -588,21 +597,18 @@ impl ImprovedAStar {
         } else {
             grid.index(start) as u32
         };
+        let start_index = grid.index(start) as u32;
         let goal_index = grid.index(goal) as u32;
-        // A cell is passable iff `state as u8 & mask == 0`: Free = 0, Occupied = 1, Unknown = 2.
-        let mask: u8 = match grid.unknown_policy() {
-            UnknownPolicy::Blocked => CellState::Occupied as u8 | CellState::Unknown as u8,
-            UnknownPolicy::Free => CellState::Occupied as u8,
-        };
-        let cell_states = grid.states();
-        let free = |x: i64, y: i64| {
-            x >= 0
-                && y >= 0
-                && x < w
-                && y < height as i64
-                && cell_states[(y * w + x) as usize] as u8 & mask == 0
-        };
-        let rule = cfg.diagonal;
+        let moves = derived.moves;
+        let offsets = step_offsets(width);
+        // With one state per cell the turn cost needs the direction each cell was entered by.
+        let track_entry = !heading && turn_units > 0.0;
+        if track_entry {
+            if self.entered.len() < n {
+                self.entered.resize(n, 8);
+            }
+            self.entered[start_index as usize] = 8;
+        }
 
         let mut ws = std::mem::take(&mut self.workspace);
         ws.begin_query(states);
@@ -616,11 +622,10 @@ impl ImprovedAStar {
             let ci = if !heading {
                 s
             } else if s == root {
-                grid.index(start) as u32
+                start_index
             } else {
                 s / 8
             };
-            let cell = Cell::new(ci % width, ci / width);
             self.note_expanded(ci);
             if ci == goal_index {
                 found = Ok(Some(Found { goal_state: s }));
@@ -630,18 +635,14 @@ impl ImprovedAStar {
                 found = Err(hit);
                 break;
             }
+            let cell = Cell::new(ci % width, ci / width);
             // The direction this state was entered with (None at the start): part of the state,
             // or, with one state per cell, the step from the cell's current parent.
             let incoming: Option<usize> = if heading {
                 (s != root).then_some(s as usize % 8)
-            } else if turn_units > 0.0 {
-                ws.parent(s).and_then(|p| {
-                    let (dx, dy) = (
-                        cell.x as i32 - (p % width) as i32,
-                        cell.y as i32 - (p / width) as i32,
-                    );
-                    Direction::from_delta(dx, dy).map(Direction::index)
-                })
+            } else if track_entry {
+                let d = self.entered[ci as usize] as usize;
+                (d < 8).then_some(d)
             } else {
                 None
             };
@@ -650,36 +651,17 @@ impl ImprovedAStar {
             } else {
                 0xff
             };
-            let (x, y) = (cell.x as i64, cell.y as i64);
-            // The four straight neighbours, each read once: E, N, W, S.
-            let side = [
-                free(x + 1, y),
-                free(x, y + 1),
-                free(x - 1, y),
-                free(x, y - 1),
-            ];
-            for (d, &(dx, dy)) in STEPS.iter().enumerate() {
-                if kept & (1 << d) == 0 {
-                    continue;
-                }
-                let (nx, ny) = (x + dx as i64, y + dy as i64);
-                let diagonal = d % 2 == 1;
-                let passable = if diagonal {
-                    // Direction d lies between the straight ones d - 1 and d + 1.
-                    rule.allows(side[d / 2], side[(d / 2 + 1) % 4]) && free(nx, ny)
-                } else {
-                    side[d / 2]
-                };
-                if !passable {
-                    continue;
-                }
-                let step = if diagonal { DIAG_UNITS } else { UNIT };
+            let mut dirs = moves[ci as usize] & kept;
+            while dirs != 0 {
+                let d = dirs.trailing_zeros() as usize;
+                dirs &= dirs - 1;
+                let step = if d % 2 == 1 { DIAG_UNITS } else { UNIT };
                 let turn = match incoming {
                     Some(i) if i != d => turn_units,
                     _ => 0.0,
                 };
                 let g = g_s + step + turn;
-                let next_index = (ny * w + nx) as u32;
+                let next_index = (ci as i64 + offsets[d]) as u32;
                 let ns = if heading {
                     next_index * 8 + d as u32
                 } else {
@@ -688,7 +670,15 @@ impl ImprovedAStar {
                 // Re-open closed states too: h' may be inconsistent (module docs).
                 if g < ws.g(ns) {
                     ws.set(ns, g, s);
-                    ws.push(ns, g, g + h(Cell::new(nx as u32, ny as u32)));
+                    if track_entry {
+                        self.entered[next_index as usize] = d as u8;
+                    }
+                    let (dx, dy) = STEPS[d];
+                    let next = Cell::new(
+                        cell.x.wrapping_add_signed(dx),
+                        cell.y.wrapping_add_signed(dy),
+                    );
+                    ws.push(ns, g, g + h(next));
                     stats.pushed += 1;
                 }
             }
@@ -769,17 +759,20 @@ impl ImprovedAStar {
         {
             return Err(PlanError::NoPath(stats));
         }
-        let counts = cache.counts.as_ref();
+        let derived = Derived {
+            moves: &cache.moves,
+            counts: cache.counts.as_ref(),
+        };
         let mut found = self
             .search(
-                grid, counts, start, goal, cfg.prune, heading, budget, &mut stats,
+                grid, derived, start, goal, cfg.prune, heading, budget, &mut stats,
             )
             .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         if found.is_none() && cfg.prune && cfg.fallback {
             stats.fallback_used = true;
             found = self
                 .search(
-                    grid, counts, start, goal, false, heading, budget, &mut stats,
+                    grid, derived, start, goal, false, heading, budget, &mut stats,
                 )
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         }
@@ -791,7 +784,7 @@ impl ImprovedAStar {
         if !cfg.detour_guard {
             return Ok(plan);
         }
-        self.guard_detour(grid, counts, inflated, start, goal, heading, budget, plan)
+        self.guard_detour(grid, derived, inflated, start, goal, heading, budget, plan)
     }
 
     /// The detour guard (see the [module docs](self)): `plan` unless it is longer than
@@ -803,7 +796,7 @@ impl ImprovedAStar {
     fn guard_detour(
         &mut self,
         grid: &OccupancyGrid,
-        counts: Option<&ObstacleCounts>,
+        derived: Derived,
         inflated: &mut Option<(f64, OccupancyGrid)>,
         start: Cell,
         goal: Cell,
@@ -831,7 +824,7 @@ impl ImprovedAStar {
         if self.config.prune {
             let found = self
                 .search(
-                    grid, counts, start, goal, false, heading, budget, &mut stats,
+                    grid, derived, start, goal, false, heading, budget, &mut stats,
                 )
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
             if found.is_some() {

@@ -49,10 +49,10 @@ use super::astar::{Heuristic, DIAG_UNITS, UNIT};
 use super::limits::{search_outcome, Budget};
 use super::search::{RadixQueue, SearchWorkspace, NO_PARENT};
 use super::{
-    cells_of_indices, check_endpoints, GlobalPlanner, Plan, PlanError, SearchLimits, SearchStats,
+    cells_of_indices, check_endpoints, exact_plan, GlobalPlanner, Plan, PlanError, SearchLimits,
+    SearchStats,
 };
 use crate::grid::{Cell, Components, DiagonalRule, OccupancyGrid};
-use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
 /// Passable cells as bits along lines (the rows, or the columns), 64 cells per word, lowest
@@ -461,7 +461,6 @@ impl GlobalPlanner for JumpPointSearch {
         self.workspace
             .path_to(grid.index(goal) as u32, &mut self.path);
         let mut cells = vec![start];
-        let (mut straight, mut diagonal) = (0usize, 0usize);
         for pair in self.path.windows(2) {
             let (a, b) = (
                 grid.cell_of(pair[0] as usize),
@@ -472,19 +471,14 @@ impl GlobalPlanner for JumpPointSearch {
                 (b.y as i64 - a.y as i64).signum(),
             );
             let steps = a.x.abs_diff(b.x).max(a.y.abs_diff(b.y)) as i64;
-            if sx != 0 && sy != 0 {
-                diagonal += steps as usize;
-            } else {
-                straight += steps as usize;
-            }
             cells
                 .extend((1..=steps).map(|k| {
                     Cell::new((a.x as i64 + k * sx) as u32, (a.y as i64 + k * sy) as u32)
                 }));
         }
-        self.cost = Some(straight as f64 + diagonal as f64 * SQRT_2);
-        stats.planning_time = t0.elapsed();
-        Ok(Plan::from_cells(cells, stats))
+        let (plan, cost) = exact_plan(cells, stats, t0);
+        self.cost = Some(cost);
+        Ok(plan)
     }
 
     fn explored(&self) -> Vec<Cell> {

@@ -14,7 +14,7 @@ pub mod search;
 pub mod smoothing;
 
 use crate::grid::{Cell, OccupancyGrid};
-use std::time::Duration;
+use std::time::{Duration, Instant};
 
 pub use astar::{AStar, AStarConfig, Heuristic};
 pub use improved::{AdaptiveHeuristic, ImprovedAStar, ImprovedConfig, ImprovedConfigError};
@@ -106,6 +106,21 @@ pub trait GlobalPlanner {
 
     /// Bounds every later `plan` call: past them it returns [`PlanError::LimitReached`].
     fn set_limits(&mut self, limits: SearchLimits);
+}
+
+/// The plan of an optimal cell path (consecutive cells 8-adjacent), with `planning_time` since
+/// `t0`, and its length in cells counted from its steps, `straight + sqrt(2) * diagonal`, so that
+/// it carries no fixed-point error (what [`AStar::last_cost`] and [`JumpPointSearch::last_cost`]
+/// report).
+pub(crate) fn exact_plan(cells: Vec<Cell>, mut stats: SearchStats, t0: Instant) -> (Plan, f64) {
+    let diagonal = cells
+        .windows(2)
+        .filter(|p| p[0].x != p[1].x && p[0].y != p[1].y)
+        .count();
+    let straight = cells.len().saturating_sub(1) - diagonal;
+    let cost = straight as f64 + diagonal as f64 * std::f64::consts::SQRT_2;
+    stats.planning_time = t0.elapsed();
+    (Plan::from_cells(cells, stats), cost)
 }
 
 /// The cells of cell indices (`y * width + x`), for [`GlobalPlanner::explored`].

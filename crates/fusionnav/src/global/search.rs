@@ -47,8 +47,68 @@
 //! assert!(!ws.is_closed(2));
 //! ```
 
+use crate::grid::{DiagonalRule, Direction, OccupancyGrid};
+
 /// The parent of a root state (the start).
 pub const NO_PARENT: u32 = u32::MAX;
+
+/// The index offset of a step in each direction of [`Direction::ALL`] on a grid `width` cells
+/// wide (row-major, y up: north is `+width`).
+#[inline]
+pub fn step_offsets(width: u32) -> [i64; 8] {
+    Direction::ALL.map(|d| {
+        let (dx, dy) = d.delta();
+        dy as i64 * width as i64 + dx as i64
+    })
+}
+
+/// Per cell, the steps the grid allows from it: bit `d` is set when the step in direction
+/// `Direction::from_index(d)` stays inside the grid, enters a passable cell and, if diagonal,
+/// obeys `rule` (exactly [`OccupancyGrid::step`]). Built once per grid, it answers a search's
+/// "which neighbours can I enter" with one byte instead of eight cell reads and their bounds
+/// checks. Blocked cells get the steps out of them too (a search never expands them).
+///
+/// ```
+/// use fusionnav::global::search::move_masks;
+/// use fusionnav::grid::{Cell, CellState, DiagonalRule, OccupancyGrid};
+/// let mut grid = OccupancyGrid::new(3, 2, 1.0).unwrap();
+/// grid.set(Cell::new(1, 1), CellState::Occupied);
+/// let m = move_masks(&grid, DiagonalRule::NoCornerCutting);
+/// assert_eq!(m[grid.index(Cell::new(0, 0))], 0b0000_0101); // E and N; NE is blocked
+/// assert_eq!(m[grid.index(Cell::new(1, 0))], 0b0001_0001); // E and W; NE and NW would cut the corner
+/// ```
+pub fn move_masks(grid: &OccupancyGrid, rule: DiagonalRule) -> Vec<u8> {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let blocked = grid.blocked_mask();
+    let free =
+        |x: i64, y: i64| x >= 0 && y >= 0 && x < w && y < h && !blocked[(y * w + x) as usize];
+    let mut masks = vec![0u8; grid.len()];
+    for y in 0..h {
+        for x in 0..w {
+            // The four straight neighbours: E, N, W, S.
+            let side = [
+                free(x + 1, y),
+                free(x, y + 1),
+                free(x - 1, y),
+                free(x, y - 1),
+            ];
+            let mut m = 0u8;
+            for (d, dir) in Direction::ALL.into_iter().enumerate() {
+                let (dx, dy) = dir.delta();
+                let passable = if d % 2 == 1 {
+                    // Direction d lies between the straight ones d - 1 and d + 1.
+                    rule.allows(side[d / 2], side[(d / 2 + 1) % 4])
+                        && free(x + dx as i64, y + dy as i64)
+                } else {
+                    side[d / 2]
+                };
+                m |= u8::from(passable) << d;
+            }
+            masks[(y * w + x) as usize] = m;
+        }
+    }
+    masks
+}
 
 /// What the workspace keeps per state: 16 bytes, so one cache line holds four.
 #[derive(Clone, Copy, Debug, Default)]
@@ -299,24 +359,55 @@ impl Slot {
 const ARITY: usize = 4;
 
 /// The open list: a 4-ary min-heap of slots that carry their own keys (see the
-/// [module docs](self)). Nothing here knows about staleness.
+/// [module docs](self)), and in front of it at most one slot that precedes every slot of the
+/// heap. A search that heads for its goal usually pushes the next node to expand last: that slot
+/// then never enters the heap (a push and a pop saved), and the order in which slots come off is
+/// the same as without it. Nothing here knows about staleness.
 #[derive(Clone, Debug, Default)]
 struct OpenList {
     heap: Vec<Slot>,
+    /// Precedes every slot of `heap`.
+    first: Option<Slot>,
 }
 
 impl OpenList {
     fn len(&self) -> usize {
-        self.heap.len()
+        self.heap.len() + usize::from(self.first.is_some())
     }
 
     fn clear(&mut self) {
         self.heap.clear();
+        self.first = None;
     }
 
     #[inline]
     fn push(&mut self, f: f64, g: f64, state: u32) {
         let slot = Slot::new(f, g, state);
+        match self.first {
+            Some(first) if slot.precedes(&first) => {
+                self.first = Some(slot);
+                self.heap_push(first);
+            }
+            Some(_) => self.heap_push(slot),
+            None if self.heap.first().is_none_or(|top| slot.precedes(top)) => {
+                self.first = Some(slot);
+            }
+            None => self.heap_push(slot),
+        }
+    }
+
+    /// Removes the first slot; returns its `f` and state.
+    #[inline]
+    fn pop(&mut self) -> Option<(f64, u32)> {
+        let slot = match self.first.take() {
+            Some(first) => first,
+            None => self.heap_pop()?,
+        };
+        Some((f64::from_bits(slot.f), slot.tie as u32))
+    }
+
+    #[inline]
+    fn heap_push(&mut self, slot: Slot) {
         let mut hole = self.heap.len();
         self.heap.push(slot);
         // Sift up, moving parents down into the hole.
@@ -332,13 +423,13 @@ impl OpenList {
         self.heap[hole] = slot;
     }
 
-    /// Removes the first slot; returns its `f` and state.
+    /// Removes the heap's first slot.
     ///
     /// Moves the hole from the root down to a leaf along the preceding children, then sifts the
     /// last slot up from there: the last slot usually belongs near the bottom, so this does
     /// fewer comparisons than the textbook sift-down.
     #[inline]
-    fn pop(&mut self) -> Option<(f64, u32)> {
+    fn heap_pop(&mut self) -> Option<Slot> {
         let last = self.heap.pop()?;
         let top = match self.heap.first() {
             Some(&top) => top,
@@ -379,7 +470,7 @@ impl OpenList {
             }
             heap[hole] = last;
         }
-        Some((f64::from_bits(top.f), top.tie as u32))
+        Some(top)
     }
 }
 
@@ -490,6 +581,43 @@ impl RadixQueue {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn move_masks_are_the_grids_steps() {
+        use crate::grid::{Cell, CellState, UnknownPolicy};
+        let mut grid = OccupancyGrid::new(9, 7, 1.0).unwrap();
+        let mut k: u32 = 1;
+        for i in 0..grid.len() {
+            k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            let state = match k >> 29 {
+                0 | 1 => CellState::Occupied,
+                2 => CellState::Unknown,
+                _ => CellState::Free,
+            };
+            grid.set(grid.cell_of(i), state);
+        }
+        for policy in [UnknownPolicy::Blocked, UnknownPolicy::Free] {
+            let grid = grid.clone().with_unknown_policy(policy);
+            for rule in [
+                DiagonalRule::NoCornerCutting,
+                DiagonalRule::OneFree,
+                DiagonalRule::Any,
+            ] {
+                let masks = move_masks(&grid, rule);
+                for (i, &m) in masks.iter().enumerate() {
+                    let cell: Cell = grid.cell_of(i);
+                    for d in Direction::ALL {
+                        let allowed = m & (1 << d.index()) != 0;
+                        assert_eq!(allowed, grid.step(cell, d, rule).is_some(), "{cell} {d:?}");
+                        if allowed {
+                            let j = i as i64 + step_offsets(grid.width())[d.index()];
+                            assert_eq!(grid.step(cell, d, rule), Some(grid.cell_of(j as usize)));
+                        }
+                    }
+                }
+            }
+        }
+    }
 
     #[test]
     fn heap_pops_in_key_order_with_deterministic_ties() {

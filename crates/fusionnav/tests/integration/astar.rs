@@ -79,19 +79,20 @@ pub(crate) fn check_path(
     );
 }
 
-#[test]
-fn every_moving_ai_query_gives_the_optimal_length() {
-    let mut astar = AStar::new(AStarConfig {
-        heuristic: Heuristic::Octile,
-        diagonal: DiagonalRule::NoCornerCutting,
-    });
+/// Runs `planner` on every query of the shipped Moving AI files: each reachable pair must come
+/// back as a valid path of the file's optimal length (`last_cost`, the planner's exact length of
+/// its last path) with one expansion per explored cell, each unreachable pair as "no path".
+pub(crate) fn every_query_is_optimal<P: GlobalPlanner>(
+    planner: &mut P,
+    last_cost: fn(&P) -> Option<f64>,
+) {
     let mut checked = 0;
     let mut unreachable = 0;
     for (scen, grid) in scenarios() {
         for q in &scen.queries {
             let at = format!("{}:{}", scen.path.display(), q.line);
             let (start, goal) = q.cells(&grid).unwrap_or_else(|| panic!("{at}: outside"));
-            let result = astar.plan(&grid, start, goal);
+            let result = planner.plan(&grid, start, goal);
             if q.unreachable() {
                 assert!(
                     matches!(result, Err(PlanError::NoPath(_))),
@@ -100,7 +101,7 @@ fn every_moving_ai_query_gives_the_optimal_length() {
                 unreachable += 1;
             } else {
                 let plan = result.unwrap_or_else(|e| panic!("{at}: {e}"));
-                let cost = astar.last_cost().expect("cost of a found path");
+                let cost = last_cost(planner).expect("cost of a found path");
                 assert!(
                     scen.matches(cost, q.optimal),
                     "{at}: length {cost}, optimal {}",
@@ -114,7 +115,7 @@ fn every_moving_ai_query_gives_the_optimal_length() {
                     &plan,
                     cost,
                 );
-                assert_eq!(plan.stats.expanded, astar.explored().len(), "{at}");
+                assert_eq!(plan.stats.expanded, planner.explored().len(), "{at}");
             }
             checked += 1;
         }
@@ -122,6 +123,15 @@ fn every_moving_ai_query_gives_the_optimal_length() {
     // The shipped files hold 7340 queries, some of them unreachable (den200d's bucket 0).
     assert!(checked > 7000, "only {checked} queries checked");
     assert!(unreachable > 0, "no unreachable pair was checked");
+}
+
+#[test]
+fn every_moving_ai_query_gives_the_optimal_length() {
+    let mut astar = AStar::new(AStarConfig {
+        heuristic: Heuristic::Octile,
+        diagonal: DiagonalRule::NoCornerCutting,
+    });
+    every_query_is_optimal(&mut astar, AStar::last_cost);
 }
 
 /// A random grid with a start and a goal, both made free.

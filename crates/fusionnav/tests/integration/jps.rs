@@ -6,7 +6,7 @@
 //! 64-bit words): JPS's length equals the conventional A*'s and every path is valid under the
 //! no-corner-cutting rule.
 
-use super::astar::{arb_case, check_path, scenarios};
+use super::astar::{arb_case, check_path, every_query_is_optimal};
 use fusionnav::experiment::stress::walled_off_goal;
 use fusionnav::global::{
     AStar, GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch, LimitHit, PlanError,
@@ -18,41 +18,7 @@ use proptest::prelude::*;
 
 #[test]
 fn every_moving_ai_query_is_optimal_with_jps() {
-    let mut jps = JumpPointSearch::default();
-    let (mut checked, mut unreachable) = (0, 0);
-    for (scen, grid) in scenarios() {
-        for q in &scen.queries {
-            let at = format!("{}:{}", scen.path.display(), q.line);
-            let (start, goal) = q.cells(&grid).unwrap();
-            let result = jps.plan(&grid, start, goal);
-            if q.unreachable() {
-                assert!(
-                    matches!(result, Err(PlanError::NoPath(_))),
-                    "{at}: file says unreachable, got {result:?}"
-                );
-                unreachable += 1;
-            } else {
-                let plan = result.unwrap_or_else(|e| panic!("{at}: {e}"));
-                let cost = jps.last_cost().unwrap();
-                assert!(
-                    scen.matches(cost, q.optimal),
-                    "{at}: length {cost}, optimal {}",
-                    q.optimal
-                );
-                check_path(
-                    &grid,
-                    DiagonalRule::NoCornerCutting,
-                    start,
-                    goal,
-                    &plan,
-                    cost,
-                );
-            }
-            checked += 1;
-        }
-    }
-    assert!(checked > 7000, "only {checked} queries checked");
-    assert!(unreachable > 0, "no unreachable pair was checked");
+    every_query_is_optimal(&mut JumpPointSearch::default(), JumpPointSearch::last_cost);
 }
 
 /// A random grid up to 200 cells wide, start and goal made free.
