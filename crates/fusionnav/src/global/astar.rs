@@ -28,12 +28,12 @@
 //! this one is deterministic and spares a heap push and pop for most expansions in open areas.
 
 use super::limits::{search_outcome, Budget};
-use super::search::{RadixQueue, SearchWorkspace, NO_PARENT};
+use super::search::{CostTerrain, RadixQueue, SearchWorkspace, Terrain, UniformTerrain, NO_PARENT};
 use super::{
-    cells_of_indices, check_endpoints, GlobalPlanner, LimitHit, Plan, PlanError, SearchLimits,
-    SearchStats,
+    cells_of_indices, check_costmap, check_endpoints, check_terrain, GlobalPlanner, LimitHit, Plan,
+    PlanError, SearchLimits, SearchStats,
 };
-use crate::grid::{Cell, CellState, DiagonalRule, OccupancyGrid, UnknownPolicy};
+use crate::grid::{Cell, Costmap, DiagonalRule, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
@@ -235,9 +235,10 @@ impl AStar {
 
     /// The search proper, on checked endpoints: `Ok(true)` when the goal was reached. Fills
     /// `self.explored`, the workspace and `stats.expanded`, `stats.pushed`.
-    fn search(
+    fn search<T: Terrain>(
         &mut self,
         grid: &OccupancyGrid,
+        terrain: &T,
         start: u32,
         goal: u32,
         budget: Budget,
@@ -246,13 +247,7 @@ impl AStar {
         let width = grid.width();
         let height = grid.height();
         let w = width as usize;
-        let states = grid.states();
-        // A cell is passable iff `state as u8 & mask == 0`: Free = 0, Occupied = 1, Unknown = 2.
-        let mask: u8 = match grid.unknown_policy() {
-            UnknownPolicy::Blocked => CellState::Occupied as u8 | CellState::Unknown as u8,
-            UnknownPolicy::Free => CellState::Occupied as u8,
-        };
-        let free = |i: usize| states[i] as u8 & mask == 0;
+        let free = |i: usize| terrain.passable(i);
         let heuristic = self.config.heuristic;
         let rule = self.config.diagonal;
         let (gx, gy) = (goal % width, goal / width);
@@ -318,8 +313,8 @@ impl AStar {
             let w_free = has_w && free(iu - 1);
             let n_free = has_n && free(iu + w);
             let s_free = has_s && free(iu - w);
-            let gs = g + UNIT;
-            let gd = g + DIAG_UNITS;
+            let gs = |j: usize| g + terrain.straight(j);
+            let gd = |j: usize| g + terrain.diagonal(j);
             // A macro rather than a closure: it must be inlined eight times.
             macro_rules! relax {
                 ($j:expr, $jx:expr, $jy:expr, $gj:expr) => {{
@@ -339,34 +334,82 @@ impl AStar {
                 }};
             }
             if e_free {
-                relax!(iu + 1, x + 1, y, gs);
+                relax!(iu + 1, x + 1, y, gs(iu + 1));
             }
             if w_free {
-                relax!(iu - 1, x - 1, y, gs);
+                relax!(iu - 1, x - 1, y, gs(iu - 1));
             }
             if n_free {
-                relax!(iu + w, x, y + 1, gs);
+                relax!(iu + w, x, y + 1, gs(iu + w));
             }
             if s_free {
-                relax!(iu - w, x, y - 1, gs);
+                relax!(iu - w, x, y - 1, gs(iu - w));
             }
             // A diagonal is inside the grid iff both its side cells are; then the rule decides.
             if has_n && has_e && rule.allows(e_free, n_free) && free(iu + w + 1) {
-                relax!(iu + w + 1, x + 1, y + 1, gd);
+                relax!(iu + w + 1, x + 1, y + 1, gd(iu + w + 1));
             }
             if has_n && has_w && rule.allows(w_free, n_free) && free(iu + w - 1) {
-                relax!(iu + w - 1, x - 1, y + 1, gd);
+                relax!(iu + w - 1, x - 1, y + 1, gd(iu + w - 1));
             }
             if has_s && has_w && rule.allows(w_free, s_free) && free(iu - w - 1) {
-                relax!(iu - w - 1, x - 1, y - 1, gd);
+                relax!(iu - w - 1, x - 1, y - 1, gd(iu - w - 1));
             }
             if has_s && has_e && rule.allows(e_free, s_free) && free(iu - w + 1) {
-                relax!(iu - w + 1, x + 1, y - 1, gd);
+                relax!(iu - w + 1, x + 1, y - 1, gd(iu - w + 1));
             }
         }
         stats.expanded = self.explored.len();
         stats.pushed = pushed;
         found
+    }
+}
+
+impl AStar {
+    /// [`GlobalPlanner::plan`] on a terrain; `costed`: report the searched cost, not the length.
+    fn plan_on<T: Terrain>(
+        &mut self,
+        grid: &OccupancyGrid,
+        terrain: &T,
+        start: Cell,
+        goal: Cell,
+        costed: bool,
+    ) -> Result<Plan, PlanError> {
+        let t0 = Instant::now();
+        self.explored.clear();
+        self.cost = None;
+        self.width = grid.width();
+        check_endpoints(grid, start, goal)?;
+        check_terrain(grid, terrain, start, goal)?;
+        let mut stats = SearchStats::default();
+        let (s, g) = (grid.index(start) as u32, grid.index(goal) as u32);
+        let budget = Budget::new(self.limits, t0);
+        search_outcome(
+            self.search(grid, terrain, s, g, budget, &mut stats),
+            stats,
+            t0,
+        )?;
+        self.workspace.path_to(g, &mut self.path);
+        if costed {
+            self.cost = Some(self.workspace.g(g) / UNIT);
+        } else {
+            // Exact step counts: a diagonal step changes both the column and the row.
+            let w = grid.width();
+            let diagonal = self
+                .path
+                .windows(2)
+                .filter(|p| p[0] % w != p[1] % w && p[0] / w != p[1] / w)
+                .count();
+            let straight = self.path.len().saturating_sub(1) - diagonal;
+            self.cost = Some(straight as f64 + diagonal as f64 * SQRT_2);
+        }
+        let cells = self
+            .path
+            .iter()
+            .map(|&i| grid.cell_of(i as usize))
+            .collect();
+        stats.planning_time = t0.elapsed();
+        Ok(Plan::from_cells(cells, stats))
     }
 }
 
@@ -379,32 +422,26 @@ impl GlobalPlanner for AStar {
     }
 
     fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
-        let t0 = Instant::now();
-        self.explored.clear();
-        self.cost = None;
-        self.width = grid.width();
-        check_endpoints(grid, start, goal)?;
-        let mut stats = SearchStats::default();
-        let (s, g) = (grid.index(start) as u32, grid.index(goal) as u32);
-        let budget = Budget::new(self.limits, t0);
-        search_outcome(self.search(grid, s, g, budget, &mut stats), stats, t0)?;
-        self.workspace.path_to(g, &mut self.path);
-        // Exact step counts: a diagonal step changes both the column and the row.
-        let w = grid.width();
-        let diagonal = self
-            .path
-            .windows(2)
-            .filter(|p| p[0] % w != p[1] % w && p[0] / w != p[1] / w)
-            .count();
-        let straight = self.path.len().saturating_sub(1) - diagonal;
-        self.cost = Some(straight as f64 + diagonal as f64 * SQRT_2);
-        let cells = self
-            .path
-            .iter()
-            .map(|&i| grid.cell_of(i as usize))
-            .collect();
-        stats.planning_time = t0.elapsed();
-        Ok(Plan::from_cells(cells, stats))
+        self.plan_on(grid, &UniformTerrain::new(grid), start, goal, false)
+    }
+
+    /// The least-cost path under [`CostTerrain`]'s step costs; [`last_cost`](AStar::last_cost)
+    /// is then that cost (in cells), not the length.
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        check_costmap(grid, costmap)?;
+        self.plan_on(
+            grid,
+            &CostTerrain::new(costmap, start, goal),
+            start,
+            goal,
+            true,
+        )
     }
 
     fn explored(&self) -> Vec<Cell> {
@@ -420,6 +457,7 @@ impl GlobalPlanner for AStar {
 mod tests {
     use super::*;
     use crate::global::polyline_length_cells;
+    use crate::grid::{CellState, UnknownPolicy};
 
     /// A grid from text rows, top row first: `#` occupied, `?` unknown, anything else free.
     fn grid(rows: &[&str]) -> OccupancyGrid {

@@ -89,14 +89,14 @@ use super::astar::{Heuristic, DIAG_UNITS, UNIT};
 use super::detour::ShorterPath;
 use super::limits::Budget;
 use super::metrics::polyline_length_cells;
-use super::search::{SearchWorkspace, NO_PARENT};
+use super::search::{CostTerrain, SearchWorkspace, Terrain, NO_PARENT};
 use super::smoothing::Smoothing;
 use super::{
-    cells_of_indices, check_endpoints, pruning, GlobalPlanner, LimitHit, Plan, PlanError,
-    SearchLimits, SearchStats,
+    cells_of_indices, check_costmap, check_endpoints, check_terrain, pruning, GlobalPlanner,
+    LimitHit, Plan, PlanError, SearchLimits, SearchStats,
 };
 use crate::grid::{
-    Cell, CellState, Components, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid,
+    Cell, CellState, Components, Costmap, DiagonalRule, Direction, ObstacleCounts, OccupancyGrid,
     UnknownPolicy,
 };
 use serde::{Deserialize, Serialize};
@@ -559,6 +559,7 @@ impl ImprovedAStar {
     fn search(
         &mut self,
         grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
         counts: Option<&ObstacleCounts>,
         start: Cell,
         goal: Cell,
@@ -601,6 +602,7 @@ impl ImprovedAStar {
                 && x < w
                 && y < height as i64
                 && cell_states[(y * w + x) as usize] as u8 & mask == 0
+                && costed.is_none_or(|t| t.passable((y * w + x) as usize))
         };
         let rule = cfg.diagonal;
 
@@ -673,13 +675,19 @@ impl ImprovedAStar {
                 if !passable {
                     continue;
                 }
-                let step = if diagonal { DIAG_UNITS } else { UNIT };
+                let next_index = (ny * w + nx) as u32;
+                // The costmap's step cost (search.rs, CostTerrain), else the step's length.
+                let step = match (costed, diagonal) {
+                    (Some(t), true) => t.diagonal(next_index as usize),
+                    (Some(t), false) => t.straight(next_index as usize),
+                    (None, true) => DIAG_UNITS,
+                    (None, false) => UNIT,
+                };
                 let turn = match incoming {
                     Some(i) if i != d => turn_units,
                     _ => 0.0,
                 };
                 let g = g_s + step + turn;
-                let next_index = (ny * w + nx) as u32;
                 let ns = if heading {
                     next_index * 8 + d as u32
                 } else {
@@ -707,6 +715,44 @@ impl GlobalPlanner for ImprovedAStar {
     }
 
     fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        self.plan_on(grid, None, start, goal)
+    }
+
+    /// The improved A* on a costmap (see [`CostTerrain`] for the step cost); the detour guard is
+    /// off there (a costmap's path is longer than the shortest on purpose), and smoothing checks
+    /// its shortcuts against the costmap ([`Smoothing::apply_on_costmap`]).
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        check_costmap(grid, costmap)?;
+        check_endpoints(grid, start, goal)?;
+        let terrain = CostTerrain::new(costmap, start, goal);
+        check_terrain(grid, &terrain, start, goal)?;
+        self.plan_on(grid, Some(&terrain), start, goal)
+    }
+
+    fn explored(&self) -> Vec<Cell> {
+        cells_of_indices(&self.explored, self.width)
+    }
+
+    fn set_limits(&mut self, limits: SearchLimits) {
+        self.limits = limits;
+    }
+}
+
+impl ImprovedAStar {
+    /// [`GlobalPlanner::plan`], on a costmap when `costed` is given.
+    fn plan_on(
+        &mut self,
+        grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
         let t0 = Instant::now();
         self.explored.clear();
         self.width = grid.width();
@@ -720,7 +766,8 @@ impl GlobalPlanner for ImprovedAStar {
             self.seen_stamp = 1;
         }
         let mut cache = self.take_cache(grid);
-        let result = self.plan_with(grid, &mut cache, start, goal, Budget::new(self.limits, t0));
+        let budget = Budget::new(self.limits, t0);
+        let result = self.plan_with(grid, costed, &mut cache, start, goal, budget);
         self.cache = Some(cache);
         result
             .map(|mut plan| {
@@ -739,14 +786,6 @@ impl GlobalPlanner for ImprovedAStar {
                 other => other,
             })
     }
-
-    fn explored(&self) -> Vec<Cell> {
-        cells_of_indices(&self.explored, self.width)
-    }
-
-    fn set_limits(&mut self, limits: SearchLimits) {
-        self.limits = limits;
-    }
 }
 
 impl ImprovedAStar {
@@ -755,6 +794,7 @@ impl ImprovedAStar {
     fn plan_with(
         &mut self,
         grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
         cache: &mut GridCache,
         start: Cell,
         goal: Cell,
@@ -772,14 +812,14 @@ impl ImprovedAStar {
         let counts = cache.counts.as_ref();
         let mut found = self
             .search(
-                grid, counts, start, goal, cfg.prune, heading, budget, &mut stats,
+                grid, costed, counts, start, goal, cfg.prune, heading, budget, &mut stats,
             )
             .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         if found.is_none() && cfg.prune && cfg.fallback {
             stats.fallback_used = true;
             found = self
                 .search(
-                    grid, counts, start, goal, false, heading, budget, &mut stats,
+                    grid, costed, counts, start, goal, false, heading, budget, &mut stats,
                 )
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         }
@@ -787,6 +827,17 @@ impl ImprovedAStar {
             return Err(PlanError::NoPath(stats));
         }
         let inflated = &mut cache.inflated;
+        if let Some(terrain) = costed {
+            let cells = self.path_cells(grid, start);
+            let smoothed = cfg
+                .smoothing
+                .apply_on_costmap(grid, terrain.costmap(), &cells);
+            return Ok(Plan {
+                cells: smoothed.cells,
+                waypoints: smoothed.waypoints,
+                stats,
+            });
+        }
         let plan = self.finish(grid, inflated, start, stats);
         if !cfg.detour_guard {
             return Ok(plan);
@@ -831,7 +882,7 @@ impl ImprovedAStar {
         if self.config.prune {
             let found = self
                 .search(
-                    grid, counts, start, goal, false, heading, budget, &mut stats,
+                    grid, None, counts, start, goal, false, heading, budget, &mut stats,
                 )
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
             if found.is_some() {
@@ -853,14 +904,18 @@ impl ImprovedAStar {
         start: Cell,
         stats: SearchStats,
     ) -> Plan {
+        let cells = self.path_cells(grid, start);
+        self.smooth(grid, inflated, cells, stats)
+    }
+
+    /// The cells of the last search's path (`self.path`).
+    fn path_cells(&self, grid: &OccupancyGrid, start: Cell) -> Vec<Cell> {
         let heading =
             self.config.turn_cost && self.config.heading_states && grid.len() <= MAX_HEADING_CELLS;
-        let cells: Vec<Cell> = self
-            .path
+        self.path
             .iter()
             .map(|&s| cell_of_state(grid, heading, start, s))
-            .collect();
-        self.smooth(grid, inflated, cells, stats)
+            .collect()
     }
 
     /// `cells` smoothed as configured (on the inflated map when a radius is set).

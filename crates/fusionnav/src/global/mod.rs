@@ -13,7 +13,8 @@ pub mod pruning;
 pub mod search;
 pub mod smoothing;
 
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, Costmap, OccupancyGrid};
+use search::Terrain;
 use std::time::Duration;
 
 pub use astar::{AStar, AStarConfig, Heuristic};
@@ -91,6 +92,23 @@ pub enum PlanError {
     /// is not known.
     #[error("the search stopped at its {} before reaching the goal ({} nodes expanded)", .0, .1.expanded)]
     LimitReached(LimitHit, SearchStats),
+    /// This planner cannot search a costmap (its pruning assumes uniform step costs).
+    #[error("the `{0}` planner cannot search a costmap (it assumes uniform step costs); use astar, dijkstra, improved or the clearance A*")]
+    CostmapUnsupported(&'static str),
+    /// The costmap was built for a grid of another size.
+    #[error(
+        "the costmap is {costmap_width}x{costmap_height} cells but the map is {width}x{height}"
+    )]
+    CostmapMismatch {
+        /// Map columns.
+        width: u32,
+        /// Map rows.
+        height: u32,
+        /// Costmap columns.
+        costmap_width: u32,
+        /// Costmap rows.
+        costmap_height: u32,
+    },
 }
 
 /// A planner from one cell to another on an occupancy grid.
@@ -100,6 +118,21 @@ pub trait GlobalPlanner {
 
     /// Plans from `start` to `goal` on `grid`.
     fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError>;
+
+    /// Plans from `start` to `goal` on `costmap`, the [`Costmap`] of `grid`: cells it blocks
+    /// are not entered and each step costs more the higher the cost of the cell it enters
+    /// ([`search::CostTerrain`] gives the rule). Planners whose search assumes uniform step
+    /// costs refuse with [`PlanError::CostmapUnsupported`] (the default).
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        let _ = (grid, costmap, start, goal);
+        Err(PlanError::CostmapUnsupported(self.name()))
+    }
 
     /// Cells expanded by the last `plan` call, in expansion order (for pictures).
     fn explored(&self) -> Vec<Cell>;
@@ -127,6 +160,36 @@ pub fn check_endpoints(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<
         return Err(PlanError::StartBlocked(start));
     }
     if grid.is_blocked(goal) {
+        return Err(PlanError::GoalBlocked(goal));
+    }
+    Ok(())
+}
+
+/// Checks that `costmap` has the size of `grid`.
+pub fn check_costmap(grid: &OccupancyGrid, costmap: &Costmap) -> Result<(), PlanError> {
+    if grid.width() == costmap.width() && grid.height() == costmap.height() {
+        Ok(())
+    } else {
+        Err(PlanError::CostmapMismatch {
+            width: grid.width(),
+            height: grid.height(),
+            costmap_width: costmap.width(),
+            costmap_height: costmap.height(),
+        })
+    }
+}
+
+/// Checks that start and goal (inside `grid`) are passable on `terrain`.
+pub(crate) fn check_terrain<T: Terrain>(
+    grid: &OccupancyGrid,
+    terrain: &T,
+    start: Cell,
+    goal: Cell,
+) -> Result<(), PlanError> {
+    if !terrain.passable(grid.index(start)) {
+        return Err(PlanError::StartBlocked(start));
+    }
+    if !terrain.passable(grid.index(goal)) {
         return Err(PlanError::GoalBlocked(goal));
     }
     Ok(())

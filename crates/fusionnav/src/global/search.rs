@@ -47,6 +47,10 @@
 //! assert!(!ws.is_closed(2));
 //! ```
 
+use super::astar::{DIAG_UNITS, UNIT};
+use crate::grid::costmap::{INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION};
+use crate::grid::{Cell, CellState, Costmap, OccupancyGrid, UnknownPolicy};
+
 /// The parent of a root state (the start).
 pub const NO_PARENT: u32 = u32::MAX;
 
@@ -484,6 +488,161 @@ impl RadixQueue {
         let e = self.buckets[0].pop()?;
         self.len -= 1;
         Some(e)
+    }
+}
+
+/// Where a grid search may step and what a step costs, in the fixed-point units of
+/// [`astar`](super::astar) ([`UNIT`] per cell): the one place the cost of a cell enters the
+/// grid searches. [`UniformTerrain`] is the occupancy grid as it is (every step its length);
+/// [`CostTerrain`] is a [`Costmap`].
+pub trait Terrain {
+    /// Whether the cell with this row-major index may be entered (and, for the diagonal rule,
+    /// counts as free).
+    fn passable(&self, index: usize) -> bool;
+    /// Cost of a straight step into the cell `to`.
+    fn straight(&self, to: usize) -> f64;
+    /// Cost of a diagonal step into the cell `to`.
+    fn diagonal(&self, to: usize) -> f64;
+}
+
+/// The occupancy grid as it is: free cells passable (unknown ones as the grid's policy says),
+/// straight steps [`UNIT`], diagonal ones [`DIAG_UNITS`].
+#[derive(Clone, Copy, Debug)]
+pub struct UniformTerrain<'a> {
+    states: &'a [CellState],
+    mask: u8,
+}
+
+impl<'a> UniformTerrain<'a> {
+    /// The terrain of `grid`.
+    pub fn new(grid: &'a OccupancyGrid) -> Self {
+        // A cell is passable iff `state as u8 & mask == 0`: Free = 0, Occupied = 1, Unknown = 2.
+        let mask: u8 = match grid.unknown_policy() {
+            UnknownPolicy::Blocked => CellState::Occupied as u8 | CellState::Unknown as u8,
+            UnknownPolicy::Free => CellState::Occupied as u8,
+        };
+        Self {
+            states: grid.states(),
+            mask,
+        }
+    }
+}
+
+impl Terrain for UniformTerrain<'_> {
+    #[inline]
+    fn passable(&self, index: usize) -> bool {
+        self.states[index] as u8 & self.mask == 0
+    }
+    #[inline]
+    fn straight(&self, _: usize) -> f64 {
+        UNIT
+    }
+    #[inline]
+    fn diagonal(&self, _: usize) -> f64 {
+        DIAG_UNITS
+    }
+}
+
+/// A search on a [`Costmap`].
+///
+/// **Passable**: cells the costmap does not [block](Costmap::blocks) (graded costs 0..=252, and
+/// unknown cells when `allow_unknown`); inscribed cells ([`INSCRIBED_INFLATED_OBSTACLE`]) only
+/// within the inscribed radius of the start or the goal cell *when that cell is itself
+/// inscribed*, so that a robot standing (or asked to stop) closer to a wall than its radius can
+/// still leave (or reach) that spot; lethal cells never. So a path between endpoints that are not
+/// inscribed keeps more than the inscribed radius from every obstacle, cell centre by cell
+/// centre.
+///
+/// **Step cost** (Nav2 Smac's `cost_travel_multiplier` form, scaled by the step's length): a
+/// step of length `l` (1 or `sqrt(2)` cells) into a cell of cost `c` costs
+/// `l * (1 + cost_travel_multiplier * c / 252)`, rounded to fixed point. Inscribed cells near the
+/// endpoints count as 252, allowed unknown cells as 0. Every step costs at least its length, so
+/// the octile and Euclidean distances stay admissible (and the octile one consistent): A* keeps
+/// returning least-cost paths.
+#[derive(Clone, Debug)]
+pub struct CostTerrain<'a> {
+    costmap: &'a Costmap,
+    costs: &'a [u8],
+    /// Per cost: 0 passable, 1 inscribed (passable near an endpoint), 2 blocked.
+    class: [u8; 256],
+    straight: [f64; 256],
+    diagonal: [f64; 256],
+    width: u32,
+    /// The inscribed endpoints (unused slots: `None`).
+    endpoints: [Option<Cell>; 2],
+    /// Squared inscribed radius in cells.
+    r2: f64,
+}
+
+impl<'a> CostTerrain<'a> {
+    /// The terrain of `costmap` for a query from `start` to `goal`.
+    pub fn new(costmap: &'a Costmap, start: Cell, goal: Cell) -> Self {
+        let p = costmap.params();
+        let mut class = [0u8; 256];
+        let mut straight = [0.0; 256];
+        let mut diagonal = [0.0; 256];
+        for c in 0..=255u8 {
+            let (k, weight) = match c {
+                INSCRIBED_INFLATED_OBSTACLE => (1, MAX_NON_OBSTACLE),
+                NO_INFORMATION if p.allow_unknown => (0, 0),
+                c if costmap.blocks(c) => (2, 0),
+                c => (0, c),
+            };
+            let factor = 1.0 + p.cost_travel_multiplier * weight as f64 / MAX_NON_OBSTACLE as f64;
+            class[c as usize] = k;
+            // Never below the plain step, so the heuristics stay admissible.
+            straight[c as usize] = (UNIT * factor).round().max(UNIT);
+            diagonal[c as usize] = (DIAG_UNITS * factor).round().max(DIAG_UNITS);
+        }
+        let r = p.inscribed_radius / costmap.resolution();
+        Self {
+            costmap,
+            costs: costmap.costs(),
+            class,
+            straight,
+            diagonal,
+            width: costmap.width().max(1),
+            endpoints: [start, goal]
+                .map(|c| (costmap.cost(c) == INSCRIBED_INFLATED_OBSTACLE).then_some(c)),
+            r2: r * r + 1e-9,
+        }
+    }
+
+    /// The costmap searched.
+    pub fn costmap(&self) -> &'a Costmap {
+        self.costmap
+    }
+
+    /// Whether the cell with this index lies within the inscribed radius of the start or goal.
+    #[inline(never)]
+    fn near_endpoint(&self, index: usize) -> bool {
+        let (x, y) = (
+            (index as u32 % self.width) as f64,
+            (index as u32 / self.width) as f64,
+        );
+        self.endpoints.iter().flatten().any(|e| {
+            let (dx, dy) = (x - e.x as f64, y - e.y as f64);
+            dx * dx + dy * dy <= self.r2
+        })
+    }
+}
+
+impl Terrain for CostTerrain<'_> {
+    #[inline]
+    fn passable(&self, index: usize) -> bool {
+        match self.class[self.costs[index] as usize] {
+            0 => true,
+            1 => self.near_endpoint(index),
+            _ => false,
+        }
+    }
+    #[inline]
+    fn straight(&self, to: usize) -> f64 {
+        self.straight[self.costs[to] as usize]
+    }
+    #[inline]
+    fn diagonal(&self, to: usize) -> f64 {
+        self.diagonal[self.costs[to] as usize]
     }
 }
 

@@ -1,8 +1,9 @@
-//! The grid model: cells, directions, the occupancy grid, inflation, the distance field and the
-//! summed-area table of obstacles.
+//! The grid model: cells, directions, the occupancy grid, inflation, the Nav2-style costmap, the
+//! distance field and the summed-area table of obstacles.
 
 mod cell;
 mod components;
+pub mod costmap;
 mod diagonal;
 mod distance_field;
 mod inflation;
@@ -11,6 +12,7 @@ mod summed_area;
 
 pub use cell::{Cell, CellState, Direction};
 pub use components::Components;
+pub use costmap::{Costmap, CostmapConfig, CostmapError, CostmapParams};
 pub use diagonal::DiagonalRule;
 pub use distance_field::DistanceField;
 pub use occupancy::{CellCounts, GridError, OccupancyGrid, Origin, UnknownPolicy};

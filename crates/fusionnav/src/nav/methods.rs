@@ -37,7 +37,7 @@ use super::navigator::{
 use crate::global::{
     AStar, AStarConfig, GlobalPlanner, ImprovedAStar, ImprovedConfig, Plan, PlanError,
 };
-use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::grid::{Cell, CellState, Costmap, OccupancyGrid};
 use crate::local::{ConfigError, DwaConfig, DwaWeights};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -281,6 +281,19 @@ impl GlobalPlanner for ClearanceAStar {
                 Ok(plan)
             }
         }
+    }
+
+    /// On a costmap the costmap's inflation takes the margin's place: the conventional A* on
+    /// it, without the margin and without the fallback (the navigator decides what to do when
+    /// the costmap has no path).
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        self.inner.plan_on_costmap(grid, costmap, start, goal)
     }
 
     fn explored(&self) -> Vec<Cell> {

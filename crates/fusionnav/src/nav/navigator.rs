@@ -13,7 +13,7 @@ use super::profile::Profile;
 use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
 use super::tracker::{Tracker, TrackerConfig};
 use crate::global::{GlobalPlanner, Plan, PlanError};
-use crate::grid::{Cell, DistanceField, OccupancyGrid};
+use crate::grid::{Cell, Costmap, CostmapConfig, DistanceField, OccupancyGrid};
 use crate::local::{
     normalize_angle, Circle, ConfigError, Dwa, DwaConfig, DwaWeights, IllegalReason, LocalPlanner,
     LocalView, Pose, RobotState, Twist,
@@ -205,6 +205,21 @@ impl GlobalPlanner for Planner {
         }
     }
 
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        match self {
+            Planner::AStar(p) => p.plan_on_costmap(grid, costmap, start, goal),
+            Planner::Improved(p) => p.plan_on_costmap(grid, costmap, start, goal),
+            Planner::Clearance(p) => p.plan_on_costmap(grid, costmap, start, goal),
+            Planner::Jps(p) => p.plan_on_costmap(grid, costmap, start, goal),
+        }
+    }
+
     fn explored(&self) -> Vec<Cell> {
         match self {
             Planner::AStar(p) => p.explored(),
@@ -316,6 +331,49 @@ pub struct Navigator {
     braking_since: Option<f64>,
     last_illegal: Option<IllegalReason>,
     impassable: Vec<Cell>,
+    costmap: PlanCostmap,
+}
+
+/// The costmap the navigator plans on (see [`Navigator::with_costmap`]): built once from the
+/// planning grid, then updated locally where that grid's cells changed.
+#[derive(Clone, Debug, Default)]
+struct PlanCostmap {
+    config: CostmapConfig,
+    map: Option<Costmap>,
+    /// The states of the grid `map` was built from or last updated with.
+    states: Vec<crate::grid::CellState>,
+    /// Scratch: cells changed since.
+    changed: Vec<Cell>,
+}
+
+impl PlanCostmap {
+    /// The costmap of `grid`, brought up to date: built on first use (or when the size
+    /// changes), else updated around the cells whose state differs from the last grid seen (a
+    /// byte comparison of the states, then [`Costmap::update`]). `None` when the settings do not
+    /// resolve (the navigator then plans on the grid).
+    fn of(&mut self, grid: &OccupancyGrid, robot_radius: f64) -> Option<&Costmap> {
+        let fresh = match &self.map {
+            Some(m) => m.width() != grid.width() || m.height() != grid.height(),
+            None => true,
+        };
+        if fresh {
+            let params = self.config.resolve(robot_radius, grid).ok()?;
+            self.map = Some(Costmap::new(grid, params));
+            self.states = grid.states().to_vec();
+        } else if self.states[..] != grid.states()[..] {
+            self.changed.clear();
+            for (i, (old, new)) in self.states.iter_mut().zip(grid.states()).enumerate() {
+                if old != new {
+                    *old = *new;
+                    self.changed.push(grid.cell_of(i));
+                }
+            }
+            let map = self.map.as_mut()?;
+            // Sizes agree (checked above), so the update cannot fail.
+            map.update(grid, &self.changed).ok()?;
+        }
+        self.map.as_ref()
+    }
 }
 
 impl Navigator {
@@ -368,7 +426,35 @@ impl Navigator {
             braking_since: None,
             last_illegal: None,
             impassable: Vec::new(),
+            costmap: PlanCostmap::default(),
         })
+    }
+
+    /// The same navigator with these costmap settings (inscribed radius: the robot radius unless
+    /// set). The global plan is made on the [`Costmap`] of the known map when `enabled` says so,
+    /// by default in the robust profile and not in the paper's; when the costmap has no path
+    /// (start or goal walled in by inflation, a door narrower than the robot), on the map itself,
+    /// and the plan's `fallback_used` says so. Planners that cannot search a costmap (JPS) plan
+    /// on the map.
+    pub fn with_costmap(mut self, config: CostmapConfig) -> Self {
+        self.costmap = PlanCostmap {
+            config,
+            ..PlanCostmap::default()
+        };
+        self
+    }
+
+    /// Whether global plans are made on the costmap (see [`with_costmap`](Self::with_costmap)).
+    pub fn uses_costmap(&self) -> bool {
+        self.costmap
+            .config
+            .enabled
+            .unwrap_or(self.profile == Profile::Robust)
+    }
+
+    /// The costmap of the last plan or blocked-path check, when the navigator uses one.
+    pub fn costmap(&self) -> Option<&Costmap> {
+        self.costmap.map.as_ref().filter(|_| self.uses_costmap())
     }
 
     /// The same navigator with this behaviour profile (default [`Profile::Robust`]);
@@ -416,7 +502,11 @@ impl Navigator {
             marked = g;
             &marked
         };
-        let plan = self.spec.planner.plan(grid, from, self.goal_cell)?;
+        let plan = if self.uses_costmap() {
+            self.plan_on_costmap(grid, from)?
+        } else {
+            self.spec.planner.plan(grid, from, self.goal_cell)?
+        };
         let mut waypoints: Vec<(f64, f64)> = plan
             .waypoints
             .iter()
@@ -447,8 +537,50 @@ impl Navigator {
         Ok(())
     }
 
-    /// Whether a remaining path cell is blocked on `known` inflated by the robot radius.
-    fn path_blocked(&self, known: &OccupancyGrid) -> bool {
+    /// The plan on the costmap of `grid`, else (no path there, or a planner that cannot search
+    /// a costmap) on `grid` itself with `fallback_used` set.
+    fn plan_on_costmap(&mut self, grid: &OccupancyGrid, from: Cell) -> Result<Plan, PlanError> {
+        let goal = self.goal_cell;
+        let result = match self.costmap.of(grid, self.robot_radius) {
+            Some(costmap) => self.spec.planner.plan_on_costmap(grid, costmap, from, goal),
+            None => Err(PlanError::CostmapUnsupported(self.spec.planner.name())),
+        };
+        match result {
+            Err(e @ PlanError::LimitReached(..)) => Err(e),
+            Err(_) => {
+                let mut plan = self.spec.planner.plan(grid, from, goal)?;
+                plan.stats.fallback_used = true;
+                Ok(plan)
+            }
+            ok => ok,
+        }
+    }
+
+    /// Whether a remaining path cell is blocked on `known` inflated by the robot radius (on the
+    /// costmap, when the navigator plans on one: a remaining cell is lethal, or inscribed and
+    /// farther than the inscribed radius from the goal, or unknown and not allowed).
+    fn path_blocked(&mut self, known: &OccupancyGrid) -> bool {
+        if self.uses_costmap() && self.costmap.map.is_some() {
+            let robot_radius = self.robot_radius;
+            let goal = self.goal_cell;
+            let rest = &self.cells[self.cell_index.min(self.cells.len())..];
+            let Some(costmap) = self.costmap.of(known, robot_radius) else {
+                return false;
+            };
+            let r = costmap.params().inscribed_radius / costmap.resolution();
+            let near_goal = |c: Cell| {
+                let (dx, dy) = (c.x as f64 - goal.x as f64, c.y as f64 - goal.y as f64);
+                dx * dx + dy * dy <= r * r + 1e-9
+            };
+            // The first cells are where the robot is: it may stand closer than its radius.
+            let skip = (r.ceil() as usize + 1).min(rest.len());
+            return rest[skip..].iter().any(|&c| {
+                let cost = costmap.cost(c);
+                cost == crate::grid::costmap::LETHAL_OBSTACLE
+                    || (cost == crate::grid::costmap::NO_INFORMATION && costmap.blocks(cost))
+                    || (cost == crate::grid::costmap::INSCRIBED_INFLATED_OBSTACLE && !near_goal(c))
+            }) || rest[..skip].iter().any(|&c| known.is_blocked(c));
+        }
         let inflated = known.inflate(self.robot_radius);
         self.cells[self.cell_index.min(self.cells.len())..]
             .iter()
@@ -981,4 +1113,28 @@ fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {
         };
         Cell::new(clamp(gx), clamp(gy))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::CellState;
+
+    #[test]
+    fn the_plan_costmap_is_updated_where_the_grid_changed() {
+        let mut grid = OccupancyGrid::new(40, 30, 0.05).unwrap();
+        grid.set(Cell::new(3, 3), CellState::Occupied);
+        let mut pc = PlanCostmap::default();
+        let first = pc.of(&grid, 0.1).unwrap().clone();
+        // The same grid again: nothing recomputed, same revision.
+        assert_eq!(pc.of(&grid, 0.1).unwrap().revision(), first.revision());
+        for c in [Cell::new(20, 20), Cell::new(21, 20), Cell::new(39, 0)] {
+            grid.set(c, CellState::Occupied);
+        }
+        grid.set(Cell::new(3, 3), CellState::Free);
+        let updated = pc.of(&grid, 0.1).unwrap();
+        assert_ne!(updated.revision(), first.revision());
+        let params = CostmapConfig::default().resolve(0.1, &grid).unwrap();
+        assert_eq!(updated, &Costmap::new(&grid, params));
+    }
 }

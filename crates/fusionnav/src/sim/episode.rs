@@ -284,7 +284,8 @@ pub fn run_episode(
             scenario.dwa.clone(),
             scenario.robot.radius,
         )?
-        .with_profile(scenario.profile);
+        .with_profile(scenario.profile)
+        .with_costmap(scenario.costmap);
     let used_weights = nav.spec().weights;
     let mut knowledge = Knowledge::new(
         &scenario.map,

@@ -22,6 +22,7 @@
 //! | `[robot]` | table | [`RobotConfig`]: `radius`, `sensor_range`, `sensor_noise` |
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
 //! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead` |
+//! | `[costmap]` | table | [`CostmapConfig`] (Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius`, `cost_scaling_factor`, `inscribed_radius` (default the robot's radius), `allow_unknown`, `cost_travel_multiplier` |
 //! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision` |
 //!
 //! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
@@ -110,7 +111,7 @@
 //! ```
 
 use super::world::{MovingObstacle, PathEnd, World};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, CostmapConfig, OccupancyGrid};
 use crate::io::{read_map, FormatError};
 use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
 use crate::nav::{NavigatorConfig, Profile};
@@ -268,6 +269,8 @@ struct RawScenario {
     #[serde(default)]
     navigator: NavigatorConfig,
     #[serde(default)]
+    costmap: CostmapConfig,
+    #[serde(default)]
     sim: SimConfig,
 }
 
@@ -337,6 +340,8 @@ pub struct Scenario {
     pub dwa_weights: Option<DwaWeights>,
     /// Navigator settings.
     pub navigator: NavigatorConfig,
+    /// The global plan's costmap (the file's `[costmap]`; unset values derived).
+    pub costmap: CostmapConfig,
     /// Simulation settings.
     pub sim: SimConfig,
     /// Seed of the episode's random generator.
@@ -375,6 +380,7 @@ impl Scenario {
             dwa: DwaConfig::default(),
             dwa_weights: None,
             navigator: NavigatorConfig::default(),
+            costmap: CostmapConfig::default(),
             sim: SimConfig::default(),
             seed: 0,
             profile: Profile::default(),
@@ -512,6 +518,7 @@ impl Scenario {
             dwa_weights: has_weights.then_some(raw.dwa.weights),
             dwa: raw.dwa,
             navigator: raw.navigator,
+            costmap: raw.costmap,
             sim: raw.sim,
             seed: raw.seed,
             profile: raw.profile,
@@ -678,6 +685,11 @@ impl Scenario {
                     r.radius, gap
                 ),
             ));
+        }
+        if let Err(crate::grid::CostmapError::Invalid { key, value, reason }) =
+            self.costmap.resolve(r.radius, grid)
+        {
+            return Err(err(&format!("costmap.{key}"), value.to_string(), reason));
         }
         Ok(())
     }

@@ -82,6 +82,19 @@ enum Fold {
 /// [module docs](self) for the exact procedure. Consecutive duplicates are removed first; the
 /// result keeps the first and last point.
 pub fn fold(clear: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
+    fold_with(clear, waypoints, None)
+}
+
+/// [`fold`] with a segment cost (on a costmap, [`Costmap::segment_cost`](crate::grid::Costmap::segment_cost)):
+/// a fold is then also stopped when the two new segments cost more than the two they replace,
+/// and a corner is dropped only when the chord costs no more than its two sides (a vertex
+/// collinear with its neighbours is still dropped: the path does not change). So the result
+/// costs no more than the input, and is no longer.
+pub fn fold_with(
+    clear: &OccupancyGrid,
+    waypoints: &[Cell],
+    cost: Option<&dyn Fn(Cell, Cell) -> f64>,
+) -> Vec<Cell> {
     let mut pts = dedup(waypoints);
     if pts.len() < 3 {
         return pts;
@@ -91,7 +104,7 @@ pub fn fold(clear: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
         let mut changed = false;
         let mut i = 1;
         while i + 1 < pts.len() {
-            match fold_vertex(clear, pts[i - 1], pts[i], pts[i + 1]) {
+            match fold_vertex(clear, cost, pts[i - 1], pts[i], pts[i + 1]) {
                 Fold::Keep => i += 1,
                 Fold::Move(c) => {
                     pts[i] = c;
@@ -116,7 +129,13 @@ pub fn fold(clear: &OccupancyGrid, waypoints: &[Cell]) -> Vec<Cell> {
 }
 
 /// Folds the turning point `p` between `q` and `r` (stop conditions in the module docs).
-fn fold_vertex(clear: &OccupancyGrid, q: Cell, p: Cell, r: Cell) -> Fold {
+fn fold_vertex(
+    clear: &OccupancyGrid,
+    cost: Option<&dyn Fn(Cell, Cell) -> f64>,
+    q: Cell,
+    p: Cell,
+    r: Cell,
+) -> Fold {
     let (qx, qy) = (q.x as i64, q.y as i64);
     let (px, py) = (p.x as i64, p.y as i64);
     let (rx, ry) = (r.x as i64, r.y as i64);
@@ -133,6 +152,15 @@ fn fold_vertex(clear: &OccupancyGrid, q: Cell, p: Cell, r: Cell) -> Fold {
     if (dx, dy) == (0, 0) {
         return Fold::Keep;
     }
+    // With a cost: what the corner costs now; no change may cost more.
+    let budget = cost.map(|f| f(q, p) + f(p, r) + EPS);
+    let affordable = |a: Cell, b: Option<Cell>| match (cost, budget) {
+        (Some(f), Some(limit)) => match b {
+            Some(b) => f(q, a) + f(a, b) <= limit,
+            None => f(q, a) <= limit,
+        },
+        _ => true,
+    };
     let mut best = p;
     let mut best_len = dist(q, p) + dist(p, r);
     let mut m: i64 = 1;
@@ -143,7 +171,7 @@ fn fold_vertex(clear: &OccupancyGrid, q: Cell, p: Cell, r: Cell) -> Fold {
         // 5. Folded flat: on or beyond the chord q -> r.
         let s = side(cx, cy);
         if s == 0 || (s > 0) != (s0 > 0) {
-            if segment_is_free(clear, q, r) {
+            if segment_is_free(clear, q, r) && affordable(r, None) {
                 return Fold::Drop;
             }
             break;
@@ -159,6 +187,10 @@ fn fold_vertex(clear: &OccupancyGrid, q: Cell, p: Cell, r: Cell) -> Fold {
         // 5. No further reduction.
         let len = dist(q, c) + dist(c, r);
         if len >= best_len - EPS {
+            break;
+        }
+        // With a cost: not dearer than the corner it replaces.
+        if !affordable(c, Some(r)) {
             break;
         }
         best = c;

@@ -33,15 +33,44 @@ use crate::grid::{Cell, OccupancyGrid};
 /// on (usually a [`clearance_grid`](super::clearance_grid)); returns the polyline's vertices.
 /// See the [module docs](self).
 pub fn line_of_sight(clear: &OccupancyGrid, cells: &[Cell]) -> Vec<Cell> {
+    line_of_sight_with(clear, cells, None)
+}
+
+/// [`line_of_sight`] with a segment cost (on a costmap,
+/// [`Costmap::segment_cost`](crate::grid::Costmap::segment_cost)): a shortcut is then taken only
+/// when it costs no more than the part of the path it replaces (that part's steps summed), so the
+/// result costs no more than the input.
+pub fn line_of_sight_with(
+    clear: &OccupancyGrid,
+    cells: &[Cell],
+    cost: Option<&dyn Fn(Cell, Cell) -> f64>,
+) -> Vec<Cell> {
     let cells = dedup(cells);
     if cells.len() < 3 {
         return cells;
     }
+    // Cost of the input path up to each cell.
+    let along: Vec<f64> = match cost {
+        Some(f) => std::iter::once(0.0)
+            .chain(cells.windows(2).scan(0.0, |acc, w| {
+                *acc += f(w[0], w[1]);
+                Some(*acc)
+            }))
+            .collect(),
+        None => Vec::new(),
+    };
+    let affordable = |a: usize, b: usize| match cost {
+        Some(f) => f(cells[a], cells[b]) <= along[b] - along[a] + 1e-9,
+        None => true,
+    };
     let mut out = vec![cells[0]];
     let mut anchor = 0;
     while anchor + 1 < cells.len() {
         let mut j = anchor + 1;
-        while j + 1 < cells.len() && segment_is_free(clear, cells[anchor], cells[j + 1]) {
+        while j + 1 < cells.len()
+            && segment_is_free(clear, cells[anchor], cells[j + 1])
+            && affordable(anchor, j + 1)
+        {
             j += 1;
         }
         out.push(cells[j]);

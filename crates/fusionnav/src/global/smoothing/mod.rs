@@ -40,7 +40,7 @@ pub mod line_of_sight;
 pub mod supercover;
 
 use crate::global::metrics::turning_points;
-use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::grid::{Cell, CellState, Costmap, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
@@ -127,6 +127,36 @@ impl Smoothing {
             inflated.set(c, state);
         }
         out
+    }
+
+    /// Smooths a cell path searched on `costmap` (the [`Costmap`] of `grid`): new segments are
+    /// checked on the grid of what the costmap blocks (inscribed, lethal, unknown unless
+    /// allowed), with the path's own cells passable again as in [`clearance_grid`], and a
+    /// shortcut is accepted only when it also costs no more ([`Costmap::segment_cost`]) than
+    /// what it replaces ([`fold_with`](fold::fold_with),
+    /// [`line_of_sight_with`](line_of_sight::line_of_sight_with)). So no new segment touches
+    /// an inscribed or lethal cell the search did not pass, and the smoothed path is neither
+    /// longer nor costlier than the searched one.
+    pub fn apply_on_costmap(
+        self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        cells: &[Cell],
+    ) -> SmoothedPath {
+        if self == Smoothing::None {
+            return self.apply_inflated(grid, grid, cells);
+        }
+        let blocked = costmap.blocked_grid(grid);
+        let clear = clearance_grid(grid, &blocked, cells);
+        let cost = |a: Cell, b: Cell| costmap.segment_cost(a, b);
+        let waypoints = match self {
+            Smoothing::Fold => fold::fold_with(&clear, &turning_points(cells), Some(&cost)),
+            _ => line_of_sight::line_of_sight_with(&clear, cells, Some(&cost)),
+        };
+        SmoothedPath {
+            cells: polyline_cells(grid, &waypoints),
+            waypoints,
+        }
     }
 
     /// [`apply`](Self::apply) with the inflated grid already at hand (`inflated` must have the
@@ -338,6 +368,55 @@ mod tests {
         );
         assert_eq!(polyline_cells(&grid, &[c(2, 2)]), vec![c(2, 2)]);
         assert!(polyline_cells(&grid, &[]).is_empty());
+    }
+
+    #[test]
+    fn costmap_smoothing_neither_enters_inflation_nor_raises_the_cost() {
+        use crate::grid::{Costmap, CostmapConfig};
+        // A pillar in a room; the path goes around it close to the wall.
+        let mut grid = OccupancyGrid::new(40, 30, 0.05).unwrap();
+        for y in 10..20 {
+            for x in 18..22 {
+                grid.set(c(x, y), CellState::Occupied);
+            }
+        }
+        let config = CostmapConfig {
+            inflation_radius: Some(0.5),
+            cost_scaling_factor: Some(4.0),
+            ..CostmapConfig::default()
+        };
+        let costmap = Costmap::new(&grid, config.resolve(0.15, &grid).unwrap());
+        let blocked = costmap.blocked_grid(&grid);
+        // Left side down, along the bottom, up the right side: an L and a staircase.
+        let mut cells: Vec<Cell> = (0..25).rev().map(|y| c(2, y + 3)).collect();
+        cells.extend((3..37).map(|x| c(x, 3)));
+        cells.extend((4..27).map(|y| c(36, y)));
+        let cost = |pts: &[Cell]| -> f64 {
+            pts.windows(2)
+                .map(|w| costmap.segment_cost(w[0], w[1]))
+                .sum()
+        };
+        for method in [Smoothing::Fold, Smoothing::LineOfSight] {
+            let s = method.apply_on_costmap(&grid, &costmap, &cells);
+            assert_eq!(s.waypoints.first(), cells.first());
+            assert_eq!(s.waypoints.last(), cells.last());
+            assert!(s.waypoints.len() < turning_points(&cells).len() + 1);
+            for &p in &s.cells {
+                assert!(
+                    !blocked.is_blocked(p) || cells.contains(&p),
+                    "{method}: {p}"
+                );
+            }
+            let before = match method {
+                Smoothing::Fold => cost(&turning_points(&cells)),
+                _ => cost(&cells),
+            };
+            assert!(cost(&s.waypoints) <= before + 1e-6, "{method}");
+            assert!(
+                crate::global::polyline_length_cells(&s.waypoints)
+                    <= crate::global::polyline_length_cells(&cells) + 1e-9
+            );
+        }
     }
 
     #[test]
