@@ -481,6 +481,36 @@ pub struct PlanArgs {
     /// before the search, so the path keeps that far from them (any planner).
     #[arg(long, value_name = "METRES", allow_hyphen_values = true)]
     pub robot_radius: Option<f64>,
+    /// Plan on a Nav2-style costmap instead: cells within `--robot-radius` (the inscribed
+    /// radius) of an obstacle are blocked, and a cost decaying exponentially out to
+    /// `--inflation-radius` is added to each step, so the path keeps clear of walls where there
+    /// is room (astar, dijkstra and improved; jps refuses).
+    #[arg(long)]
+    pub costmap: bool,
+    /// With `--costmap`: Nav2's `inflation_radius`, m. Default: max(robot radius + 3 cells, 0.55).
+    #[arg(
+        long,
+        value_name = "METRES",
+        requires = "costmap",
+        allow_hyphen_values = true
+    )]
+    pub inflation_radius: Option<f64>,
+    /// With `--costmap`: Nav2's `cost_scaling_factor`, 1/m. Default: 3.0.
+    #[arg(
+        long,
+        value_name = "PER_METRE",
+        requires = "costmap",
+        allow_hyphen_values = true
+    )]
+    pub cost_scaling_factor: Option<f64>,
+    /// With `--costmap`: Smac's `cost_travel_multiplier`. Default: 2.0.
+    #[arg(
+        long,
+        value_name = "K",
+        requires = "costmap",
+        allow_hyphen_values = true
+    )]
+    pub cost_travel_multiplier: Option<f64>,
     /// Planner options.
     #[command(flatten)]
     pub planner: PlannerArgs,

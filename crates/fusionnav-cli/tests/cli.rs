@@ -536,6 +536,63 @@ fn robot_radius_keeps_the_path_away_from_obstacles() {
 }
 
 #[test]
+fn plan_on_a_costmap_keeps_clear_of_walls() {
+    for planner in ["astar", "improved"] {
+        let plain = json(&sandbox_world_plan(&["--json", "--planner", planner]));
+        let o = sandbox_world_plan(&[
+            "--json",
+            "--planner",
+            planner,
+            "--costmap",
+            "--robot-radius",
+            "0.2",
+            "--inflation-radius",
+            "0.6",
+            "--cost-scaling-factor",
+            "4",
+        ]);
+        assert!(o.status.success(), "{}", stderr(&o));
+        let v = json(&o);
+        assert_eq!(v["found"], true);
+        assert_eq!(v["costmap"]["inscribed_radius"], 0.2);
+        assert_eq!(v["costmap"]["inflation_radius"], 0.6);
+        assert_eq!(v["costmap"]["cost_scaling_factor"], 4.0);
+        // Every path cell more than the robot radius from an obstacle.
+        assert!(v["clearance_min"].as_f64().unwrap() > 0.2, "{v}");
+        if planner == "astar" {
+            // The shortest path is no longer than the costmap's.
+            assert!(plain["length"].as_f64().unwrap() <= v["length"].as_f64().unwrap() + 1e-9);
+        }
+    }
+    // The text output names the costmap; JPS refuses it; flags need --costmap.
+    let o = sandbox_world_plan(&["--costmap", "--robot-radius", "0.2"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert!(
+        stdout(&o).contains("costmap            inscribed 0.2 m"),
+        "{}",
+        stdout(&o)
+    );
+    let o = sandbox_world_plan(&["--costmap", "--planner", "jps"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(
+        stderr(&o).contains("cannot search a costmap"),
+        "{}",
+        stderr(&o)
+    );
+    let o = sandbox_world_plan(&["--inflation-radius", "0.6"]);
+    assert_eq!(o.status.code(), Some(2));
+    let o = sandbox_world_plan(&[
+        "--costmap",
+        "--robot-radius",
+        "0.5",
+        "--inflation-radius",
+        "0.3",
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("inflation_radius"), "{}", stderr(&o));
+}
+
+#[test]
 fn world_positions_come_back_in_metres_with_the_cells_beside_them() {
     let map = data("ros/tb3_sandbox.yaml");
     let v = json(&sandbox_world_plan(&["--json"]));

@@ -26,7 +26,7 @@
 //! ```
 
 use crate::msg::{geometry_msgs, nav_msgs, std_msgs};
-use fusionnav::grid::{CellState, OccupancyGrid, Origin};
+use fusionnav::grid::{CellState, Costmap, OccupancyGrid, Origin};
 use fusionnav::io::ros::{RosMapMeta, RosMode, RosOccupancy};
 use fusionnav::local::Pose;
 use rosrust::Time;
@@ -191,6 +191,32 @@ pub fn grid_to_msg(grid: &OccupancyGrid, frame_id: &str, stamp: Time) -> nav_msg
             stamp,
         ),
         data: grid_data(grid),
+    }
+}
+
+/// A costmap as `nav_msgs/OccupancyGrid`, as Nav2 publishes `global_costmap/costmap`: each cost
+/// through Nav2's translation ([`Costmap::occupancy_value`]: 0 -> 0, 1..=252 -> 1..=98,
+/// 253 -> 99, 254 -> 100, 255 -> -1), in the frame and at the origin of `grid`, its map.
+pub fn costmap_to_msg(
+    costmap: &Costmap,
+    grid: &OccupancyGrid,
+    frame_id: &str,
+    stamp: Time,
+) -> nav_msgs::OccupancyGrid {
+    nav_msgs::OccupancyGrid {
+        header: header(frame_id, stamp),
+        info: map_meta(
+            costmap.width(),
+            costmap.height(),
+            costmap.resolution(),
+            grid.origin(),
+            stamp,
+        ),
+        data: costmap
+            .costs()
+            .iter()
+            .map(|&c| Costmap::occupancy_value(c))
+            .collect(),
     }
 }
 

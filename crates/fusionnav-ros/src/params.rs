@@ -21,6 +21,7 @@
 //! | `~robot/sensor_range` | 5.0 m | scan returns farther than this are ignored |
 //! | `~dwa/*` | Table 8 | velocity and acceleration limits, sampling, `control_period` (s; the control rate is its inverse) |
 //! | `~navigator/d_th`, `replan`, `lookahead` | 1.0 m, true, 2.0 m | key-node switching, replanning |
+//! | `~costmap/*` | derived | the global plan's Nav2-style costmap ([`CostmapConfig`], Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius` (max(robot radius + 3 cells, 0.55) m), `cost_scaling_factor` (3.0 /m), `inscribed_radius` (the robot radius), `allow_unknown` (as `~allow_unknown`), `cost_travel_multiplier` (2.0); published on `global_costmap/costmap` |
 //! | `~improved/*` | `ImprovedConfig::default()` | the improved A* (exp-pos heuristic, detour guard 1.15), e.g. `inflation_radius_m` (0.0 m), `adaptive_heuristic` (`exp-neg` for the paper's) |
 //!
 //! ```
@@ -32,6 +33,7 @@
 //! ```
 
 use fusionnav::global::ImprovedConfig;
+use fusionnav::grid::CostmapConfig;
 use fusionnav::local::DwaConfig;
 use fusionnav::nav::{Method, NavigatorConfig};
 use fusionnav::sim::RobotConfig;
@@ -69,6 +71,8 @@ pub struct NavParams {
     pub navigator: NavigatorConfig,
     /// The improved A* (method `astar-ga-dwa`).
     pub improved: ImprovedConfig,
+    /// The global plan's costmap.
+    pub costmap: CostmapConfig,
 }
 
 impl Default for NavParams {
@@ -87,6 +91,7 @@ impl Default for NavParams {
             dwa: DwaConfig::default(),
             navigator: NavigatorConfig::default(),
             improved: ImprovedConfig::default(),
+            costmap: CostmapConfig::default(),
         }
     }
 }
@@ -182,6 +187,15 @@ impl NavParams {
             value: String::new(),
             reason: e.to_string(),
         })?;
+        // Checked against a map of the finest plausible resolution; the node resolves the
+        // derived values again against the real map.
+        let probe = fusionnav::grid::OccupancyGrid::new(1, 1, 0.01)
+            .map_err(|e| ParamError::Parse(e.to_string()))?;
+        if let Err(fusionnav::grid::CostmapError::Invalid { key, value, reason }) =
+            self.costmap.resolve(self.robot.radius, &probe)
+        {
+            return Err(invalid(&format!("costmap/{key}"), value, reason));
+        }
         Ok(())
     }
 }

@@ -10,7 +10,7 @@ use crate::outputs::Outputs;
 use crate::usage;
 use anyhow::{bail, Result};
 use fusionnav::global::PlanError;
-use fusionnav::grid::Cell;
+use fusionnav::grid::{Cell, Costmap, CostmapConfig};
 use fusionnav::io::{LoadedMap, MapFormat};
 use std::process::ExitCode;
 
@@ -86,6 +86,15 @@ fn check_clear_of_inflation(
     Ok(())
 }
 
+/// Minimum and mean distance (m) from the path's cell centres to the nearest blocked cell.
+fn clearance(grid: &fusionnav::grid::OccupancyGrid, cells: &[Cell]) -> (f64, f64) {
+    let field = fusionnav::grid::DistanceField::new(grid);
+    let d: Vec<f64> = cells.iter().map(|&c| field.at(c)).collect();
+    let min = d.iter().copied().fold(f64::INFINITY, f64::min);
+    let mean = d.iter().sum::<f64>() / d.len().max(1) as f64;
+    (min, mean)
+}
+
 pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.out.force);
     let figures = figure_outputs(&mut outs, &args.out)?;
@@ -102,7 +111,21 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let as_read = map.grid.clone();
     let start = endpoint(&map, "--start", &args.start, args.world)?;
     let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
-    if let Some(r) = args.robot_radius {
+    let mut costmap = None;
+    if args.costmap {
+        let config = CostmapConfig {
+            inflation_radius: args.inflation_radius,
+            cost_scaling_factor: args.cost_scaling_factor,
+            cost_travel_multiplier: args.cost_travel_multiplier,
+            ..CostmapConfig::default()
+        };
+        let params = config
+            .resolve(args.robot_radius.unwrap_or(0.0), &map.grid)
+            .map_err(|e| usage!("{e}"))?;
+        let t = std::time::Instant::now();
+        let built = Costmap::new(&map.grid, params);
+        costmap = Some((built, t.elapsed()));
+    } else if let Some(r) = args.robot_radius {
         let inflated = map.grid.inflate(r);
         check_clear_of_inflation(
             args,
@@ -115,7 +138,10 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         )?;
         map.grid = inflated;
     }
-    let result = planner.plan(&map.grid, start, goal);
+    let result = match &costmap {
+        Some((c, _)) => planner.plan_on_costmap(&map.grid, c, start, goal),
+        None => planner.plan(&map.grid, start, goal),
+    };
     let file_cell = |c: Cell| map.from_cell(c);
     let (plan, stats) = match result {
         Ok(plan) => {
@@ -151,6 +177,21 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
             "cells": plan.as_ref().map(|p| cells_json(&map, &p.cells)),
         });
         let mut v = v;
+        if let Some((c, built)) = &costmap {
+            let p = c.params();
+            v["costmap"] = serde_json::json!({
+                "inflation_radius": p.inflation_radius,
+                "cost_scaling_factor": p.cost_scaling_factor,
+                "inscribed_radius": p.inscribed_radius,
+                "cost_travel_multiplier": p.cost_travel_multiplier,
+                "build_ms": built.as_secs_f64() * 1e3,
+            });
+            if let Some(p) = &plan {
+                let (min, mean) = clearance(&map.grid, &p.cells);
+                v["clearance_min"] = serde_json::json!(min);
+                v["clearance_mean"] = serde_json::json!(mean);
+            }
+        }
         if args.world {
             // Positions in metres (map frame), the cells beside them.
             v["frame"] = serde_json::json!("map (metres)");
@@ -182,6 +223,18 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         );
         if stats.fallback_used {
             println!("fallback           eight-neighbour search was needed");
+        }
+        if let Some((c, built)) = &costmap {
+            let q = c.params();
+            let (min, mean) = clearance(&map.grid, &p.cells);
+            println!(
+                "costmap            inscribed {} m, inflation {} m, scaling {} /m, built in {:.3} ms",
+                q.inscribed_radius,
+                q.inflation_radius,
+                q.cost_scaling_factor,
+                built.as_secs_f64() * 1e3
+            );
+            println!("clearance          min {min:.4} m, mean {mean:.4} m");
         }
         if args.world {
             let wp: Vec<String> = p

@@ -2,7 +2,8 @@
 //!
 //! Subscribes `map` (`nav_msgs/OccupancyGrid`, latched), `odom` (`nav_msgs/Odometry`), `scan`
 //! (`sensor_msgs/LaserScan`) and `move_base_simple/goal` (`geometry_msgs/PoseStamped`, RViz's
-//! "2D Nav Goal"); publishes `plan` (`nav_msgs/Path`, the global path densified to the map
+//! "2D Nav Goal"); publishes `global_costmap/costmap` (`nav_msgs/OccupancyGrid`, latched, Nav2's
+//! cost translation, sent again when it changes) and `plan` (`nav_msgs/Path`, the global path densified to the map
 //! resolution), `~key_nodes` (`nav_msgs/Path`, the sub-goals) and `cmd_vel`
 //! (`geometry_msgs/Twist`) at the control rate `1 / dwa/control_period` while a goal is active.
 //! Parameters: see [`params`](crate::params).
@@ -25,7 +26,7 @@
 //! in its heading frame; a goal in another frame than the map's is used as is, with a warning.
 
 use super::{densify, path_msg, seconds, twist_from_msg, twist_to_msg};
-use crate::convert::{msg_to_grid, pose_from_msg};
+use crate::convert::{costmap_to_msg, msg_to_grid, pose_from_msg};
 use crate::msg::{geometry_msgs, nav_msgs, sensor_msgs};
 use crate::params::NavParams;
 use crate::scan::{ScanGeometry, ScanMarks};
@@ -90,7 +91,10 @@ impl Resolved {
             self.params.dwa.clone(),
             self.params.robot.radius,
         )
-        .map(|nav| nav.with_profile(self.params.profile))
+        .map(|nav| {
+            nav.with_profile(self.params.profile)
+                .with_costmap(self.params.costmap)
+        })
         .map_err(|e| anyhow!("invalid navigator settings: {e}"))
     }
 }
@@ -212,6 +216,11 @@ pub fn run(file_params: toml::Value) -> Result<()> {
     let mut nodes_pub = rosrust::publish::<nav_msgs::Path>("~key_nodes", 1)
         .map_err(|e| pub_err("~key_nodes", e))?;
     nodes_pub.set_latching(true);
+    // The global plan's costmap, as Nav2's global costmap publishes it; sent when it changes.
+    let mut costmap_pub = rosrust::publish::<nav_msgs::OccupancyGrid>("global_costmap/costmap", 1)
+        .map_err(|e| pub_err("global_costmap/costmap", e))?;
+    costmap_pub.set_latching(true);
+    let mut costmap_sent = None;
 
     rosrust::ros_info!(
         "fusionnav navigator: method {}, control rate {} Hz, v <= {} m/s, |w| <= {} deg/s, robot radius {} m",
@@ -242,6 +251,12 @@ pub fn run(file_params: toml::Value) -> Result<()> {
             let _ = plan_pub.send(path_msg(&densify(&plan.waypoints, res), frame, stamp));
         }
         let _ = nodes_pub.send(path_msg(nav.key_nodes(), frame, stamp));
+    };
+    let mut publish_costmap = |nav: &Navigator, grid: &OccupancyGrid, frame: &str| {
+        if let Some(c) = nav.costmap().filter(|c| costmap_sent != Some(c.revision())) {
+            costmap_sent = Some(c.revision());
+            let _ = costmap_pub.send(costmap_to_msg(c, grid, frame, rosrust::now()));
+        }
     };
     let rate = rosrust::rate(1.0 / p.dwa.control_period);
     let mut points: Vec<(f64, f64)> = Vec::new();
@@ -403,6 +418,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
                         fusionnav::nav::Polyline::new(plan.waypoints.clone()).length()
                     );
                     publish_plan(&nav, &frame, resolution);
+                    publish_costmap(&nav, known.knowledge.grid(), &frame);
                     st.nav = Some(nav);
                     st.started = Instant::now();
                     st.stop_reason = None;
@@ -473,6 +489,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
         let state = RobotState::new(pose, twist);
         let cmd = nav.step(st.started.elapsed().as_secs_f64(), &state, &perception);
         send(cmd.twist);
+        publish_costmap(nav, k.grid(), &frame);
         if cmd.replanned {
             rosrust::ros_info!(
                 "replanned from ({:.2}, {:.2}): an obstacle was seen on the path",
