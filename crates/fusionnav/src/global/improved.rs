@@ -85,17 +85,19 @@
 //! assert!(!plan.stats.fallback_used);
 //! ```
 
-use super::astar::{Heuristic, DIAG_UNITS, UNIT};
+use super::astar::{Heuristic, UNIT};
 use super::detour::ShorterPath;
 use super::limits::Budget;
 use super::metrics::polyline_length_cells;
-use super::search::{move_masks, step_offsets, SearchWorkspace, NO_PARENT};
+use super::search::{
+    move_masks, step_offsets, CostTerrain, SearchWorkspace, Terrain, UniformTerrain, NO_PARENT,
+};
 use super::smoothing::Smoothing;
 use super::{
-    cells_of_indices, check_endpoints, pruning, GlobalPlanner, LimitHit, Plan, PlanError,
-    SearchLimits, SearchStats,
+    cells_of_indices, check_costmap, check_endpoints, check_terrain, pruning, GlobalPlanner,
+    LimitHit, Plan, PlanError, SearchLimits, SearchStats,
 };
-use crate::grid::{Cell, Components, DiagonalRule, ObstacleCounts, OccupancyGrid};
+use crate::grid::{Cell, Components, Costmap, DiagonalRule, ObstacleCounts, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -564,11 +566,46 @@ impl ImprovedAStar {
         }
     }
 
-    /// One search pass; `heading` selects (cell, direction) states. Adds to `stats`.
+    /// One search pass, [`search`](Self::search) on the costmap's terrain when `costed` is given,
+    /// else on the grid's (uniform steps; nothing beyond the move masks is read).
     #[allow(clippy::too_many_arguments)]
-    fn search(
+    fn search_on(
         &mut self,
         grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
+        derived: Derived,
+        start: Cell,
+        goal: Cell,
+        prune: bool,
+        heading: bool,
+        budget: Budget,
+        stats: &mut SearchStats,
+    ) -> Result<Option<Found>, LimitHit> {
+        match costed {
+            Some(terrain) => self.search(
+                grid, terrain, derived, start, goal, prune, heading, budget, stats,
+            ),
+            None => self.search(
+                grid,
+                &UniformTerrain::new(grid),
+                derived,
+                start,
+                goal,
+                prune,
+                heading,
+                budget,
+                stats,
+            ),
+        }
+    }
+
+    /// One search pass on `terrain` (over `grid`, whose move masks `derived` holds); `heading`
+    /// selects (cell, direction) states. Adds to `stats`.
+    #[allow(clippy::too_many_arguments)]
+    fn search<T: Terrain>(
+        &mut self,
+        grid: &OccupancyGrid,
+        terrain: &T,
         derived: Derived,
         start: Cell,
         goal: Cell,
@@ -651,17 +688,24 @@ impl ImprovedAStar {
             } else {
                 0xff
             };
-            let mut dirs = moves[ci as usize] & kept;
+            let moves =
+                terrain.restrict_moves(moves[ci as usize], ci as usize, &offsets, cfg.diagonal);
+            let mut dirs = moves & kept;
             while dirs != 0 {
                 let d = dirs.trailing_zeros() as usize;
                 dirs &= dirs - 1;
-                let step = if d % 2 == 1 { DIAG_UNITS } else { UNIT };
+                let next_index = (ci as i64 + offsets[d]) as u32;
+                // The terrain's step cost (a costmap's, search.rs CostTerrain), else its length.
+                let step = if d % 2 == 1 {
+                    terrain.diagonal(next_index as usize)
+                } else {
+                    terrain.straight(next_index as usize)
+                };
                 let turn = match incoming {
                     Some(i) if i != d => turn_units,
                     _ => 0.0,
                 };
                 let g = g_s + step + turn;
-                let next_index = (ci as i64 + offsets[d]) as u32;
                 let ns = if heading {
                     next_index * 8 + d as u32
                 } else {
@@ -697,6 +741,44 @@ impl GlobalPlanner for ImprovedAStar {
     }
 
     fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
+        self.plan_on(grid, None, start, goal)
+    }
+
+    /// The improved A* on a costmap (see [`CostTerrain`] for the step cost); the detour guard is
+    /// off there (a costmap's path is longer than the shortest on purpose), and smoothing checks
+    /// its shortcuts against the costmap ([`Smoothing::apply_on_costmap`]).
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        check_costmap(grid, costmap)?;
+        check_endpoints(grid, start, goal)?;
+        let terrain = CostTerrain::new(costmap, start, goal);
+        check_terrain(grid, &terrain, start, goal)?;
+        self.plan_on(grid, Some(&terrain), start, goal)
+    }
+
+    fn explored(&self) -> Vec<Cell> {
+        cells_of_indices(&self.explored, self.width)
+    }
+
+    fn set_limits(&mut self, limits: SearchLimits) {
+        self.limits = limits;
+    }
+}
+
+impl ImprovedAStar {
+    /// [`GlobalPlanner::plan`], on a costmap when `costed` is given.
+    fn plan_on(
+        &mut self,
+        grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
         let t0 = Instant::now();
         self.explored.clear();
         self.width = grid.width();
@@ -710,7 +792,8 @@ impl GlobalPlanner for ImprovedAStar {
             self.seen_stamp = 1;
         }
         let mut cache = self.take_cache(grid);
-        let result = self.plan_with(grid, &mut cache, start, goal, Budget::new(self.limits, t0));
+        let budget = Budget::new(self.limits, t0);
+        let result = self.plan_with(grid, costed, &mut cache, start, goal, budget);
         self.cache = Some(cache);
         result
             .map(|mut plan| {
@@ -729,14 +812,6 @@ impl GlobalPlanner for ImprovedAStar {
                 other => other,
             })
     }
-
-    fn explored(&self) -> Vec<Cell> {
-        cells_of_indices(&self.explored, self.width)
-    }
-
-    fn set_limits(&mut self, limits: SearchLimits) {
-        self.limits = limits;
-    }
 }
 
 impl ImprovedAStar {
@@ -745,6 +820,7 @@ impl ImprovedAStar {
     fn plan_with(
         &mut self,
         grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
         cache: &mut GridCache,
         start: Cell,
         goal: Cell,
@@ -764,15 +840,15 @@ impl ImprovedAStar {
             counts: cache.counts.as_ref(),
         };
         let mut found = self
-            .search(
-                grid, derived, start, goal, cfg.prune, heading, budget, &mut stats,
+            .search_on(
+                grid, costed, derived, start, goal, cfg.prune, heading, budget, &mut stats,
             )
             .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         if found.is_none() && cfg.prune && cfg.fallback {
             stats.fallback_used = true;
             found = self
-                .search(
-                    grid, derived, start, goal, false, heading, budget, &mut stats,
+                .search_on(
+                    grid, costed, derived, start, goal, false, heading, budget, &mut stats,
                 )
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         }
@@ -780,6 +856,17 @@ impl ImprovedAStar {
             return Err(PlanError::NoPath(stats));
         }
         let inflated = &mut cache.inflated;
+        if let Some(terrain) = costed {
+            let cells = self.path_cells(grid, start);
+            let smoothed = cfg
+                .smoothing
+                .apply_on_costmap(grid, terrain.costmap(), &cells);
+            return Ok(Plan {
+                cells: smoothed.cells,
+                waypoints: smoothed.waypoints,
+                stats,
+            });
+        }
         let plan = self.finish(grid, inflated, start, stats);
         if !cfg.detour_guard {
             return Ok(plan);
@@ -823,8 +910,8 @@ impl ImprovedAStar {
         stats.detour_guard_used = true;
         if self.config.prune {
             let found = self
-                .search(
-                    grid, derived, start, goal, false, heading, budget, &mut stats,
+                .search_on(
+                    grid, None, derived, start, goal, false, heading, budget, &mut stats,
                 )
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
             if found.is_some() {
@@ -846,14 +933,18 @@ impl ImprovedAStar {
         start: Cell,
         stats: SearchStats,
     ) -> Plan {
+        let cells = self.path_cells(grid, start);
+        self.smooth(grid, inflated, cells, stats)
+    }
+
+    /// The cells of the last search's path (`self.path`).
+    fn path_cells(&self, grid: &OccupancyGrid, start: Cell) -> Vec<Cell> {
         let heading =
             self.config.turn_cost && self.config.heading_states && grid.len() <= MAX_HEADING_CELLS;
-        let cells: Vec<Cell> = self
-            .path
+        self.path
             .iter()
             .map(|&s| cell_of_state(grid, heading, start, s))
-            .collect();
-        self.smooth(grid, inflated, cells, stats)
+            .collect()
     }
 
     /// `cells` smoothed as configured (on the inflated map when a radius is set).

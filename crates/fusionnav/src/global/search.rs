@@ -47,7 +47,11 @@
 //! assert!(!ws.is_closed(2));
 //! ```
 
-use crate::grid::{DiagonalRule, Direction, OccupancyGrid};
+use super::astar::{DIAG_UNITS, UNIT};
+use crate::grid::costmap::{INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION};
+use crate::grid::{
+    Cell, CellState, Costmap, DiagonalRule, Direction, OccupancyGrid, UnknownPolicy,
+};
 
 /// The parent of a root state (the start).
 pub const NO_PARENT: u32 = u32::MAX;
@@ -578,6 +582,194 @@ impl RadixQueue {
     }
 }
 
+/// Where a grid search may step and what a step costs, in the fixed-point units of
+/// [`astar`](super::astar) ([`UNIT`] per cell): the one place the cost of a cell enters the
+/// grid searches. [`UniformTerrain`] is the occupancy grid as it is (every step its length);
+/// [`CostTerrain`] is a [`Costmap`].
+pub trait Terrain {
+    /// Whether the cell with this row-major index may be entered (and, for the diagonal rule,
+    /// counts as free).
+    fn passable(&self, index: usize) -> bool;
+    /// Cost of a straight step into the cell `to`.
+    fn straight(&self, to: usize) -> f64;
+    /// Cost of a diagonal step into the cell `to`.
+    fn diagonal(&self, to: usize) -> f64;
+
+    /// `moves`, the [`move_masks`] byte of the cell `index` on the grid under this terrain, less
+    /// the steps this terrain forbids: those into cells it does not let pass, and diagonals whose
+    /// side cells fail `rule` once the terrain's passability counts too (`offsets` from
+    /// [`step_offsets`]). So a search reads the grid's masks and stays exact on any terrain.
+    /// Exact because every rule is monotone (a blocked side never allows more): a diagonal the
+    /// terrain allows is one the grid allows.
+    #[inline]
+    fn restrict_moves(
+        &self,
+        moves: u8,
+        index: usize,
+        offsets: &[i64; 8],
+        rule: DiagonalRule,
+    ) -> u8 {
+        let enters =
+            |d: usize| moves & (1 << d) != 0 && self.passable((index as i64 + offsets[d]) as usize);
+        // The four straight neighbours: E, N, W, S.
+        let side = [enters(0), enters(2), enters(4), enters(6)];
+        let mut out = 0u8;
+        for k in 0..4 {
+            out |= u8::from(side[k]) << (2 * k);
+            // Direction 2k + 1 lies between the straight ones 2k and 2k + 2.
+            let d = 2 * k + 1;
+            out |= u8::from(rule.allows(side[k], side[(k + 1) % 4]) && enters(d)) << d;
+        }
+        out
+    }
+}
+
+/// The occupancy grid as it is: free cells passable (unknown ones as the grid's policy says),
+/// straight steps [`UNIT`], diagonal ones [`DIAG_UNITS`].
+#[derive(Clone, Copy, Debug)]
+pub struct UniformTerrain<'a> {
+    states: &'a [CellState],
+    mask: u8,
+}
+
+impl<'a> UniformTerrain<'a> {
+    /// The terrain of `grid`.
+    pub fn new(grid: &'a OccupancyGrid) -> Self {
+        // A cell is passable iff `state as u8 & mask == 0`: Free = 0, Occupied = 1, Unknown = 2.
+        let mask: u8 = match grid.unknown_policy() {
+            UnknownPolicy::Blocked => CellState::Occupied as u8 | CellState::Unknown as u8,
+            UnknownPolicy::Free => CellState::Occupied as u8,
+        };
+        Self {
+            states: grid.states(),
+            mask,
+        }
+    }
+}
+
+impl Terrain for UniformTerrain<'_> {
+    #[inline]
+    fn passable(&self, index: usize) -> bool {
+        self.states[index] as u8 & self.mask == 0
+    }
+    /// The masks already are this terrain's steps.
+    #[inline]
+    fn restrict_moves(&self, moves: u8, _: usize, _: &[i64; 8], _: DiagonalRule) -> u8 {
+        moves
+    }
+    #[inline]
+    fn straight(&self, _: usize) -> f64 {
+        UNIT
+    }
+    #[inline]
+    fn diagonal(&self, _: usize) -> f64 {
+        DIAG_UNITS
+    }
+}
+
+/// A search on a [`Costmap`].
+///
+/// **Passable**: cells the costmap does not [block](Costmap::blocks) (graded costs 0..=252, and
+/// unknown cells when `allow_unknown`); inscribed cells ([`INSCRIBED_INFLATED_OBSTACLE`]) only
+/// within the inscribed radius of the start or the goal cell *when that cell is itself
+/// inscribed*, so that a robot standing (or asked to stop) closer to a wall than its radius can
+/// still leave (or reach) that spot; lethal cells never. So a path between endpoints that are not
+/// inscribed keeps more than the inscribed radius from every obstacle, cell centre by cell
+/// centre.
+///
+/// **Step cost** (Nav2 Smac's `cost_travel_multiplier` form, scaled by the step's length): a
+/// step of length `l` (1 or `sqrt(2)` cells) into a cell of cost `c` costs
+/// `l * (1 + cost_travel_multiplier * c / 252)`, rounded to fixed point. Inscribed cells near the
+/// endpoints count as 252, allowed unknown cells as 0. Every step costs at least its length, so
+/// the octile and Euclidean distances stay admissible (and the octile one consistent): A* keeps
+/// returning least-cost paths.
+#[derive(Clone, Debug)]
+pub struct CostTerrain<'a> {
+    costmap: &'a Costmap,
+    costs: &'a [u8],
+    /// Per cost: 0 passable, 1 inscribed (passable near an endpoint), 2 blocked.
+    class: [u8; 256],
+    straight: [f64; 256],
+    diagonal: [f64; 256],
+    width: u32,
+    /// The inscribed endpoints (unused slots: `None`).
+    endpoints: [Option<Cell>; 2],
+    /// Squared inscribed radius in cells.
+    r2: f64,
+}
+
+impl<'a> CostTerrain<'a> {
+    /// The terrain of `costmap` for a query from `start` to `goal`.
+    pub fn new(costmap: &'a Costmap, start: Cell, goal: Cell) -> Self {
+        let p = costmap.params();
+        let mut class = [0u8; 256];
+        let mut straight = [0.0; 256];
+        let mut diagonal = [0.0; 256];
+        for c in 0..=255u8 {
+            let (k, weight) = match c {
+                INSCRIBED_INFLATED_OBSTACLE => (1, MAX_NON_OBSTACLE),
+                NO_INFORMATION if p.allow_unknown => (0, 0),
+                c if costmap.blocks(c) => (2, 0),
+                c => (0, c),
+            };
+            let factor = 1.0 + p.cost_travel_multiplier * weight as f64 / MAX_NON_OBSTACLE as f64;
+            class[c as usize] = k;
+            // Never below the plain step, so the heuristics stay admissible.
+            straight[c as usize] = (UNIT * factor).round().max(UNIT);
+            diagonal[c as usize] = (DIAG_UNITS * factor).round().max(DIAG_UNITS);
+        }
+        let r = p.inscribed_radius / costmap.resolution();
+        Self {
+            costmap,
+            costs: costmap.costs(),
+            class,
+            straight,
+            diagonal,
+            width: costmap.width().max(1),
+            endpoints: [start, goal]
+                .map(|c| (costmap.cost(c) == INSCRIBED_INFLATED_OBSTACLE).then_some(c)),
+            r2: r * r + 1e-9,
+        }
+    }
+
+    /// The costmap searched.
+    pub fn costmap(&self) -> &'a Costmap {
+        self.costmap
+    }
+
+    /// Whether the cell with this index lies within the inscribed radius of the start or goal.
+    #[inline(never)]
+    fn near_endpoint(&self, index: usize) -> bool {
+        let (x, y) = (
+            (index as u32 % self.width) as f64,
+            (index as u32 / self.width) as f64,
+        );
+        self.endpoints.iter().flatten().any(|e| {
+            let (dx, dy) = (x - e.x as f64, y - e.y as f64);
+            dx * dx + dy * dy <= self.r2
+        })
+    }
+}
+
+impl Terrain for CostTerrain<'_> {
+    #[inline]
+    fn passable(&self, index: usize) -> bool {
+        match self.class[self.costs[index] as usize] {
+            0 => true,
+            1 => self.near_endpoint(index),
+            _ => false,
+        }
+    }
+    #[inline]
+    fn straight(&self, to: usize) -> f64 {
+        self.straight[self.costs[to] as usize]
+    }
+    #[inline]
+    fn diagonal(&self, to: usize) -> f64 {
+        self.diagonal[self.costs[to] as usize]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -617,6 +809,82 @@ mod tests {
                 }
             }
         }
+    }
+
+    #[test]
+    fn restricted_masks_are_the_costmaps_steps() {
+        use crate::grid::CostmapConfig;
+        let mut grid = OccupancyGrid::new(24, 19, 0.05).unwrap();
+        let mut k: u32 = 7;
+        for i in 0..grid.len() {
+            k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            let state = match k >> 28 {
+                0 => CellState::Occupied,
+                1 => CellState::Unknown,
+                _ => CellState::Free,
+            };
+            grid.set(grid.cell_of(i), state);
+        }
+        let offsets = step_offsets(grid.width());
+        let mut inscribed = 0;
+        for allow_unknown in [false, true] {
+            let policy = if allow_unknown {
+                UnknownPolicy::Free
+            } else {
+                UnknownPolicy::Blocked
+            };
+            let grid = grid.clone().with_unknown_policy(policy);
+            let config = CostmapConfig {
+                allow_unknown: Some(allow_unknown),
+                ..CostmapConfig::default()
+            };
+            let costmap = Costmap::new(&grid, config.resolve(0.12, &grid).unwrap());
+            // Inscribed endpoints where there are some, so the near-endpoint rule is exercised.
+            let mut ends = (0..grid.len())
+                .map(|i| grid.cell_of(i))
+                .filter(|&c| costmap.cost(c) == INSCRIBED_INFLATED_OBSTACLE);
+            let (start, goal) = (ends.next().unwrap(), ends.next_back().unwrap());
+            let terrain = CostTerrain::new(&costmap, start, goal);
+            for rule in [
+                DiagonalRule::NoCornerCutting,
+                DiagonalRule::OneFree,
+                DiagonalRule::Any,
+            ] {
+                let masks = move_masks(&grid, rule);
+                // Passable on the grid and on the terrain, or outside.
+                let open = |c: Cell, d: Direction| {
+                    let (dx, dy) = d.delta();
+                    let (x, y) = (c.x as i64 + dx as i64, c.y as i64 + dy as i64);
+                    let inside =
+                        x >= 0 && y >= 0 && x < grid.width() as i64 && y < grid.height() as i64;
+                    let i = (y * grid.width() as i64 + x) as usize;
+                    inside && !grid.blocks(grid.states()[i]) && terrain.passable(i)
+                };
+                for (i, &m) in masks.iter().enumerate() {
+                    let cell = grid.cell_of(i);
+                    let r = terrain.restrict_moves(m, i, &offsets, rule);
+                    for (d, dir) in Direction::ALL.into_iter().enumerate() {
+                        let expected = open(cell, dir)
+                            && (d % 2 == 0
+                                || rule.allows(
+                                    open(cell, Direction::ALL[d - 1]),
+                                    open(cell, Direction::ALL[(d + 1) % 8]),
+                                ));
+                        assert_eq!(r & (1 << d) != 0, expected, "{cell} {dir:?} {rule:?}");
+                        if expected
+                            && costmap.costs()[(i as i64 + offsets[d]) as usize]
+                                == INSCRIBED_INFLATED_OBSTACLE
+                        {
+                            inscribed += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert!(
+            inscribed > 0,
+            "no step into an inscribed cell near an endpoint"
+        );
     }
 
     #[test]
