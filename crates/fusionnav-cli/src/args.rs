@@ -265,6 +265,10 @@ pub struct SimulateArgs {
     /// `viewer.html`, the page itself, which opens without a server).
     #[arg(long, value_name = "DIR")]
     pub episode: Option<PathBuf>,
+    /// Also print wall-clock statistics (not deterministic): per control cycle, per map update
+    /// and per replan mean, p99 and max, the planner waits and the simulated / real time ratio.
+    #[arg(long)]
+    pub timing: bool,
     /// Figure (map, obstacles, global path, key nodes, trajectory) and overwrite options.
     #[command(flatten)]
     pub out: FigureArgs,

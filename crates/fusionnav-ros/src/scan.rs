@@ -190,6 +190,8 @@ pub struct ScanMarks {
     map: OccupancyGrid,
     marks: Vec<bool>,
     marked: usize,
+    /// The cells whose mark the last update changed, in order, with the new mark.
+    changes: Vec<(Cell, bool)>,
 }
 
 /// How far short of a return (in map cells) clearing stops.
@@ -209,7 +211,14 @@ impl ScanMarks {
             map,
             marks: vec![false; n],
             marked: 0,
+            changes: Vec::new(),
         }
+    }
+
+    /// The cells whose mark the last [`update`](Self::update) changed, in order, with the new
+    /// mark (a cell may appear twice: cleared, then marked again).
+    pub fn last_changes(&self) -> &[(Cell, bool)] {
+        &self.changes
     }
 
     /// The map given.
@@ -266,6 +275,7 @@ impl ScanMarks {
         let eps = SURFACE_EPS * self.map.resolution();
         let from = (pose.x, pose.y);
         let mut changed = false;
+        self.changes.clear();
         // 1. Clear along every beam.
         for (i, &r) in ranges.iter().enumerate().take(geometry.beams) {
             let r = r as f64;
@@ -277,7 +287,12 @@ impl ScanMarks {
                 r.min(reach)
             };
             let angle = pose.theta + geometry.angle(i);
-            let (map, marks, marked) = (&self.map, &mut self.marks, &mut self.marked);
+            let (map, marks, marked, changes) = (
+                &self.map,
+                &mut self.marks,
+                &mut self.marked,
+                &mut self.changes,
+            );
             trace(map, from, angle, clear_to, |x, y, _, exit| {
                 if !map.contains(x, y) {
                     return false;
@@ -291,6 +306,7 @@ impl ScanMarks {
                     if marks[k] {
                         marks[k] = false;
                         *marked -= 1;
+                        changes.push((c, false));
                         changed = true;
                     }
                 }
@@ -321,6 +337,7 @@ impl ScanMarks {
             if !self.marks[k] {
                 self.marks[k] = true;
                 self.marked += 1;
+                self.changes.push((cell, true));
                 changed = true;
             }
         }

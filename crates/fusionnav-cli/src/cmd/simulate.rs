@@ -7,7 +7,7 @@ use crate::outputs::Outputs;
 use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
-use fusionnav::sim::{run_episode, Outcome};
+use fusionnav::sim::{run_episode, summary, Episode, Outcome};
 use std::process::ExitCode;
 
 /// The method named on the command line.
@@ -49,6 +49,10 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         v["profile"] = serde_json::json!(scenario.profile.name());
         v["reason"] = serde_json::json!(episode.reason);
         v["events"] = serde_json::to_value(&episode.events)?;
+        v["replan_log"] = serde_json::to_value(&episode.replan_log)?;
+        if args.timing {
+            v["timing"] = timing_json(&episode);
+        }
         println!("{v}");
     } else {
         println!("scenario           {}", args.scenario.display());
@@ -75,7 +79,24 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
                 e.time, e.kind, e.at.0, e.at.1, e.reason
             );
         }
+        for r in &episode.replan_log {
+            let arrived = r
+                .arrived
+                .map_or("not arrived".to_string(), |a| format!("arrived {a:.1} s"));
+            println!(
+                "  replan ({}) requested {:.1} s, {arrived}: {} expansions, modelled {:.1} ms, {}{}",
+                r.reason,
+                r.requested,
+                r.expansions,
+                r.modelled_s * 1e3,
+                if r.found { "found" } else { "no path" },
+                if r.asynchronous { "" } else { " (in the cycle)" }
+            );
+        }
         println!("why it ended       {}", episode.reason);
+        if args.timing {
+            print_timing(&episode, scenario.dwa.control_period);
+        }
     }
     if trace.is_some() {
         outs.put(trace.as_ref(), episode.trace_csv())?;
@@ -99,4 +120,60 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         Exit::NotReached
     }
     .into())
+}
+
+/// The wall-clock statistics of an episode as JSON (mean, p99, max in ms).
+fn timing_json(e: &Episode) -> serde_json::Value {
+    let t = &e.timing;
+    let stat = |xs: &[f64]| {
+        let (mean, p99, max) = summary(xs);
+        serde_json::json!({ "n": xs.len(), "mean_ms": mean, "p99_ms": p99, "max_ms": max })
+    };
+    serde_json::json!({
+        "cycle": stat(&t.cycle_ms),
+        "step": stat(&t.step_ms),
+        "map_update": stat(&t.update_ms),
+        "replan": stat(&t.replan_ms),
+        "planner_wait_ms": t.planner_wait_ms,
+        "wall_s": t.wall_s,
+        "sim_over_real": sim_over_real(e),
+    })
+}
+
+/// Simulated seconds per wall second.
+fn sim_over_real(e: &Episode) -> f64 {
+    if e.timing.wall_s > 0.0 {
+        e.metrics.nav_time_s / e.timing.wall_s
+    } else {
+        0.0
+    }
+}
+
+/// `--timing` in text.
+fn print_timing(e: &Episode, period: f64) {
+    let t = &e.timing;
+    println!("wall-clock timing  (not deterministic; mean / p99 / max, ms)");
+    for (label, xs) in [
+        ("navigator cycle", &t.cycle_ms),
+        ("whole sim step", &t.step_ms),
+        ("map update/scan", &t.update_ms),
+        ("replan search", &t.replan_ms),
+    ] {
+        let (mean, p99, max) = summary(xs);
+        println!(
+            "  {label:<17}{mean:>9.3} {p99:>9.3} {max:>9.3}   (n = {})",
+            xs.len()
+        );
+    }
+    println!(
+        "  planner waits    {:.1} ms in all (the simulated clock ahead of the planner thread)",
+        t.planner_wait_ms
+    );
+    println!(
+        "  sim / real       {:.1}x ({:.1} s simulated in {:.2} s; control period {:.0} ms)",
+        sim_over_real(e),
+        e.metrics.nav_time_s,
+        t.wall_s,
+        period * 1e3
+    );
 }

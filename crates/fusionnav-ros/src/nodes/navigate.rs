@@ -11,7 +11,9 @@
 //! 1. A new map replaces the known map (scan marks are dropped) and replans an active goal; a
 //!    new goal starts a fresh [`Navigator`] and plans from the robot's pose.
 //! 2. A new scan, placed at the odometry pose closest to its stamp, marks and clears the cells
-//!    of obstacles the map lacks ([`ScanMarks`]); the known map at the map's resolution feeds
+//!    of obstacles the map lacks ([`ScanMarks`]), and only those cells are updated in what the
+//!    robot knows, its distance fields locally ([`Knowledge::set_cells`], capped at
+//!    [`distance_cap`]); the known map at the map's resolution feeds
 //!    the global planner and the navigator's blocked-path check (so an obstacle seen on the path
 //!    replans), and its fine copy the DWA. The scan's unexplained points are also given to the
 //!    DWA as moving obstacles (points), exactly where they were seen.
@@ -19,6 +21,10 @@
 //!    missing; finish (zero twist, logged) when the goal is within `goal_tolerance`, or abort
 //!    when no path exists.
 //! 4. Otherwise [`Navigator::step`] gives the twist, the same call the simulator makes.
+//!
+//! Planning never holds up the control timer: the first plan for a goal is made on a planner
+//! thread (zero twist until it is there), and replans run on the navigator's planner thread
+//! ([`ReplanClock::Wall`]) while the robot follows the previous plan.
 //!
 //! Frames: no tf is used. Odometry poses are taken as poses in the map's frame (a localised
 //! robot, or the simulated one whose odometry is perfect); scans as taken at the robot's centre
@@ -31,9 +37,11 @@ use crate::params::NavParams;
 use crate::scan::{ScanGeometry, ScanMarks};
 use anyhow::{anyhow, Result};
 use fusionnav::global::ImprovedAStar;
-use fusionnav::grid::{OccupancyGrid, UnknownPolicy};
+use fusionnav::global::PlanError;
+use fusionnav::grid::{CellState, OccupancyGrid, UnknownPolicy};
 use fusionnav::local::{Circle, DwaWeights, Pose, RobotState, Twist};
-use fusionnav::nav::{Method, Navigator, Perception, Planner};
+use fusionnav::nav::{Method, Navigator, Perception, Planner, ReplanClock};
+use fusionnav::sim::sensor::{distance_cap, subdivision_for};
 use fusionnav::sim::Knowledge;
 use std::collections::VecDeque;
 use std::sync::{Arc, Mutex};
@@ -90,7 +98,10 @@ impl Resolved {
             self.params.dwa.clone(),
             self.params.robot.radius,
         )
-        .map(|nav| nav.with_profile(self.params.profile))
+        .map(|nav| {
+            nav.with_profile(self.params.profile)
+                .with_replan_clock(ReplanClock::Wall)
+        })
         .map_err(|e| anyhow!("invalid navigator settings: {e}"))
     }
 }
@@ -114,6 +125,8 @@ struct State {
     goal: Option<(f64, f64)>,
     nav: Option<Navigator>,
     need_plan: bool,
+    /// The first plan for the goal, being made on a planner thread.
+    starting: Option<std::thread::JoinHandle<(Navigator, Result<(), PlanError>)>>,
     started: Instant,
     generation: u64,
     circles: Vec<Circle>,
@@ -126,21 +139,38 @@ struct Known {
     frame: String,
     marks: ScanMarks,
     knowledge: Knowledge,
+    /// Scratch: the cells the last scan changed and their new states.
+    changes: Vec<(fusionnav::grid::Cell, CellState)>,
 }
 
 impl Known {
     fn new(grid: OccupancyGrid, frame: String, p: &NavParams) -> Self {
-        let knowledge = Knowledge::new(&grid, p.local_resolution, p.obstacle_inset);
+        let res = grid.resolution();
+        let fine = res / subdivision_for(&grid, p.local_resolution) as f64;
+        let cap = distance_cap(&p.dwa, p.robot.radius, res, fine);
+        let knowledge =
+            Knowledge::with_distance_cap(&grid, p.local_resolution, p.obstacle_inset, cap);
         Self {
             frame,
             marks: ScanMarks::new(grid),
             knowledge,
+            changes: Vec::new(),
         }
     }
 
-    fn rebuild(&mut self, p: &NavParams) {
-        let known = self.marks.known();
-        self.knowledge = Knowledge::new(&known, p.local_resolution, p.obstacle_inset);
+    /// Brings what the robot knows up to date with the marks the last scan changed (locally).
+    fn apply_scan(&mut self) -> bool {
+        self.changes.clear();
+        self.changes
+            .extend(self.marks.last_changes().iter().map(|&(c, marked)| {
+                let state = if marked {
+                    CellState::Occupied
+                } else {
+                    self.marks.map().state(c)
+                };
+                (c, state)
+            }));
+        self.knowledge.set_cells(&self.changes)
     }
 }
 
@@ -227,6 +257,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
         goal: None,
         nav: None,
         need_plan: false,
+        starting: None,
         started: Instant::now(),
         generation: 0,
         circles: Vec::new(),
@@ -328,8 +359,8 @@ pub fn run(file_params: toml::Value) -> Result<()> {
                     &msg.ranges,
                     p.robot.sensor_range,
                     &mut points,
-                ) {
-                    k.rebuild(&p);
+                ) && k.apply_scan()
+                {
                     st.generation += 1;
                 }
                 let spacing = 0.5 * p.local_resolution;
@@ -389,11 +420,24 @@ pub fn run(file_params: toml::Value) -> Result<()> {
         let resolution = known.marks.map().resolution();
         let frame = known.frame.clone();
 
-        // 3. Plan when asked.
+        // 3. Plan when asked, on a planner thread: the control timer never waits for it.
         if st.need_plan {
             st.need_plan = false;
+            st.nav = None;
             let mut nav = resolved.navigator()?;
-            match nav.start(known.knowledge.grid(), pose, goal) {
+            let grid = known.knowledge.grid().clone();
+            // A previous goal's first plan still running is abandoned (its thread finishes alone).
+            st.starting = Some(std::thread::spawn(move || {
+                let result = nav.start(&grid, pose, goal);
+                (nav, result)
+            }));
+        }
+        if st.starting.as_ref().is_some_and(|h| h.is_finished()) {
+            let handle = st.starting.take().expect("checked above");
+            let (nav, result) = handle
+                .join()
+                .map_err(|_| anyhow!("the planner thread panicked"))?;
+            match result {
                 Ok(()) => {
                     let plan = &nav.plans()[0];
                     rosrust::ros_info!(
@@ -420,6 +464,11 @@ pub fn run(file_params: toml::Value) -> Result<()> {
                     continue;
                 }
             }
+        }
+        if st.starting.is_some() {
+            send(Twist::ZERO);
+            rate.sleep();
+            continue;
         }
 
         // 4. Arrived?
@@ -467,6 +516,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
             known: k.grid(),
             fine: k.fine(),
             field: k.field(),
+            known_field: k.grid_field(),
             dynamic: &st.circles,
             generation: st.generation,
         };
@@ -475,7 +525,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
         send(cmd.twist);
         if cmd.replanned {
             rosrust::ros_info!(
-                "replanned from ({:.2}, {:.2}): an obstacle was seen on the path",
+                "new plan at ({:.2}, {:.2}): an obstacle was seen on the path",
                 pose.x,
                 pose.y
             );

@@ -95,6 +95,16 @@ impl DistanceField {
         Some(self.at(Cell::new(gx as u32, gy as u32)))
     }
 
+    /// The squared distances (cells^2), row-major, for in-place updates by the dynamic field.
+    pub(super) fn squared_cells_mut(&mut self) -> &mut [f64] {
+        &mut self.squared_cells
+    }
+
+    /// Metres per cell.
+    pub fn resolution(&self) -> f64 {
+        self.resolution
+    }
+
     /// Columns.
     pub fn width(&self) -> u32 {
         self.width
@@ -106,14 +116,15 @@ impl DistanceField {
 }
 
 /// Scratch space of the 1-D transform.
-struct Buffers {
-    d: Vec<f64>,
+#[derive(Clone, Debug)]
+pub(super) struct Buffers {
+    pub(super) d: Vec<f64>,
     v: Vec<usize>,
     z: Vec<f64>,
 }
 
 impl Buffers {
-    fn new(n: usize) -> Self {
+    pub(super) fn new(n: usize) -> Self {
         Self {
             d: vec![0.0; n],
             v: vec![0; n],
@@ -122,7 +133,7 @@ impl Buffers {
     }
 
     /// Lower envelope of parabolas rooted at finite samples of `f`; writes `d[q] = min_p (q-p)^2 + f(p)`.
-    fn transform(&mut self, f: &[f64]) {
+    pub(super) fn transform(&mut self, f: &[f64]) {
         let n = f.len();
         let mut k: usize = 0;
         let mut any = false;

@@ -8,7 +8,10 @@
 //!    blocked, the global planner plans again from the robot's cell to the goal and that path
 //!    replaces the old one (counted in [`Navigator::replans`]; a failed replan keeps the old path
 //!    and is counted in [`Navigator::replan_failures`]). With `replan = false` — the paper's
-//!    exact behaviour — the first path is kept and the DWA alone avoids what is new.
+//!    exact behaviour — the first path is kept and the DWA alone avoids what is new. The check
+//!    reads the known map's distance field at the remaining path cells only. In the robust
+//!    profile the replan runs off the control path ([`replanner`]): the robot keeps following the
+//!    old path until the new one arrives; the paper profile replans inside the cycle.
 //! 2. **Progress.** The robot's position is projected onto the path polyline (monotonically: it
 //!    never moves back along the path, and never jumps more than a window ahead, so a path that
 //!    doubles back is not short-cut), and the nearest path cell ahead is found.
@@ -34,7 +37,9 @@
 //!     .unwrap();
 //! nav.start(&grid, Pose::new(1.5, 1.5, 0.0), (15.5, 8.5)).unwrap();
 //! assert_eq!(nav.key_nodes().last(), Some(&(15.5, 8.5)));
-//! let p = Perception { known: &grid, fine: &grid, field: &field, dynamic: &[], generation: 0 };
+//! let p = Perception {
+//!     known: &grid, fine: &grid, field: &field, known_field: &field, dynamic: &[], generation: 0,
+//! };
 //! let state = RobotState::new(Pose::new(1.5, 1.5, 0.0), Twist::ZERO);
 //! let cmd = nav.step(0.0, &state, &p);
 //! assert_eq!(cmd.subgoal, nav.key_nodes()[0]);
@@ -48,6 +53,7 @@ pub mod navigator;
 pub mod polyline;
 pub mod profile;
 pub mod recovery;
+pub mod replanner;
 pub mod tracker;
 
 pub use key_nodes::key_nodes;
@@ -61,3 +67,4 @@ pub use navigator::{
 };
 pub use polyline::Polyline;
 pub use profile::Profile;
+pub use replanner::{ReplanClock, ReplanRecord, Replanner};

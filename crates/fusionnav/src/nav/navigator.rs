@@ -11,6 +11,7 @@ use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
 use super::profile::Profile;
 use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
+use super::replanner::{ReplanClock, ReplanRecord, Replanner};
 use super::tracker::{Tracker, TrackerConfig};
 use crate::global::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, DistanceField, OccupancyGrid};
@@ -60,6 +61,15 @@ pub struct NavigatorConfig {
     pub recovery: RecoveryConfig,
     /// Robust profile: the moving-obstacle tracker.
     pub tracker: TrackerConfig,
+    /// Robust profile: replan on a planner thread while the robot follows the last plan (see
+    /// [`replanner`](super::replanner)); false replans inside the control cycle, as the paper
+    /// profile always does. Default true.
+    pub replan_asynchronous: bool,
+    /// The modelled search time per expanded node, s, that decides when an asynchronous replan
+    /// arrives on the simulated clock. Default 1e-6 (1 us: about what the searches take per
+    /// expansion on one core of the 2-core reference machine, measured by
+    /// `cargo bench -p fusionnav --bench navigation`). Must be finite and `>= 0`.
+    pub planner_seconds_per_expansion: f64,
 }
 
 impl Default for NavigatorConfig {
@@ -74,6 +84,8 @@ impl Default for NavigatorConfig {
             rotate_in_place: true,
             recovery: RecoveryConfig::default(),
             tracker: TrackerConfig::default(),
+            replan_asynchronous: true,
+            planner_seconds_per_expansion: 1e-6,
         }
     }
 }
@@ -106,6 +118,10 @@ impl NavigatorConfig {
             if !(v.is_finite() && v > 0.0) {
                 return Err((field, v));
             }
+        }
+        let spe = self.planner_seconds_per_expansion;
+        if !(spe.is_finite() && spe >= 0.0) {
+            return Err(("planner_seconds_per_expansion", spe));
         }
         self.recovery.validate()
     }
@@ -247,6 +263,9 @@ pub struct Perception<'a> {
     pub fine: &'a OccupancyGrid,
     /// Distance field of `fine`.
     pub field: &'a DistanceField,
+    /// Distance field of `known` (the blocked-path check reads it; it may be capped, at no less
+    /// than the robot radius plus a map cell).
+    pub known_field: &'a DistanceField,
     /// Moving obstacles in sight.
     pub dynamic: &'a [Circle],
     /// Changes whenever the known map changes (see
@@ -288,7 +307,7 @@ pub struct NavCommand {
 
 /// The navigator: a global plan, the current sub-goal, the DWA, and replanning when a newly
 /// seen obstacle blocks the remaining path (see the [module docs](super)).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Navigator {
     config: NavigatorConfig,
     spec: MethodSpec,
@@ -316,6 +335,9 @@ pub struct Navigator {
     braking_since: Option<f64>,
     last_illegal: Option<IllegalReason>,
     impassable: Vec<Cell>,
+    replanner: Replanner,
+    /// The known map's generation when the replan in flight was requested.
+    request_generation: u64,
 }
 
 impl Navigator {
@@ -335,6 +357,7 @@ impl Navigator {
                 reason: "navigator setting must be a positive finite number",
             });
         }
+        let period = dwa.control_period;
         let mut dwa = Dwa::new(dwa)?;
         dwa.set_weights(spec.weights)?;
         Ok(Self {
@@ -368,7 +391,45 @@ impl Navigator {
             braking_since: None,
             last_illegal: None,
             impassable: Vec::new(),
+            replanner: Replanner::new(
+                ReplanClock::Simulated,
+                config.planner_seconds_per_expansion,
+                period,
+            ),
+            request_generation: 0,
         })
+    }
+
+    /// The same navigator with asynchronous replans arriving by this clock (default
+    /// [`ReplanClock::Simulated`]; a real robot uses [`ReplanClock::Wall`]).
+    pub fn with_replan_clock(mut self, clock: ReplanClock) -> Self {
+        self.replanner = Replanner::new(
+            clock,
+            self.config.planner_seconds_per_expansion,
+            self.dwa.config().control_period,
+        );
+        self
+    }
+
+    /// Whether replans run on the planner thread: the robust profile with
+    /// [`NavigatorConfig::replan_asynchronous`].
+    pub fn replans_asynchronously(&self) -> bool {
+        self.profile == Profile::Robust && self.config.replan_asynchronous
+    }
+
+    /// Whether a replan is in flight (the robot follows the previous plan meanwhile).
+    pub fn replan_pending(&self) -> bool {
+        self.replanner.is_pending()
+    }
+
+    /// Every replan so far (request and arrival times, expansions, modelled duration).
+    pub fn replan_records(&self) -> &[ReplanRecord] {
+        self.replanner.records()
+    }
+
+    /// The replanner (its wall-clock measurements included).
+    pub fn replanner(&self) -> &Replanner {
+        &self.replanner
     }
 
     /// The same navigator with this behaviour profile (default [`Profile::Robust`]);
@@ -400,23 +461,116 @@ impl Navigator {
         self.plan_from(known, start, 0.0)
     }
 
-    /// Plans from `pose` to the goal and makes it the current path.
+    /// Plans from `pose` to the goal inside this call and makes it the current path.
     fn plan_from(&mut self, known: &OccupancyGrid, pose: Pose, time: f64) -> Result<(), PlanError> {
         let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside)?;
         let marked;
         let grid = if self.impassable.is_empty() {
             known
         } else {
-            let mut g = known.clone();
-            for &c in &self.impassable {
-                if c != from && c != self.goal_cell {
-                    g.set(c, crate::grid::CellState::Occupied);
-                }
-            }
-            marked = g;
+            marked = self.marked_grid(known, from);
             &marked
         };
         let plan = self.spec.planner.plan(grid, from, self.goal_cell)?;
+        self.adopt(known, plan, time);
+        Ok(())
+    }
+
+    /// A replan from `pose` at `time`, inside the cycle or on the planner thread
+    /// ([`replans_asynchronously`](Self::replans_asynchronously)); true when a new path was
+    /// adopted in this call.
+    fn replan(
+        &mut self,
+        known: &OccupancyGrid,
+        pose: Pose,
+        time: f64,
+        reason: &'static str,
+    ) -> bool {
+        if !self.replans_asynchronously() {
+            let t0 = std::time::Instant::now();
+            let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside);
+            let result = from.and_then(|from| {
+                let marked;
+                let grid = if self.impassable.is_empty() {
+                    known
+                } else {
+                    marked = self.marked_grid(known, from);
+                    &marked
+                };
+                self.spec.planner.plan(grid, from, self.goal_cell)
+            });
+            self.replanner
+                .record_synchronous(time, reason, &result, t0.elapsed());
+            return match result {
+                Ok(plan) => {
+                    self.adopt(known, plan, time);
+                    self.replans += 1;
+                    true
+                }
+                Err(_) => {
+                    self.replan_failures += 1;
+                    false
+                }
+            };
+        }
+        if self.replanner.is_pending() {
+            return false;
+        }
+        let Ok(from) = cell_at(known, pose.x, pose.y) else {
+            self.replan_failures += 1;
+            return false;
+        };
+        let grid = self.marked_grid(known, from);
+        let placeholder = Planner::AStar(crate::global::AStar::default());
+        let planner = std::mem::replace(&mut self.spec.planner, placeholder);
+        self.request_generation = self.generation;
+        if let Err(planner) =
+            self.replanner
+                .request(time, reason, planner, grid, from, self.goal_cell)
+        {
+            self.spec.planner = planner;
+        }
+        false
+    }
+
+    /// Takes in an asynchronous replan that arrives in this cycle; true when a new path was
+    /// adopted.
+    fn collect_replan(&mut self, known: &OccupancyGrid, time: f64) -> bool {
+        let polled = self.replanner.poll(time);
+        if let Some(planner) = polled.planner {
+            self.spec.planner = planner;
+        }
+        let Some(arrival) = polled.arrived else {
+            return false;
+        };
+        // The plan was made on the map of the request: check it again if the map has changed.
+        self.generation = self.request_generation;
+        match arrival.result {
+            Ok(plan) => {
+                self.adopt(known, plan, time);
+                self.replans += 1;
+                true
+            }
+            Err(_) => {
+                self.replan_failures += 1;
+                false
+            }
+        }
+    }
+
+    /// `known` with the impassable cells marked occupied (except `from` and the goal).
+    fn marked_grid(&self, known: &OccupancyGrid, from: Cell) -> OccupancyGrid {
+        let mut g = known.clone();
+        for &c in &self.impassable {
+            if c != from && c != self.goal_cell {
+                g.set(c, crate::grid::CellState::Occupied);
+            }
+        }
+        g
+    }
+
+    /// Makes `plan` the current path, made at `time`.
+    fn adopt(&mut self, known: &OccupancyGrid, plan: Plan, time: f64) {
         let mut waypoints: Vec<(f64, f64)> = plan
             .waypoints
             .iter()
@@ -444,15 +598,24 @@ impl Navigator {
             key_nodes: nodes,
             fallback_used: plan.stats.fallback_used,
         });
-        Ok(())
     }
 
-    /// Whether a remaining path cell is blocked on `known` inflated by the robot radius.
-    fn path_blocked(&self, known: &OccupancyGrid) -> bool {
-        let inflated = known.inflate(self.robot_radius);
+    /// Whether a remaining path cell is blocked on `known` inflated by the robot radius (what
+    /// [`OccupancyGrid::inflate`] would say), read from `known`'s distance field: only the
+    /// remaining path's cells are looked at, never the whole map.
+    fn path_blocked(&self, known: &OccupancyGrid, field: &DistanceField) -> bool {
+        let r_cells = self.robot_radius / known.resolution();
+        // As `inflate`: squared distances are exact integers, a little slack for rounding.
+        let limit = r_cells * r_cells + 1e-9;
+        let inflating = self.robot_radius > 0.0;
         self.cells[self.cell_index.min(self.cells.len())..]
             .iter()
-            .any(|&c| inflated.is_blocked(c))
+            .any(|&c| {
+                known.is_blocked(c)
+                    || (inflating
+                        && known.state(c) == crate::grid::CellState::Free
+                        && field.squared_cells_at_index(known.index(c)) <= limit)
+            })
     }
 
     /// Moves the path progress (segment, arc length, cell index) to the robot's position.
@@ -480,17 +643,14 @@ impl Navigator {
     /// the DWA.
     pub fn step(&mut self, time: f64, state: &RobotState, p: &Perception) -> NavCommand {
         let pose = state.pose;
-        let mut replanned = false;
-        if p.generation != self.generation {
+        let mut replanned = self.replanner.is_pending() && self.collect_replan(p.known, time);
+        if p.generation != self.generation && !self.replanner.is_pending() {
             self.generation = p.generation;
-            if self.config.replan && !self.cells.is_empty() && self.path_blocked(p.known) {
-                match self.plan_from(p.known, pose, time) {
-                    Ok(()) => {
-                        self.replans += 1;
-                        replanned = true;
-                    }
-                    Err(_) => self.replan_failures += 1,
-                }
+            if self.config.replan
+                && !self.cells.is_empty()
+                && self.path_blocked(p.known, p.known_field)
+            {
+                replanned |= self.replan(p.known, pose, time, "blocked");
             }
         }
         self.track(p.known, pose.x, pose.y);
@@ -775,10 +935,7 @@ impl Navigator {
         if behaviour == Behaviour::ClearAndReplan {
             self.tracker = Tracker::new(self.config.tracker);
             self.mark_narrow_cells_ahead(p);
-            match self.plan_from(p.known, pose, time) {
-                Ok(()) => self.replans += 1,
-                Err(_) => self.replan_failures += 1,
-            }
+            self.replan(p.known, pose, time, "recovery");
             return None;
         }
         let direction = self.spin_direction(pose);

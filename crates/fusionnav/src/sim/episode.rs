@@ -21,11 +21,16 @@
 //! [`Outcome::NoPath`] and no cycle runs.
 //!
 //! **Determinism.** Everything in [`Episode`] except the CPU times (`planning_ms_total`,
-//! `cycle_ms_mean`, `cycle_ms_max`) is a pure function of the scenario, the method and the
-//! weights; the trace carries no timing, so [`Episode::trace_csv`] is byte-identical across runs.
+//! `cycle_ms_mean`, `cycle_ms_max`, and [`Episode::timing`], which is never serialised) is a pure
+//! function of the scenario, the method and the weights — asynchronous replans included, whose
+//! arrival the simulated clock decides ([`nav::replanner`](crate::nav::replanner)); the trace
+//! carries no timing, so [`Episode::trace_csv`] is byte-identical across runs.
+//!
+//! **What the robot knows** is a [`Knowledge`] with distance fields capped at [`distance_cap`]
+//! (the most any reader needs), so a newly seen obstacle updates them locally.
 
 use super::scenario::Scenario;
-use super::sensor::{line_of_sight, Knowledge};
+use super::sensor::{distance_cap, line_of_sight, subdivision_for, Knowledge};
 use super::world::World;
 use crate::grid::Cell;
 use crate::local::{
@@ -33,7 +38,7 @@ use crate::local::{
     Twist,
 };
 use crate::nav::recovery::NavEvent;
-use crate::nav::{Method, NavCommand, Perception, PlanRecord};
+use crate::nav::{Method, NavCommand, Perception, PlanRecord, ReplanRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -172,6 +177,52 @@ pub struct Episode {
     /// The DWA's chosen rollout of every cycle (positions, current one first; empty when the
     /// DWA braked or a recovery commanded), so pictures draw what the planner predicted.
     pub rollouts: Vec<Vec<(f64, f64)>>,
+    /// Every replan: when it was requested and when it arrived (simulated time), its expanded
+    /// nodes and modelled duration (see [`nav::replanner`](crate::nav::replanner)).
+    pub replan_log: Vec<ReplanRecord>,
+    /// Wall-clock measurements of the run (not deterministic, never serialised).
+    #[serde(skip)]
+    pub timing: Timing,
+}
+
+/// Wall-clock measurements of an episode, kept apart from its deterministic outputs.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Timing {
+    /// Per control cycle, ms: the navigator's step (sub-goal, replan check and request, DWA),
+    /// not counting waits for the planner thread.
+    pub cycle_ms: Vec<f64>,
+    /// Per control cycle, ms: the whole simulation step (sense, knowledge update, navigator
+    /// step, world advance and collision check), waits for the planner thread included.
+    pub step_ms: Vec<f64>,
+    /// Per scan that changed what the robot knows, ms: the knowledge update (both maps and
+    /// distance fields).
+    pub update_ms: Vec<f64>,
+    /// Per replan, ms: the search on the planner thread (or in the cycle when synchronous).
+    pub replan_ms: Vec<f64>,
+    /// Total time the simulation waited for the planner thread, ms (see
+    /// [`nav::replanner`](crate::nav::replanner)).
+    pub planner_wait_ms: f64,
+    /// Wall time of the whole episode, s (the initial plan included).
+    pub wall_s: f64,
+}
+
+/// Mean, 99th percentile (nearest rank) and maximum of a sample, in its unit; zeros when empty.
+///
+/// ```
+/// use fusionnav::sim::episode::summary;
+/// let s = summary(&[1.0, 2.0, 3.0, 10.0]);
+/// assert_eq!(s, (4.0, 10.0, 10.0));
+/// assert_eq!(summary(&[]), (0.0, 0.0, 0.0));
+/// ```
+pub fn summary(xs: &[f64]) -> (f64, f64, f64) {
+    if xs.is_empty() {
+        return (0.0, 0.0, 0.0);
+    }
+    let mut v = xs.to_vec();
+    v.sort_by(f64::total_cmp);
+    let mean = v.iter().sum::<f64>() / v.len() as f64;
+    let rank = ((0.99 * v.len() as f64).ceil() as usize).clamp(1, v.len());
+    (mean, v[rank - 1], v[v.len() - 1])
 }
 
 impl Episode {
@@ -286,10 +337,14 @@ pub fn run_episode(
         )?
         .with_profile(scenario.profile);
     let used_weights = nav.spec().weights;
-    let mut knowledge = Knowledge::new(
+    let map_res = scenario.map.resolution();
+    let fine_res = map_res / subdivision_for(&scenario.map, scenario.sim.local_resolution) as f64;
+    let cap = distance_cap(&scenario.dwa, scenario.robot.radius, map_res, fine_res);
+    let mut knowledge = Knowledge::with_distance_cap(
         &scenario.map,
         scenario.sim.local_resolution,
         scenario.sim.obstacle_inset,
+        cap,
     );
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let robot = scenario.robot;
@@ -317,6 +372,8 @@ pub fn run_episode(
     let mut trace = Vec::new();
     let mut discoveries = Vec::new();
 
+    let mut timing = Timing::default();
+    let wall0 = Instant::now();
     let t0 = Instant::now();
     let started = nav.start(knowledge.grid(), state.pose, goal);
     metrics.planning_ms_total = t0.elapsed().as_secs_f64() * 1e3;
@@ -333,6 +390,8 @@ pub fn run_episode(
             events: Vec::new(),
             reason: format!("no path: {e}"),
             rollouts: Vec::new(),
+            replan_log: Vec::new(),
+            timing,
         });
     }
     let reason: String;
@@ -354,6 +413,7 @@ pub fn run_episode(
     loop {
         let t = k as f64 * dt;
         let pos = (state.pose.x, state.pose.y);
+        let step0 = Instant::now();
 
         // 1. Sense.
         seen_now.clear();
@@ -367,7 +427,9 @@ pub fn run_episode(
             }
             !seen
         });
+        let u0 = Instant::now();
         if knowledge.add_obstacles(&seen_now) {
+            timing.update_ms.push(u0.elapsed().as_secs_f64() * 1e3);
             discoveries.extend(seen_now.iter().map(|&cell| Discovery { cell, time: t }));
         }
         circles.clear();
@@ -388,6 +450,7 @@ pub fn run_episode(
             known: knowledge.grid(),
             fine: knowledge.fine(),
             field: knowledge.field(),
+            known_field: knowledge.grid_field(),
             dynamic: &circles,
             generation: knowledge.generation(),
         };
@@ -436,9 +499,12 @@ pub fn run_episode(
         }
 
         // 3. Plan.
+        let waited0 = nav.replanner().waited();
         let c0 = Instant::now();
         let cmd: NavCommand = nav.step(t, &state, &perception);
-        let ms = c0.elapsed().as_secs_f64() * 1e3;
+        let waited = (nav.replanner().waited() - waited0).as_secs_f64() * 1e3;
+        let ms = c0.elapsed().as_secs_f64() * 1e3 - waited;
+        timing.cycle_ms.push(ms);
         cycle_ms_sum += ms;
         metrics.cycle_ms_max = metrics.cycle_ms_max.max(ms);
         metrics.cycles += 1;
@@ -483,6 +549,7 @@ pub fn run_episode(
             metrics.moving_collisions += (cmd.twist.v.abs() > 1e-9) as usize;
         }
         in_contact = contact;
+        timing.step_ms.push(step0.elapsed().as_secs_f64() * 1e3);
         if contact && sim.stop_on_collision {
             metrics.outcome = Outcome::Collision;
             metrics.nav_time_s = k as f64 * dt;
@@ -507,6 +574,9 @@ pub fn run_episode(
     metrics.replans = nav.replans();
     metrics.replan_failures = nav.replan_failures();
     metrics.recoveries = nav.recoveries();
+    timing.replan_ms = nav.replanner().wall_ms().to_vec();
+    timing.planner_wait_ms = nav.replanner().waited().as_secs_f64() * 1e3;
+    timing.wall_s = wall0.elapsed().as_secs_f64();
     Ok(Episode {
         method,
         weights: used_weights,
@@ -518,5 +588,7 @@ pub fn run_episode(
         events: nav.events().to_vec(),
         reason,
         rollouts,
+        replan_log: nav.replan_records().to_vec(),
+        timing,
     })
 }

@@ -31,7 +31,9 @@ pub mod scenario;
 pub mod sensor;
 pub mod world;
 
-pub use episode::{run_episode, Discovery, Episode, Metrics, Outcome, SimError, TraceRow};
+pub use episode::{
+    run_episode, summary, Discovery, Episode, Metrics, Outcome, SimError, Timing, TraceRow,
+};
 pub use scenario::{Coordinates, RobotConfig, Scenario, ScenarioError, SimConfig};
 pub use sensor::{line_of_sight, Knowledge};
 pub use world::{MovingObstacle, PathEnd, World};

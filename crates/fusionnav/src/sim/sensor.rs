@@ -19,8 +19,16 @@
 //! also fenced with one fine cell of obstacle all round, so the DWA sees the map's border as the
 //! wall it is in the [`World`](super::world::World) (without it, the distance field ignores the
 //! border and the stopping test of eq. 9 lets a fast robot run off the map).
+//!
+//! Both distance fields (of the fine map for the DWA, of the known map for the navigator's
+//! blocked-path check) are [`DynamicDistanceField`]s: a change updates them locally when they are
+//! capped ([`Knowledge::with_distance_cap`], what the episode runner uses, with the cap of
+//! [`distance_cap`]); uncapped ([`Knowledge::new`]) every change recomputes them whole.
 
-use crate::grid::{Cell, CellState, DistanceField, OccupancyGrid};
+use crate::grid::{
+    Cell, CellState, DistanceField, DynamicDistanceField, OccupancyGrid, UpdateStats,
+};
+use crate::local::DwaConfig;
 
 /// Whether the straight segment from world point `from` to world point `to` crosses no blocked
 /// cell of `grid` other than `target` (the cell being looked at) and the cell `from` lies in.
@@ -136,11 +144,50 @@ pub fn line_of_sight(
 pub struct Knowledge {
     grid: OccupancyGrid,
     fine: OccupancyGrid,
-    field: DistanceField,
+    field: DynamicDistanceField,
+    grid_field: DynamicDistanceField,
     k: u32,
     /// Fine-cell offsets (0..k) marked inside an occupied map cell, per axis.
     marked: Vec<u32>,
     generation: u64,
+    last_update: UpdateStats,
+}
+
+/// The smallest distance cap (m) of the robot's distance fields with which the navigator and
+/// the DWA decide exactly as with uncapped fields: the largest distance any of them reads, plus
+/// two local cells of slack. The DWA reads up to `collision_radius + clearance_cap` (the
+/// clearance critic), `collision_radius + stop(max_speed)` (eq. 9's stopping test: the free
+/// distance beyond the rollout, `stop` the discrete stopping distance, bounded by `v^2 / 2a + v
+/// dt`) and `collision_radius + w_max^2 / (2 yaw_accel)` (eq. 9's yaw-rate test); the robust
+/// profile's sub-goal push reads up to `collision_radius + max(min(map resolution, 4
+/// collision_radius), local resolution)` plus a local cell (its gradient); the blocked-path check
+/// reads up to `robot_radius` on the known map, plus a map cell.
+///
+/// ```
+/// use fusionnav::local::DwaConfig;
+/// use fusionnav::sim::sensor::distance_cap;
+/// let c = DwaConfig::default(); // Table 8: radius 0.65, clearance cap 1.3
+/// let cap = distance_cap(&c, 0.4, 1.0, 0.1);
+/// assert!(cap >= 0.65 + 1.3 && cap < 4.0, "{cap}");
+/// ```
+pub fn distance_cap(
+    dwa: &DwaConfig,
+    robot_radius: f64,
+    map_resolution: f64,
+    local_resolution: f64,
+) -> f64 {
+    let r = dwa.collision_radius;
+    let v = dwa.max_speed.abs().max(dwa.min_speed.abs());
+    let stop = v * v / (2.0 * dwa.max_accel) + v * dwa.control_period;
+    let w = dwa.max_yaw_rate_deg.to_radians();
+    let yaw = w * w / (2.0 * dwa.max_yaw_accel_deg.to_radians());
+    let push = r + map_resolution.min(4.0 * r).max(local_resolution) + local_resolution;
+    let check = robot_radius + map_resolution;
+    let need = [r + dwa.clearance_cap, r + stop, r + yaw, push, check]
+        .into_iter()
+        .filter(|d| d.is_finite())
+        .fold(0.0, f64::max);
+    need + 2.0 * local_resolution.max(0.0)
 }
 
 /// Largest number of cells the fine copy may have; beyond it the subdivision is reduced.
@@ -158,26 +205,33 @@ impl Knowledge {
     /// leaves only the fine cell(s) at the centre — the paper's model, in which obstacles are
     /// the centres of their cells and the DWA's collision radius is measured to them.
     pub fn new(map: &OccupancyGrid, local_resolution: f64, inset: f64) -> Self {
-        let mut k = if local_resolution.is_finite() && local_resolution > 0.0 {
-            (map.resolution() / local_resolution)
-                .round()
-                .clamp(1.0, 1000.0) as u32
-        } else {
-            1
-        };
-        while k > 1 && map.len() as u64 * (k as u64 * k as u64) > MAX_FINE_CELLS {
-            k -= 1;
-        }
+        Self::with_distance_cap(map, local_resolution, inset, f64::INFINITY)
+    }
+
+    /// [`new`](Self::new) with both distance fields capped at `cap` metres (see
+    /// [`DynamicDistanceField`]): distances beyond it read as `cap`, and a change updates the
+    /// fields within `cap` of it only. [`distance_cap`] gives a cap with which the navigator
+    /// decides exactly as uncapped.
+    pub fn with_distance_cap(
+        map: &OccupancyGrid,
+        local_resolution: f64,
+        inset: f64,
+        cap: f64,
+    ) -> Self {
+        let k = subdivision_for(map, local_resolution);
         let marked = marked_offsets(k, inset / map.resolution());
         let fine = subdivide(map, k, &marked);
-        let field = DistanceField::new(&fine);
+        let field = DynamicDistanceField::new(&fine, cap);
+        let grid_field = DynamicDistanceField::new(map, cap);
         Self {
             grid: map.clone(),
             fine,
             field,
+            grid_field,
             k,
             marked,
             generation: 0,
+            last_update: UpdateStats::default(),
         }
     }
 
@@ -193,9 +247,24 @@ impl Knowledge {
         &self.fine
     }
 
-    /// Distance field of [`fine`](Self::fine).
+    /// Distance field of [`fine`](Self::fine) (capped when made so).
     pub fn field(&self) -> &DistanceField {
-        &self.field
+        self.field.field()
+    }
+
+    /// Distance field of [`grid`](Self::grid) (capped when made so).
+    pub fn grid_field(&self) -> &DistanceField {
+        self.grid_field.field()
+    }
+
+    /// The distance cap, m (`f64::INFINITY` when uncapped).
+    pub fn distance_cap(&self) -> f64 {
+        self.field.cap()
+    }
+
+    /// What the last change did to the fine distance field.
+    pub fn last_update(&self) -> UpdateStats {
+        self.last_update
     }
 
     /// Fine cells per map cell along each axis.
@@ -209,7 +278,7 @@ impl Knowledge {
     }
 
     /// Marks map cells occupied (cells outside the map are ignored); returns whether anything
-    /// changed, and then rebuilds the distance field and bumps the generation.
+    /// changed, and then updates the distance fields and bumps the generation.
     pub fn add_obstacles(&mut self, cells: &[Cell]) -> bool {
         let mut changed = false;
         for &c in cells {
@@ -219,21 +288,91 @@ impl Knowledge {
             {
                 continue;
             }
-            self.grid.set(c, CellState::Occupied);
-            for &j in &self.marked {
-                for &i in &self.marked {
-                    let f = Cell::new(c.x * self.k + 1 + i, c.y * self.k + 1 + j);
-                    self.fine.set(f, CellState::Occupied);
-                }
-            }
+            self.put(c, CellState::Occupied);
             changed = true;
         }
+        self.finish(changed)
+    }
+
+    /// Sets map cells to the given states (what a scan saw: occupied, or free space cleared;
+    /// cells outside the map are ignored); returns whether anything changed, and then updates
+    /// the distance fields locally and bumps the generation.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+    /// use fusionnav::sim::sensor::Knowledge;
+    /// let mut map = OccupancyGrid::new(40, 40, 0.1).unwrap();
+    /// map.set(Cell::new(20, 20), CellState::Occupied);
+    /// let mut k = Knowledge::with_distance_cap(&map, 0.1, 0.0, 1.0);
+    /// assert!(k.set_cells(&[(Cell::new(20, 20), CellState::Free), (Cell::new(5, 5), CellState::Occupied)]));
+    /// assert_eq!(k.grid_field().at(Cell::new(20, 22)), 1.0); // the cap: nothing within 1 m
+    /// assert!((k.grid_field().at(Cell::new(5, 8)) - 0.3).abs() < 1e-12);
+    /// assert_eq!(k.generation(), 1);
+    /// ```
+    pub fn set_cells(&mut self, cells: &[(Cell, CellState)]) -> bool {
+        let mut changed = false;
+        for &(c, state) in cells {
+            if c.x >= self.grid.width() || c.y >= self.grid.height() || self.grid.state(c) == state
+            {
+                continue;
+            }
+            self.put(c, state);
+            changed = true;
+        }
+        self.finish(changed)
+    }
+
+    /// Sets one map cell (inside the map) on both maps and queues the field changes.
+    fn put(&mut self, c: Cell, state: CellState) {
+        self.grid.set(c, state);
+        self.grid_field.set(c, self.grid.blocks(state));
+        let blocks = self.grid.blocks(state);
+        for j in 0..self.k {
+            for i in 0..self.k {
+                let on = self.marked.contains(&i) && self.marked.contains(&j);
+                let fine_state = if blocks && !on {
+                    CellState::Free
+                } else {
+                    state
+                };
+                let f = Cell::new(c.x * self.k + 1 + i, c.y * self.k + 1 + j);
+                self.fine.set(f, fine_state);
+                self.field.set(f, self.fine.blocks(fine_state));
+            }
+        }
+    }
+
+    fn finish(&mut self, changed: bool) -> bool {
         if changed {
-            self.field = DistanceField::new(&self.fine);
+            self.last_update = self.field.update();
+            self.grid_field.update();
             self.generation += 1;
         }
         changed
     }
+}
+
+/// Fine cells per map cell along each axis of the [`Knowledge`] of `map` at `local_resolution`
+/// (see [`Knowledge::new`]).
+///
+/// ```
+/// use fusionnav::grid::OccupancyGrid;
+/// use fusionnav::sim::sensor::subdivision_for;
+/// let map = OccupancyGrid::new(20, 20, 1.0).unwrap();
+/// assert_eq!((subdivision_for(&map, 0.1), subdivision_for(&map, 5.0)), (10, 1));
+/// ```
+pub fn subdivision_for(map: &OccupancyGrid, local_resolution: f64) -> u32 {
+    let mut k = if local_resolution.is_finite() && local_resolution > 0.0 {
+        (map.resolution() / local_resolution)
+            .round()
+            .clamp(1.0, 1000.0) as u32
+    } else {
+        1
+    };
+    while k > 1 && map.len() as u64 * (k as u64 * k as u64) > MAX_FINE_CELLS {
+        k -= 1;
+    }
+    k
 }
 
 /// The fine offsets `0..k` along one axis whose centres lie at least `inset` (map cells) inside

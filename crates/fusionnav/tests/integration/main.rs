@@ -7,5 +7,6 @@ mod io;
 mod jps;
 mod navigation;
 mod paper_profile;
+mod realtime;
 mod sim;
 mod tune;
