@@ -93,7 +93,8 @@ pub struct Metrics {
     /// Planning CPU time, ms: the initial global plan plus every control cycle of the navigator
     /// (sub-goal choice, replans, DWA). Not deterministic.
     pub planning_ms_total: f64,
-    /// Mean navigator CPU time per control cycle, ms (0 with no cycle). Not deterministic.
+    /// Mean navigator CPU time per control cycle, ms (0 with no cycle; waits of the simulation
+    /// for the planner thread left out, see [`Timing`]). Not deterministic.
     pub cycle_ms_mean: f64,
     /// Largest navigator CPU time of a control cycle, ms. Not deterministic.
     pub cycle_ms_max: f64,

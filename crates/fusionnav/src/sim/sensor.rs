@@ -166,9 +166,12 @@ pub struct Knowledge {
 /// ```
 /// use fusionnav::local::DwaConfig;
 /// use fusionnav::sim::sensor::distance_cap;
-/// let c = DwaConfig::default(); // Table 8: radius 0.65, clearance cap 1.3
+/// let c = DwaConfig::default(); // Table 8: radius 0.65, 3 m/s, 0.3 m/s^2
+/// // The stopping test from 3 m/s looks 3^2 / 0.6 + 0.3 = 15.3 m beyond the radius.
 /// let cap = distance_cap(&c, 0.4, 1.0, 0.1);
-/// assert!(cap >= 0.65 + 1.3 && cap < 4.0, "{cap}");
+/// assert!((cap - (0.65 + 15.3 + 0.2)).abs() < 1e-9, "{cap}");
+/// let slow = DwaConfig { max_speed: 0.6, collision_radius: 0.28, clearance_cap: 0.5, ..c };
+/// assert!(distance_cap(&slow, 0.2, 0.05, 0.05) < 1.5);
 /// ```
 pub fn distance_cap(
     dwa: &DwaConfig,
