@@ -255,10 +255,12 @@ fn the_robust_navigator_plans_on_the_costmap_and_the_papers_does_not() {
     let field = DistanceField::new(&grid);
     let (start, goal) = (Pose::new(-1.5, -0.5, 0.0), (1.5, 0.5));
     for method in Method::ALL {
-        let nav = method
-            .navigator(None, NavigatorConfig::default(), DwaConfig::default(), 0.2)
-            .unwrap();
-        let mut robust = nav.clone();
+        let nav = || {
+            method
+                .navigator(None, NavigatorConfig::default(), DwaConfig::default(), 0.2)
+                .unwrap()
+        };
+        let mut robust = nav();
         assert!(robust.uses_costmap());
         robust.start(&grid, start, goal).unwrap();
         let costmap = robust
@@ -270,12 +272,12 @@ fn the_robust_navigator_plans_on_the_costmap_and_the_papers_does_not() {
         for &c in &plan.cells {
             assert!(field.at(c) > 0.2, "{method}: {c} at {}", field.at(c));
         }
-        let mut paper = nav.clone().with_profile(Profile::Paper);
+        let mut paper = nav().with_profile(Profile::Paper);
         assert!(!paper.uses_costmap());
         paper.start(&grid, start, goal).unwrap();
         assert!(paper.costmap().is_none());
         // Asked for explicitly, the paper profile plans on it too.
-        let mut asked = nav
+        let mut asked = nav()
             .with_profile(Profile::Paper)
             .with_costmap(CostmapConfig {
                 enabled: Some(true),
