@@ -82,8 +82,20 @@ pub struct ViewArgs {
 /// `fusionnav bench-nav`.
 #[derive(Args, Debug)]
 pub struct BenchNavArgs {
-    /// Folder of scenarios (written there with `--make`).
-    pub dir: PathBuf,
+    /// Folder of scenarios (written there with `--make`); not needed with `--barn`.
+    #[arg(required_unless_present = "barn")]
+    pub dir: Option<PathBuf>,
+    /// Run the BARN worlds (`world_NNN.txt`) of this folder, built into scenarios in memory
+    /// (with `--make`: write their scenario files into DIR), scored as the challenge scores.
+    #[arg(long, value_name = "WORLDS")]
+    pub barn: Option<PathBuf>,
+    /// With `--barn`: which worlds (tune: index a multiple of 4; report: the other even ones).
+    #[arg(long, default_value = "report", value_parser = parse_split)]
+    pub split: fusionnav::experiment::barn::Split,
+    /// Reference path lengths for the BARN score (`world,reference_path_m`); default with
+    /// `--barn`: its `reference_paths.csv`.
+    #[arg(long, value_name = "FILE.csv")]
+    pub reference_paths: Option<PathBuf>,
     /// Make the set instead of running it: six map families x two scales x `--per-cell`.
     #[arg(long)]
     pub make: bool,
@@ -114,6 +126,10 @@ pub struct BenchNavArgs {
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
+}
+
+fn parse_split(s: &str) -> Result<fusionnav::experiment::barn::Split, String> {
+    s.parse()
 }
 
 /// `fusionnav generate`.

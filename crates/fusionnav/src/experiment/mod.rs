@@ -12,6 +12,7 @@
 //!
 //! Every result is deterministic except the timing columns.
 
+pub mod barn;
 pub mod fusion;
 pub mod global;
 pub mod movingai;

@@ -288,7 +288,11 @@ fn write_slam(
 /// Writes `grid` as `{name}.yaml` and `{name}.png` in `dir`: a ROS map with a PNG image (254
 /// free, 0 occupied, 205 unknown, as `map_saver` writes its PGM), which compresses the large
 /// flat areas of these maps about 25-fold against a PGM.
-fn write_png_map(grid: &OccupancyGrid, dir: &Path, name: &str) -> Result<(), BenchError> {
+pub(crate) fn write_png_map(
+    grid: &OccupancyGrid,
+    dir: &Path,
+    name: &str,
+) -> Result<(), BenchError> {
     let file = |path: PathBuf, message: String| BenchError::File { path, message };
     let w = grid.width() as usize;
     let pixels: Vec<u8> = grid
@@ -470,6 +474,11 @@ pub struct MethodRow {
     pub paired: usize,
     /// Recoveries fired, per behaviour name (and `gave-up`).
     pub recoveries: BTreeMap<String, usize>,
+    /// Mean navigation time of the goals reached, s.
+    pub mean_time: Option<f64>,
+    /// Mean BARN score over every episode ([`barn::score`](super::barn::score)), when the run
+    /// was given reference path lengths for every scenario.
+    pub score: Option<f64>,
 }
 
 /// The benchmark's report.
@@ -486,12 +495,16 @@ pub struct BenchReport {
 }
 
 /// Runs every scenario with every method in each profile (in parallel; the result does not
-/// depend on the thread count) and summarises. `weights` replaces `astar-ga-dwa`'s own.
+/// depend on the thread count) and summarises. `weights` replaces `astar-ga-dwa`'s own;
+/// `reference_lengths` (m, by scenario name) adds the BARN score when it has every scenario.
 pub fn run_benchmark(
     scenarios: &[Scenario],
     profiles: &[Profile],
     weights: Option<crate::local::DwaWeights>,
+    reference_lengths: Option<&BTreeMap<String, f64>>,
 ) -> Result<BenchReport, crate::sim::SimError> {
+    let lengths: Option<Vec<f64>> =
+        reference_lengths.and_then(|r| scenarios.iter().map(|s| r.get(&s.name).copied()).collect());
     let jobs: Vec<(usize, Method, Profile)> = (0..scenarios.len())
         .flat_map(|i| {
             Method::ALL
@@ -530,6 +543,8 @@ pub fn run_benchmark(
             let mut moving = 0;
             let mut recoveries = BTreeMap::new();
             let mut ratios = Vec::new();
+            let mut times = Vec::new();
+            let mut scores = Vec::new();
             for (k, &(i, jm, jp)) in jobs.iter().enumerate() {
                 if (jm, jp) != (m, p) {
                     continue;
@@ -542,6 +557,12 @@ pub fn run_benchmark(
                     Outcome::Timeout => 3,
                 };
                 counts[slot] += 1;
+                if slot == 0 {
+                    times.push(e.metrics.nav_time_s);
+                }
+                if let Some(l) = &lengths {
+                    scores.push(super::barn::score(slot == 0, e.metrics.nav_time_s, l[i]));
+                }
                 moving += e.metrics.moving_collisions;
                 for ev in &e.events {
                     *recoveries.entry(ev.kind.clone()).or_insert(0) += 1;
@@ -568,6 +589,8 @@ pub fn run_benchmark(
                 median_time_ratio: stats::median(&ratios),
                 paired: ratios.len(),
                 recoveries,
+                mean_time: stats::mean(&times),
+                score: lengths.as_ref().and_then(|_| stats::mean(&scores)),
             });
         }
     }

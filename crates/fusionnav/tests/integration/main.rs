@@ -1,6 +1,7 @@
 //! Integration tests of the fusionnav library (one binary; one module per stage).
 
 mod astar;
+mod barn;
 mod fuzz;
 mod improved;
 mod io;
