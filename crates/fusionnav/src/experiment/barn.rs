@@ -295,7 +295,7 @@ pub fn passable(scenario: &Scenario, radius: f64) -> bool {
 /// optimal_time)`, `optimal_time = reference_length / 2` (m, s).
 pub fn score(success: bool, time: f64, reference_length: f64) -> f64 {
     let optimal = reference_length / 2.0;
-    if !success || !(optimal > 0.0) || !time.is_finite() {
+    if !success || optimal.is_nan() || optimal <= 0.0 || !time.is_finite() {
         return 0.0;
     }
     optimal / time.clamp(2.0 * optimal, 8.0 * optimal)
@@ -465,16 +465,16 @@ mod tests {
 
     #[test]
     fn cylinders_land_on_their_cells() {
-        // Column 15, row 44: x = -4.425 + 2.25 = -2.175, y = 9.525 - 6.6 = 2.925.
-        let text = world(&[(44, "#..............#.............#")]);
+        // Column 15, row 20: x = -4.425 + 2.25 = -2.175, y = 9.525 - 3.0 = 6.525.
+        let text = world(&[(20, "#..............#.............#")]);
         let w = parse_world(&text, Path::new("world_042.txt")).unwrap();
         assert_eq!(w.index, 42);
         assert!(w
             .cylinders
             .iter()
-            .any(|&(x, y)| (x + 2.175).abs() < 1e-9 && (y - 2.925).abs() < 1e-9));
+            .any(|&(x, y)| (x + 2.175).abs() < 1e-9 && (y - 6.525).abs() < 1e-9));
         let s = w.scenario().unwrap();
-        let c = s.map.world_to_cell(-2.175, 2.925).unwrap();
+        let c = s.map.world_to_cell(-2.175, 6.525).unwrap();
         for dy in -1i64..=1 {
             for dx in -1i64..=1 {
                 let n = s.map.cell(c.x as i64 + dx, c.y as i64 + dy).unwrap();

@@ -1,10 +1,7 @@
-//! The BARN worlds as scenarios: every world here reads, is passable by the Jackal's disc, and a
-//! handful of them (chosen before anything was tuned on BARN, from the report split) are crossed
-//! by the robust navigator.
+//! The BARN worlds as scenarios: every world here reads, has its reference length, and is
+//! passable by the Jackal's disc; the splits are disjoint halves.
 
 use fusionnav::experiment::barn::{self, Split, JACKAL_RADIUS};
-use fusionnav::nav::{Method, Profile};
-use fusionnav::sim::{run_episode, Outcome};
 use std::path::Path;
 
 fn dir() -> &'static Path {
