@@ -258,6 +258,10 @@ pub struct SimulateArgs {
     /// Print one JSON object with the metrics.
     #[arg(long)]
     pub json: bool,
+    /// Print every resolved setting (robot, DWA, navigator, sim, costmap) with where it came
+    /// from (`default`, `derived: <formula>`, `file`) and exit without simulating.
+    #[arg(long)]
+    pub print_config: bool,
     /// Write the per-cycle trace (time, pose, command, sub-goal) to this CSV file.
     #[arg(long, value_name = "FILE.csv")]
     pub trace: Option<PathBuf>,

@@ -327,6 +327,59 @@ fn simulate_reports_the_documented_metrics_and_writes_trace_and_figure() {
 }
 
 #[test]
+fn simulate_print_config_names_every_value_and_its_source_then_exits() {
+    // A TurtleBot3 given only its size and limits, on a 0.05 m ROS map: derived distances.
+    let s = data("robot/tb3_sandbox-tb3-1-0.toml");
+    let svg = fresh("print-config.svg");
+    let o = run(&[
+        "simulate",
+        s.to_str().unwrap(),
+        "--print-config",
+        "--method",
+        "m-astar-dwa",
+        "--svg",
+        svg.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let out = stdout(&o);
+    let line = |key: &str| {
+        out.lines()
+            .find(|l| l.split_whitespace().next() == Some(key))
+            .unwrap_or_else(|| panic!("no {key} in\n{out}"))
+            .to_string()
+    };
+    assert!(line("robot.max_vel_x").ends_with(" file"), "{out}");
+    assert!(
+        line("navigator.d_th").contains("0.21")
+            && line("navigator.d_th").ends_with("derived: max(2 r, res)")
+    );
+    assert!(line("dwa.collision_radius").contains("derived: r + obstacle_inset"));
+    assert!(line("costmap.inflation_radius").contains("derived:"));
+    assert!(line("sim.goal_tolerance").contains("0.105"));
+    assert!(
+        !svg.exists(),
+        "--print-config simulates nothing and writes nothing"
+    );
+    // The paper scenario: the paper's values, nothing derived.
+    let s = scenario("paper-static.toml");
+    let o = run(&["simulate", s.to_str().unwrap(), "--print-config", "--json"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let rows = v["settings"].as_array().unwrap();
+    let d_th = rows.iter().find(|r| r["key"] == "navigator.d_th").unwrap();
+    assert_eq!(
+        (d_th["value"].as_str(), d_th["source"].as_str()),
+        (Some("1"), Some("default"))
+    );
+    assert!(rows
+        .iter()
+        .filter(|r| r["key"]
+            .as_str()
+            .is_some_and(|k| k.starts_with("dwa.") || k.starts_with("navigator.")))
+        .all(|r| !r["source"].as_str().unwrap().starts_with("derived")));
+}
+
+#[test]
 fn simulate_rejects_unknown_methods_and_bad_scenarios() {
     let s = scenario("paper-static.toml");
     let o = run(&["simulate", s.to_str().unwrap(), "--method", "rrt"]);

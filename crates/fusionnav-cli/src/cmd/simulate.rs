@@ -37,6 +37,28 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         None => (None, None),
     };
     let scenario = load_scenario(&args.scenario, args.profile)?;
+    if args.print_config {
+        let resolved = scenario.resolve()?;
+        if args.json {
+            let rows: Vec<_> = resolved
+                .entries
+                .iter()
+                .map(|e| serde_json::json!({"key": e.key, "value": e.value, "source": e.source.to_string()}))
+                .collect();
+            println!(
+                "{}",
+                serde_json::json!({"scenario": args.scenario.display().to_string(), "profile": scenario.profile.name(), "settings": rows})
+            );
+        } else {
+            println!(
+                "# {} (profile {})",
+                args.scenario.display(),
+                scenario.profile
+            );
+            print!("{}", resolved.table());
+        }
+        return Ok(Exit::Success.into());
+    }
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.scenario.display()))?;

@@ -172,7 +172,7 @@ impl Method {
         }
     }
 
-    /// A navigator running this method.
+    /// A navigator running this method (`m-astar-dwa`'s margin is `config.mastar_margin`).
     pub fn navigator(
         self,
         weights: Option<DwaWeights>,
@@ -180,7 +180,11 @@ impl Method {
         dwa: DwaConfig,
         robot_radius: f64,
     ) -> Result<Navigator, ConfigError> {
-        Navigator::new(self.spec(weights), config, dwa, robot_radius)
+        let mut spec = self.spec(weights);
+        if let Planner::Clearance(p) = &mut spec.planner {
+            *p = ClearanceAStar::new(config.mastar_margin);
+        }
+        Navigator::new(spec, config, dwa, robot_radius)
     }
 }
 

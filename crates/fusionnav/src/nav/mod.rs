@@ -48,6 +48,7 @@ pub mod navigator;
 pub mod polyline;
 pub mod profile;
 pub mod recovery;
+pub mod robot;
 pub mod tracker;
 
 pub use key_nodes::key_nodes;

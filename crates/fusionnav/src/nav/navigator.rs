@@ -43,6 +43,9 @@ pub struct NavigatorConfig {
     /// point that the look-ahead methods (`astar-dwa`, `m-astar-dwa`) drive to (a pure-pursuit
     /// style carrot). Default 2.0 (two cells). Must be positive.
     pub lookahead: f64,
+    /// Inflation margin (m) of `m-astar-dwa`'s clearance-keeping A*
+    /// ([`ClearanceAStar`](super::ClearanceAStar)). Default 1.0 ([`MASTAR_MARGIN_M`](super::MASTAR_MARGIN_M)).
+    pub mastar_margin: f64,
     /// Robust profile: the speed cap of the approach schedule never goes below this, m/s (Nav2
     /// Regulated Pure Pursuit's `min_approach_linear_velocity`). Default 0.1.
     pub min_approach_linear_velocity: f64,
@@ -68,6 +71,7 @@ impl Default for NavigatorConfig {
             d_th: 1.0,
             replan: true,
             lookahead: 2.0,
+            mastar_margin: super::methods::MASTAR_MARGIN_M,
             min_approach_linear_velocity: 0.1,
             regulated_linear_scaling_min_radius: 0.9,
             angular_dist_threshold_deg: 60.0,
@@ -90,6 +94,7 @@ impl NavigatorConfig {
         for (field, v) in [
             ("d_th", self.d_th),
             ("lookahead", self.lookahead),
+            ("mastar_margin", self.mastar_margin),
             (
                 "min_approach_linear_velocity",
                 self.min_approach_linear_velocity,

@@ -277,24 +277,22 @@ pub fn run_episode(
         Method::AStarGaDwa => scenario.dwa_weights,
         _ => None,
     });
+    // The values the run uses: the scenario's, and in the robust profile the derived defaults.
+    let resolved = scenario.resolve()?;
     let mut nav = method
         .navigator(
             weights,
-            scenario.navigator,
-            scenario.dwa.clone(),
+            resolved.navigator,
+            resolved.dwa.clone(),
             scenario.robot.radius,
         )?
         .with_profile(scenario.profile);
     let used_weights = nav.spec().weights;
-    let mut knowledge = Knowledge::new(
-        &scenario.map,
-        scenario.sim.local_resolution,
-        scenario.sim.obstacle_inset,
-    );
+    let sim = scenario.sim.with(resolved.sim);
+    let mut knowledge = Knowledge::new(&scenario.map, sim.local_resolution, sim.obstacle_inset);
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
-    let robot = scenario.robot;
-    let sim = scenario.sim;
-    let dt = scenario.dwa.control_period;
+    let robot = &scenario.robot;
+    let dt = resolved.dwa.control_period;
     let goal = scenario.goal;
 
     let mut state = RobotState::new(scenario.start, Twist::ZERO);

@@ -19,9 +19,9 @@
 //! | `[goal]` `x`, `y` | numbers, **required** | goal position |
 //! | `[[unknown_obstacles]]` | array of tables | static obstacles missing from the map: `cell = [x, y]`, or `min = [x, y]` and `max = [x, y]` (an inclusive rectangle of cells) |
 //! | `[[moving_obstacles]]` | array of tables | `path = [[x, y], ...]` (≥ 1 waypoint), `speed` (m/s, ≥ 0), `radius` (m, ≥ 0), `end` = `"reverse"` (default: back and forth), `"loop"` or `"stop"` ([`PathEnd`]) |
-//! | `[robot]` | table | [`RobotConfig`]: `radius`, `sensor_range`, `sensor_noise` |
+//! | `[robot]` | table | [`RobotConfig`]: `radius`, `footprint`, `sensor_range`, `sensor_noise`, and the limits `max_vel_x`, `min_vel_x`, `max_vel_theta` (rad/s), `acc_lim_x`, `acc_lim_theta` (rad/s²), `rotate_in_place`, `can_reverse` (Nav2 DWB names; see [`nav::robot`](crate::nav::robot)) |
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
-//! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead` |
+//! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead`, `mastar_margin`, ... |
 //! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision` |
 //!
 //! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
@@ -31,6 +31,11 @@
 //! is the one containing the point, a rectangle the cells from the one containing `min` to the one
 //! containing `max`. Whatever the convention, `radius`, `speed` and every setting are in metres
 //! and seconds.
+//!
+//! **Defaults.** A key the file leaves out takes its default; in the robust profile every
+//! distance among them is derived from the robot and the map instead ([`Scenario::resolve`],
+//! formulas in [`nav::robot`](crate::nav::robot); `fusionnav simulate --print-config` prints
+//! them). The paper profile keeps the paper's values.
 //!
 //! **Checks.** After parsing, a scenario is checked and the error names the field and value:
 //! start and goal on the map and in free cells (neither in an unknown obstacle), the robot's disc
@@ -113,6 +118,7 @@ use super::world::{MovingObstacle, PathEnd, World};
 use crate::grid::{Cell, OccupancyGrid};
 use crate::io::{read_map, FormatError};
 use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
+use crate::nav::robot::{Given, Resolved, SimSettings};
 use crate::nav::{NavigatorConfig, Profile};
 use serde::{Deserialize, Serialize};
 use std::fmt::Write as _;
@@ -131,31 +137,7 @@ pub enum Coordinates {
     World,
 }
 
-/// The robot, the `[robot]` table.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct RobotConfig {
-    /// Radius of the robot's disc, m, for collisions with the true world. Default 0.4: inside the
-    /// DWA's 0.65 m collision radius (Table 8), which then leaves a 0.25 m margin for the
-    /// quantisation of the local map (at most `sqrt(2)` local cells, 0.14 m at 0.1 m) and for
-    /// moving obstacles, which the DWA takes as standing still over its horizon.
-    pub radius: f64,
-    /// Range of the sensor, m. Default 5.0 (a small 2-D lidar; the paper gives none).
-    pub sensor_range: f64,
-    /// Noise on the positions of moving obstacles as seen, m: each coordinate gets a uniform
-    /// error in `[-sensor_noise, sensor_noise]` from the seeded generator. Default 0 (off).
-    pub sensor_noise: f64,
-}
-
-impl Default for RobotConfig {
-    fn default() -> Self {
-        Self {
-            radius: 0.4,
-            sensor_range: 5.0,
-            sensor_noise: 0.0,
-        }
-    }
-}
+pub use crate::nav::robot::RobotConfig;
 
 /// The simulation, the `[sim]` table.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -184,6 +166,29 @@ pub struct SimConfig {
     /// End the episode at the first collision. Default true; when false the robot carries on
     /// and `collisions` counts the contacts.
     pub stop_on_collision: bool,
+}
+
+impl SimConfig {
+    /// The settings [`nav::robot::resolve`](crate::nav::robot::resolve) may derive.
+    pub fn settings(&self) -> SimSettings {
+        SimSettings {
+            goal_tolerance: self.goal_tolerance,
+            stuck_time: self.stuck_time,
+            stuck_distance: self.stuck_distance,
+            local_resolution: self.local_resolution,
+            obstacle_inset: self.obstacle_inset,
+        }
+    }
+
+    /// These settings with the resolved ones put in.
+    pub fn with(mut self, s: SimSettings) -> Self {
+        self.goal_tolerance = s.goal_tolerance;
+        self.stuck_time = s.stuck_time;
+        self.stuck_distance = s.stuck_distance;
+        self.local_resolution = s.local_resolution;
+        self.obstacle_inset = s.obstacle_inset;
+        self
+    }
 }
 
 impl Default for SimConfig {
@@ -343,6 +348,8 @@ pub struct Scenario {
     pub seed: u64,
     /// The behaviour profile (the file's `profile`, [`Profile::Robust`] when it has none).
     pub profile: Profile,
+    /// The keys the file gave (empty for scenarios built in code), for [`resolve`](Self::resolve).
+    pub given: Given,
 }
 
 impl Scenario {
@@ -378,6 +385,7 @@ impl Scenario {
             sim: SimConfig::default(),
             seed: 0,
             profile: Profile::default(),
+            given: Given::default(),
         }
     }
 
@@ -426,6 +434,9 @@ impl Scenario {
         let raw: RawScenario = toml::from_str(text).map_err(toml_err)?;
         let table: toml::Table = text.parse().map_err(toml_err)?;
         let has_weights = table.get("dwa").and_then(|d| d.get("weights")).is_some();
+        let given = Given::from_table(&table);
+        let mut robot = raw.robot;
+        robot.apply_footprint(given.contains("robot.radius"));
         let map_path = path
             .parent()
             .unwrap_or_else(|| Path::new(""))
@@ -508,13 +519,14 @@ impl Scenario {
             goal,
             unknown_obstacles: unknown,
             moving_obstacles: moving,
-            robot: raw.robot,
+            robot,
             dwa_weights: has_weights.then_some(raw.dwa.weights),
             dwa: raw.dwa,
             navigator: raw.navigator,
             sim: raw.sim,
             seed: raw.seed,
             profile: raw.profile,
+            given,
         };
         scenario.validate()?;
         Ok(scenario)
@@ -608,14 +620,8 @@ impl Scenario {
             }
         }
         let r = &self.robot;
-        for (field, v) in [
-            ("robot.radius", r.radius),
-            ("robot.sensor_range", r.sensor_range),
-            ("robot.sensor_noise", r.sensor_noise),
-        ] {
-            if !(v.is_finite() && v >= 0.0) {
-                return Err(err(field, v.to_string(), "must be a finite number >= 0"));
-            }
+        if let Err(e) = r.validate() {
+            return Err(robot_err(path, e));
         }
         let s = &self.sim;
         for (field, v) in [
@@ -679,7 +685,38 @@ impl Scenario {
                 ),
             ));
         }
+        self.resolve()?;
         Ok(())
+    }
+
+    /// The values a run of this scenario uses, each with where it came from (see
+    /// [`nav::robot::resolve`](crate::nav::robot::resolve)): the robot's limits from `[robot]` or
+    /// `[dwa]`, and in the robust profile every distance the file does not set derived from the
+    /// robot and the map's resolution.
+    ///
+    /// ```
+    /// use fusionnav::grid::OccupancyGrid;
+    /// use fusionnav::local::Pose;
+    /// use fusionnav::sim::Scenario;
+    /// let map = OccupancyGrid::new(100, 100, 0.05).unwrap();
+    /// let mut s = Scenario::new(map, Pose::new(1.0, 1.0, 0.0), (4.0, 4.0));
+    /// s.robot.radius = 0.2;
+    /// let r = s.resolve().unwrap();
+    /// assert!((r.navigator.d_th - 0.4).abs() < 1e-12); // max(2 r, res)
+    /// assert!((r.sim.goal_tolerance - 0.2).abs() < 1e-12); // max(r, res / 2)
+    /// ```
+    pub fn resolve(&self) -> Result<Resolved, ScenarioError> {
+        crate::nav::robot::resolve(&crate::nav::robot::Inputs {
+            robot: &self.robot,
+            dwa: &self.dwa,
+            navigator: &self.navigator,
+            sim: self.sim.settings(),
+            inflation_radius: None,
+            resolution: self.map.resolution(),
+            profile: self.profile,
+            given: &self.given,
+        })
+        .map_err(|e| robot_err(&self.source, e))
     }
 
     /// A world point in the scenario's coordinates, as `(x, y)`.
@@ -701,6 +738,30 @@ impl Scenario {
             Coordinates::Paper => format!("({}, {})", c.x as u64 + 1, c.y as u64 + 1),
             _ => format!("({}, {})", c.x, c.y),
         }
+    }
+}
+
+/// A robot or resolution error as the scenario's.
+fn robot_err(path: &Path, e: crate::nav::robot::RobotError) -> ScenarioError {
+    use crate::nav::robot::RobotError;
+    let (field, value, reason) = match &e {
+        RobotError::Invalid {
+            field,
+            value,
+            reason,
+        } => (field.to_string(), value.clone(), reason.to_string()),
+        RobotError::Conflict { a, va, b, vb } => (
+            a.to_string(),
+            va.to_string(),
+            format!("and `{b}` = {vb} set the same limit; give one"),
+        ),
+        other => ("settings".to_string(), String::new(), other.to_string()),
+    };
+    ScenarioError::Invalid {
+        path: path.to_path_buf(),
+        field,
+        value,
+        reason,
     }
 }
 
