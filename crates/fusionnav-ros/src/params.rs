@@ -19,6 +19,11 @@
 //! | `~scan_timeout` | 1.0 s | a scan older than this stops the robot (0 = scans not required) |
 //! | `~robot/radius` | 0.4 m | robot disc: inflation of the blocked-path check |
 //! | `~robot/sensor_range` | 5.0 m | scan returns farther than this are ignored |
+//! | `~robot/max_vel_x`, `min_vel_x`, `max_vel_theta`, `acc_lim_x`, `acc_lim_theta`, `footprint`, `rotate_in_place`, `can_reverse` | Table 8 | the robot's limits, Nav2 DWB names, SI units (the same as `~dwa/max_speed`, ...; see `fusionnav::nav::robot`) |
+//!
+//! In the robust profile every distance not set is derived from the robot and the map's
+//! resolution when the map arrives (`fusionnav::nav::robot::resolve`); the node logs the resolved
+//! table then, each value with its source.
 //! | `~dwa/*` | Table 8 | velocity and acceleration limits, sampling, `control_period` (s; the control rate is its inverse) |
 //! | `~navigator/d_th`, `replan`, `lookahead` | 1.0 m, true, 2.0 m | key-node switching, replanning |
 //! | `~improved/*` | `ImprovedConfig::default()` | the improved A* (exp-pos heuristic, detour guard 1.15), e.g. `inflation_radius_m` (0.0 m), `adaptive_heuristic` (`exp-neg` for the paper's) |
@@ -110,6 +115,40 @@ pub enum ParamError {
 }
 
 impl NavParams {
+    /// Puts the resolved settings in (DWA, navigator, goal tolerance, local resolution).
+    pub fn apply(&mut self, s: &fusionnav::nav::robot::Resolved) {
+        self.robot = s.robot.clone();
+        self.dwa = s.dwa.clone();
+        self.navigator = s.navigator;
+        self.goal_tolerance = s.sim.goal_tolerance;
+        self.local_resolution = s.sim.local_resolution;
+    }
+
+    /// The settings resolved for a map of `resolution` m/cell; `given` are the parameters set
+    /// (dotted, `dwa.max_speed`); `goal_tolerance` and `local_resolution` are `sim.*` there.
+    pub fn resolve(
+        &self,
+        resolution: f64,
+        given: &fusionnav::nav::robot::Given,
+    ) -> Result<fusionnav::nav::robot::Resolved, fusionnav::nav::robot::RobotError> {
+        let sim = fusionnav::nav::robot::SimSettings {
+            goal_tolerance: self.goal_tolerance,
+            local_resolution: self.local_resolution,
+            obstacle_inset: self.obstacle_inset,
+            ..Default::default()
+        };
+        fusionnav::nav::robot::resolve(&fusionnav::nav::robot::Inputs {
+            robot: &self.robot,
+            dwa: &self.dwa,
+            navigator: &self.navigator,
+            sim,
+            inflation_radius: None,
+            resolution,
+            profile: self.profile,
+            given,
+        })
+    }
+
     /// Parses TOML text (the same keys as the parameters) and checks it.
     pub fn from_toml_str(text: &str) -> Result<Self, ParamError> {
         let value: toml::Value =

@@ -50,9 +50,12 @@ struct Inbox {
 }
 
 /// The node's settings resolved: the method's parts and the weights to use.
+#[derive(Clone)]
 pub struct Resolved {
     /// The parameters.
     pub params: NavParams,
+    /// The parameters set (dotted keys; `goal_tolerance` as `sim.goal_tolerance`).
+    pub given: fusionnav::nav::robot::Given,
     /// The method.
     pub method: Method,
     /// The weights: from the weights file, else `dwa/weights` when given (for
@@ -64,6 +67,15 @@ impl Resolved {
     /// Resolves the parameters given as a TOML value (the weights file is read here).
     pub fn from_value(value: toml::Value) -> Result<Self> {
         let dwa_weights_given = value.get("dwa").and_then(|d| d.get("weights")).is_some();
+        let mut given = match &value {
+            toml::Value::Table(t) => fusionnav::nav::robot::Given::from_table(t),
+            _ => Default::default(),
+        };
+        for key in ["goal_tolerance", "local_resolution", "obstacle_inset"] {
+            if value.get(key).is_some() {
+                given.insert(&format!("sim.{key}"));
+            }
+        }
         let params = NavParams::from_value(value)?;
         let method = params.method()?;
         let weights = match &params.weights {
@@ -73,6 +85,7 @@ impl Resolved {
         };
         Ok(Self {
             params,
+            given,
             method,
             weights,
         })
@@ -83,6 +96,9 @@ impl Resolved {
         let mut spec = self.method.spec(self.weights);
         if self.method == Method::AStarGaDwa {
             spec.planner = Planner::Improved(ImprovedAStar::new(self.params.improved));
+        }
+        if let Planner::Clearance(c) = &mut spec.planner {
+            *c = fusionnav::nav::ClearanceAStar::new(self.params.navigator.mastar_margin);
         }
         Navigator::new(
             spec,
@@ -152,7 +168,8 @@ pub fn run(file_params: toml::Value) -> Result<()> {
     crate::params::merge(&mut value, private_params()?);
     let resolved = Resolved::from_value(value)?;
     resolved.navigator()?; // fail early on bad settings
-    let p = resolved.params.clone();
+    let mut active = resolved.clone(); // with the settings resolved for the map
+    let mut p = resolved.params.clone();
 
     let inbox = Arc::new(Mutex::new(Inbox::default()));
     let sub_err =
@@ -277,6 +294,16 @@ pub fn run(file_params: toml::Value) -> Result<()> {
                         grid.origin().x,
                         grid.origin().y
                     );
+                    match resolved.params.resolve(grid.resolution(), &resolved.given) {
+                        Ok(s) => {
+                            rosrust::ros_info!("resolved settings:\n{}", s.table());
+                            active.params.apply(&s);
+                            p = active.params.clone();
+                        }
+                        Err(e) => {
+                            rosrust::ros_err!("settings for this map: {e}");
+                        }
+                    }
                     st.known = Some(Known::new(grid, m.header.frame_id.clone(), &p));
                     st.generation += 1;
                     if st.goal.is_some() {
@@ -392,7 +419,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
         // 3. Plan when asked.
         if st.need_plan {
             st.need_plan = false;
-            let mut nav = resolved.navigator()?;
+            let mut nav = active.navigator()?;
             match nav.start(known.knowledge.grid(), pose, goal) {
                 Ok(()) => {
                     let plan = &nav.plans()[0];
