@@ -11,9 +11,10 @@ use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
 use super::profile::Profile;
 use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
+use super::replanner::{PlanInput, ReplanClock, ReplanRecord, Replanner};
 use super::tracker::{Tracker, TrackerConfig};
 use crate::global::{GlobalPlanner, Plan, PlanError};
-use crate::grid::{Cell, DistanceField, OccupancyGrid};
+use crate::grid::{Cell, Costmap, CostmapConfig, DistanceField, OccupancyGrid};
 use crate::local::{
     normalize_angle, Circle, ConfigError, Dwa, DwaConfig, DwaWeights, IllegalReason, LocalPlanner,
     LocalView, Pose, RobotState, Twist,
@@ -63,6 +64,15 @@ pub struct NavigatorConfig {
     pub recovery: RecoveryConfig,
     /// Robust profile: the moving-obstacle tracker.
     pub tracker: TrackerConfig,
+    /// Robust profile: replan on a planner thread while the robot follows the last plan (see
+    /// [`replanner`](super::replanner)); false replans inside the control cycle, as the paper
+    /// profile always does. Default true.
+    pub replan_asynchronous: bool,
+    /// The modelled search time per expanded node, s, that decides when an asynchronous replan
+    /// arrives on the simulated clock. Default 1e-6 (1 us: about what the searches take per
+    /// expansion on one core of the 2-core reference machine, measured by
+    /// `cargo bench -p fusionnav --bench navigation`). Must be finite and `>= 0`.
+    pub planner_seconds_per_expansion: f64,
 }
 
 impl Default for NavigatorConfig {
@@ -78,6 +88,8 @@ impl Default for NavigatorConfig {
             rotate_in_place: true,
             recovery: RecoveryConfig::default(),
             tracker: TrackerConfig::default(),
+            replan_asynchronous: true,
+            planner_seconds_per_expansion: 1e-6,
         }
     }
 }
@@ -111,6 +123,10 @@ impl NavigatorConfig {
             if !(v.is_finite() && v > 0.0) {
                 return Err((field, v));
             }
+        }
+        let spe = self.planner_seconds_per_expansion;
+        if !(spe.is_finite() && spe >= 0.0) {
+            return Err(("planner_seconds_per_expansion", spe));
         }
         self.recovery.validate()
     }
@@ -210,6 +226,21 @@ impl GlobalPlanner for Planner {
         }
     }
 
+    fn plan_on_costmap(
+        &mut self,
+        grid: &OccupancyGrid,
+        costmap: &Costmap,
+        start: Cell,
+        goal: Cell,
+    ) -> Result<Plan, PlanError> {
+        match self {
+            Planner::AStar(p) => p.plan_on_costmap(grid, costmap, start, goal),
+            Planner::Improved(p) => p.plan_on_costmap(grid, costmap, start, goal),
+            Planner::Clearance(p) => p.plan_on_costmap(grid, costmap, start, goal),
+            Planner::Jps(p) => p.plan_on_costmap(grid, costmap, start, goal),
+        }
+    }
+
     fn explored(&self) -> Vec<Cell> {
         match self {
             Planner::AStar(p) => p.explored(),
@@ -252,6 +283,9 @@ pub struct Perception<'a> {
     pub fine: &'a OccupancyGrid,
     /// Distance field of `fine`.
     pub field: &'a DistanceField,
+    /// Distance field of `known` (the blocked-path check reads it; it may be capped, at no less
+    /// than the robot radius plus a map cell).
+    pub known_field: &'a DistanceField,
     /// Moving obstacles in sight.
     pub dynamic: &'a [Circle],
     /// Changes whenever the known map changes (see
@@ -293,7 +327,7 @@ pub struct NavCommand {
 
 /// The navigator: a global plan, the current sub-goal, the DWA, and replanning when a newly
 /// seen obstacle blocks the remaining path (see the [module docs](super)).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Navigator {
     config: NavigatorConfig,
     spec: MethodSpec,
@@ -321,6 +355,85 @@ pub struct Navigator {
     braking_since: Option<f64>,
     last_illegal: Option<IllegalReason>,
     impassable: Vec<Cell>,
+    costmap: PlanCostmap,
+    replanner: Replanner,
+    /// The known map's generation when the replan in flight was requested.
+    request_generation: u64,
+}
+
+/// The costmap the navigator plans on (see [`Navigator::with_costmap`]): built once from the
+/// planning grid, then updated locally where that grid's cells changed.
+#[derive(Clone, Debug, Default)]
+struct PlanCostmap {
+    config: CostmapConfig,
+    map: Option<Costmap>,
+    /// The states of the grid `map` was built from or last updated with.
+    states: Vec<crate::grid::CellState>,
+    /// Scratch: cells changed since.
+    changed: Vec<Cell>,
+}
+
+impl PlanCostmap {
+    /// The costmap of `grid`, brought up to date: built on first use (or when the size
+    /// changes), else updated around the cells whose state differs from the last grid seen (a
+    /// byte comparison of the states, then [`Costmap::update`]). `None` when the settings do not
+    /// resolve (the navigator then plans on the grid).
+    fn of(&mut self, grid: &OccupancyGrid, robot_radius: f64) -> Option<&Costmap> {
+        let fresh = match &self.map {
+            Some(m) => m.width() != grid.width() || m.height() != grid.height(),
+            None => true,
+        };
+        if fresh {
+            let params = self.config.resolve(robot_radius, grid).ok()?;
+            self.map = Some(Costmap::new(grid, params));
+            self.states = grid.states().to_vec();
+        } else if self.states[..] != grid.states()[..] {
+            self.changed.clear();
+            for (i, (old, new)) in self.states.iter_mut().zip(grid.states()).enumerate() {
+                if old != new {
+                    *old = *new;
+                    self.changed.push(grid.cell_of(i));
+                }
+            }
+            let map = self.map.as_mut()?;
+            // Sizes agree (checked above), so the update cannot fail.
+            map.update(grid, &self.changed).ok()?;
+        }
+        self.map.as_ref()
+    }
+
+    /// [`of`](Self::of) when `uses` (the navigator plans on a costmap), else `None`.
+    fn of_if(&mut self, uses: bool, grid: &OccupancyGrid, robot_radius: f64) -> Option<&Costmap> {
+        if uses {
+            self.of(grid, robot_radius)
+        } else {
+            None
+        }
+    }
+}
+
+/// Plans on `costmap` when one is given, else (and when the costmap has no path, or the planner
+/// cannot search a costmap) on `grid` itself with `fallback_used` set; a search limit is an
+/// answer, not a reason to fall back. Used inside the cycle and on the planner thread.
+pub(crate) fn plan_with_costmap(
+    planner: &mut Planner,
+    grid: &OccupancyGrid,
+    costmap: Option<&Costmap>,
+    from: Cell,
+    goal: Cell,
+) -> Result<Plan, PlanError> {
+    let Some(costmap) = costmap else {
+        return planner.plan(grid, from, goal);
+    };
+    match planner.plan_on_costmap(grid, costmap, from, goal) {
+        Err(e @ PlanError::LimitReached(..)) => Err(e),
+        Err(_) => {
+            let mut plan = planner.plan(grid, from, goal)?;
+            plan.stats.fallback_used = true;
+            Ok(plan)
+        }
+        ok => ok,
+    }
 }
 
 impl Navigator {
@@ -340,6 +453,7 @@ impl Navigator {
                 reason: "navigator setting must be a positive finite number",
             });
         }
+        let period = dwa.control_period;
         let mut dwa = Dwa::new(dwa)?;
         dwa.set_weights(spec.weights)?;
         Ok(Self {
@@ -373,7 +487,73 @@ impl Navigator {
             braking_since: None,
             last_illegal: None,
             impassable: Vec::new(),
+            costmap: PlanCostmap::default(),
+            replanner: Replanner::new(
+                ReplanClock::Simulated,
+                config.planner_seconds_per_expansion,
+                period,
+            ),
+            request_generation: 0,
         })
+    }
+
+    /// The same navigator with these costmap settings (inscribed radius: the robot radius unless
+    /// set). The global plan is made on the [`Costmap`] of the known map when `enabled` says so,
+    /// by default in the robust profile and not in the paper's; when the costmap has no path
+    /// (start or goal walled in by inflation, a door narrower than the robot), on the map itself,
+    /// and the plan's `fallback_used` says so. Planners that cannot search a costmap (JPS) plan
+    /// on the map.
+    pub fn with_costmap(mut self, config: CostmapConfig) -> Self {
+        self.costmap = PlanCostmap {
+            config,
+            ..PlanCostmap::default()
+        };
+        self
+    }
+
+    /// Whether global plans are made on the costmap (see [`with_costmap`](Self::with_costmap)).
+    pub fn uses_costmap(&self) -> bool {
+        self.costmap
+            .config
+            .enabled
+            .unwrap_or(self.profile == Profile::Robust)
+    }
+
+    /// The costmap of the last plan or blocked-path check, when the navigator uses one.
+    pub fn costmap(&self) -> Option<&Costmap> {
+        self.costmap.map.as_ref().filter(|_| self.uses_costmap())
+    }
+
+    /// The same navigator with asynchronous replans arriving by this clock (default
+    /// [`ReplanClock::Simulated`]; a real robot uses [`ReplanClock::Wall`]).
+    pub fn with_replan_clock(mut self, clock: ReplanClock) -> Self {
+        self.replanner = Replanner::new(
+            clock,
+            self.config.planner_seconds_per_expansion,
+            self.dwa.config().control_period,
+        );
+        self
+    }
+
+    /// Whether replans run on the planner thread: the robust profile with
+    /// [`NavigatorConfig::replan_asynchronous`].
+    pub fn replans_asynchronously(&self) -> bool {
+        self.profile == Profile::Robust && self.config.replan_asynchronous
+    }
+
+    /// Whether a replan is in flight (the robot follows the previous plan meanwhile).
+    pub fn replan_pending(&self) -> bool {
+        self.replanner.is_pending()
+    }
+
+    /// Every replan so far (request and arrival times, expansions, modelled duration).
+    pub fn replan_records(&self) -> &[ReplanRecord] {
+        self.replanner.records()
+    }
+
+    /// The replanner (its wall-clock measurements included).
+    pub fn replanner(&self) -> &Replanner {
+        &self.replanner
     }
 
     /// The same navigator with this behaviour profile (default [`Profile::Robust`]);
@@ -405,23 +585,129 @@ impl Navigator {
         self.plan_from(known, start, 0.0)
     }
 
-    /// Plans from `pose` to the goal and makes it the current path.
+    /// Plans from `pose` to the goal inside this call and makes it the current path.
     fn plan_from(&mut self, known: &OccupancyGrid, pose: Pose, time: f64) -> Result<(), PlanError> {
         let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside)?;
         let marked;
         let grid = if self.impassable.is_empty() {
             known
         } else {
-            let mut g = known.clone();
-            for &c in &self.impassable {
-                if c != from && c != self.goal_cell {
-                    g.set(c, crate::grid::CellState::Occupied);
-                }
-            }
-            marked = g;
+            marked = self.marked_grid(known, from);
             &marked
         };
-        let plan = self.spec.planner.plan(grid, from, self.goal_cell)?;
+        let uses = self.uses_costmap();
+        let costmap = self.costmap.of_if(uses, grid, self.robot_radius);
+        let plan = plan_with_costmap(&mut self.spec.planner, grid, costmap, from, self.goal_cell)?;
+        self.adopt(known, plan, time);
+        Ok(())
+    }
+
+    /// A replan from `pose` at `time`, inside the cycle or on the planner thread
+    /// ([`replans_asynchronously`](Self::replans_asynchronously)); true when a new path was
+    /// adopted in this call.
+    fn replan(
+        &mut self,
+        known: &OccupancyGrid,
+        pose: Pose,
+        time: f64,
+        reason: &'static str,
+    ) -> bool {
+        if !self.replans_asynchronously() {
+            let t0 = std::time::Instant::now();
+            let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside);
+            let result = from.and_then(|from| {
+                let marked;
+                let grid = if self.impassable.is_empty() {
+                    known
+                } else {
+                    marked = self.marked_grid(known, from);
+                    &marked
+                };
+                let uses = self.uses_costmap();
+                let costmap = self.costmap.of_if(uses, grid, self.robot_radius);
+                plan_with_costmap(&mut self.spec.planner, grid, costmap, from, self.goal_cell)
+            });
+            self.replanner
+                .record_synchronous(time, reason, &result, t0.elapsed());
+            return match result {
+                Ok(plan) => {
+                    self.adopt(known, plan, time);
+                    self.replans += 1;
+                    true
+                }
+                Err(_) => {
+                    self.replan_failures += 1;
+                    false
+                }
+            };
+        }
+        if self.replanner.is_pending() {
+            return false;
+        }
+        let Ok(from) = cell_at(known, pose.x, pose.y) else {
+            self.replan_failures += 1;
+            return false;
+        };
+        let grid = self.marked_grid(known, from);
+        let uses = self.uses_costmap();
+        let costmap = self.costmap.of_if(uses, &grid, self.robot_radius).cloned();
+        let placeholder = Planner::AStar(crate::global::AStar::default());
+        let planner = std::mem::replace(&mut self.spec.planner, placeholder);
+        self.request_generation = self.generation;
+        if let Err(planner) = self.replanner.request(
+            time,
+            reason,
+            planner,
+            PlanInput {
+                grid,
+                costmap,
+                from,
+                goal: self.goal_cell,
+            },
+        ) {
+            self.spec.planner = planner;
+        }
+        false
+    }
+
+    /// Takes in an asynchronous replan that arrives in this cycle; true when a new path was
+    /// adopted.
+    fn collect_replan(&mut self, known: &OccupancyGrid, time: f64) -> bool {
+        let polled = self.replanner.poll(time);
+        if let Some(planner) = polled.planner {
+            self.spec.planner = planner;
+        }
+        let Some(arrival) = polled.arrived else {
+            return false;
+        };
+        // The plan was made on the map of the request: check it again if the map has changed.
+        self.generation = self.request_generation;
+        match arrival.result {
+            Ok(plan) => {
+                self.adopt(known, plan, time);
+                self.replans += 1;
+                true
+            }
+            Err(_) => {
+                self.replan_failures += 1;
+                false
+            }
+        }
+    }
+
+    /// `known` with the impassable cells marked occupied (except `from` and the goal).
+    fn marked_grid(&self, known: &OccupancyGrid, from: Cell) -> OccupancyGrid {
+        let mut g = known.clone();
+        for &c in &self.impassable {
+            if c != from && c != self.goal_cell {
+                g.set(c, crate::grid::CellState::Occupied);
+            }
+        }
+        g
+    }
+
+    /// Makes `plan` the current path, made at `time`.
+    fn adopt(&mut self, known: &OccupancyGrid, plan: Plan, time: f64) {
         let mut waypoints: Vec<(f64, f64)> = plan
             .waypoints
             .iter()
@@ -449,15 +735,47 @@ impl Navigator {
             key_nodes: nodes,
             fallback_used: plan.stats.fallback_used,
         });
-        Ok(())
     }
 
-    /// Whether a remaining path cell is blocked on `known` inflated by the robot radius.
-    fn path_blocked(&self, known: &OccupancyGrid) -> bool {
-        let inflated = known.inflate(self.robot_radius);
+    /// Whether a remaining path cell is blocked: on the costmap, when the navigator plans on
+    /// one (a remaining cell is lethal, or inscribed and farther than the inscribed radius from
+    /// the goal, or unknown and not allowed); else on `known` inflated by the robot radius (what
+    /// [`OccupancyGrid::inflate`] would say), read from `known`'s distance field. Only the
+    /// remaining path's cells are looked at.
+    fn path_blocked(&mut self, known: &OccupancyGrid, field: &DistanceField) -> bool {
+        if self.uses_costmap() && self.costmap.map.is_some() {
+            let robot_radius = self.robot_radius;
+            let goal = self.goal_cell;
+            let rest = &self.cells[self.cell_index.min(self.cells.len())..];
+            let Some(costmap) = self.costmap.of(known, robot_radius) else {
+                return false;
+            };
+            let r = costmap.params().inscribed_radius / costmap.resolution();
+            let near_goal = |c: Cell| {
+                let (dx, dy) = (c.x as f64 - goal.x as f64, c.y as f64 - goal.y as f64);
+                dx * dx + dy * dy <= r * r + 1e-9
+            };
+            // The first cells are where the robot is: it may stand closer than its radius.
+            let skip = (r.ceil() as usize + 1).min(rest.len());
+            return rest[skip..].iter().any(|&c| {
+                let cost = costmap.cost(c);
+                cost == crate::grid::costmap::LETHAL_OBSTACLE
+                    || (cost == crate::grid::costmap::NO_INFORMATION && costmap.blocks(cost))
+                    || (cost == crate::grid::costmap::INSCRIBED_INFLATED_OBSTACLE && !near_goal(c))
+            }) || rest[..skip].iter().any(|&c| known.is_blocked(c));
+        }
+        let r_cells = self.robot_radius / known.resolution();
+        // As `inflate`: squared distances are exact integers, a little slack for rounding.
+        let limit = r_cells * r_cells + 1e-9;
+        let inflating = self.robot_radius > 0.0;
         self.cells[self.cell_index.min(self.cells.len())..]
             .iter()
-            .any(|&c| inflated.is_blocked(c))
+            .any(|&c| {
+                known.is_blocked(c)
+                    || (inflating
+                        && known.state(c) == crate::grid::CellState::Free
+                        && field.squared_cells_at_index(known.index(c)) <= limit)
+            })
     }
 
     /// Moves the path progress (segment, arc length, cell index) to the robot's position.
@@ -485,17 +803,14 @@ impl Navigator {
     /// the DWA.
     pub fn step(&mut self, time: f64, state: &RobotState, p: &Perception) -> NavCommand {
         let pose = state.pose;
-        let mut replanned = false;
-        if p.generation != self.generation {
+        let mut replanned = self.replanner.is_pending() && self.collect_replan(p.known, time);
+        if p.generation != self.generation && !self.replanner.is_pending() {
             self.generation = p.generation;
-            if self.config.replan && !self.cells.is_empty() && self.path_blocked(p.known) {
-                match self.plan_from(p.known, pose, time) {
-                    Ok(()) => {
-                        self.replans += 1;
-                        replanned = true;
-                    }
-                    Err(_) => self.replan_failures += 1,
-                }
+            if self.config.replan
+                && !self.cells.is_empty()
+                && self.path_blocked(p.known, p.known_field)
+            {
+                replanned |= self.replan(p.known, pose, time, "blocked");
             }
         }
         self.track(p.known, pose.x, pose.y);
@@ -780,10 +1095,7 @@ impl Navigator {
         if behaviour == Behaviour::ClearAndReplan {
             self.tracker = Tracker::new(self.config.tracker);
             self.mark_narrow_cells_ahead(p);
-            match self.plan_from(p.known, pose, time) {
-                Ok(()) => self.replans += 1,
-                Err(_) => self.replan_failures += 1,
-            }
+            self.replan(p.known, pose, time, "recovery");
             return None;
         }
         let direction = self.spin_direction(pose);
@@ -986,4 +1298,28 @@ fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {
         };
         Cell::new(clamp(gx), clamp(gy))
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::CellState;
+
+    #[test]
+    fn the_plan_costmap_is_updated_where_the_grid_changed() {
+        let mut grid = OccupancyGrid::new(40, 30, 0.05).unwrap();
+        grid.set(Cell::new(3, 3), CellState::Occupied);
+        let mut pc = PlanCostmap::default();
+        let first = pc.of(&grid, 0.1).unwrap().clone();
+        // The same grid again: nothing recomputed, same revision.
+        assert_eq!(pc.of(&grid, 0.1).unwrap().revision(), first.revision());
+        for c in [Cell::new(20, 20), Cell::new(21, 20), Cell::new(39, 0)] {
+            grid.set(c, CellState::Occupied);
+        }
+        grid.set(Cell::new(3, 3), CellState::Free);
+        let updated = pc.of(&grid, 0.1).unwrap();
+        assert_ne!(updated.revision(), first.revision());
+        let params = CostmapConfig::default().resolve(0.1, &grid).unwrap();
+        assert_eq!(updated, &Costmap::new(&grid, params));
+    }
 }

@@ -22,6 +22,7 @@
 //! | `[robot]` | table | [`RobotConfig`]: `radius`, `footprint`, `sensor_range`, `sensor_noise`, and the limits `max_vel_x`, `min_vel_x`, `max_vel_theta` (rad/s), `acc_lim_x`, `acc_lim_theta` (rad/s²), `rotate_in_place`, `can_reverse` (Nav2 DWB names; see [`nav::robot`](crate::nav::robot)) |
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
 //! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead`, `mastar_margin`, ... |
+//! | `[costmap]` | table | [`CostmapConfig`] (Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius`, `cost_scaling_factor`, `inscribed_radius` (default the robot's radius), `allow_unknown`, `cost_travel_multiplier` |
 //! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision` |
 //!
 //! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
@@ -115,7 +116,7 @@
 //! ```
 
 use super::world::{MovingObstacle, PathEnd, World};
-use crate::grid::{Cell, OccupancyGrid};
+use crate::grid::{Cell, CostmapConfig, OccupancyGrid};
 use crate::io::{read_map, FormatError};
 use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
 use crate::nav::robot::{Given, Resolved, SimSettings};
@@ -273,6 +274,8 @@ struct RawScenario {
     #[serde(default)]
     navigator: NavigatorConfig,
     #[serde(default)]
+    costmap: CostmapConfig,
+    #[serde(default)]
     sim: SimConfig,
 }
 
@@ -342,6 +345,8 @@ pub struct Scenario {
     pub dwa_weights: Option<DwaWeights>,
     /// Navigator settings.
     pub navigator: NavigatorConfig,
+    /// The global plan's costmap (the file's `[costmap]`; unset values derived).
+    pub costmap: CostmapConfig,
     /// Simulation settings.
     pub sim: SimConfig,
     /// Seed of the episode's random generator.
@@ -382,6 +387,7 @@ impl Scenario {
             dwa: DwaConfig::default(),
             dwa_weights: None,
             navigator: NavigatorConfig::default(),
+            costmap: CostmapConfig::default(),
             sim: SimConfig::default(),
             seed: 0,
             profile: Profile::default(),
@@ -523,6 +529,7 @@ impl Scenario {
             dwa_weights: has_weights.then_some(raw.dwa.weights),
             dwa: raw.dwa,
             navigator: raw.navigator,
+            costmap: raw.costmap,
             sim: raw.sim,
             seed: raw.seed,
             profile: raw.profile,
@@ -686,6 +693,11 @@ impl Scenario {
             ));
         }
         self.resolve()?;
+        if let Err(crate::grid::CostmapError::Invalid { key, value, reason }) =
+            self.costmap.resolve(r.radius, grid)
+        {
+            return Err(err(&format!("costmap.{key}"), value.to_string(), reason));
+        }
         Ok(())
     }
 

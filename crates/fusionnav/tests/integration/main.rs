@@ -1,11 +1,13 @@
 //! Integration tests of the fusionnav library (one binary; one module per stage).
 
 mod astar;
+mod costmap;
 mod fuzz;
 mod improved;
 mod io;
 mod jps;
 mod navigation;
 mod paper_profile;
+mod realtime;
 mod sim;
 mod tune;
