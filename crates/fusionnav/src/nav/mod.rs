@@ -54,6 +54,7 @@ pub mod polyline;
 pub mod profile;
 pub mod recovery;
 pub mod replanner;
+pub mod robot;
 pub mod tracker;
 
 pub use key_nodes::key_nodes;
