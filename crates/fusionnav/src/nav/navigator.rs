@@ -587,6 +587,14 @@ impl Navigator {
 
     /// Plans from `pose` to the goal inside this call and makes it the current path.
     fn plan_from(&mut self, known: &OccupancyGrid, pose: Pose, time: f64) -> Result<(), PlanError> {
+        let plan = self.plan_now(known, pose)?;
+        self.adopt(known, plan, time);
+        Ok(())
+    }
+
+    /// A plan from `pose` to the goal, made inside this call: on `known` with the impassable
+    /// cells marked, and on its costmap when the navigator plans on one.
+    fn plan_now(&mut self, known: &OccupancyGrid, pose: Pose) -> Result<Plan, PlanError> {
         let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside)?;
         let marked;
         let grid = if self.impassable.is_empty() {
@@ -597,9 +605,7 @@ impl Navigator {
         };
         let uses = self.uses_costmap();
         let costmap = self.costmap.of_if(uses, grid, self.robot_radius);
-        let plan = plan_with_costmap(&mut self.spec.planner, grid, costmap, from, self.goal_cell)?;
-        self.adopt(known, plan, time);
-        Ok(())
+        plan_with_costmap(&mut self.spec.planner, grid, costmap, from, self.goal_cell)
     }
 
     /// A replan from `pose` at `time`, inside the cycle or on the planner thread
@@ -614,19 +620,7 @@ impl Navigator {
     ) -> bool {
         if !self.replans_asynchronously() {
             let t0 = std::time::Instant::now();
-            let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside);
-            let result = from.and_then(|from| {
-                let marked;
-                let grid = if self.impassable.is_empty() {
-                    known
-                } else {
-                    marked = self.marked_grid(known, from);
-                    &marked
-                };
-                let uses = self.uses_costmap();
-                let costmap = self.costmap.of_if(uses, grid, self.robot_radius);
-                plan_with_costmap(&mut self.spec.planner, grid, costmap, from, self.goal_cell)
-            });
+            let result = self.plan_now(known, pose);
             self.replanner
                 .record_synchronous(time, reason, &result, t0.elapsed());
             return match result {
