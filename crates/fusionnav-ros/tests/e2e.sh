@@ -5,12 +5,15 @@
 # the simulated robot (the scenario's true world, moving obstacle included) and the navigator
 # (with the scenario's robot settings), sends a goal from rospy exactly as RViz does, and
 # asserts (tests/e2e_goal.py): /plan arrives and runs from the robot to the goal through free
-# cells; the robot reaches the goal without collision; every /cmd_vel respects the limits.
+# cells; the robot reaches the goal without collision; every /cmd_vel respects the limits and
+# comes on time at the control rate. `e2e-willow.sh` runs it on the 1.1 M-cell Willow Garage map.
 # Every process it started is ended on exit, whatever happens (trap).
 #
 # Installs the Debian ROS packages when they are missing (root, as on CI).
 # Usage: crates/fusionnav-ros/tests/e2e.sh [SCENARIO.toml]   (default: the paper's dynamic one)
-# Env: FUSIONNAV_ROS_BIN=path (skip the build), E2E_TIMEOUT=seconds for the drive (default 240).
+# Env: FUSIONNAV_ROS_BIN=path (skip the build), E2E_TIMEOUT=seconds for the drive (default 240);
+# for another scenario MAP, GOAL_X, GOAL_Y, NAV_PARAMS, MAX_SPEED, MAX_YAW_RATE_DEG, GOAL_TOLERANCE,
+# CONTROL_RATE (Hz, the navigator's 1 / dwa/control_period).
 set -euo pipefail
 
 HERE="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
@@ -110,7 +113,8 @@ PIDS+=($!)
 # --- 4. The goal and the checks --------------------------------------------------------------
 set +e
 "$PY" "$HERE/e2e_goal.py" --goal "$GOAL_X" "$GOAL_Y" --timeout "${E2E_TIMEOUT:-240}" \
-    --max-speed 3.0 --min-speed 0.0 --max-yaw-rate-deg 40 2>&1 | tee "$WORK/check.log"
+    --max-speed "${MAX_SPEED:-3.0}" --min-speed 0.0 --max-yaw-rate-deg "${MAX_YAW_RATE_DEG:-40}" \
+    --tolerance "${GOAL_TOLERANCE:-0.5}" --control-rate "${CONTROL_RATE:-10}" 2>&1 | tee "$WORK/check.log"
 CHECK=${PIPESTATUS[0]}
 set -e
 
@@ -121,7 +125,7 @@ set +e; wait "$SIM_PID"; SIM_RC=$?; set -e
 log "simulated robot summary (exit $SIM_RC):"
 cat "$WORK/sim.json" 2>/dev/null || log "(no summary)"
 log "navigator log:"
-grep -E 'goal|plan|stopping|moving|map:' "$WORK/navigate.log" | sed 's/^/    /' | tail -n 20 || true
+grep -E 'goal|plan|stopping|moving|map:|control cycles' "$WORK/navigate.log" | sed 's/^/    /' | tail -n 20 || true
 if [[ $CHECK != 0 || $SIM_RC != 0 ]]; then
     log "FAILED (checks exit $CHECK, robot exit $SIM_RC)"
     exit 1

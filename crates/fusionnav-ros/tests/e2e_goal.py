@@ -10,7 +10,9 @@ publisher with queue_size=1), then watches /plan, /cmd_vel, /odom and the simula
    lies in a free cell (value 0) of /map;
 2. the robot reaches the goal (within --tolerance) and the last command is a zero twist;
 3. the simulated robot reports no collision;
-4. every /cmd_vel respects the velocity limits (and is planar).
+4. every /cmd_vel respects the velocity limits (and is planar);
+5. with --control-rate, /cmd_vel keeps that rate: every command arrives less than --max-late
+   control periods after its slot on a regular schedule at that rate (no cycle skipped or stalled).
 
 Prints one line per check and a closing "N passed, N failed" line; exits 1 on any failure.
 """
@@ -37,6 +39,8 @@ def main():
     ap.add_argument("--max-yaw-rate-deg", type=float, default=40.0)
     ap.add_argument("--collisions-topic", default="/fusionnav_sim/collisions")
     ap.add_argument("--timeout", type=float, default=240.0)
+    ap.add_argument("--control-rate", type=float, default=None, metavar="HZ")
+    ap.add_argument("--max-late", type=float, default=1.0, metavar="PERIODS")
     args = ap.parse_args(rospy.myargv()[1:])
 
     rospy.init_node("e2e_goal", anonymous=True, disable_signals=True)
@@ -184,6 +188,28 @@ def main():
     check("every /cmd_vel within the limits", bool(cmds) and not over,
           "%d commands, v max %.3f m/s (limit %.2f), |w| max %.2f deg/s (limit %.1f), %d over"
           % (len(cmds), vmax, args.max_speed, math.degrees(wpeak), args.max_yaw_rate_deg, len(over)))
+
+    # 5. The control rate. Command k is due at t0 + k T (T the control period, t0 the earliest
+    # offset that puts no command before its slot); it is on time when it arrives before the next
+    # slot, so a skipped or stalled cycle (every later command a period behind) fails the check.
+    if args.control_rate:
+        period = 1.0 / args.control_rate
+        until = (reached_at or time.time()) + 1.0
+        times = [t for (t, _) in cmds if t <= until]
+        if len(times) < 3:
+            check("/cmd_vel on time", False, "%d commands" % len(times))
+        else:
+            t0 = min(t - k * period for k, t in enumerate(times))
+            lateness = sorted(t - k * period - t0 for k, t in enumerate(times))
+            gaps = sorted(b - a for a, b in zip(times, times[1:]))
+            rate = (len(times) - 1) / (times[-1] - times[0])
+            late = [x for x in lateness if x >= args.max_late * period]
+            check("/cmd_vel on time", not late,
+                  "%.2f Hz (control rate %.2f Hz), %d commands, behind their slot: median %.1f ms, "
+                  "p99 %.1f ms, max %.1f ms; gaps median %.1f ms, max %.1f ms; %d late"
+                  % (rate, args.control_rate, len(times), 1e3 * lateness[len(lateness) // 2],
+                     1e3 * lateness[int(0.99 * (len(lateness) - 1))], 1e3 * lateness[-1],
+                     1e3 * gaps[len(gaps) // 2], 1e3 * gaps[-1], len(late)))
 
     passed = sum(results)
     failed = len(results) - passed

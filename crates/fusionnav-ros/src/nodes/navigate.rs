@@ -306,278 +306,309 @@ pub fn run(file_params: toml::Value) -> Result<()> {
     };
     let rate = rosrust::rate(1.0 / p.dwa.control_period);
     let mut points: Vec<(f64, f64)> = Vec::new();
+    let mut cycles = CycleTimes::default();
     while rosrust::is_ok() {
-        // 1. Take what arrived.
-        let (map_msg, scan, goal_msg, odom, odom_hist) = {
-            let mut i = inbox.lock().map_err(|_| anyhow!("a callback panicked"))?;
-            (
-                i.map.take(),
-                i.scan.take(),
-                i.goal.take(),
-                i.odom.back().copied(),
-                i.odom
-                    .iter()
-                    .map(|&(s, pose, _, _)| (s, pose))
-                    .collect::<Vec<_>>(),
-            )
-        };
-        if let Some(m) = map_msg {
-            match msg_to_grid(&m) {
-                Ok(grid) => {
-                    let policy = if p.allow_unknown {
-                        UnknownPolicy::Free
-                    } else {
-                        UnknownPolicy::Blocked
-                    };
-                    let grid = grid.with_unknown_policy(policy);
-                    rosrust::ros_info!(
-                        "map: {} x {} cells at {} m/cell, origin ({}, {})",
-                        grid.width(),
-                        grid.height(),
-                        grid.resolution(),
-                        grid.origin().x,
-                        grid.origin().y
-                    );
-                    match resolved.params.resolve(grid.resolution(), &resolved.given) {
-                        Ok(s) => {
-                            rosrust::ros_info!("resolved settings:\n{}", s.table());
-                            active.params.apply(&s);
-                            p = active.params.clone();
+        let woke = Instant::now();
+        'cycle: {
+            // 1. Take what arrived.
+            let (map_msg, scan, goal_msg, odom, odom_hist) = {
+                let mut i = inbox.lock().map_err(|_| anyhow!("a callback panicked"))?;
+                (
+                    i.map.take(),
+                    i.scan.take(),
+                    i.goal.take(),
+                    i.odom.back().copied(),
+                    i.odom
+                        .iter()
+                        .map(|&(s, pose, _, _)| (s, pose))
+                        .collect::<Vec<_>>(),
+                )
+            };
+            if let Some(m) = map_msg {
+                match msg_to_grid(&m) {
+                    Ok(grid) => {
+                        let policy = if p.allow_unknown {
+                            UnknownPolicy::Free
+                        } else {
+                            UnknownPolicy::Blocked
+                        };
+                        let grid = grid.with_unknown_policy(policy);
+                        rosrust::ros_info!(
+                            "map: {} x {} cells at {} m/cell, origin ({}, {})",
+                            grid.width(),
+                            grid.height(),
+                            grid.resolution(),
+                            grid.origin().x,
+                            grid.origin().y
+                        );
+                        match resolved.params.resolve(grid.resolution(), &resolved.given) {
+                            Ok(s) => {
+                                rosrust::ros_info!("resolved settings:\n{}", s.table());
+                                active.params.apply(&s);
+                                p = active.params.clone();
+                            }
+                            Err(e) => {
+                                rosrust::ros_err!("settings for this map: {e}");
+                            }
                         }
-                        Err(e) => {
-                            rosrust::ros_err!("settings for this map: {e}");
+                        st.known = Some(Known::new(grid, m.header.frame_id.clone(), &p));
+                        st.generation += 1;
+                        if st.goal.is_some() {
+                            st.need_plan = true;
                         }
                     }
-                    st.known = Some(Known::new(grid, m.header.frame_id.clone(), &p));
-                    st.generation += 1;
-                    if st.goal.is_some() {
-                        st.need_plan = true;
+                    Err(e) => {
+                        rosrust::ros_err!("ignoring the map: {e}");
                     }
-                }
-                Err(e) => {
-                    rosrust::ros_err!("ignoring the map: {e}");
                 }
             }
-        }
-        if let Some(g) = goal_msg {
-            let pose = pose_from_msg(&g.pose);
-            if let Some(k) = &st.known {
-                if !g.header.frame_id.is_empty() && g.header.frame_id != k.frame {
-                    rosrust::ros_warn!(
+            if let Some(g) = goal_msg {
+                let pose = pose_from_msg(&g.pose);
+                if let Some(k) = &st.known {
+                    if !g.header.frame_id.is_empty() && g.header.frame_id != k.frame {
+                        rosrust::ros_warn!(
                         "goal in frame `{}`, map in `{}`: no tf here, taking it as a map position",
                         g.header.frame_id,
                         k.frame
                     );
-                }
-            }
-            rosrust::ros_info!("new goal ({:.3}, {:.3})", pose.x, pose.y);
-            st.goal = Some((pose.x, pose.y));
-            st.need_plan = true;
-            st.stop_reason = None;
-        }
-        if let Some((_, at)) = &scan {
-            st.last_scan = Some(*at);
-        }
-        if let (Some((msg, _)), Some(k)) = (&scan, st.known.as_mut()) {
-            let geometry = ScanGeometry {
-                angle_min: msg.angle_min as f64,
-                angle_increment: msg.angle_increment as f64,
-                beams: msg.ranges.len(),
-                range_min: msg.range_min as f64,
-                range_max: msg.range_max as f64,
-            };
-            let stamp = seconds(msg.header.stamp);
-            let at = odom_hist
-                .iter()
-                .min_by(|a, b| (a.0 - stamp).abs().total_cmp(&(b.0 - stamp).abs()))
-                .map(|&(_, pose)| pose);
-            if let Some(pose) = at {
-                points.clear();
-                if k.marks.update(
-                    pose,
-                    &geometry,
-                    &msg.ranges,
-                    p.robot.sensor_range,
-                    &mut points,
-                ) && k.apply_scan()
-                {
-                    st.generation += 1;
-                }
-                let spacing = 0.5 * p.local_resolution;
-                st.circles.clear();
-                for &(x, y) in &points {
-                    if st
-                        .circles
-                        .last()
-                        .is_some_and(|c| (c.x - x).hypot(c.y - y) < spacing)
-                    {
-                        continue;
                     }
-                    st.circles.push(Circle::new(x, y, 0.0));
+                }
+                rosrust::ros_info!("new goal ({:.3}, {:.3})", pose.x, pose.y);
+                st.goal = Some((pose.x, pose.y));
+                st.need_plan = true;
+                st.stop_reason = None;
+            }
+            if let Some((_, at)) = &scan {
+                st.last_scan = Some(*at);
+            }
+            if let (Some((msg, _)), Some(k)) = (&scan, st.known.as_mut()) {
+                let geometry = ScanGeometry {
+                    angle_min: msg.angle_min as f64,
+                    angle_increment: msg.angle_increment as f64,
+                    beams: msg.ranges.len(),
+                    range_min: msg.range_min as f64,
+                    range_max: msg.range_max as f64,
+                };
+                let stamp = seconds(msg.header.stamp);
+                let at = odom_hist
+                    .iter()
+                    .min_by(|a, b| (a.0 - stamp).abs().total_cmp(&(b.0 - stamp).abs()))
+                    .map(|&(_, pose)| pose);
+                if let Some(pose) = at {
+                    points.clear();
+                    if k.marks.update(
+                        pose,
+                        &geometry,
+                        &msg.ranges,
+                        p.robot.sensor_range,
+                        &mut points,
+                    ) && k.apply_scan()
+                    {
+                        st.generation += 1;
+                    }
+                    let spacing = 0.5 * p.local_resolution;
+                    st.circles.clear();
+                    for &(x, y) in &points {
+                        if st
+                            .circles
+                            .last()
+                            .is_some_and(|c| (c.x - x).hypot(c.y - y) < spacing)
+                        {
+                            continue;
+                        }
+                        st.circles.push(Circle::new(x, y, 0.0));
+                    }
                 }
             }
-        }
 
-        // 2. Is there anything to do?
-        let Some(goal) = st.goal else {
-            rate.sleep();
-            continue;
-        };
-        let stop = |st: &mut State, why: String, level_err: bool| {
-            if st.stop_reason.as_deref() != Some(why.as_str()) {
-                if level_err {
-                    rosrust::ros_err!("stopping: {why}");
-                } else {
-                    rosrust::ros_warn!("stopping: {why}");
+            // 2. Is there anything to do?
+            let Some(goal) = st.goal else {
+                break 'cycle;
+            };
+            let stop = |st: &mut State, why: String, level_err: bool| {
+                if st.stop_reason.as_deref() != Some(why.as_str()) {
+                    if level_err {
+                        rosrust::ros_err!("stopping: {why}");
+                    } else {
+                        rosrust::ros_warn!("stopping: {why}");
+                    }
+                    st.stop_reason = Some(why);
                 }
-                st.stop_reason = Some(why);
+                send(Twist::ZERO);
+            };
+            let Some(known) = st.known.as_ref() else {
+                stop(&mut st, "no map received yet".into(), false);
+                break 'cycle;
+            };
+            let Some((_, pose, twist, at)) = odom else {
+                stop(&mut st, "no odometry received yet".into(), false);
+                break 'cycle;
+            };
+            let odom_age = at.elapsed().as_secs_f64();
+            if odom_age > p.odom_timeout {
+                stop(
+                    &mut st,
+                    format!(
+                        "odometry is stale (none for more than {} s)",
+                        p.odom_timeout
+                    ),
+                    true,
+                );
+                break 'cycle;
             }
-            send(Twist::ZERO);
-        };
-        let Some(known) = st.known.as_ref() else {
-            stop(&mut st, "no map received yet".into(), false);
-            rate.sleep();
-            continue;
-        };
-        let Some((_, pose, twist, at)) = odom else {
-            stop(&mut st, "no odometry received yet".into(), false);
-            rate.sleep();
-            continue;
-        };
-        let odom_age = at.elapsed().as_secs_f64();
-        if odom_age > p.odom_timeout {
-            stop(
-                &mut st,
-                format!(
-                    "odometry is stale (none for more than {} s)",
-                    p.odom_timeout
-                ),
-                true,
-            );
-            rate.sleep();
-            continue;
-        }
-        let resolution = known.marks.map().resolution();
-        let frame = known.frame.clone();
+            let resolution = known.marks.map().resolution();
+            let frame = known.frame.clone();
 
-        // 3. Plan when asked, on a planner thread: the control timer never waits for it.
-        if st.need_plan {
-            st.need_plan = false;
-            st.nav = None;
-            let mut nav = active.navigator()?;
-            let grid = known.knowledge.grid().clone();
-            // A previous goal's first plan still running is abandoned (its thread finishes alone).
-            st.starting = Some(std::thread::spawn(move || {
-                let result = nav.start(&grid, pose, goal);
-                (nav, result)
-            }));
-        }
-        if st.starting.as_ref().is_some_and(|h| h.is_finished()) {
-            let handle = st.starting.take().expect("checked above");
-            let (nav, result) = handle
-                .join()
-                .map_err(|_| anyhow!("the planner thread panicked"))?;
-            match result {
-                Ok(()) => {
-                    let plan = &nav.plans()[0];
-                    rosrust::ros_info!(
-                        "planned: {} waypoints, {} key nodes, {:.2} m",
-                        plan.waypoints.len(),
-                        plan.key_nodes.len(),
-                        fusionnav::nav::Polyline::new(plan.waypoints.clone()).length()
-                    );
-                    publish_plan(&nav, &frame, resolution);
-                    publish_costmap(&nav, known.knowledge.grid(), &frame);
-                    st.nav = Some(nav);
-                    st.started = Instant::now();
-                    st.stop_reason = None;
-                }
-                Err(e) => {
-                    rosrust::ros_err!(
-                        "no path to the goal ({:.3}, {:.3}): {e}; goal aborted",
-                        goal.0,
-                        goal.1
-                    );
-                    send(Twist::ZERO);
-                    st.goal = None;
-                    st.nav = None;
-                    rate.sleep();
-                    continue;
+            // 3. Plan when asked, on a planner thread: the control timer never waits for it.
+            if st.need_plan {
+                st.need_plan = false;
+                st.nav = None;
+                let mut nav = active.navigator()?;
+                let grid = known.knowledge.grid().clone();
+                // A previous goal's first plan still running is abandoned (its thread finishes alone).
+                st.starting = Some(std::thread::spawn(move || {
+                    let result = nav.start(&grid, pose, goal);
+                    (nav, result)
+                }));
+            }
+            if st.starting.as_ref().is_some_and(|h| h.is_finished()) {
+                let handle = st.starting.take().expect("checked above");
+                let (nav, result) = handle
+                    .join()
+                    .map_err(|_| anyhow!("the planner thread panicked"))?;
+                match result {
+                    Ok(()) => {
+                        let plan = &nav.plans()[0];
+                        rosrust::ros_info!(
+                            "planned: {} waypoints, {} key nodes, {:.2} m",
+                            plan.waypoints.len(),
+                            plan.key_nodes.len(),
+                            fusionnav::nav::Polyline::new(plan.waypoints.clone()).length()
+                        );
+                        publish_plan(&nav, &frame, resolution);
+                        publish_costmap(&nav, known.knowledge.grid(), &frame);
+                        st.nav = Some(nav);
+                        st.started = Instant::now();
+                        st.stop_reason = None;
+                    }
+                    Err(e) => {
+                        rosrust::ros_err!(
+                            "no path to the goal ({:.3}, {:.3}): {e}; goal aborted",
+                            goal.0,
+                            goal.1
+                        );
+                        send(Twist::ZERO);
+                        st.goal = None;
+                        st.nav = None;
+                        break 'cycle;
+                    }
                 }
             }
-        }
-        if st.starting.is_some() {
-            send(Twist::ZERO);
-            rate.sleep();
-            continue;
-        }
+            if st.starting.is_some() {
+                send(Twist::ZERO);
+                break 'cycle;
+            }
 
-        // 4. Arrived?
-        let dist = pose.distance_to(goal.0, goal.1);
-        if dist <= p.goal_tolerance {
-            rosrust::ros_info!(
-                "goal reached: ({:.3}, {:.3}) is {:.3} m from the goal, after {:.1} s",
-                pose.x,
-                pose.y,
-                dist,
-                st.started.elapsed().as_secs_f64()
-            );
-            send(Twist::ZERO);
-            st.goal = None;
-            st.nav = None;
-            rate.sleep();
-            continue;
-        }
+            // 4. Arrived?
+            let dist = pose.distance_to(goal.0, goal.1);
+            if dist <= p.goal_tolerance {
+                rosrust::ros_info!(
+                    "goal reached: ({:.3}, {:.3}) is {:.3} m from the goal, after {:.1} s",
+                    pose.x,
+                    pose.y,
+                    dist,
+                    st.started.elapsed().as_secs_f64()
+                );
+                send(Twist::ZERO);
+                st.goal = None;
+                st.nav = None;
+                break 'cycle;
+            }
 
-        // 5. Scans fresh?
-        let scan_age = st
-            .last_scan
-            .map_or(f64::INFINITY, |at| at.elapsed().as_secs_f64());
-        let scan_fresh = p.scan_timeout <= 0.0 || scan_age <= p.scan_timeout;
-        if !scan_fresh {
-            stop(
-                &mut st,
-                format!(
-                    "laser scans are stale (none for more than {} s)",
-                    p.scan_timeout
-                ),
-                true,
-            );
-            rate.sleep();
-            continue;
-        }
+            // 5. Scans fresh?
+            let scan_age = st
+                .last_scan
+                .map_or(f64::INFINITY, |at| at.elapsed().as_secs_f64());
+            let scan_fresh = p.scan_timeout <= 0.0 || scan_age <= p.scan_timeout;
+            if !scan_fresh {
+                stop(
+                    &mut st,
+                    format!(
+                        "laser scans are stale (none for more than {} s)",
+                        p.scan_timeout
+                    ),
+                    true,
+                );
+                break 'cycle;
+            }
 
-        // 6. One navigator cycle.
-        let Some(nav) = st.nav.as_mut() else {
-            rate.sleep();
-            continue;
-        };
-        let k = &st.known.as_ref().expect("checked above").knowledge;
-        let perception = Perception {
-            known: k.grid(),
-            fine: k.fine(),
-            field: k.field(),
-            known_field: k.grid_field(),
-            dynamic: &st.circles,
-            generation: st.generation,
-        };
-        let state = RobotState::new(pose, twist);
-        let cmd = nav.step(st.started.elapsed().as_secs_f64(), &state, &perception);
-        send(cmd.twist);
-        publish_costmap(nav, k.grid(), &frame);
-        if cmd.replanned {
-            rosrust::ros_info!(
-                "new plan at ({:.2}, {:.2}): an obstacle was seen on the path",
-                pose.x,
-                pose.y
-            );
-            publish_plan(nav, &frame, resolution);
+            // 6. One navigator cycle.
+            let Some(nav) = st.nav.as_mut() else {
+                break 'cycle;
+            };
+            let k = &st.known.as_ref().expect("checked above").knowledge;
+            let perception = Perception {
+                known: k.grid(),
+                fine: k.fine(),
+                field: k.field(),
+                known_field: k.grid_field(),
+                dynamic: &st.circles,
+                generation: st.generation,
+            };
+            let state = RobotState::new(pose, twist);
+            let cmd = nav.step(st.started.elapsed().as_secs_f64(), &state, &perception);
+            send(cmd.twist);
+            publish_costmap(nav, k.grid(), &frame);
+            if cmd.replanned {
+                rosrust::ros_info!(
+                    "new plan at ({:.2}, {:.2}): an obstacle was seen on the path",
+                    pose.x,
+                    pose.y
+                );
+                publish_plan(nav, &frame, resolution);
+            }
+            if st.stop_reason.take().is_some() {
+                rosrust::ros_info!("moving again");
+            }
         }
-        if st.stop_reason.take().is_some() {
-            rosrust::ros_info!("moving again");
+        if st.goal.is_some() {
+            cycles.push(woke.elapsed().as_secs_f64());
+        } else if let Some(summary) = cycles.take_summary(p.dwa.control_period) {
+            rosrust::ros_info!("{summary}");
         }
         rate.sleep();
     }
     send(Twist::ZERO);
     Ok(())
+}
+
+/// How long the control cycles of one goal took, from the timer's wake-up to the command sent.
+#[derive(Default)]
+struct CycleTimes(Vec<f64>);
+
+impl CycleTimes {
+    fn push(&mut self, seconds: f64) {
+        self.0.push(seconds);
+    }
+
+    /// The line the node logs when a goal ends (median, p99 and worst cycle against the period),
+    /// and a fresh start for the next goal; `None` when no cycle ran.
+    fn take_summary(&mut self, period: f64) -> Option<String> {
+        let mut t = std::mem::take(&mut self.0);
+        if t.is_empty() {
+            return None;
+        }
+        t.sort_by(f64::total_cmp);
+        let at = |q: f64| 1e3 * t[((t.len() - 1) as f64 * q).round() as usize];
+        let over = t.iter().filter(|&&x| x > period).count();
+        Some(format!(
+            "control cycles: {}, work median {:.2} ms, p99 {:.2} ms, max {:.2} ms, {} over the {:.0} ms period",
+            t.len(),
+            at(0.5),
+            at(0.99),
+            at(1.0),
+            over,
+            1e3 * period
+        ))
+    }
 }
