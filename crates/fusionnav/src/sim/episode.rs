@@ -30,7 +30,7 @@
 //! (the most any reader needs), so a newly seen obstacle updates them locally.
 
 use super::scenario::Scenario;
-use super::sensor::{distance_cap, line_of_sight, subdivision_for, Knowledge};
+use super::sensor::{distance_cap, enclosed, line_of_sight, subdivision_for, Knowledge};
 use super::world::World;
 use crate::grid::Cell;
 use crate::local::{
@@ -399,7 +399,13 @@ pub fn run_episode(
     let mut recoveries_seen = 0;
     let mut replanned_last = false;
 
-    let mut pending: Vec<Cell> = scenario.unknown_obstacles.clone();
+    // Each unknown obstacle cell with whether it is enclosed in the true world: most cells
+    // inside a large unknown box are, and their rays need not be cast (see `enclosed`).
+    let mut pending: Vec<(Cell, bool)> = scenario
+        .unknown_obstacles
+        .iter()
+        .map(|&c| (c, enclosed(world.truth(), c)))
+        .collect();
     let mut seen_now: Vec<Cell> = Vec::new();
     let mut circles: Vec<Circle> = Vec::new();
     let mut best_dist = f64::INFINITY;
@@ -417,11 +423,16 @@ pub fn run_episode(
 
         // 1. Sense.
         seen_now.clear();
-        pending.retain(|&c| {
+        let robot_cell = world.truth().world_to_grid(pos.0, pos.1);
+        let (rx, ry) = (robot_cell.0.floor(), robot_cell.1.floor());
+        pending.retain(|&(c, enclosed)| {
             let centre = knowledge.grid().cell_center(c);
             let d = (centre.0 - pos.0).hypot(centre.1 - pos.1);
-            let seen =
-                d <= robot.sensor_range && line_of_sight(world.truth(), pos, centre, Some(c));
+            // An enclosed cell can only be seen from itself or a neighbour.
+            let near = (c.x as f64 - rx).abs() <= 1.0 && (c.y as f64 - ry).abs() <= 1.0;
+            let seen = d <= robot.sensor_range
+                && (!enclosed || near)
+                && line_of_sight(world.truth(), pos, centre, Some(c));
             if seen {
                 seen_now.push(c);
             }

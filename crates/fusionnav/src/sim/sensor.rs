@@ -124,6 +124,28 @@ pub fn line_of_sight(
     (x, y) == (ex, ey)
 }
 
+/// Whether every edge neighbour of `cell` is blocked on `grid` or off it. A [`line_of_sight`]
+/// to such a cell is then false unless it starts in the cell or one of its eight neighbours:
+/// the traversal steps along edges, checking each cell it enters, and diagonally only where one
+/// of the two cells beside the step is free; so the sim skips these rays.
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// use fusionnav::sim::sensor::enclosed;
+/// let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
+/// for c in [(2, 1), (1, 2), (3, 2), (2, 3)] {
+///     grid.set(Cell::new(c.0, c.1), CellState::Occupied);
+/// }
+/// assert!(enclosed(&grid, Cell::new(2, 2)) && !enclosed(&grid, Cell::new(2, 1)));
+/// assert!(enclosed(&OccupancyGrid::new(1, 1, 1.0).unwrap(), Cell::new(0, 0)));
+/// ```
+pub fn enclosed(grid: &OccupancyGrid, cell: Cell) -> bool {
+    let (x, y) = (cell.x as i64, cell.y as i64);
+    [(x + 1, y), (x - 1, y), (x, y + 1), (x, y - 1)]
+        .into_iter()
+        .all(|(nx, ny)| !grid.contains(nx, ny) || grid.is_blocked(Cell::new(nx as u32, ny as u32)))
+}
+
 /// What the robot knows of the static world: the given map plus the obstacles it has seen, at
 /// the map's resolution and at a finer local resolution with its distance field.
 ///
@@ -441,6 +463,49 @@ fn subdivide(map: &OccupancyGrid, k: u32, marked: &[u32]) -> OccupancyGrid {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn no_sight_line_reaches_an_enclosed_cell_from_afar() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let mut checked = 0;
+        for _ in 0..60 {
+            let (w, h) = (rng.random_range(3..24u32), rng.random_range(3..24u32));
+            let mut grid = OccupancyGrid::new(w, h, 0.5).unwrap();
+            for _ in 0..(w * h) / 2 {
+                let c = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+                grid.set(c, CellState::Occupied);
+            }
+            for _ in 0..1000 {
+                let c = Cell::new(rng.random_range(0..w), rng.random_range(0..h));
+                if !enclosed(&grid, c) {
+                    continue;
+                }
+                // Random points, and points on cell corners and edges (the traversal's ties).
+                let mut coord = |n: u32| {
+                    let v = rng.random_range(0.0..n as f64 * 0.5);
+                    if rng.random_bool(0.5) {
+                        (v * 2.0).round() / 2.0
+                    } else {
+                        v
+                    }
+                };
+                let from = (coord(w), coord(h));
+                let (fx, fy) = grid.world_to_grid(from.0, from.1);
+                let near = (c.x as f64 - fx.floor()).abs() <= 1.0
+                    && (c.y as f64 - fy.floor()).abs() <= 1.0;
+                if !near {
+                    checked += 1;
+                    let to = grid.cell_center(c);
+                    assert!(
+                        !line_of_sight(&grid, from, to, Some(c)),
+                        "{from:?} -> {c:?}"
+                    );
+                }
+            }
+        }
+        assert!(checked > 1000, "only {checked} cases");
+    }
 
     #[test]
     fn corners_block_only_when_both_sides_do() {
