@@ -90,14 +90,18 @@ use super::detour::ShorterPath;
 use super::limits::Budget;
 use super::metrics::polyline_length_cells;
 use super::search::{
-    move_masks, step_offsets, CostTerrain, SearchWorkspace, Terrain, UniformTerrain, NO_PARENT,
+    move_masks, step_offsets, update_move_masks, CostTerrain, SearchWorkspace, Terrain,
+    UniformTerrain, NO_PARENT,
 };
 use super::smoothing::Smoothing;
 use super::{
     cells_of_indices, check_costmap, check_endpoints, check_terrain, pruning, GlobalPlanner,
     LimitHit, Plan, PlanError, SearchLimits, SearchStats,
 };
-use crate::grid::{Cell, Components, Costmap, DiagonalRule, ObstacleCounts, OccupancyGrid};
+use crate::grid::{
+    Cell, CellState, Components, Costmap, DiagonalRule, ObstacleCounts, OccupancyGrid,
+    UnknownPolicy,
+};
 use serde::{Deserialize, Serialize};
 use std::time::Instant;
 
@@ -435,14 +439,81 @@ const MAX_HEADING_CELLS: usize = (u32::MAX as usize - 1) / 8;
 /// grid): the connected components under the diagonal rule (an unreachable goal is answered
 /// without a search), each cell's allowed steps ([`move_masks`]), the obstacle counts when the
 /// adaptive heuristic is on, the inflated map when smoothing inflates.
+///
+/// When the grid changes in a few cells (a robot's map as it sees obstacles: a replan after
+/// each), [`refresh`](Self::refresh) updates the masks around them instead of rebuilding, and
+/// keeps the components if no cell became passable: cells that only became blocked cannot join
+/// two components, so "not connected" stays true, while "connected" may have become false
+/// (`components_stale`); a query that finds no path then relabels before answering, so every
+/// answer is the one a fresh cache gives.
 #[derive(Clone, Debug)]
 struct GridCache {
     revision: u64,
     diagonal: DiagonalRule,
+    unknown: UnknownPolicy,
+    width: u32,
+    /// The grid's states when the cache was last brought up to date.
+    states: Vec<CellState>,
     components: Components,
+    components_stale: bool,
     moves: Vec<u8>,
     counts: Option<ObstacleCounts>,
     inflated: Option<(f64, OccupancyGrid)>,
+    /// Scratch: the cells that changed.
+    changed: Vec<Cell>,
+}
+
+impl GridCache {
+    fn new(grid: &OccupancyGrid, diagonal: DiagonalRule) -> Self {
+        Self {
+            revision: grid.revision(),
+            diagonal,
+            unknown: grid.unknown_policy(),
+            width: grid.width(),
+            states: grid.states().to_vec(),
+            components: Components::new(grid, diagonal),
+            components_stale: false,
+            moves: move_masks(grid, diagonal),
+            counts: None,
+            inflated: None,
+            changed: Vec::new(),
+        }
+    }
+
+    /// Whether [`refresh`](Self::refresh) can bring this cache to `grid`: same size and policy.
+    fn fits(&self, grid: &OccupancyGrid, diagonal: DiagonalRule) -> bool {
+        self.diagonal == diagonal
+            && self.unknown == grid.unknown_policy()
+            && self.width == grid.width()
+            && self.states.len() == grid.len()
+    }
+
+    /// Brings the cache up to date with `grid`, which [`fits`](Self::fits) it.
+    fn refresh(&mut self, grid: &OccupancyGrid) {
+        self.revision = grid.revision();
+        grid.refresh_copy(&mut self.states, &mut self.changed);
+        if self.changed.is_empty() {
+            return;
+        }
+        update_move_masks(&mut self.moves, grid, self.diagonal, &self.changed);
+        if self.changed.iter().any(|&c| !grid.is_blocked(c)) {
+            self.components = Components::new(grid, self.diagonal);
+            self.components_stale = false;
+        } else {
+            self.components_stale = true;
+        }
+        self.counts = None;
+        self.inflated = None;
+    }
+
+    /// Whether `a` and `b` are in one component, relabelling first when the labels are stale.
+    fn connected_fresh(&mut self, grid: &OccupancyGrid, a: usize, b: usize) -> bool {
+        if self.components_stale {
+            self.components = Components::new(grid, self.diagonal);
+            self.components_stale = false;
+        }
+        self.components.connected(a, b)
+    }
 }
 
 /// What a search pass reads from the [`GridCache`].
@@ -541,14 +612,11 @@ impl ImprovedAStar {
         let diagonal = self.config.diagonal;
         let mut cache = match self.cache.take() {
             Some(c) if c.revision == grid.revision() && c.diagonal == diagonal => c,
-            _ => GridCache {
-                revision: grid.revision(),
-                diagonal,
-                components: Components::new(grid, diagonal),
-                moves: move_masks(grid, diagonal),
-                counts: None,
-                inflated: None,
-            },
+            Some(mut c) if c.fits(grid, diagonal) => {
+                c.refresh(grid);
+                c
+            }
+            _ => GridCache::new(grid, diagonal),
         };
         if self.config.adaptive_heuristic != AdaptiveHeuristic::Off && cache.counts.is_none() {
             cache.counts = Some(ObstacleCounts::new(grid));
@@ -826,15 +894,31 @@ impl ImprovedAStar {
         goal: Cell,
         budget: Budget,
     ) -> Result<Plan, PlanError> {
+        let (a, b) = (grid.index(start), grid.index(goal));
+        if !cache.components.connected(a, b) {
+            return Err(PlanError::NoPath(SearchStats::default()));
+        }
+        let result = self.plan_connected(grid, costed, cache, start, goal, budget);
+        // Stale labels said "connected": a failed query answers as fresh labels would.
+        if result.is_err() && cache.components_stale && !cache.connected_fresh(grid, a, b) {
+            return Err(PlanError::NoPath(SearchStats::default()));
+        }
+        result
+    }
+
+    /// [`plan_with`](Self::plan_with) once the components say `start` and `goal` may be joined.
+    fn plan_connected(
+        &mut self,
+        grid: &OccupancyGrid,
+        costed: Option<&CostTerrain>,
+        cache: &mut GridCache,
+        start: Cell,
+        goal: Cell,
+        budget: Budget,
+    ) -> Result<Plan, PlanError> {
         let cfg = self.config;
         let heading = cfg.turn_cost && cfg.heading_states && grid.len() <= MAX_HEADING_CELLS;
         let mut stats = SearchStats::default();
-        if !cache
-            .components
-            .connected(grid.index(start), grid.index(goal))
-        {
-            return Err(PlanError::NoPath(stats));
-        }
         let derived = Derived {
             moves: &cache.moves,
             counts: cache.counts.as_ref(),
@@ -985,6 +1069,51 @@ mod tests {
     use crate::global::astar::{AStar, AStarConfig};
     use crate::global::polyline_length_cells;
     use crate::grid::CellState;
+
+    #[test]
+    fn a_refreshed_cache_answers_as_a_fresh_one() {
+        // One planner kept across a changing grid (cells blocked as a robot sees them, now and
+        // then one cleared) against a new planner per query: the same plans, the same errors,
+        // the same work done; the queries include walled-off goals.
+        let without_time = |r: Result<Plan, PlanError>| match r {
+            Ok(mut p) => {
+                p.stats.planning_time = Default::default();
+                Ok(p)
+            }
+            Err(PlanError::NoPath(mut st)) => {
+                st.planning_time = Default::default();
+                Err(format!("no path {st:?}"))
+            }
+            Err(e) => Err(e.to_string()),
+        };
+        let mut k: u32 = 9;
+        let mut next = |n: u32| {
+            k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            (k >> 16) % n
+        };
+        let (w, h) = (23, 17);
+        for config in [ImprovedConfig::default(), ImprovedConfig::paper()] {
+            let mut grid = OccupancyGrid::new(w, h, 1.0).unwrap();
+            let mut kept = ImprovedAStar::new(config);
+            let mut no_paths = 0;
+            for round in 0..120 {
+                for _ in 0..next(8) {
+                    grid.set(Cell::new(next(w), next(h)), CellState::Occupied);
+                }
+                if round % 7 == 0 {
+                    grid.set(Cell::new(next(w), next(h)), CellState::Free);
+                }
+                let (a, b) = (Cell::new(next(w), next(h)), Cell::new(next(w), next(h)));
+                if grid.is_blocked(a) || grid.is_blocked(b) {
+                    continue;
+                }
+                let fresh = without_time(ImprovedAStar::new(config).plan(&grid, a, b));
+                no_paths += fresh.is_err() as usize;
+                assert_eq!(without_time(kept.plan(&grid, a, b)), fresh, "round {round}");
+            }
+            assert!(no_paths > 3, "only {no_paths} queries without a path");
+        }
+    }
 
     /// A grid from text rows, top row first: `#` occupied, anything else free.
     fn grid(rows: &[&str]) -> OccupancyGrid {

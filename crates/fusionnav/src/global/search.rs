@@ -89,29 +89,58 @@ pub fn move_masks(grid: &OccupancyGrid, rule: DiagonalRule) -> Vec<u8> {
     let mut masks = vec![0u8; grid.len()];
     for y in 0..h {
         for x in 0..w {
-            // The four straight neighbours: E, N, W, S.
-            let side = [
-                free(x + 1, y),
-                free(x, y + 1),
-                free(x - 1, y),
-                free(x, y - 1),
-            ];
-            let mut m = 0u8;
-            for (d, dir) in Direction::ALL.into_iter().enumerate() {
-                let (dx, dy) = dir.delta();
-                let passable = if d % 2 == 1 {
-                    // Direction d lies between the straight ones d - 1 and d + 1.
-                    rule.allows(side[d / 2], side[(d / 2 + 1) % 4])
-                        && free(x + dx as i64, y + dy as i64)
-                } else {
-                    side[d / 2]
-                };
-                m |= u8::from(passable) << d;
-            }
-            masks[(y * w + x) as usize] = m;
+            masks[(y * w + x) as usize] = mask_at(&free, x, y, rule);
         }
     }
     masks
+}
+
+/// [`move_masks`] brought up to date after the cells `changed` of `grid` changed state: the
+/// masks of those cells and of their eight neighbours (the only ones a cell's state enters)
+/// are recomputed. Equal to a fresh `move_masks(grid, rule)` (tested).
+pub fn update_move_masks(
+    masks: &mut [u8],
+    grid: &OccupancyGrid,
+    rule: DiagonalRule,
+    changed: &[Cell],
+) {
+    let (w, h) = (grid.width() as i64, grid.height() as i64);
+    let free = |x: i64, y: i64| {
+        x >= 0 && y >= 0 && x < w && y < h && !grid.is_blocked(Cell::new(x as u32, y as u32))
+    };
+    for c in changed {
+        for y in (c.y as i64 - 1).max(0)..=(c.y as i64 + 1).min(h - 1) {
+            for x in (c.x as i64 - 1).max(0)..=(c.x as i64 + 1).min(w - 1) {
+                if let Some(m) = masks.get_mut((y * w + x) as usize) {
+                    *m = mask_at(&free, x, y, rule);
+                }
+            }
+        }
+    }
+}
+
+/// The allowed steps from cell (`x`, `y`) (see [`move_masks`]), `free` telling passable cells.
+#[inline]
+fn mask_at(free: &impl Fn(i64, i64) -> bool, x: i64, y: i64, rule: DiagonalRule) -> u8 {
+    // The four straight neighbours: E, N, W, S.
+    let side = [
+        free(x + 1, y),
+        free(x, y + 1),
+        free(x - 1, y),
+        free(x, y - 1),
+    ];
+    let mut m = 0u8;
+    for (d, dir) in Direction::ALL.into_iter().enumerate() {
+        let (dx, dy) = dir.delta();
+        let passable = if d % 2 == 1 {
+            // Direction d lies between the straight ones d - 1 and d + 1.
+            rule.allows(side[d / 2], side[(d / 2 + 1) % 4]) && free(x + dx as i64, y + dy as i64)
+        } else {
+            side[d / 2]
+        };
+        m |= u8::from(passable) << d;
+    }
+    m
 }
 
 /// What the workspace keeps per state: 16 bytes, so one cache line holds four.
@@ -806,6 +835,38 @@ mod tests {
                             assert_eq!(grid.step(cell, d, rule), Some(grid.cell_of(j as usize)));
                         }
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn updated_masks_equal_fresh_ones() {
+        use crate::grid::{Cell, CellState, UnknownPolicy};
+        let states = [CellState::Free, CellState::Occupied, CellState::Unknown];
+        let mut k: u32 = 3;
+        let mut next = |n: u32| {
+            k = k.wrapping_mul(1_103_515_245).wrapping_add(12_345);
+            (k >> 16) % n
+        };
+        for policy in [UnknownPolicy::Blocked, UnknownPolicy::Free] {
+            for rule in [
+                DiagonalRule::NoCornerCutting,
+                DiagonalRule::OneFree,
+                DiagonalRule::Any,
+            ] {
+                let mut grid = OccupancyGrid::new(13, 8, 1.0)
+                    .unwrap()
+                    .with_unknown_policy(policy);
+                let mut masks = move_masks(&grid, rule);
+                for _ in 0..30 {
+                    let changed: Vec<Cell> =
+                        (0..next(6)).map(|_| Cell::new(next(13), next(8))).collect();
+                    for &c in &changed {
+                        grid.set(c, states[next(3) as usize]);
+                    }
+                    update_move_masks(&mut masks, &grid, rule, &changed);
+                    assert_eq!(masks, move_masks(&grid, rule), "{policy:?} {rule:?}");
                 }
             }
         }

@@ -378,8 +378,9 @@ struct PlanCostmap {
 impl PlanCostmap {
     /// The costmap of `grid`, brought up to date: built on first use (or when the size
     /// changes), else, when the grid's revision is not the last one seen, updated around the
-    /// cells whose state differs from the last grid seen ([`changed_cells`], then
-    /// [`Costmap::update`]). `None` when the settings do not resolve (the navigator then plans on
+    /// cells whose state differs from the last grid seen
+    /// (`OccupancyGrid::refresh_copy`, then [`Costmap::update`]). `None` when the settings do
+    /// not resolve (the navigator then plans on
     /// the grid).
     fn of(&mut self, grid: &OccupancyGrid, robot_radius: f64) -> Option<&Costmap> {
         let fresh = match &self.map {
@@ -391,7 +392,7 @@ impl PlanCostmap {
             self.map = Some(Costmap::new(grid, params));
             self.states = grid.states().to_vec();
         } else if self.revision != Some(grid.revision()) {
-            changed_cells(&mut self.states, grid, &mut self.changed);
+            grid.refresh_copy(&mut self.states, &mut self.changed);
             if !self.changed.is_empty() {
                 let map = self.map.as_mut()?;
                 // Sizes agree (checked above), so the update cannot fail.
@@ -408,36 +409,6 @@ impl PlanCostmap {
             self.of(grid, robot_radius)
         } else {
             None
-        }
-    }
-}
-
-/// Copies `grid`'s states into `states` (of the same length) and puts the cells that changed
-/// into `changed`, in index order. Blocks of cells are compared without branches (a byte
-/// difference folded over the block), so an unchanged block costs a few instructions per cell:
-/// on a 4.4 M-cell map the look takes a fraction of a millisecond, not the ~10 ms of a
-/// cell-by-cell comparison.
-fn changed_cells(
-    states: &mut [crate::grid::CellState],
-    grid: &OccupancyGrid,
-    changed: &mut Vec<Cell>,
-) {
-    const BLOCK: usize = 256;
-    changed.clear();
-    let blocks = states.chunks_mut(BLOCK).zip(grid.states().chunks(BLOCK));
-    for (b, (old, new)) in blocks.enumerate() {
-        let differs = old
-            .iter()
-            .zip(new)
-            .fold(0u8, |acc, (&a, &n)| acc | (a as u8 ^ n as u8));
-        if differs == 0 {
-            continue;
-        }
-        for (j, (o, &n)) in old.iter_mut().zip(new).enumerate() {
-            if *o != n {
-                *o = n;
-                changed.push(grid.cell_of(b * BLOCK + j));
-            }
         }
     }
 }
@@ -1345,28 +1316,5 @@ mod tests {
         assert_ne!(updated.revision(), first.revision());
         let params = CostmapConfig::default().resolve(0.1, &grid).unwrap();
         assert_eq!(updated, &Costmap::new(&grid, params));
-    }
-
-    #[test]
-    fn changed_cells_finds_every_change_in_index_order() {
-        use rand::{Rng, SeedableRng};
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
-        let states = [CellState::Free, CellState::Occupied, CellState::Unknown];
-        let mut grid = OccupancyGrid::new(97, 31, 1.0).unwrap();
-        let mut seen = grid.states().to_vec();
-        let mut changed = Vec::new();
-        for round in 0..20 {
-            for _ in 0..rng.random_range(0..40) {
-                let c = Cell::new(rng.random_range(0..97), rng.random_range(0..31));
-                grid.set(c, states[rng.random_range(0..3)]);
-            }
-            let expected: Vec<Cell> = (0..seen.len())
-                .filter(|&i| seen[i] != grid.states()[i])
-                .map(|i| grid.cell_of(i))
-                .collect();
-            changed_cells(&mut seen, &grid, &mut changed);
-            assert_eq!(changed, expected, "round {round}");
-            assert_eq!(seen, grid.states());
-        }
     }
 }
