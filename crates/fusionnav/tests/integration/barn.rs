@@ -1,7 +1,10 @@
 //! The BARN worlds as scenarios: every world here reads, has its reference length, and is
-//! passable by the Jackal's disc; the splits are disjoint halves.
+//! passable by the Jackal's disc; the splits are disjoint halves; the improved navigator crosses
+//! a handful of report-split worlds chosen by a rule before any tuning on BARN.
 
 use fusionnav::experiment::barn::{self, Split, JACKAL_RADIUS};
+use fusionnav::nav::{Method, Profile};
+use fusionnav::sim::{run_episode, Outcome};
 use std::path::Path;
 
 fn dir() -> &'static Path {
@@ -25,4 +28,42 @@ fn every_world_reads_and_is_passable() {
 
 fn passable(s: &fusionnav::sim::Scenario) -> bool {
     barn::passable(s, JACKAL_RADIUS)
+}
+
+/// The worlds of the success test, fixed before any tuning by a rule on the report split alone:
+/// of its 75 worlds (indices 2, 6, ..., 298), the middle one of each fifth, i.e. the report
+/// split's 8th, 23rd, 38th, 53rd and 68th world (positions `15 k + 7`, k = 0..5).
+fn chosen_worlds() -> Vec<barn::World> {
+    let report = barn::read_worlds(dir(), Split::Report).unwrap();
+    (0..5).map(|k| report[15 * k + 7].clone()).collect()
+}
+
+#[test]
+fn the_chosen_worlds_are_the_rule_s() {
+    let names: Vec<String> = chosen_worlds().iter().map(|w| w.name()).collect();
+    assert_eq!(
+        names,
+        [
+            "world_030",
+            "world_090",
+            "world_150",
+            "world_210",
+            "world_270"
+        ]
+    );
+}
+
+#[test]
+fn the_improved_astar_ga_dwa_crosses_the_chosen_worlds() {
+    // The robust profile with the BARN scenario's own settings, as `bench-nav --barn` runs it.
+    let mut failed = Vec::new();
+    for w in chosen_worlds() {
+        let mut s = w.scenario().unwrap();
+        s.profile = Profile::Robust;
+        let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+        if e.metrics.outcome != Outcome::Reached || e.metrics.collisions != 0 {
+            failed.push(format!("{}: {}", w.name(), e.reason));
+        }
+    }
+    assert!(failed.is_empty(), "{failed:?}");
 }
