@@ -106,12 +106,14 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
                 .arrived
                 .map_or("not arrived".to_string(), |a| format!("arrived {a:.1} s"));
             println!(
-                "  replan ({}) requested {:.1} s, {arrived}: {} expansions, modelled {:.1} ms, {}{}",
+                "  replan ({}) requested {:.1} s, {arrived}: {} expansions, modelled {:.1} ms, {}{}{}",
                 r.reason,
                 r.requested,
                 r.expansions,
                 r.modelled_s * 1e3,
                 if r.found { "found" } else { "no path" },
+                r.start_substitute
+                    .map_or(String::new(), |c| format!(" from the nearest safe cell {c}")),
                 if r.asynchronous { "" } else { " (in the cycle)" }
             );
         }

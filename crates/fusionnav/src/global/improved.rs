@@ -865,6 +865,7 @@ impl ImprovedAStar {
                 cells: smoothed.cells,
                 waypoints: smoothed.waypoints,
                 stats,
+                start_substitute: None,
             });
         }
         let plan = self.finish(grid, inflated, start, stats);
@@ -975,6 +976,7 @@ impl ImprovedAStar {
             cells: smoothed.cells,
             waypoints: smoothed.waypoints,
             stats,
+            start_substitute: None,
         }
     }
 }

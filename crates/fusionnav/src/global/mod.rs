@@ -51,6 +51,11 @@ pub struct Plan {
     pub waypoints: Vec<Cell>,
     /// Work done.
     pub stats: SearchStats,
+    /// The cell the search started from when the start itself was not safe (lethal or
+    /// inscribed on the costmap): the nearest safe cell, reached from the start by the first
+    /// cells of [`cells`](Self::cells) ([`Costmap::way_to_safe_cell`](crate::grid::Costmap::way_to_safe_cell)).
+    /// `None` when the search started at the start.
+    pub start_substitute: Option<Cell>,
 }
 
 impl Plan {
@@ -61,7 +66,29 @@ impl Plan {
             cells,
             waypoints,
             stats,
+            start_substitute: None,
         }
+    }
+
+    /// This plan (searched from the last cell of `way`) preceded by `way`, the way out from a
+    /// start that was not safe: the cells and waypoints begin at `way[0]`, and
+    /// [`start_substitute`](Self::start_substitute) names the cell the search started from.
+    /// `way` of one cell (the start was safe) leaves the plan as it is.
+    pub fn after_way_out(mut self, way: &[Cell]) -> Self {
+        let (Some(&first), Some(&safe)) = (way.first(), way.last()) else {
+            return self;
+        };
+        if way.len() < 2 {
+            return self;
+        }
+        let mut cells = way[..way.len() - 1].to_vec();
+        cells.append(&mut self.cells);
+        self.cells = cells;
+        if self.waypoints.first() != Some(&first) {
+            self.waypoints.insert(0, first);
+        }
+        self.start_substitute = Some(safe);
+        self
     }
 
     /// Path metrics of the waypoint polyline, in metres at the grid's resolution.
@@ -82,6 +109,15 @@ pub enum PlanError {
     /// The start cell is an obstacle (or unknown, when unknown cells are blocked).
     #[error("start cell {0} is blocked")]
     StartBlocked(Cell),
+    /// The start is lethal or inscribed on the costmap and no safe cell lies within the search
+    /// radius of it (the navigator's nearest-safe-cell start rule).
+    #[error("start cell {start} is not safe and no safe cell lies within {radius_m:.3} m of it")]
+    NoSafeStart {
+        /// The start cell.
+        start: Cell,
+        /// The search radius, m.
+        radius_m: f64,
+    },
     /// The goal cell is an obstacle (or unknown, when unknown cells are blocked).
     #[error("goal cell {0} is blocked")]
     GoalBlocked(Cell),

@@ -468,6 +468,111 @@ impl Costmap {
         }
     }
 
+    /// Whether a cell of this cost is a safe place for the robot's centre: neither lethal nor
+    /// inscribed (graded costs 0..=252), or unknown when unknown space is allowed. What the
+    /// global search may pass through without exemption.
+    #[inline]
+    pub fn is_safe(&self, cost: u8) -> bool {
+        !self.blocks(cost)
+    }
+
+    /// The way from `start` to the nearest [safe](Self::is_safe) cell within `max_radius_m` of
+    /// it: `start` first, the safe cell last, every step 8-adjacent, through cells that are not
+    /// lethal (nor unknown when unknown is not allowed) and never cutting the corner between
+    /// two of them. The nearest is by Euclidean distance between cell centres among the safe
+    /// cells so reachable (ties: the lower row, then the lower column); `start` alone when it is
+    /// safe itself. `None` when no safe cell is so reachable within the radius, or `start` is
+    /// off the costmap.
+    ///
+    /// A robot whose centre stands on a lethal or inscribed cell (it has grazed an obstacle, or
+    /// one was seen next to it) plans from this cell instead of failing, the way out prefixed
+    /// to the path (see `nav::Navigator`'s start rule).
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, CellState, Costmap, CostmapConfig, OccupancyGrid};
+    /// let mut grid = OccupancyGrid::new(12, 1, 0.1).unwrap();
+    /// grid.set(Cell::new(0, 0), CellState::Occupied);
+    /// let p = CostmapConfig::default().resolve(0.2, &grid).unwrap();
+    /// let costmap = Costmap::new(&grid, p);
+    /// // From the obstacle itself: the nearest cell more than 0.2 m from it is 0.3 m east.
+    /// let way = costmap.way_to_safe_cell(Cell::new(0, 0), 0.5).unwrap();
+    /// assert_eq!(way, [0, 1, 2, 3].map(|x| Cell::new(x, 0)));
+    /// assert!(costmap.way_to_safe_cell(Cell::new(0, 0), 0.25).is_none()); // none within 0.25 m
+    /// assert_eq!(costmap.way_to_safe_cell(Cell::new(5, 0), 0.0).unwrap(), [Cell::new(5, 0)]);
+    /// ```
+    pub fn way_to_safe_cell(&self, start: Cell, max_radius_m: f64) -> Option<Vec<Cell>> {
+        if start.x >= self.width || start.y >= self.height || !max_radius_m.is_finite() {
+            return None;
+        }
+        if self.is_safe(self.cost(start)) {
+            return Some(vec![start]);
+        }
+        let r = (max_radius_m.max(0.0) / self.resolution).floor() as i64;
+        let r2 = max_radius_m.max(0.0) / self.resolution;
+        let r2 = r2 * r2 + 1e-9;
+        let side = (2 * r + 1) as usize;
+        let (x0, y0) = (start.x as i64 - r, start.y as i64 - r);
+        // Parent of each cell of the (2r+1)^2 window, as a window index; usize::MAX: unreached.
+        let mut parent = vec![usize::MAX; side * side];
+        let local = |x: i64, y: i64| ((y - y0) as usize) * side + (x - x0) as usize;
+        let passable = |x: i64, y: i64| {
+            x >= 0 && y >= 0 && (x as u32) < self.width && (y as u32) < self.height && {
+                let c = self.cost(Cell::new(x as u32, y as u32));
+                c != LETHAL_OBSTACLE && (c != NO_INFORMATION || self.params.allow_unknown)
+            }
+        };
+        let s = local(start.x as i64, start.y as i64);
+        parent[s] = s;
+        let mut queue = std::collections::VecDeque::from([(start.x as i64, start.y as i64)]);
+        let mut best: Option<(f64, i64, i64)> = None;
+        while let Some((x, y)) = queue.pop_front() {
+            for (dx, dy) in [
+                (1, 0),
+                (-1, 0),
+                (0, 1),
+                (0, -1),
+                (1, 1),
+                (1, -1),
+                (-1, 1),
+                (-1, -1),
+            ] {
+                let (nx, ny) = (x + dx, y + dy);
+                let (ex, ey) = ((nx - start.x as i64) as f64, (ny - start.y as i64) as f64);
+                if ex * ex + ey * ey > r2 || !passable(nx, ny) {
+                    continue;
+                }
+                if dx != 0 && dy != 0 && !(passable(x + dx, y) && passable(x, y + dy)) {
+                    continue;
+                }
+                let n = local(nx, ny);
+                if parent[n] != usize::MAX {
+                    continue;
+                }
+                parent[n] = local(x, y);
+                queue.push_back((nx, ny));
+                if self.is_safe(self.cost(Cell::new(nx as u32, ny as u32))) {
+                    let d = ex * ex + ey * ey;
+                    if best.is_none_or(|(bd, bx, by)| (d, ny, nx) < (bd, by, bx)) {
+                        best = Some((d, nx, ny));
+                    }
+                }
+            }
+        }
+        let (_, bx, by) = best?;
+        let mut way = Vec::new();
+        let mut i = local(bx, by);
+        loop {
+            let (x, y) = (x0 + (i % side) as i64, y0 + (i / side) as i64);
+            way.push(Cell::new(x as u32, y as u32));
+            if i == s {
+                break;
+            }
+            i = parent[i];
+        }
+        way.reverse();
+        Some(way)
+    }
+
     /// The grid of what blocks the search: `grid` with every free (or allowed unknown) cell that
     /// this costmap [`blocks`](Self::blocks) occupied. What smoothing checks its segments on.
     /// A grid of another size is returned as it is.

@@ -412,9 +412,30 @@ impl PlanCostmap {
     }
 }
 
-/// Plans on `costmap` when one is given, else (and when the costmap has no path, or the planner
-/// cannot search a costmap) on `grid` itself with `fallback_used` set; a search limit is an
-/// answer, not a reason to fall back. Used inside the cycle and on the planner thread.
+/// How far the nearest safe cell may lie from a start that is not safe, in inscribed radii
+/// (at least two cells): a robot whose centre has come within its radius of an obstacle, or onto
+/// one, is at most about this far from a cell it may plan from.
+pub const SAFE_START_SEARCH_RADII: f64 = 2.0;
+
+/// The search radius of the nearest-safe-cell start on `costmap`, m:
+/// `max(SAFE_START_SEARCH_RADII * inscribed_radius, 2 * resolution)`.
+pub fn safe_start_search_radius(costmap: &Costmap) -> f64 {
+    (SAFE_START_SEARCH_RADII * costmap.params().inscribed_radius).max(2.0 * costmap.resolution())
+}
+
+/// Plans on `costmap` when one is given, else on `grid` itself. On the costmap:
+/// 1. from `from` (an inscribed start may leave through the inscribed cells within the
+///    inscribed radius of it, the costmap search's own rule);
+/// 2. when that fails and `from` is not [safe](Costmap::is_safe) (lethal or inscribed): from the
+///    nearest safe cell within [`safe_start_search_radius`], the way out to it prefixed to the
+///    path and named by [`Plan::start_substitute`] ([`Costmap::way_to_safe_cell`]; Nav2's
+///    NavFn and Smac planners instead clear the start cell and plan from it);
+/// 3. when that fails too (or the planner cannot search a costmap): on `grid` with
+///    `fallback_used` set; if that fails and no safe cell was within the radius, the error is
+///    [`PlanError::NoSafeStart`].
+///
+/// A search limit is an answer, not a reason to try further. Used inside the cycle and on the
+/// planner thread.
 pub(crate) fn plan_with_costmap(
     planner: &mut Planner,
     grid: &OccupancyGrid,
@@ -426,13 +447,36 @@ pub(crate) fn plan_with_costmap(
         return planner.plan(grid, from, goal);
     };
     match planner.plan_on_costmap(grid, costmap, from, goal) {
-        Err(e @ PlanError::LimitReached(..)) => Err(e),
-        Err(_) => {
-            let mut plan = planner.plan(grid, from, goal)?;
+        Err(e @ PlanError::LimitReached(..)) => return Err(e),
+        Err(_) => {}
+        ok => return ok,
+    }
+    let radius = safe_start_search_radius(costmap);
+    let mut no_safe_cell = false;
+    if !costmap.is_safe(costmap.cost(from)) {
+        match costmap.way_to_safe_cell(from, radius) {
+            Some(way) => {
+                let safe = way[way.len() - 1];
+                match planner.plan_on_costmap(grid, costmap, safe, goal) {
+                    Err(e @ PlanError::LimitReached(..)) => return Err(e),
+                    Err(_) => {}
+                    Ok(plan) => return Ok(plan.after_way_out(&way)),
+                }
+            }
+            None => no_safe_cell = true,
+        }
+    }
+    match planner.plan(grid, from, goal) {
+        Ok(mut plan) => {
             plan.stats.fallback_used = true;
             Ok(plan)
         }
-        ok => ok,
+        Err(PlanError::LimitReached(h, s)) => Err(PlanError::LimitReached(h, s)),
+        Err(_) if no_safe_cell => Err(PlanError::NoSafeStart {
+            start: from,
+            radius_m: radius,
+        }),
+        Err(e) => Err(e),
     }
 }
 
@@ -1315,5 +1359,78 @@ mod tests {
         assert_ne!(updated.revision(), first.revision());
         let params = CostmapConfig::default().resolve(0.1, &grid).unwrap();
         assert_eq!(updated, &Costmap::new(&grid, params));
+    }
+
+    /// A 40 x 20 map of 0.05 m cells with the block `x0..=x1` x `y0..=y1` occupied, its costmap
+    /// for a robot of 0.1 m, and the conventional A*.
+    fn blocked(x0: u32, x1: u32, y0: u32, y1: u32) -> (OccupancyGrid, Costmap, Planner) {
+        let mut grid = OccupancyGrid::new(40, 20, 0.05).unwrap();
+        for y in y0..=y1 {
+            for x in x0..=x1 {
+                grid.set(Cell::new(x, y), CellState::Occupied);
+            }
+        }
+        let params = CostmapConfig::default().resolve(0.1, &grid).unwrap();
+        let costmap = Costmap::new(&grid, params);
+        (
+            grid,
+            costmap,
+            Planner::AStar(crate::global::AStar::default()),
+        )
+    }
+
+    #[test]
+    fn a_lethal_start_next_to_free_space_plans_from_the_nearest_safe_cell() {
+        let (grid, costmap, mut planner) = blocked(10, 14, 5, 14);
+        let (start, goal) = (Cell::new(10, 10), Cell::new(30, 10));
+        assert!(planner
+            .plan_on_costmap(&grid, &costmap, start, goal)
+            .is_err());
+        let plan = plan_with_costmap(&mut planner, &grid, Some(&costmap), start, goal).unwrap();
+        // 0.1 m from the block is inscribed; 0.15 m west of it (x = 7) is the nearest safe cell.
+        assert_eq!(plan.start_substitute, Some(Cell::new(7, 10)));
+        let way: Vec<Cell> = (7..=10).rev().map(|x| Cell::new(x, 10)).collect();
+        assert_eq!(plan.cells[..4], way[..]);
+        assert_eq!(
+            (plan.waypoints[0], *plan.cells.last().unwrap()),
+            (start, goal)
+        );
+        assert!(!plan.stats.fallback_used);
+        for w in plan.cells.windows(2) {
+            assert!(w[0].x.abs_diff(w[1].x) <= 1 && w[0].y.abs_diff(w[1].y) <= 1);
+        }
+        // After the way out the path keeps off the inscribed cells (the goal is free).
+        assert!(plan.cells[3..]
+            .iter()
+            .all(|&c| costmap.is_safe(costmap.cost(c))));
+        // A safe start is planned from as it is.
+        let plain =
+            plan_with_costmap(&mut planner, &grid, Some(&costmap), Cell::new(5, 10), goal).unwrap();
+        assert_eq!(plain.start_substitute, None);
+    }
+
+    #[test]
+    fn a_start_with_no_safe_cell_within_the_radius_fails_and_says_why() {
+        // The start 10 cells (0.5 m) deep in an obstacle; the radius is 2 x 0.1 m.
+        let (grid, costmap, mut planner) = blocked(10, 30, 0, 19);
+        let start = Cell::new(20, 10);
+        let radius = safe_start_search_radius(&costmap);
+        assert!((radius - 0.2).abs() < 1e-12);
+        assert!(costmap.way_to_safe_cell(start, radius).is_none());
+        let err = plan_with_costmap(&mut planner, &grid, Some(&costmap), start, Cell::new(2, 10))
+            .unwrap_err();
+        assert_eq!(
+            err,
+            PlanError::NoSafeStart {
+                start,
+                radius_m: radius
+            }
+        );
+        assert!(err.to_string().contains("within 0.200 m"), "{err}");
+        // Without a costmap (the paper's navigator) the start is blocked, as before.
+        assert_eq!(
+            plan_with_costmap(&mut planner, &grid, None, start, Cell::new(2, 10)).unwrap_err(),
+            PlanError::StartBlocked(start)
+        );
     }
 }

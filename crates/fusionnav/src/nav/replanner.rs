@@ -77,6 +77,9 @@ pub struct ReplanRecord {
     pub found: bool,
     /// Whether it ran on the planner thread (false: inside the control cycle).
     pub asynchronous: bool,
+    /// The nearest safe cell the search started from, when the robot's cell was not safe
+    /// ([`Plan::start_substitute`]).
+    pub start_substitute: Option<Cell>,
 }
 
 /// What a search returns from the planner thread.
@@ -228,6 +231,7 @@ impl Replanner {
             modelled_s: self.modelled(expansions),
             found: result.is_ok(),
             asynchronous: false,
+            start_substitute: result.as_ref().ok().and_then(|p| p.start_substitute),
         });
         self.wall_ms.push(wall.as_secs_f64() * 1e3);
     }
@@ -276,6 +280,7 @@ impl Replanner {
             modelled_s: 0.0,
             found: false,
             asynchronous: true,
+            start_substitute: None,
         });
         self.job = Some(Job {
             requested: time,
@@ -327,6 +332,7 @@ impl Replanner {
                 rec.expansions = expansions;
                 rec.modelled_s = modelled;
                 rec.found = result.is_ok();
+                rec.start_substitute = result.as_ref().ok().and_then(|p| p.start_substitute);
             }
             self.ready = Some(Ready { arrival, result });
         }

@@ -22,7 +22,7 @@
 //! | `[robot]` | table | [`RobotConfig`]: `radius`, `footprint`, `sensor_range`, `sensor_noise`, and the limits `max_vel_x`, `min_vel_x`, `max_vel_theta` (rad/s), `acc_lim_x`, `acc_lim_theta` (rad/s²), `rotate_in_place`, `can_reverse` (Nav2 DWB names; see [`nav::robot`](crate::nav::robot)) |
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
 //! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead`, `mastar_margin`, ... |
-//! | `[costmap]` | table | [`CostmapConfig`] (Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius`, `cost_scaling_factor`, `inscribed_radius` (default the robot's radius), `allow_unknown`, `cost_travel_multiplier` |
+//! | `[costmap]` | table | [`CostmapConfig`] (Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius`, `cost_scaling_factor`, `inscribed_radius` (default the robot's radius), `allow_unknown` (`true`: the map's unknown cells are free space, so a goal beyond the known map is accepted and reached through them), `cost_travel_multiplier` |
 //! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision` |
 //!
 //! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
@@ -457,6 +457,13 @@ impl Scenario {
                     })?
                     .grid
             }
+        };
+        // Unknown space allowed to the planner is free space everywhere: the checks accept a
+        // goal in it and the world has nothing there but the obstacles the file lists.
+        let map = if raw.costmap.allow_unknown == Some(true) {
+            map.with_unknown_policy(crate::grid::UnknownPolicy::Free)
+        } else {
+            map
         };
         let conv = Converter {
             grid: &map,

@@ -67,3 +67,34 @@ fn the_improved_astar_ga_dwa_crosses_the_chosen_worlds() {
     }
     assert!(failed.is_empty(), "{failed:?}");
 }
+
+/// A 2 m x 10 m map of 0.05 m cells whose northern half is unknown, a goal 3 m into it, a
+/// post missing from the map on the way, limits under which the robot can stop within its
+/// sensor range (0.5 m/s, 1 m/s^2); `extra` is added to the scenario file.
+fn unknown_north(extra: &str) -> Result<fusionnav::sim::Scenario, fusionnav::sim::ScenarioError> {
+    use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+    let mut map = OccupancyGrid::new(40, 200, 0.05).unwrap();
+    for y in 100..200 {
+        for x in 0..40 {
+            map.set(Cell::new(x, y), CellState::Unknown);
+        }
+    }
+    let text = format!(
+        "name = \"unknown-north\"\nmap = \"m.yaml\"\ncoordinates = \"world\"\n\
+         [start]\nx = 1.0\ny = 1.0\nyaw_deg = 90.0\n[goal]\nx = 1.0\ny = 8.0\n\
+         [[unknown_obstacles]]\nmin = [0.9, 6.5]\nmax = [1.1, 6.7]\n\
+         [robot]\nradius = 0.15\nsensor_range = 2.5\n[dwa]\nmax_speed = 0.5\nmax_accel = 1.0\n[sim]\ntime_limit = 100.0\ngoal_tolerance = 0.3\n{extra}"
+    );
+    fusionnav::sim::Scenario::from_toml_str_with_map(&text, Path::new("unknown-north.toml"), map)
+}
+
+#[test]
+fn a_goal_in_unknown_space_is_reached_when_the_scenario_says_unknown_is_free() {
+    let e = unknown_north("").unwrap_err();
+    assert!(e.to_string().contains("goal"), "{e}");
+    let mut s = unknown_north("[costmap]\nallow_unknown = true\n").unwrap();
+    s.profile = Profile::Robust;
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    assert_eq!(e.metrics.collisions, 0);
+}
