@@ -20,6 +20,7 @@
 //!   rectangle would not have had); the limits of the challenge's move_base baseline (0.5 m/s,
 //!   1.57 rad/s, a 2 s horizon, 20 Hz), the Jackal's 2 m/s^2 and 3 rad/s^2, a sensor that sees
 //!   2.5 m (the baseline costmap's obstacle range).
+//! - `astar-ga-dwa`'s DWA weights: [`TUNED_WEIGHTS`], the GA's result on the tune split.
 //! - Every world of the challenge is passable by the Jackal; with these cells the narrowest
 //!   bottleneck of the 150 worlds here keeps 0.375 m from every cylinder square, so the disc
 //!   passes every world (checked by [`passable`]).
@@ -213,6 +214,17 @@ local_resolution = 0.05
 obstacle_inset = 0.0
 ";
 
+/// The DWA weights of `astar-ga-dwa` in every BARN scenario (its `[dwa.weights]`): the GA's
+/// result on the tune split (robust profile), `experiments/weights/barn-robust.toml`, whose
+/// header says how it was made. Nothing was tuned on the report split.
+pub const TUNED_WEIGHTS: crate::local::DwaWeights = crate::local::DwaWeights {
+    heading: 0.13324391242530798,
+    clearance: 0.10045458891458559,
+    velocity: 0.9471174769069746,
+    path: 0.0,
+    time_to_collision: 0.0,
+};
+
 impl World {
     /// The world's name, `world_NNN`.
     pub fn name(&self) -> String {
@@ -260,6 +272,14 @@ impl World {
         }
         t.push('\n');
         t.push_str(JACKAL);
+        let w = TUNED_WEIGHTS;
+        let _ = writeln!(
+            t,
+            "\n# astar-ga-dwa's weights: experiments/weights/barn-robust.toml (tuned on the tune split)\n\
+             [dwa.weights]\nheading = {:?}\nclearance = {:?}\nvelocity = {:?}\npath = {:?}\n\
+             time_to_collision = {:?}",
+            w.heading, w.clearance, w.velocity, w.path, w.time_to_collision
+        );
         t
     }
 

@@ -26,6 +26,20 @@ fn every_world_reads_and_is_passable() {
     assert_eq!((tune.len(), report.len()), (75, 75));
 }
 
+#[test]
+fn the_scenarios_carry_the_weights_file_tuned_on_the_tune_split() {
+    let file = Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../experiments/weights/barn-robust.toml"
+    ));
+    let w = fusionnav::nav::read_weights(file).unwrap();
+    assert_eq!(w, barn::TUNED_WEIGHTS);
+    let s = barn::read_worlds(dir(), Split::Report).unwrap()[0]
+        .scenario()
+        .unwrap();
+    assert_eq!(s.dwa_weights, Some(w));
+}
+
 fn passable(s: &fusionnav::sim::Scenario) -> bool {
     barn::passable(s, JACKAL_RADIUS)
 }
