@@ -949,6 +949,7 @@ impl ImprovedAStar {
                 cells: smoothed.cells,
                 waypoints: smoothed.waypoints,
                 stats,
+                start_substitute: None,
             });
         }
         let plan = self.finish(grid, inflated, start, stats);
@@ -1059,6 +1060,7 @@ impl ImprovedAStar {
             cells: smoothed.cells,
             waypoints: smoothed.waypoints,
             stats,
+            start_substitute: None,
         }
     }
 }
