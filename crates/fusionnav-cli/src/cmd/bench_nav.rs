@@ -52,6 +52,9 @@ pub fn run(args: &BenchNavArgs) -> Result<ExitCode> {
             .collect::<Result<Vec<_>, _>>()?,
         None => load_scenarios(std::slice::from_ref(dir), None)?,
     };
+    if scenarios.is_empty() {
+        anyhow::bail!("{}: no scenario files (*.toml) to run", dir.display());
+    }
     let reference = args
         .reference_paths
         .clone()

@@ -114,6 +114,35 @@ pub fn push_clear(
     q
 }
 
+/// The point to drive to for the path point `raw`: `raw` pushed off the obstacles by
+/// [`push_clear`] (`clearance`, `max_shift`) or `raw` itself, the first of the two (`pushed_first`
+/// says which) to which the straight way from `pos` keeps `radius`; `None` when neither is
+/// reachable. A key node on an obstacle corner needs the push; a point of the path along a
+/// passage narrower than `2 clearance` does not: the push moves it out of the passage along its
+/// axis (up the distance field's slope) or toward a wall's end, where the robot in the passage
+/// cannot reach it.
+#[allow(clippy::too_many_arguments)]
+pub fn reachable_point(
+    field: &DistanceField,
+    grid: &OccupancyGrid,
+    pos: (f64, f64),
+    raw: (f64, f64),
+    radius: f64,
+    clearance: f64,
+    max_shift: f64,
+    pushed_first: bool,
+) -> Option<(f64, f64)> {
+    let pushed = push_clear(field, grid, raw, clearance, max_shift);
+    let order = if pushed_first {
+        [pushed, raw]
+    } else {
+        [raw, pushed]
+    };
+    order
+        .into_iter()
+        .find(|&q| segment_is_clear(field, grid, pos, q, radius))
+}
+
 /// The highest speed (m/s) from which braking at `accel` reaches `v_target` within `distance`:
 /// `sqrt(v_target^2 + 2 accel distance)`.
 pub fn approach_speed(distance: f64, v_target: f64, accel: f64) -> f64 {
@@ -178,6 +207,41 @@ mod tests {
             (12.5, 9.0),
             0.3
         ));
+    }
+
+    #[test]
+    fn a_path_point_in_a_passage_is_taken_as_it_is_and_a_node_pushed_first() {
+        // 4 m x 4 m at 0.1 m: a wall along row 20 with a 1 m door (columns 15-24).
+        let mut grid = OccupancyGrid::new(40, 40, 0.1).unwrap();
+        for x in (0..40).filter(|x| !(15..25).contains(x)) {
+            grid.set(Cell::new(x, 20), CellState::Occupied);
+        }
+        let field = DistanceField::new(&grid);
+        let (r, clearance, shift) = (0.3, 0.8, 1.2);
+        let (pos, raw) = ((2.0, 2.8), (2.0, 1.9));
+        // Pushed to 0.8 m of clearance (more than the door's half width), the point just
+        // below the door leaves it down the door's axis.
+        let pushed = push_clear(&field, &grid, raw, clearance, shift);
+        assert!(
+            pushed.1 < raw.1 - 0.3 && (pushed.0 - raw.0).abs() < 0.05,
+            "{pushed:?}"
+        );
+        let path_point = reachable_point(&field, &grid, pos, raw, r, clearance, shift, false);
+        assert_eq!(path_point, Some(raw));
+        let node = reachable_point(&field, &grid, pos, raw, r, clearance, shift, true);
+        assert_eq!(node, Some(pushed));
+        // Through the wall neither is reachable.
+        let blocked = reachable_point(
+            &field,
+            &grid,
+            (0.5, 2.8),
+            (0.5, 1.0),
+            r,
+            clearance,
+            shift,
+            true,
+        );
+        assert_eq!(blocked, None);
     }
 
     #[test]

@@ -4,8 +4,8 @@
 //! of [`recovery`](super::recovery).
 
 use super::following::{
-    approach_speed, corner_speed, heading_error, passed_node, push_clear, segment_is_clear,
-    turn_angle,
+    approach_speed, corner_speed, heading_error, passed_node, push_clear, reachable_point,
+    segment_is_clear, turn_angle,
 };
 use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
@@ -896,8 +896,9 @@ impl Navigator {
     }
 
     /// Whether to switch from the current key node to the next: inside `d_th` (eq. 31); in the
-    /// robust profile also when the robot has passed the node, or the next one is in line of
-    /// sight and the current one within `lookahead`.
+    /// robust profile also when the robot has passed the node, is inside `d_th` of the node
+    /// pushed off the obstacles (the point it drives to), or the next one is in line of sight
+    /// and the current one within `lookahead`.
     fn should_advance(&self, pose: Pose, p: &Perception, robust: bool) -> bool {
         let node = self.nodes[self.node_index];
         let d = pose.distance_to(node.0, node.1);
@@ -915,6 +916,13 @@ impl Navigator {
         if passed_node(prev, node, pos) {
             return true;
         }
+        // The robot drives to the node pushed off the obstacles (see `reachable_subgoal`),
+        // which may lie more than `d_th` from the node itself.
+        let (margin, shift) = self.push_limits(p);
+        let pushed = push_clear(p.field, p.fine, node, margin, shift);
+        if pose.distance_to(pushed.0, pushed.1) < self.config.d_th {
+            return true;
+        }
         let next = self.nodes[self.node_index + 1];
         d < self.config.lookahead
             && segment_is_clear(
@@ -926,21 +934,23 @@ impl Navigator {
             )
     }
 
-    /// The robust profile's sub-goal: the chosen one when the straight way to it keeps the DWA's
-    /// collision radius; otherwise the farthest point along the remaining path (sampled every
-    /// half map cell, up to the chosen sub-goal or three look-ahead distances), each pushed off
-    /// the obstacles by [`push_clear`], that the robot can drive to in a straight line, when it
-    /// is at least `d_th` away (else the pushed chosen sub-goal). The grid
-    /// path hugs obstacle corners closer than the collision radius; this keeps the sub-goal one
-    /// the DWA can reach.
+    /// The robust profile's sub-goal: the chosen one, pushed off the obstacles by [`push_clear`]
+    /// (or as it is), when the straight way to it keeps the DWA's collision radius; otherwise the
+    /// farthest point along the remaining path (sampled every half map cell, up to the chosen
+    /// sub-goal or three look-ahead distances; as it is, or pushed: [`reachable_point`]) that the
+    /// robot can drive to in a straight line, unless that is within two local cells of the robot
+    /// (then the pushed chosen sub-goal). The grid path hugs obstacle corners closer than the
+    /// collision radius; this keeps the sub-goal one the DWA can reach.
     fn reachable_subgoal(&self, pose: Pose, p: &Perception, chosen: (f64, f64)) -> (f64, f64) {
         let r = self.dwa.config().collision_radius;
-        let margin = r + p.known.resolution().min(4.0 * r).max(p.fine.resolution());
+        let (margin, shift) = self.push_limits(p);
         let pos = (pose.x, pose.y);
-        let shift = (2.0 * p.known.resolution()).max(4.0 * r);
+        let reachable = |raw: (f64, f64), node: bool| {
+            reachable_point(p.field, p.fine, pos, raw, r, margin, shift, node)
+        };
         let target = push_clear(p.field, p.fine, chosen, margin, shift);
-        if segment_is_clear(p.field, p.fine, pos, target, r) {
-            return target;
+        if let Some(q) = reachable(chosen, true) {
+            return q;
         }
         let step = 0.5 * p.known.resolution();
         let end = self
@@ -950,21 +960,29 @@ impl Navigator {
         let mut best = None;
         let mut s = self.arc + step;
         while s <= end + 1e-9 {
-            let q = push_clear(p.field, p.fine, self.polyline.point_at(s), margin, shift);
-            if segment_is_clear(p.field, p.fine, pos, q, r) {
+            let raw = self.polyline.point_at(s);
+            if let Some(q) = reachable(raw, false) {
                 best = Some(q);
             } else if best.is_some() {
                 break;
             }
-            let near_chosen = (q.0 - chosen.0).hypot(q.1 - chosen.1) < step;
-            if near_chosen {
+            if (raw.0 - chosen.0).hypot(raw.1 - chosen.1) < step {
                 break;
             }
             s += step;
         }
-        // A point the robot is already at is no sub-goal: then the DWA tries the chosen one.
-        best.filter(|q| (q.0 - pos.0).hypot(q.1 - pos.1) >= self.config.d_th)
+        // A point the robot is already at is no sub-goal: then the DWA tries the chosen one. A
+        // reachable point nearer than `d_th` still beats a sub-goal behind an obstacle.
+        best.filter(|q| (q.0 - pos.0).hypot(q.1 - pos.1) >= 2.0 * p.fine.resolution())
             .unwrap_or(target)
+    }
+
+    /// The clearance (m) that sub-goals are pushed to and the longest push (m), from the DWA's
+    /// collision radius and the map's resolution.
+    fn push_limits(&self, p: &Perception) -> (f64, f64) {
+        let r = self.dwa.config().collision_radius;
+        let margin = r + p.known.resolution().min(4.0 * r).max(p.fine.resolution());
+        (margin, (2.0 * p.known.resolution()).max(4.0 * r))
     }
 
     /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next

@@ -38,7 +38,11 @@
 //!    scores by their sum over the admissible samples, weights and adds them. The highest `G`
 //!    wins; ties go to the first sample in (v ascending, omega ascending) order.
 //! 6. **No admissible sample:** brake — `v` toward 0 by `max_accel * control_period`, `omega`
-//!    toward 0 by `max_yaw_accel * control_period` — and report `braking = true`.
+//!    toward 0 by `max_yaw_accel * control_period` — and report `braking = true`. With
+//!    prediction on, a rollout must also leave a safe stop (braking straight on from its end,
+//!    then standing, clear of every mover's prediction); when braking now already fails that
+//!    (the robot stands in a mover's way), the check is off for the cycle and, with no
+//!    admissible sample, the rollout that meets a mover latest is taken instead of braking.
 //!
 //! The parts: [`window`](self::window) (V_s, V_d, samples, stopping distance), [`rollout`](self::rollout)
 //! (the trajectory generator's rollouts and their checks), [`evaluate`] (eq. 11) and the critics.
@@ -58,7 +62,7 @@ use super::critics::{
 };
 use super::kinematics::{normalize_angle, Pose, RobotState, Twist};
 use super::view::LocalView;
-use rollout::{unit_offsets, RolloutCtx};
+use rollout::{unit_offsets, BrakeCheck, RolloutCtx};
 use serde::{Deserialize, Serialize};
 use window::{axis_samples, stopping_distance, window};
 
@@ -67,7 +71,8 @@ use window::{axis_samples, stopping_distance, window};
 pub struct DwaOutput {
     /// The command to execute for the next control period.
     pub twist: Twist,
-    /// True when no sample was admissible and the planner braked.
+    /// True when no sample was admissible and the planner braked (or, committed to a
+    /// predicted mover's way, took the rollout that meets it latest; see step 6).
     pub braking: bool,
     /// Admissible samples (in V_r and collision-free).
     pub admissible: usize,
@@ -360,6 +365,14 @@ impl LocalPlanner for Dwa {
             l.radius,
             l.cap,
             l.step_dt,
+            Some((
+                BrakeCheck {
+                    accel: l.accel,
+                    hold: l.step_dt * l.steps as f64,
+                    step: (2.0 * l.step_dt).max(0.1),
+                },
+                state.twist.v,
+            )),
             &mut self.circle_thr2,
             &mut self.circle_near2,
         );
@@ -382,6 +395,7 @@ impl LocalPlanner for Dwa {
         }
         // 3. Roll out, check, score.
         let nw = self.w_samples.len();
+        let mut escape: Option<(f64, Twist)> = None;
         self.evals
             .resize(self.v_samples.len() * nw, Evaluation::UNSCORED);
         for (iw, &omega) in self.w_samples.iter().enumerate() {
@@ -396,6 +410,12 @@ impl LocalPlanner for Dwa {
             for (iv, &v) in self.v_samples.iter().enumerate() {
                 let stop = stopping_distance(v, l.accel, l.dt);
                 let ro = ctx.run(v, omega, &self.unit, &mut self.circle_min2);
+                if ctx.committed
+                    && ro.hit_time.is_finite()
+                    && escape.is_none_or(|(t, _)| ro.hit_time > t)
+                {
+                    escape = Some((ro.hit_time, Twist::new(v, omega)));
+                }
                 let free_distance = if ro.illegal.is_none() {
                     v.abs() * horizon + ro.end_margin
                 } else {
@@ -444,8 +464,14 @@ impl LocalPlanner for Dwa {
 
         // 4. Eq. 11, then the command.
         match evaluate(&mut self.evals, &CriticScores(self.weights)) {
+            // Committed (a predicted mover reaches the robot wherever it stops) and nothing is
+            // admissible: braking waits for the hit; the rollout that meets the mover latest
+            // gets out of its way, if anything does.
             None => {
-                out.twist = self.brake(state.twist);
+                out.twist = match escape {
+                    Some((_, twist)) => twist,
+                    None => self.brake(state.twist),
+                };
                 out.braking = true;
                 out.clearance = start_clearance;
             }

@@ -88,6 +88,8 @@ pub(super) struct RolloutResult {
     pub end_margin: f64,
     /// First time (s) within `collision_radius + clearance_cap` of a moving obstacle.
     pub time_to_collision: f64,
+    /// Time (s) of the pose that came too close to a moving obstacle (infinite when none did).
+    pub hit_time: f64,
 }
 
 /// Per-cycle constants of the rollouts.
@@ -105,6 +107,64 @@ pub(super) struct RolloutCtx<'a> {
     pub h: f64,
     /// Move the circles along their velocities over the horizon.
     pub predict: bool,
+    /// The stopping check of the predicted movers (see [`BrakeCheck`]); `None` when off.
+    pub brake: Option<BrakeCheck>,
+    /// Braking now fails the stopping check: a predicted mover reaches the robot wherever it
+    /// stops.
+    pub committed: bool,
+}
+
+/// With prediction on, a legal rollout must also leave the robot a safe way to stop: braking
+/// straight on from the rollout's end at `accel` until it stands, then standing for `hold`
+/// seconds, it keeps the collision radius from every mover's constant-velocity prediction at the
+/// same times (checked every `step` s). Without it the robot, waiting for a mover, stops where
+/// the mover is about to pass (in its lane) and is run into. The check is dropped for the whole
+/// cycle when braking now already fails it (the robot is committed: the rollouts' own checks
+/// and the escape rule then decide).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct BrakeCheck {
+    /// Deceleration, m/s^2 (positive).
+    pub accel: f64,
+    /// Standing time after the stop, s.
+    pub hold: f64,
+    /// Check interval, s (positive).
+    pub step: f64,
+}
+
+impl BrakeCheck {
+    /// Whether braking from `pose` at speed `v` (m/s), starting `t0` s from now, and then
+    /// standing keeps `thr2` (m^2, squared centre distance, per circle) from every circle.
+    pub(super) fn is_safe(
+        &self,
+        pose: Pose,
+        v: f64,
+        t0: f64,
+        circles: &[Circle],
+        thr2: &[f64],
+    ) -> bool {
+        let v = v.abs();
+        let dir = if v > 0.0 { 1.0 } else { 0.0 };
+        let (s, c) = pose.theta.sin_cos();
+        let t_stop = v / self.accel;
+        let s_stop = 0.5 * v * t_stop;
+        let total = t_stop + self.hold;
+        let n = (total / self.step).ceil().max(1.0) as usize;
+        (1..=n).all(|i| {
+            let tau = (i as f64 * self.step).min(total);
+            let dist = if tau < t_stop {
+                v * tau - 0.5 * self.accel * tau * tau
+            } else {
+                s_stop
+            } * dir;
+            let (x, y) = (pose.x + dist * c, pose.y + dist * s);
+            // As the rollouts' own check: a hit is a squared distance below the threshold.
+            !circles.iter().zip(thr2).any(|(o, &t2)| {
+                let (ox, oy) = o.at(t0 + tau);
+                let (dx, dy) = (x - ox, y - oy);
+                dx * dx + dy * dy < t2
+            })
+        })
+    }
 }
 
 impl<'a> RolloutCtx<'a> {
@@ -118,6 +178,7 @@ impl<'a> RolloutCtx<'a> {
         radius: f64,
         cap: f64,
         h: f64,
+        brake: Option<(BrakeCheck, f64)>,
         circle_thr2: &'a mut Vec<f64>,
         circle_near2: &'a mut Vec<f64>,
     ) -> (Self, f64) {
@@ -144,7 +205,13 @@ impl<'a> RolloutCtx<'a> {
                 start_clearance = start_clearance.min(d2.sqrt() - rad);
             }
         }
+        // The stopping check, unless braking now (at the current speed `v0`) already fails it.
+        let brake = brake.filter(|_| view.predict && view.dynamic.iter().any(Circle::is_moving));
+        let committed = brake
+            .is_some_and(|(check, v0)| !check.is_safe(start, v0, 0.0, view.dynamic, circle_thr2));
         let ctx = RolloutCtx {
+            brake: brake.map(|(check, _)| check).filter(|_| !committed),
+            committed,
             circles: view.dynamic,
             circle_thr2,
             circle_near2,
@@ -184,6 +251,7 @@ impl<'a> RolloutCtx<'a> {
         let mut illegal = None;
         let mut k_done = 0;
         let mut ttc = f64::INFINITY;
+        let mut hit_time = f64::INFINITY;
         for (k, &[ux, uy, gux, guy]) in unit.iter().enumerate() {
             x = self.start.x + v * ux;
             y = self.start.y + v * uy;
@@ -227,6 +295,7 @@ impl<'a> RolloutCtx<'a> {
             }
             if hit {
                 illegal = Some(IllegalReason::DynamicObstacle);
+                hit_time = self.h * (k + 1) as f64;
                 break;
             }
         }
@@ -235,6 +304,12 @@ impl<'a> RolloutCtx<'a> {
             y,
             normalize_angle(self.start.theta + omega * self.h * k_done as f64),
         );
+        if let (None, Some(check)) = (illegal, &self.brake) {
+            let t_end = self.h * k_done as f64;
+            if !check.is_safe(end, v, t_end, self.circles, self.circle_thr2) {
+                illegal = Some(IllegalReason::DynamicObstacle);
+            }
+        }
         let res2 = self.lookup.res2;
         let mut clearance = (min_static2 * res2).sqrt();
         let mut end_margin = (last_static2 * res2).sqrt() - (self.static_thr2_cells * res2).sqrt();
@@ -257,6 +332,7 @@ impl<'a> RolloutCtx<'a> {
             clearance,
             end_margin: end_margin.max(0.0),
             time_to_collision: ttc,
+            hit_time,
         }
     }
 }
@@ -296,5 +372,32 @@ pub(super) fn unit_offsets(
         let nc = c * cw - s * sw;
         s = s * cw + c * sw;
         c = nc;
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn stopping_in_an_approaching_movers_lane_is_unsafe_and_short_of_it_safe() {
+        let check = BrakeCheck {
+            accel: 0.5,
+            hold: 2.0,
+            step: 0.1,
+        };
+        // A mover 3 m to the east of the crossing at (0, 2), walking west at 1 m/s along y = 2.
+        let mover = [Circle::new(3.0, 2.0, 0.3).with_velocity(-1.0, 0.0)];
+        let thr2 = [(0.2f64 + 0.3).powi(2)];
+        let north = Pose::new(0.0, 0.0, std::f64::consts::FRAC_PI_2);
+        // At 1.4 m/s the robot stops 1.96 m on, at y = 1.96: in the lane when the mover passes.
+        assert!(!check.is_safe(north, 1.4, 0.0, &mover, &thr2));
+        // At 0.6 m/s it stops at y = 0.36, well short of the lane.
+        assert!(check.is_safe(north, 0.6, 0.0, &mover, &thr2));
+        // Later starts see the mover farther on: from t0 = 5 s it has passed the crossing.
+        assert!(check.is_safe(north, 1.4, 5.0, &mover, &thr2));
+        // A mover walking away never comes back under constant velocity.
+        let away = [Circle::new(3.0, 2.0, 0.3).with_velocity(1.0, 0.0)];
+        assert!(check.is_safe(north, 1.4, 0.0, &away, &thr2));
     }
 }
