@@ -511,7 +511,8 @@ pub struct PlanArgs {
     /// is room (astar, dijkstra and improved; jps refuses).
     #[arg(long)]
     pub costmap: bool,
-    /// With `--costmap`: Nav2's `inflation_radius`, m. Default: max(robot radius + 3 cells, 0.55).
+    /// With `--costmap`: Nav2's `inflation_radius`, m. Default: the robot model's
+    /// `r + min(max(2 r, 3 res), ln(252) / k)` (`r` the robot radius, `k` the scaling factor).
     #[arg(
         long,
         value_name = "METRES",

@@ -26,7 +26,7 @@
 //! table then, each value with its source.
 //! | `~dwa/*` | Table 8 | velocity and acceleration limits, sampling, `control_period` (s; the control rate is its inverse) |
 //! | `~navigator/d_th`, `replan`, `lookahead` | 1.0 m, true, 2.0 m | key-node switching, replanning |
-//! | `~costmap/*` | derived | the global plan's Nav2-style costmap ([`CostmapConfig`], Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius` (max(robot radius + 3 cells, 0.55) m), `cost_scaling_factor` (3.0 /m), `inscribed_radius` (the robot radius), `allow_unknown` (as `~allow_unknown`), `cost_travel_multiplier` (2.0); published on `global_costmap/costmap` |
+//! | `~costmap/*` | derived | the global plan's Nav2-style costmap ([`CostmapConfig`], Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius` (derived: r_i + min(max(2 r, 3 res), ln(252) / k), see `nav::robot`), `cost_scaling_factor` (3.0 /m), `inscribed_radius` (the robot radius), `allow_unknown` (as `~allow_unknown`), `cost_travel_multiplier` (2.0); published on `global_costmap/costmap` |
 //! | `~improved/*` | `ImprovedConfig::default()` | the improved A* (exp-pos heuristic, detour guard 1.15), e.g. `inflation_radius_m` (0.0 m), `adaptive_heuristic` (`exp-neg` for the paper's) |
 //!
 //! ```
@@ -127,6 +127,7 @@ impl NavParams {
         self.navigator = s.navigator;
         self.goal_tolerance = s.sim.goal_tolerance;
         self.local_resolution = s.sim.local_resolution;
+        self.costmap = s.costmap;
     }
 
     /// The settings resolved for a map of `resolution` m/cell; `given` are the parameters set
@@ -147,7 +148,7 @@ impl NavParams {
             dwa: &self.dwa,
             navigator: &self.navigator,
             sim,
-            inflation_radius: None,
+            costmap: &self.costmap,
             resolution,
             profile: self.profile,
             given,

@@ -113,8 +113,14 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
     let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
     let mut costmap = None;
     if args.costmap {
+        // Unset, the inflation radius follows the robot model's formula.
+        let r = args.robot_radius.unwrap_or(0.0);
+        let k = args
+            .cost_scaling_factor
+            .unwrap_or(fusionnav::grid::costmap::DEFAULT_COST_SCALING_FACTOR);
+        let derived = fusionnav::nav::robot::inflation_radius(r, r, map.grid.resolution(), k);
         let config = CostmapConfig {
-            inflation_radius: args.inflation_radius,
+            inflation_radius: Some(args.inflation_radius.unwrap_or(derived)),
             cost_scaling_factor: args.cost_scaling_factor,
             cost_travel_multiplier: args.cost_travel_multiplier,
             ..CostmapConfig::default()

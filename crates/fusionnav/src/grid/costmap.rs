@@ -87,9 +87,10 @@ pub struct CostmapConfig {
     /// Whether the navigator plans on the costmap (Nav2's layer parameter `enabled`). Default:
     /// in the robust profile yes, in the paper's no (the paper plans on the map as it is).
     pub enabled: Option<bool>,
-    /// Distance (m) out to which obstacles raise the cost. Default (derived):
-    /// `max(inscribed_radius + 3 * resolution, 0.55)` (0.55 m is Nav2's default). Must be finite
-    /// and `>= inscribed_radius`.
+    /// Distance (m) out to which obstacles raise the cost. Unset here: Nav2's default 0.55 m
+    /// (the inscribed radius when that is larger); a robot model derives it instead (the one
+    /// formula, [`nav::robot::inflation_radius`](crate::nav::robot::inflation_radius), which
+    /// scenarios, the ROS node and `plan --costmap` use). Must be finite and `>= inscribed_radius`.
     pub inflation_radius: Option<f64>,
     /// Exponential decay rate (1/m) of the cost beyond the inscribed radius. Default 3.0 (the
     /// value of Nav2's `nav2_params.yaml` for the global costmap). Must be finite and `>= 0`.
@@ -107,7 +108,7 @@ pub struct CostmapConfig {
     pub cost_travel_multiplier: Option<f64>,
 }
 
-/// Nav2's default `inflation_radius` floor, m.
+/// Nav2's default `inflation_radius`, m.
 pub const DEFAULT_INFLATION_RADIUS: f64 = 0.55;
 /// Default `cost_scaling_factor`, 1/m.
 pub const DEFAULT_COST_SCALING_FACTOR: f64 = 3.0;
@@ -159,7 +160,7 @@ pub enum CostmapError {
 }
 
 impl CostmapConfig {
-    /// Every unset value derived (see the fields) for a robot of `robot_radius` m on `grid`,
+    /// Every unset value filled in (see the fields) for a robot of `robot_radius` m on `grid`,
     /// and every value checked.
     ///
     /// ```
@@ -167,9 +168,9 @@ impl CostmapConfig {
     /// let grid = OccupancyGrid::new(4, 4, 0.05).unwrap();
     /// let p = CostmapConfig::default().resolve(0.3, &grid).unwrap();
     /// assert_eq!(p.inscribed_radius, 0.3);
-    /// assert!((p.inflation_radius - 0.55).abs() < 1e-12); // max(0.3 + 0.15, 0.55)
-    /// let big = CostmapConfig::default().resolve(0.5, &grid).unwrap();
-    /// assert!((big.inflation_radius - 0.65).abs() < 1e-12);
+    /// assert!((p.inflation_radius - 0.55).abs() < 1e-12); // Nav2's default
+    /// let big = CostmapConfig::default().resolve(0.6, &grid).unwrap();
+    /// assert!((big.inflation_radius - 0.6).abs() < 1e-12); // never inside the robot
     /// assert!(CostmapConfig { inflation_radius: Some(0.1), ..Default::default() }.resolve(0.3, &grid).is_err());
     /// ```
     pub fn resolve(
@@ -188,7 +189,7 @@ impl CostmapConfig {
         }
         let inflation = self
             .inflation_radius
-            .unwrap_or_else(|| (inscribed + 3.0 * grid.resolution()).max(DEFAULT_INFLATION_RADIUS));
+            .unwrap_or(DEFAULT_INFLATION_RADIUS.max(inscribed));
         if !(inflation.is_finite() && inflation >= inscribed) {
             return invalid(
                 "inflation_radius",

@@ -33,6 +33,7 @@
 //! | `dwa.yaw_rate_resolution_deg` | `min(2 alpha dt, 2 w) / 20` | twenty steps across it (Table 8's 1 deg/s for Table 8's robot) |
 //! | `navigator.d_th` | `max(2 r, res)` | a robot diameter, at least a cell (the paper's 1 m on 1 m cells) |
 //! | `navigator.lookahead` | `2 d_th` | the paper's two cells for one |
+//! | `dwa.predict_time` | `max(lookahead / v, min(v / a, 3 s))` | a rollout at full speed ends at the look-ahead point, not past it (the heading term scores a rollout's end: with a closer sub-goal every fast rollout points away from it and the robot crawls, then stops, in open space), and lasts the time to stop from full speed, up to Table 8's 3 s (beyond, V_a's stopping check covers it) |
 //! | `navigator.mastar_margin` | `max(2 r, res)` | M-A*-DWA keeps a robot diameter from obstacles (1 m on 1 m cells) |
 //! | `navigator.regulated_linear_scaling_min_radius` | `max(2 r, res)` | a corner may swing out by a robot diameter |
 //! | `navigator.min_approach_linear_velocity` | `v / 10` | Nav2's 0.05 m/s for its 0.5 m/s robot |
@@ -40,12 +41,14 @@
 //! | `sim.goal_tolerance` | `max(r, res / 2)` | within a robot radius (the paper's 0.5 on 1 m cells) |
 //! | `sim.stuck_distance` | `max(r / 4, res / 10)` | progress of a quarter radius |
 //! | `sim.stuck_time` | `3 movement_time_allowance` | room for the progress checker to fire twice and a recovery to act |
-//! | `costmap.inflation_radius` | `R + max(2 r, v^2 / (2 a))` | contact plus a robot diameter or the stopping distance |
+//! | `costmap.inscribed_radius` | `r_i` | the robot's inscribed radius (the disc's without a footprint) |
+//! | `costmap.inflation_radius` | `r_i + min(max(2 r, 3 res), ln(252) / k)` | graded cost one robot diameter past the inscribed radius (0.66 m for the TurtleBot3 Waffle, r = 0.22 m, of Nav2's default parameters, which set 0.55 m; 0.315 m for a Burger), at least three cells so that coarse maps still grade it, and never past where `252 exp(-k d)` has fallen below one (`k` = `cost_scaling_factor`: beyond, every cost is 0 anyway) |
 //!
 //! ```
 //! use fusionnav::nav::robot::{resolve, Given, Inputs, RobotConfig, SimSettings};
 //! use fusionnav::nav::{NavigatorConfig, Profile};
 //! use fusionnav::local::DwaConfig;
+//! use fusionnav::grid::CostmapConfig;
 //! // A TurtleBot3 Burger on a 0.05 m map, given only its size and limits.
 //! let given = Given::from_toml_str("[robot]\nradius = 0.105\nmax_vel_x = 0.22\nmax_vel_theta = 2.84\nacc_lim_x = 2.5\nacc_lim_theta = 3.2\n").unwrap();
 //! let robot: RobotConfig = toml::from_str("radius = 0.105\nmax_vel_x = 0.22\nmax_vel_theta = 2.84\nacc_lim_x = 2.5\nacc_lim_theta = 3.2").unwrap();
@@ -54,7 +57,7 @@
 //!     dwa: &DwaConfig::default(),
 //!     navigator: &NavigatorConfig::default(),
 //!     sim: SimSettings::default(),
-//!     inflation_radius: None,
+//!     costmap: &CostmapConfig::default(),
 //!     resolution: 0.05,
 //!     profile: Profile::Robust,
 //!     given: &given,
@@ -68,6 +71,8 @@
 
 use super::navigator::NavigatorConfig;
 use super::profile::Profile;
+use crate::grid::costmap::{DEFAULT_COST_SCALING_FACTOR, DEFAULT_INFLATION_RADIUS};
+use crate::grid::CostmapConfig;
 use crate::local::{ConfigError, DwaConfig};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeSet;
@@ -415,8 +420,8 @@ pub struct Inputs<'a> {
     pub navigator: &'a NavigatorConfig,
     /// The `[sim]` settings as read.
     pub sim: SimSettings,
-    /// The costmap's inflation radius when the file sets one.
-    pub inflation_radius: Option<f64>,
+    /// The costmap settings as read (`[costmap]`, `~costmap/*`).
+    pub costmap: &'a CostmapConfig,
     /// The map's resolution, m per cell.
     pub resolution: f64,
     /// The behaviour profile: only [`Profile::Robust`] derives.
@@ -438,8 +443,11 @@ pub struct Resolved {
     pub sim: SimSettings,
     /// Inflation radius for the costmap, m (Nav2's `inflation_radius`).
     pub inflation_radius: f64,
-    /// Inscribed radius for the costmap, m (the footprint's, else the disc's).
+    /// Inscribed radius of the robot, m (the footprint's, else the disc's).
     pub inscribed_radius: f64,
+    /// The costmap settings with `inscribed_radius`, `cost_scaling_factor` and
+    /// `inflation_radius` filled in (what the navigator's costmap is built with).
+    pub costmap: CostmapConfig,
     /// Every value with where it came from, in the order of the module docs.
     pub entries: Vec<Entry>,
 }
@@ -494,6 +502,8 @@ pub mod formula {
     pub const D_TH: &str = "max(2 r, res)";
     /// `navigator.lookahead`.
     pub const LOOKAHEAD: &str = "2 d_th";
+    /// `dwa.predict_time`.
+    pub const PREDICT_TIME: &str = "max(lookahead / v, min(v / a, 3 s))";
     /// `navigator.mastar_margin`.
     pub const MASTAR_MARGIN: &str = "max(2 r, res)";
     /// `navigator.regulated_linear_scaling_min_radius`.
@@ -509,7 +519,7 @@ pub mod formula {
     /// `sim.stuck_time`.
     pub const STUCK_TIME: &str = "3 movement_time_allowance";
     /// `costmap.inflation_radius`.
-    pub const INFLATION_RADIUS: &str = "R + max(2 r, v^2 / (2 a))";
+    pub const INFLATION_RADIUS: &str = "r_i + min(max(2 r, 3 res), ln(252) / k)";
     /// `robot.radius` from a footprint.
     pub const RADIUS: &str = "circumscribed radius of footprint";
     /// `robot.min_vel_x` from `can_reverse = true`.
@@ -597,6 +607,27 @@ fn limit(
         (Some(v), _) => Ok((v, Source::File(robot_key))),
         (None, source) => Ok((old_value * scale, source)),
     }
+}
+
+/// The derived `costmap.inflation_radius` (m): `r_i + min(max(2 r, 3 res), ln(252) / k)` for
+/// the inscribed radius `r_i`, the robot radius `r`, the map's resolution `res` and the
+/// `cost_scaling_factor` `k` (see the [module docs](self); `k = 0`, no decay, drops the cap).
+///
+/// ```
+/// use fusionnav::nav::robot::inflation_radius;
+/// // A TurtleBot3 Burger on a 0.05 m map: a diameter past its radius.
+/// assert!((inflation_radius(0.105, 0.105, 0.05, 3.0) - 0.315).abs() < 1e-12);
+/// // Table 8's robot on 1 m cells: three cells, capped where the cost reaches 0.
+/// assert!((inflation_radius(0.4, 0.4, 1.0, 3.0) - (0.4 + 252f64.ln() / 3.0)).abs() < 1e-12);
+/// ```
+pub fn inflation_radius(inscribed: f64, radius: f64, resolution: f64, k: f64) -> f64 {
+    let band = (2.0 * radius).max(3.0 * resolution);
+    let cap = if k > 0.0 {
+        (f64::from(crate::grid::costmap::MAX_NON_OBSTACLE)).ln() / k
+    } else {
+        f64::INFINITY
+    };
+    inscribed + band.min(cap)
 }
 
 /// Resolves every setting of a run (see the [module docs](self)): the robot's limits from
@@ -798,6 +829,14 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         formula::LOOKAHEAD,
         || 2.0 * d_th,
     );
+    let lookahead = nav.lookahead;
+    dwa.predict_time = book.num(
+        "dwa.predict_time",
+        dwa.predict_time,
+        dd.predict_time,
+        formula::PREDICT_TIME,
+        || (lookahead / v).max((v / a).min(dd.predict_time)),
+    );
     nav.mastar_margin = book.num(
         "navigator.mastar_margin",
         nav.mastar_margin,
@@ -864,25 +903,52 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         obstacle_inset: inset,
     };
 
-    // The costmap's inflation (for the global planners' costmap).
-    let inflation_radius = match inp.inflation_radius {
-        Some(x) => {
-            book.push(
-                "costmap.inflation_radius",
-                fmt_num(x),
-                Source::File("costmap.inflation_radius"),
-            );
-            x
-        }
-        None => {
-            let x = big_r + (2.0 * r).max(v * v / (2.0 * a));
-            book.push(
-                "costmap.inflation_radius",
-                fmt_num(x),
-                Source::Derived(formula::INFLATION_RADIUS),
-            );
-            x
-        }
+    // The global plan's costmap.
+    let cm = inp.costmap;
+    let costmap_inscribed = match cm.inscribed_radius {
+        Some(x) => x,
+        None => r,
+    };
+    book.push(
+        "costmap.inscribed_radius",
+        fmt_num(costmap_inscribed),
+        match cm.inscribed_radius {
+            Some(_) => Source::File("costmap.inscribed_radius"),
+            None => Source::Derived("r"),
+        },
+    );
+    let k = cm
+        .cost_scaling_factor
+        .unwrap_or(DEFAULT_COST_SCALING_FACTOR);
+    book.push(
+        "costmap.cost_scaling_factor",
+        fmt_num(k),
+        match cm.cost_scaling_factor {
+            Some(_) => Source::File("costmap.cost_scaling_factor"),
+            None => Source::Default,
+        },
+    );
+    let (inflation_radius, source) = match cm.inflation_radius {
+        Some(x) => (x, Source::File("costmap.inflation_radius")),
+        None if book.derive => (
+            inflation_radius(costmap_inscribed, r, res, k),
+            Source::Derived(formula::INFLATION_RADIUS),
+        ),
+        None => (
+            DEFAULT_INFLATION_RADIUS.max(costmap_inscribed),
+            Source::Default,
+        ),
+    };
+    book.push(
+        "costmap.inflation_radius",
+        fmt_num(inflation_radius),
+        source,
+    );
+    let costmap = CostmapConfig {
+        inscribed_radius: Some(costmap_inscribed),
+        cost_scaling_factor: Some(k),
+        inflation_radius: Some(inflation_radius),
+        ..*cm
     };
 
     dwa.validate()?;
@@ -895,6 +961,7 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         sim,
         inflation_radius,
         inscribed_radius: inscribed,
+        costmap,
         entries: book.entries,
     })
 }
@@ -919,12 +986,13 @@ mod tests {
         robot.apply_footprint(given.contains("robot.radius"));
         let dwa: DwaConfig = get("dwa").try_into().unwrap();
         let navigator: NavigatorConfig = get("navigator").try_into().unwrap();
+        let costmap: CostmapConfig = get("costmap").try_into().unwrap();
         resolve(&Inputs {
             robot: &robot,
             dwa: &dwa,
             navigator: &navigator,
             sim: SimSettings::default(),
-            inflation_radius: None,
+            costmap: &costmap,
             resolution: res,
             profile,
             given: &given,
@@ -974,6 +1042,13 @@ mod tests {
         derived(&x, "navigator.d_th", formula::D_TH);
         assert!(close(x.navigator.lookahead, 4.0 * r));
         derived(&x, "navigator.lookahead", formula::LOOKAHEAD);
+        // max(lookahead / v, min(v / a, 3)): 0.42 / 0.22 = 1.909 s > 0.088 s.
+        assert!(close(
+            x.dwa.predict_time,
+            (4.0 * r / v).max((v / a).min(3.0))
+        ));
+        assert!(close(x.dwa.predict_time, 0.42 / 0.22));
+        derived(&x, "dwa.predict_time", formula::PREDICT_TIME);
         assert!(close(x.navigator.mastar_margin, 2.0 * r));
         derived(&x, "navigator.mastar_margin", formula::MASTAR_MARGIN);
         assert!(close(
@@ -1003,9 +1078,22 @@ mod tests {
         derived(&x, "sim.stuck_distance", formula::STUCK_DISTANCE);
         assert!(close(x.sim.stuck_time, 30.0));
         derived(&x, "sim.stuck_time", formula::STUCK_TIME);
-        // Stopping distance 0.22^2 / 5 = 0.00968 m < a robot diameter.
-        assert!(close(x.inflation_radius, big_r + 2.0 * r));
+        // r_i + min(max(2 r, 3 res), ln(252) / k): a diameter (0.21 m > 0.15 m, < 1.84 m).
+        let k = 3.0f64;
+        assert!(close(
+            x.inflation_radius,
+            r + (2.0 * r).max(3.0 * res).min(252f64.ln() / k)
+        ));
+        assert!(close(x.inflation_radius, 0.315));
         derived(&x, "costmap.inflation_radius", formula::INFLATION_RADIUS);
+        assert_eq!(x.costmap.inflation_radius, Some(x.inflation_radius));
+        assert_eq!(x.costmap.inscribed_radius, Some(r));
+        derived(&x, "costmap.inscribed_radius", "r");
+        assert_eq!(x.costmap.cost_scaling_factor, Some(k));
+        assert_eq!(
+            x.entry("costmap.cost_scaling_factor").unwrap().source,
+            Source::Default
+        );
         // The limits reach the DWA, in its units.
         assert_eq!(
             (x.dwa.max_speed, x.dwa.min_speed, x.dwa.max_accel),
@@ -1027,12 +1115,15 @@ mod tests {
         assert!(close(x.navigator.d_th, 1.0)); // res
         assert!(close(x.navigator.lookahead, 2.0));
         assert!(close(x.navigator.mastar_margin, 1.0));
+        // Stopping from 3 m/s at 0.3 m/s^2 takes 10 s: Table 8's 3 s horizon (> 2 m / 3 m/s).
+        assert!(close(x.dwa.predict_time, 3.0));
         assert!(close(x.sim.goal_tolerance, 0.5)); // res / 2
         assert!(close(x.sim.stuck_distance, 0.1)); // r / 4 = res / 10
         assert!(close(x.dwa.yaw_rate_resolution_deg, 1.0)); // Table 8's
         assert!(close(x.dwa.collision_radius, 0.4 + 2f64.sqrt() * 0.1));
-        // A 0.25 m robot at 1 m/s and 1 m/s^2: the window (0.2 m/s) sets the speed step, and
-        // the stopping distance (0.5 m = 2 r) the inflation.
+        // Three cells (3 m > 2 r) would be the band, but the cost is 0 past ln(252) / 3 m.
+        assert!(close(x.inflation_radius, 0.4 + 252f64.ln() / 3.0));
+        // A 0.25 m robot at 1 m/s and 1 m/s^2: the window (0.2 m/s) sets the speed step.
         let x = run(
             "[robot]\nradius = 0.25\nmax_vel_x = 1.0\nacc_lim_x = 1.0\n[sim]\n",
             0.05,
@@ -1041,16 +1132,43 @@ mod tests {
         .unwrap();
         assert!(close(x.dwa.speed_resolution, 0.02));
         assert!(close(x.sim.local_resolution, 0.05)); // the map's cell
-        let big_r = 0.25 + 2f64.sqrt() * 0.05;
-        assert!(close(x.inflation_radius, big_r + 0.5));
+                                                      // lookahead 4 r = 1 m at 1 m/s, and 1 s to stop: 1 s.
+        assert!(close(x.dwa.predict_time, 1.0));
+        assert!(close(x.inflation_radius, 0.25 + 0.5)); // r + 2 r
         let x = run(
             "[robot]\nradius = 0.1\nmax_vel_x = 2.0\nacc_lim_x = 1.0\n",
             0.05,
             Profile::Robust,
         )
         .unwrap();
-        let big_r = 0.1 + 2f64.sqrt() * 0.025;
-        assert!(close(x.inflation_radius, big_r + 2.0)); // v^2 / (2 a) = 2 m > 2 r
+        // The speed does not enter: the costmap shapes the global path, braking is the DWA's.
+        assert!(close(x.inflation_radius, 0.1 + 0.2));
+        // Three cells when they are wider than the robot: 0.1 + 0.3 on 0.1 m cells.
+        let x = run("[robot]\nradius = 0.1\n", 0.1, Profile::Robust).unwrap();
+        assert!(close(x.inflation_radius, 0.1 + 0.3));
+        // A set scaling factor moves the cap; a set inscribed radius is the base.
+        let x = run(
+            "[robot]\nradius = 0.25\n[costmap]\ncost_scaling_factor = 20.0\ninscribed_radius = 0.2\n",
+            0.05,
+            Profile::Robust,
+        )
+        .unwrap();
+        assert!(close(x.inflation_radius, 0.2 + 252f64.ln() / 20.0)); // 0.276 m < 2 r
+        assert_eq!(
+            x.entry("costmap.cost_scaling_factor").unwrap().source,
+            Source::File("costmap.cost_scaling_factor")
+        );
+        let x = run(
+            "[robot]\nradius = 0.25\n[costmap]\ninflation_radius = 0.7\n",
+            0.05,
+            Profile::Robust,
+        )
+        .unwrap();
+        assert_eq!(x.costmap.inflation_radius, Some(0.7));
+        assert_eq!(
+            x.entry("costmap.inflation_radius").unwrap().source,
+            Source::File("costmap.inflation_radius")
+        );
     }
 
     #[test]
@@ -1067,8 +1185,10 @@ mod tests {
             "file"
         );
         assert_eq!(x.navigator.d_th, 0.5);
-        // What follows from a set value uses it: lookahead = 2 d_th, cap = 2 R.
+        // What follows from a set value uses it: lookahead = 2 d_th, cap = 2 R, and the
+        // horizon lookahead / v.
         assert!(close(x.navigator.lookahead, 1.0));
+        assert!(close(x.dwa.predict_time, 1.0 / 0.22));
         assert!(close(x.dwa.clearance_cap, 0.6));
     }
 
@@ -1083,6 +1203,12 @@ mod tests {
         // The robot's own limits still apply: they are the robot's, not defaults.
         assert_eq!(x.dwa.max_speed, 0.22);
         let plain = run("", 1.0, Profile::Paper).unwrap();
+        // The costmap (off in this profile) keeps Nav2's default.
+        assert_eq!(plain.inflation_radius, 0.55);
+        assert_eq!(
+            plain.entry("costmap.inflation_radius").unwrap().source,
+            Source::Default
+        );
         assert_eq!(plain.dwa, d);
         assert_eq!(plain.navigator, n);
         assert!(plain

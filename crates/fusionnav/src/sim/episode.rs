@@ -339,7 +339,7 @@ pub fn run_episode(
             scenario.robot.radius,
         )?
         .with_profile(scenario.profile)
-        .with_costmap(scenario.costmap);
+        .with_costmap(resolved.costmap);
     let used_weights = nav.spec().weights;
     let sim = scenario.sim.with(resolved.sim);
     let map_res = scenario.map.resolution();

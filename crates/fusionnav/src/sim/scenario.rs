@@ -723,7 +723,7 @@ impl Scenario {
             dwa: &self.dwa,
             navigator: &self.navigator,
             sim: self.sim.settings(),
-            inflation_radius: None,
+            costmap: &self.costmap,
             resolution: self.map.resolution(),
             profile: self.profile,
             given: &self.given,

@@ -9,6 +9,7 @@ mod io;
 mod jps;
 mod navigation;
 mod paper_profile;
+mod reach;
 mod realtime;
 mod sim;
 mod tune;
