@@ -471,7 +471,7 @@ pub(crate) fn plan_with_costmap(
             plan.stats.fallback_used = true;
             Ok(plan)
         }
-        Err(PlanError::LimitReached(h, s)) => Err(PlanError::LimitReached(h, s)),
+        Err(e @ PlanError::LimitReached(..)) => Err(e),
         Err(_) if no_safe_cell => Err(PlanError::NoSafeStart {
             start: from,
             radius_m: radius,
