@@ -354,7 +354,8 @@ fn simulate_print_config_names_every_value_and_its_source_then_exits() {
             && line("navigator.d_th").ends_with("derived: max(2 r, res)")
     );
     assert!(line("dwa.collision_radius").contains("derived: r + obstacle_inset"));
-    assert!(line("costmap.inflation_radius").contains("derived:"));
+    assert!(line("costmap.inflation_radius").contains("derived: r_i + min(max(2 r, 3 res)"));
+    assert!(line("dwa.predict_time").contains("derived: max(lookahead / v"));
     assert!(line("sim.goal_tolerance").contains("0.105"));
     assert!(
         !svg.exists(),

@@ -903,8 +903,18 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         obstacle_inset: inset,
     };
 
-    // The global plan's costmap.
+    // The global plan's costmap (the navigator's rule for `enabled`: robust yes, paper no).
     let cm = inp.costmap;
+    book.push(
+        "costmap.enabled",
+        cm.enabled
+            .unwrap_or(inp.profile == Profile::Robust)
+            .to_string(),
+        match cm.enabled {
+            Some(_) => Source::File("costmap.enabled"),
+            None => Source::Default,
+        },
+    );
     let costmap_inscribed = match cm.inscribed_radius {
         Some(x) => x,
         None => r,
@@ -1090,6 +1100,7 @@ mod tests {
         assert_eq!(x.costmap.inscribed_radius, Some(r));
         derived(&x, "costmap.inscribed_radius", "r");
         assert_eq!(x.costmap.cost_scaling_factor, Some(k));
+        assert_eq!(x.entry("costmap.enabled").unwrap().value, "true");
         assert_eq!(
             x.entry("costmap.cost_scaling_factor").unwrap().source,
             Source::Default
@@ -1204,6 +1215,7 @@ mod tests {
         assert_eq!(x.dwa.max_speed, 0.22);
         let plain = run("", 1.0, Profile::Paper).unwrap();
         // The costmap (off in this profile) keeps Nav2's default.
+        assert_eq!(plain.entry("costmap.enabled").unwrap().value, "false");
         assert_eq!(plain.inflation_radius, 0.55);
         assert_eq!(
             plain.entry("costmap.inflation_radius").unwrap().source,
