@@ -1076,3 +1076,69 @@ fn adaptive_heuristic_sign_from_flags_and_config() {
     assert_eq!(o.status.code(), Some(1));
     assert!(stderr(&o).contains("adaptive_heuristic"), "{}", stderr(&o));
 }
+
+#[test]
+fn bench_nav_counts_every_episode_once_per_method() {
+    // Two 1 m training scenarios (never the held-out set), robust profile only.
+    let src = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
+    let dir = tmp("bench-nav-set");
+    std::fs::create_dir_all(&dir).unwrap();
+    for name in ["train-open-1m-001", "train-caves-1m-001"] {
+        for ext in ["toml", "txt"] {
+            let file = format!("{name}.{ext}");
+            std::fs::copy(src.join(&file), dir.join(&file)).unwrap();
+        }
+    }
+    let o = run(&[
+        "bench-nav",
+        dir.to_str().unwrap(),
+        "--profiles",
+        "robust",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let v = json(&o);
+    let names: Vec<&str> = v["scenarios"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| s.as_str().unwrap())
+        .collect();
+    assert_eq!(names.len(), 2, "{names:?}");
+    assert_eq!(v["reference"], "m-astar-dwa/robust");
+    let rows = v["rows"].as_array().unwrap();
+    let methods: Vec<&str> = rows.iter().map(|r| r["method"].as_str().unwrap()).collect();
+    assert_eq!(methods, ["astar-dwa", "m-astar-dwa", "astar-ga-dwa"]);
+    for r in rows {
+        assert_eq!(r["profile"], "robust");
+        let count = |k: &str| r[k]["count"].as_u64().unwrap();
+        let total = r["reached"]["total"].as_u64().unwrap();
+        assert_eq!(total, 2);
+        assert_eq!(
+            count("reached") + count("collision") + count("stuck") + count("timeout"),
+            total,
+            "{r}"
+        );
+        let (low, high) = (
+            r["reached"]["low"].as_f64().unwrap(),
+            r["reached"]["high"].as_f64().unwrap(),
+        );
+        assert!(0.0 <= low && low <= high && high <= 1.0, "{r}");
+    }
+    // The reference row's time ratio is 1 over the scenarios it reached.
+    let reference = &rows[1];
+    if reference["paired"].as_u64().unwrap() > 0 {
+        assert_eq!(reference["median_time_ratio"].as_f64(), Some(1.0));
+    }
+    let failures = v["failures"].as_array().unwrap().len() as u64;
+    let failed: u64 = rows
+        .iter()
+        .map(|r| 2 - r["reached"]["count"].as_u64().unwrap())
+        .sum();
+    assert_eq!(failures, failed);
+    // A folder without scenarios is an error, not an empty table.
+    let empty = tmp("bench-nav-empty");
+    std::fs::create_dir_all(&empty).unwrap();
+    let o = run(&["bench-nav", empty.to_str().unwrap(), "--profiles", "robust"]);
+    assert!(!o.status.success());
+}
