@@ -289,6 +289,10 @@ pub struct SimulateArgs {
     /// and per replan mean, p99 and max, the planner waits and the simulated / real time ratio.
     #[arg(long)]
     pub timing: bool,
+    /// Record the episode as a rosbag2 directory (metadata.yaml + one MCAP file, CDR, ROS 2
+    /// Jazzy types, simulated time) for `ros2 bag play` and Foxglove. DIR must not exist.
+    #[arg(long, value_name = "DIR")]
+    pub rosbag: Option<PathBuf>,
     /// Figure (map, obstacles, global path, key nodes, trajectory) and overwrite options.
     #[command(flatten)]
     pub out: FigureArgs,

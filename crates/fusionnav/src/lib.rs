@@ -30,5 +30,6 @@ pub mod io;
 pub mod limits;
 pub mod local;
 pub mod nav;
+pub mod node;
 pub mod sim;
 pub mod tune;

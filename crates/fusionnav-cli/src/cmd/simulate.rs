@@ -36,6 +36,15 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         }
         None => (None, None),
     };
+    // --rosbag DIR: never overwritten, checked before any work.
+    if let Some(dir) = &args.rosbag {
+        if dir.exists() {
+            return Err(usage!(
+                "--rosbag: {} exists already: a bag is never overwritten (remove it or choose another directory)",
+                dir.display()
+            ));
+        }
+    }
     let scenario = load_scenario(&args.scenario, args.profile)?;
     if args.print_config {
         let resolved = scenario.resolve()?;
@@ -72,6 +81,12 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         v["reason"] = serde_json::json!(episode.reason);
         v["events"] = serde_json::to_value(&episode.events)?;
         v["replan_log"] = serde_json::to_value(&episode.replan_log)?;
+        v["final_pose"] = serde_json::json!([
+            episode.final_pose.x,
+            episode.final_pose.y,
+            episode.final_pose.theta
+        ]);
+        v["plans"] = serde_json::json!(episode.plans.len());
         if args.timing {
             v["timing"] = timing_json(&episode);
         }
@@ -119,6 +134,21 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
         if args.timing {
             print_timing(&episode, scenario.dwa.control_period);
         }
+    }
+    if let Some(dir) = &args.rosbag {
+        let bag = fusionnav_ros2::record::record_episode(&scenario, &episode, dir)
+            .with_context(|| format!("--rosbag {}", dir.display()))?;
+        let counts: Vec<String> = bag
+            .topics
+            .iter()
+            .map(|t| format!("{} {}", t.name, t.count))
+            .collect();
+        eprintln!(
+            "rosbag {}: {} messages ({})",
+            dir.display(),
+            bag.message_count,
+            counts.join(", ")
+        );
     }
     if trace.is_some() {
         outs.put(trace.as_ref(), episode.trace_csv())?;

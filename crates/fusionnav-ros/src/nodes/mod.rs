@@ -57,40 +57,9 @@ pub fn path_msg(points: &[(f64, f64)], frame_id: &str, stamp: rosrust::Time) -> 
     nav_msgs::Path { header: h, poses }
 }
 
-/// The points of a polyline with at most `spacing` metres between neighbours (every vertex
-/// kept), as global planners publish dense paths.
-///
-/// ```
-/// use fusionnav_ros::nodes::densify;
-/// let d = densify(&[(0.0, 0.0), (2.0, 0.0), (2.0, 1.0)], 1.0);
-/// assert_eq!(d, vec![(0.0, 0.0), (1.0, 0.0), (2.0, 0.0), (2.0, 1.0)]);
-/// ```
-pub fn densify(points: &[(f64, f64)], spacing: f64) -> Vec<(f64, f64)> {
-    let mut out = Vec::new();
-    let Some(&first) = points.first() else {
-        return out;
-    };
-    out.push(first);
-    let spacing = if spacing.is_finite() && spacing > 0.0 {
-        spacing
-    } else {
-        f64::INFINITY
-    };
-    for w in points.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = (b.0 - a.0).hypot(b.1 - a.1);
-        let n = if len.is_finite() {
-            ((len / spacing).ceil() as usize).clamp(1, 1_000_000)
-        } else {
-            1
-        };
-        for k in 1..=n {
-            let f = k as f64 / n as f64;
-            out.push((a.0 + f * (b.0 - a.0), a.1 + f * (b.1 - a.1)));
-        }
-    }
-    out
-}
+/// The points of a polyline with at most `spacing` metres between neighbours (see
+/// [`fusionnav::node::densify`]).
+pub use fusionnav::node::densify;
 
 /// Starts the node, turning rosrust's error into an `anyhow` one that names the master.
 pub fn init(name: &str) -> anyhow::Result<()> {

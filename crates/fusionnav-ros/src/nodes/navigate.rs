@@ -37,11 +37,10 @@ use crate::msg::{geometry_msgs, nav_msgs, sensor_msgs};
 use crate::params::NavParams;
 use crate::scan::{ScanGeometry, ScanMarks};
 use anyhow::{anyhow, Result};
-use fusionnav::global::ImprovedAStar;
 use fusionnav::global::PlanError;
 use fusionnav::grid::{CellState, OccupancyGrid, UnknownPolicy};
-use fusionnav::local::{Circle, DwaWeights, Pose, RobotState, Twist};
-use fusionnav::nav::{Method, Navigator, Perception, Planner, ReplanClock};
+use fusionnav::local::{Circle, Pose, RobotState, Twist};
+use fusionnav::nav::{Navigator, Perception};
 use fusionnav::sim::sensor::{distance_cap, subdivision_for};
 use fusionnav::sim::Knowledge;
 use std::collections::VecDeque;
@@ -58,71 +57,9 @@ struct Inbox {
     odom: VecDeque<(f64, Pose, Twist, Instant)>,
 }
 
-/// The node's settings resolved: the method's parts and the weights to use.
-#[derive(Clone)]
-pub struct Resolved {
-    /// The parameters.
-    pub params: NavParams,
-    /// The parameters set (dotted keys; `goal_tolerance` as `sim.goal_tolerance`).
-    pub given: fusionnav::nav::robot::Given,
-    /// The method.
-    pub method: Method,
-    /// The weights: from the weights file, else `dwa/weights` when given (for
-    /// `astar-ga-dwa`), else the method's own.
-    pub weights: Option<DwaWeights>,
-}
-
-impl Resolved {
-    /// Resolves the parameters given as a TOML value (the weights file is read here).
-    pub fn from_value(value: toml::Value) -> Result<Self> {
-        let dwa_weights_given = value.get("dwa").and_then(|d| d.get("weights")).is_some();
-        let mut given = match &value {
-            toml::Value::Table(t) => fusionnav::nav::robot::Given::from_table(t),
-            _ => Default::default(),
-        };
-        for key in ["goal_tolerance", "local_resolution", "obstacle_inset"] {
-            if value.get(key).is_some() {
-                given.insert(&format!("sim.{key}"));
-            }
-        }
-        let params = NavParams::from_value(value)?;
-        let method = params.method()?;
-        let weights = match &params.weights {
-            Some(path) => Some(fusionnav::nav::read_weights(path)?),
-            None if dwa_weights_given && method == Method::AStarGaDwa => Some(params.dwa.weights),
-            None => None,
-        };
-        Ok(Self {
-            params,
-            given,
-            method,
-            weights,
-        })
-    }
-
-    /// A fresh navigator.
-    pub fn navigator(&self) -> Result<Navigator> {
-        let mut spec = self.method.spec(self.weights);
-        if self.method == Method::AStarGaDwa {
-            spec.planner = Planner::Improved(ImprovedAStar::new(self.params.improved));
-        }
-        if let Planner::Clearance(c) = &mut spec.planner {
-            *c = fusionnav::nav::ClearanceAStar::new(self.params.navigator.mastar_margin);
-        }
-        Navigator::new(
-            spec,
-            self.params.navigator,
-            self.params.dwa.clone(),
-            self.params.robot.radius,
-        )
-        .map(|nav| {
-            nav.with_profile(self.params.profile)
-                .with_costmap(self.params.costmap)
-                .with_replan_clock(ReplanClock::Wall)
-        })
-        .map_err(|e| anyhow!("invalid navigator settings: {e}"))
-    }
-}
+/// The node's settings resolved: the method's parts and the weights to use (the library's
+/// [`NodeConfig`](fusionnav::node::NodeConfig), shared with the ROS 2 node).
+pub use fusionnav::node::NodeConfig as Resolved;
 
 /// Reads the private parameters (`~...`) as a TOML value (an empty table when none is set).
 pub fn private_params() -> Result<toml::Value> {

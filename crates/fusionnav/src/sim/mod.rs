@@ -27,6 +27,8 @@
 //! ```
 
 pub mod episode;
+pub mod robot;
+pub mod scan;
 pub mod scenario;
 pub mod sensor;
 pub mod world;

@@ -1,0 +1,476 @@
+//! Laser scans: ray casting in a simulated world, and what a navigator learns from a scan.
+//!
+//! **Casting** ([`cast_scan`]): every beam is traced cell by cell through the true static grid
+//! of a [`World`] (a blocked cell or the map's border ends it, as the border is a wall in the
+//! world) and intersected with the moving discs at the given time; the nearer hit is the range.
+//! A beam that hits nothing within `range_max` reports `+inf` (REP 117).
+//!
+//! **Marking and clearing** ([`ScanMarks`]), as a costmap's obstacle layer does, on the cells of
+//! the map: first, every cell a beam passes through before its end is cleared of earlier marks;
+//! then every return that lands in a cell the map says is free marks that cell and is an
+//! *unexplained point* (the map lacks what reflected it: an unknown static obstacle or a moving
+//! one). Returns on the map's own obstacles or off the map are explained and change nothing; the
+//! map's cells themselves are never changed (the given map is trusted, as in `fusionnav::sim`).
+//!
+//! ```
+//! use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+//! use fusionnav::local::Pose;
+//! use fusionnav::sim::World;
+//! use fusionnav::sim::scan::{cast_scan, ScanGeometry, ScanMarks};
+//!
+//! let map = OccupancyGrid::new(10, 5, 1.0).unwrap();
+//! // The truth has a pillar the map lacks.
+//! let world = World::new(&map, &[Cell::new(6, 2)], Vec::new());
+//! let geometry = ScanGeometry::full_circle(4, 8.0);
+//! let pose = Pose::new(2.5, 2.5, 0.0);
+//! let ranges = cast_scan(&world, 0.0, pose, &geometry);
+//! assert_eq!(ranges[0], 3.5); // east: the pillar's face at x = 6
+//! assert_eq!(ranges[2], 2.5); // west: the map's border
+//!
+//! let mut marks = ScanMarks::new(map);
+//! let mut points = Vec::new();
+//! assert!(marks.update(pose, &geometry, &ranges, 8.0, &mut points));
+//! assert_eq!(points, vec![(6.0, 2.5)]); // only the pillar is unexplained
+//! assert_eq!(marks.known().state(Cell::new(6, 2)), CellState::Occupied);
+//! ```
+
+use crate::grid::{Cell, CellState, OccupancyGrid};
+use crate::local::Pose;
+use crate::sim::World;
+
+/// The angles and limits of a planar laser scan, as in `sensor_msgs/LaserScan`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ScanGeometry {
+    /// Angle of the first beam relative to the robot's heading, rad.
+    pub angle_min: f64,
+    /// Angle between beams, rad.
+    pub angle_increment: f64,
+    /// Number of beams.
+    pub beams: usize,
+    /// Returns closer than this are invalid, m.
+    pub range_min: f64,
+    /// Returns at or beyond this are no returns, m.
+    pub range_max: f64,
+}
+
+impl ScanGeometry {
+    /// `beams` beams evenly over a full turn, beam 0 straight ahead, counter-clockwise; valid
+    /// ranges `0..range_max`.
+    pub fn full_circle(beams: usize, range_max: f64) -> Self {
+        let beams = beams.max(1);
+        Self {
+            angle_min: 0.0,
+            angle_increment: std::f64::consts::TAU / beams as f64,
+            beams,
+            range_min: 0.0,
+            range_max,
+        }
+    }
+
+    /// Angle of beam `i` relative to the heading, rad.
+    pub fn angle(&self, i: usize) -> f64 {
+        self.angle_min + i as f64 * self.angle_increment
+    }
+}
+
+/// Walks the cells of `grid` along a ray from world point `from` in world direction `angle`,
+/// calling `visit(x, y, enter, exit)` with each cell (possibly off the grid) and the distances
+/// (m) at which the ray enters and leaves it, until `visit` returns false or `max_dist` is
+/// passed. Amanatides-Woo traversal in grid units.
+fn trace<F: FnMut(i64, i64, f64, f64) -> bool>(
+    grid: &OccupancyGrid,
+    from: (f64, f64),
+    angle: f64,
+    max_dist: f64,
+    mut visit: F,
+) {
+    let (gx, gy) = grid.world_to_grid(from.0, from.1);
+    if !(gx.is_finite() && gy.is_finite() && angle.is_finite()) {
+        return;
+    }
+    let res = grid.resolution();
+    let local = angle - grid.origin().yaw;
+    let (dy, dx) = local.sin_cos();
+    let (mut cx, mut cy) = (gx.floor() as i64, gy.floor() as i64);
+    let step_x: i64 = if dx > 0.0 { 1 } else { -1 };
+    let step_y: i64 = if dy > 0.0 { 1 } else { -1 };
+    let axis = |p: f64, c: i64, d: f64| -> (f64, f64) {
+        if d > 0.0 {
+            ((c as f64 + 1.0 - p) / d, 1.0 / d)
+        } else if d < 0.0 {
+            ((p - c as f64) / -d, -1.0 / d)
+        } else {
+            (f64::INFINITY, f64::INFINITY)
+        }
+    };
+    let (mut tmx, tdx) = axis(gx, cx, dx);
+    let (mut tmy, tdy) = axis(gy, cy, dy);
+    let max_t = max_dist / res;
+    let mut t = 0.0;
+    // A ray can cross at most this many cells before max_dist (bounds the loop).
+    let limit = 2 * (max_t.min(1e7) as u64 + 2) + 2;
+    for _ in 0..limit {
+        let exit = tmx.min(tmy);
+        if !visit(cx, cy, t * res, exit * res) || exit >= max_t {
+            return;
+        }
+        t = exit;
+        if tmx < tmy {
+            tmx += tdx;
+            cx += step_x;
+        } else {
+            tmy += tdy;
+            cy += step_y;
+        }
+    }
+}
+
+/// Distance (m) from `from` along world direction `angle` to the first blocked cell of `grid`
+/// or the grid's border, if within `max_dist`. A start inside a blocked cell or off the grid
+/// gives 0.
+pub fn cast_static(
+    grid: &OccupancyGrid,
+    from: (f64, f64),
+    angle: f64,
+    max_dist: f64,
+) -> Option<f64> {
+    let mut hit = None;
+    trace(grid, from, angle, max_dist, |x, y, enter, _| {
+        if !grid.contains(x, y) || grid.is_blocked(Cell::new(x as u32, y as u32)) {
+            hit = Some(enter);
+            return false;
+        }
+        true
+    });
+    hit.filter(|&d| d <= max_dist)
+}
+
+/// Distance along a ray from `from` in direction (`c`, `s`) (a unit vector) to a disc, if it
+/// is hit in front (0 when `from` is inside it).
+fn cast_disc(from: (f64, f64), c: f64, s: f64, centre: (f64, f64), radius: f64) -> Option<f64> {
+    let (fx, fy) = (from.0 - centre.0, from.1 - centre.1);
+    let b = fx * c + fy * s;
+    let q = fx * fx + fy * fy - radius * radius;
+    if q <= 0.0 {
+        return Some(0.0);
+    }
+    let disc = b * b - q;
+    if disc < 0.0 || b > 0.0 {
+        return None;
+    }
+    Some(-b - disc.sqrt())
+}
+
+/// The ranges (m, as `f32` for the message) a laser at `pose` sees in `world` at time `t`:
+/// `+inf` where nothing is within `range_max`.
+pub fn cast_scan(world: &World, t: f64, pose: Pose, geometry: &ScanGeometry) -> Vec<f32> {
+    let circles: Vec<_> = world.moving().iter().map(|o| o.circle_at(t)).collect();
+    (0..geometry.beams)
+        .map(|i| {
+            let angle = pose.theta + geometry.angle(i);
+            let (s, c) = angle.sin_cos();
+            let mut best = cast_static(world.truth(), (pose.x, pose.y), angle, geometry.range_max);
+            for o in &circles {
+                if let Some(d) = cast_disc((pose.x, pose.y), c, s, (o.x, o.y), o.radius) {
+                    best = Some(best.map_or(d, |b| b.min(d)));
+                }
+            }
+            match best {
+                Some(d) if d < geometry.range_max => d as f32,
+                _ => f32::INFINITY,
+            }
+        })
+        .collect()
+}
+
+/// Marks seen obstacles the map lacks, and clears them when beams pass through (see the
+/// [module docs](self)).
+#[derive(Clone, Debug)]
+pub struct ScanMarks {
+    map: OccupancyGrid,
+    marks: Vec<bool>,
+    marked: usize,
+    /// The cells whose mark the last update changed, in order, with the new mark.
+    changes: Vec<(Cell, bool)>,
+}
+
+/// How far short of a return (in map cells) clearing stops.
+const SURFACE_EPS: f64 = 1e-4;
+
+/// A return closer than this (in map cells) to a cell that is not free, or to the map's
+/// border, is explained by the map: a beam grazing a wall lands on its face up to the
+/// rounding of the message's `f32` ranges and angles, which along the face can be far more
+/// than across it.
+const EXPLAIN_TOL: f64 = 0.05;
+
+impl ScanMarks {
+    /// No marks on `map`.
+    pub fn new(map: OccupancyGrid) -> Self {
+        let n = map.len();
+        Self {
+            map,
+            marks: vec![false; n],
+            marked: 0,
+            changes: Vec::new(),
+        }
+    }
+
+    /// The cells whose mark the last [`update`](Self::update) changed, in order, with the new
+    /// mark (a cell may appear twice: cleared, then marked again).
+    pub fn last_changes(&self) -> &[(Cell, bool)] {
+        &self.changes
+    }
+
+    /// The map given.
+    pub fn map(&self) -> &OccupancyGrid {
+        &self.map
+    }
+
+    /// Number of marked cells.
+    pub fn marked(&self) -> usize {
+        self.marked
+    }
+
+    /// The map with the marked cells occupied.
+    pub fn known(&self) -> OccupancyGrid {
+        let mut g = self.map.clone();
+        for (i, _) in self.marks.iter().enumerate().filter(|(_, &m)| m) {
+            g.set(self.map.cell_of(i), CellState::Occupied);
+        }
+        g
+    }
+
+    /// Whether a return at world point `p` is explained by the map (see [`EXPLAIN_TOL`]).
+    fn explained(&self, p: (f64, f64)) -> bool {
+        let (gx, gy) = self.map.world_to_grid(p.0, p.1);
+        if !(gx.is_finite() && gy.is_finite()) {
+            return true;
+        }
+        for (dx, dy) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
+            let (x, y) = (
+                (gx + dx * EXPLAIN_TOL).floor() as i64,
+                (gy + dy * EXPLAIN_TOL).floor() as i64,
+            );
+            match self.map.cell(x, y) {
+                Some(c) if self.map.state(c) == CellState::Free => {}
+                _ => return true,
+            }
+        }
+        false
+    }
+
+    /// Takes one scan taken at `pose`: clears, then marks (returns within `max_range` only).
+    /// The unexplained return points (world metres) are appended to `points`. Returns whether
+    /// any mark changed. Non-finite or out-of-limits ranges never mark; `+inf` (no return)
+    /// clears up to `range_max`.
+    pub fn update(
+        &mut self,
+        pose: Pose,
+        geometry: &ScanGeometry,
+        ranges: &[f32],
+        max_range: f64,
+        points: &mut Vec<(f64, f64)>,
+    ) -> bool {
+        let reach = geometry.range_max.min(max_range);
+        let eps = SURFACE_EPS * self.map.resolution();
+        let from = (pose.x, pose.y);
+        let mut changed = false;
+        self.changes.clear();
+        // 1. Clear along every beam.
+        for (i, &r) in ranges.iter().enumerate().take(geometry.beams) {
+            let r = r as f64;
+            let clear_to = if r.is_nan() || r < geometry.range_min {
+                continue;
+            } else if r.is_infinite() || r >= geometry.range_max {
+                reach
+            } else {
+                r.min(reach)
+            };
+            let angle = pose.theta + geometry.angle(i);
+            let (map, marks, marked, changes) = (
+                &self.map,
+                &mut self.marks,
+                &mut self.marked,
+                &mut self.changes,
+            );
+            trace(map, from, angle, clear_to, |x, y, _, exit| {
+                if !map.contains(x, y) {
+                    return false;
+                }
+                let c = Cell::new(x as u32, y as u32);
+                if map.state(c) != CellState::Free {
+                    return false;
+                }
+                if exit < clear_to - eps {
+                    let k = map.index(c);
+                    if marks[k] {
+                        marks[k] = false;
+                        *marked -= 1;
+                        changes.push((c, false));
+                        changed = true;
+                    }
+                }
+                exit < clear_to - eps
+            });
+        }
+        // 2. Mark the returns the map does not explain.
+        for (i, &r) in ranges.iter().enumerate().take(geometry.beams) {
+            let r = r as f64;
+            if !(r.is_finite()
+                && r >= geometry.range_min
+                && r < geometry.range_max
+                && r <= max_range)
+            {
+                continue;
+            }
+            let angle = pose.theta + geometry.angle(i);
+            let (s, c) = angle.sin_cos();
+            let hit = (from.0 + r * c, from.1 + r * s);
+            if self.explained(hit) {
+                continue;
+            }
+            let Some(cell) = self.map.world_to_cell(hit.0, hit.1) else {
+                continue;
+            };
+            points.push(hit);
+            let k = self.map.index(cell);
+            if !self.marks[k] {
+                self.marks[k] = true;
+                self.marked += 1;
+                self.changes.push((cell, true));
+                changed = true;
+            }
+        }
+        changed
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::Origin;
+    use crate::sim::{MovingObstacle, PathEnd};
+
+    #[test]
+    fn casts_match_geometry_on_a_rotated_offset_map() {
+        let map = OccupancyGrid::new(20, 10, 0.5)
+            .unwrap()
+            .with_origin(Origin {
+                x: 3.0,
+                y: -2.0,
+                yaw: 0.7,
+            });
+        let world = World::new(&map, &[], Vec::new());
+        // From the centre, along the map's own x axis: 5 m to the far border.
+        let (cx, cy) = map.grid_to_world(10.0, 5.0);
+        let d = cast_static(world.truth(), (cx, cy), 0.7, 100.0).unwrap();
+        assert!((d - 5.0).abs() < 1e-9, "{d}");
+        let d = cast_static(
+            world.truth(),
+            (cx, cy),
+            0.7 + std::f64::consts::FRAC_PI_2,
+            100.0,
+        )
+        .unwrap();
+        assert!((d - 2.5).abs() < 1e-9, "{d}");
+        assert_eq!(cast_static(world.truth(), (cx, cy), 0.7, 4.0), None);
+    }
+
+    #[test]
+    fn moving_discs_are_seen_where_they_are_at_that_time() {
+        let map = OccupancyGrid::new(20, 5, 1.0).unwrap();
+        let o = MovingObstacle::new(vec![(10.0, 2.5), (16.0, 2.5)], 1.0, 0.5, PathEnd::Stop);
+        let world = World::new(&map, &[], vec![o]);
+        let g = ScanGeometry::full_circle(8, 30.0);
+        let pose = Pose::new(2.0, 2.5, 0.0);
+        assert_eq!(cast_scan(&world, 0.0, pose, &g)[0], 7.5);
+        assert_eq!(cast_scan(&world, 2.0, pose, &g)[0], 9.5);
+        assert_eq!(cast_scan(&world, 100.0, pose, &g)[0], 13.5);
+        // Behind: the border; diagonals hit the border of a 5-high map.
+        assert_eq!(cast_scan(&world, 0.0, pose, &g)[4], 2.0);
+        let short = ScanGeometry::full_circle(8, 5.0);
+        assert_eq!(cast_scan(&world, 0.0, pose, &short)[0], f32::INFINITY);
+    }
+
+    #[test]
+    fn marks_follow_a_moving_obstacle_and_clear_behind_it() {
+        let map = OccupancyGrid::new(20, 5, 1.0).unwrap();
+        let o = MovingObstacle::new(vec![(8.5, 2.5), (14.5, 2.5)], 1.0, 0.3, PathEnd::Stop);
+        let world = World::new(&map, &[], vec![o]);
+        let g = ScanGeometry::full_circle(720, 30.0);
+        let pose = Pose::new(2.5, 2.5, 0.0);
+        let mut marks = ScanMarks::new(map.clone());
+        let mut points = Vec::new();
+        assert!(marks.update(
+            pose,
+            &g,
+            &cast_scan(&world, 0.0, pose, &g),
+            30.0,
+            &mut points
+        ));
+        assert!(marks.known().is_blocked(Cell::new(8, 2)));
+        assert!(!points.is_empty());
+        assert!(points
+            .iter()
+            .all(|p| (p.0 - 8.5).hypot(p.1 - 2.5) < 0.3 + 1e-6));
+        points.clear();
+        assert!(marks.update(
+            pose,
+            &g,
+            &cast_scan(&world, 4.0, pose, &g),
+            30.0,
+            &mut points
+        ));
+        let known = marks.known();
+        assert!(
+            !known.is_blocked(Cell::new(8, 2)),
+            "cleared once the beams pass"
+        );
+        assert!(known.is_blocked(Cell::new(12, 2)));
+        // Out of the obstacle's way, nothing stays marked but where it is.
+        assert!(marks.marked() <= 2, "{}", marks.marked());
+        // A scan from which the obstacle is beyond max_range marks nothing new.
+        let mut far = ScanMarks::new(map);
+        points.clear();
+        assert!(!far.update(
+            pose,
+            &g,
+            &cast_scan(&world, 4.0, pose, &g),
+            5.0,
+            &mut points
+        ));
+        assert!(points.is_empty());
+    }
+
+    #[test]
+    fn walls_of_the_map_are_explained_even_at_grazing_angles() {
+        let mut map = OccupancyGrid::new(12, 12, 1.0).unwrap();
+        for y in 0..10 {
+            map.set(Cell::new(7, y), CellState::Occupied);
+        }
+        for c in [(2, 9), (3, 9), (4, 10), (9, 3), (10, 4), (1, 1)] {
+            map.set(Cell::new(c.0, c.1), CellState::Occupied);
+        }
+        let world = World::new(&map, &[], Vec::new());
+        let g = ScanGeometry::full_circle(360, 20.0);
+        let mut marks = ScanMarks::new(map.clone());
+        let mut points = Vec::new();
+        for i in 0..40 {
+            for j in 0..40 {
+                let (x, y) = (0.15 + i as f64 * 0.29, 0.15 + j as f64 * 0.29);
+                if world.clearance(x, y, 0.0) < 0.05 {
+                    continue;
+                }
+                let pose = Pose::new(x, y, (i * 7 + j) as f64 * 0.1);
+                let ranges = cast_scan(&world, 0.0, pose, &g);
+                marks.update(pose, &g, &ranges, 20.0, &mut points);
+                assert!(
+                    points.is_empty(),
+                    "from {pose:?}: {:?}",
+                    &points[..points.len().min(3)]
+                );
+            }
+        }
+        assert_eq!(marks.marked(), 0);
+    }
+}
