@@ -448,3 +448,23 @@ fn a_start_in_an_obstacle_names_the_field_and_cell() {
     let err = error_of(&format!("{GOOD}\n[robot]\nradius = 0.6\n"));
     assert!(err.contains("`start`") && err.contains("touches"), "{err}");
 }
+
+/// Open regression (issue 10): since the robust navigator's sub-goal rule (path points tried
+/// unpushed first, a reachable point nearer than `d_th` taken), the improved `astar-ga-dwa`
+/// gives up in this 16 x 4 m corridor with one unknown pillar, which it crossed before; the
+/// other two methods cross it. Ignored until fixed, so that it is tracked and runnable
+/// (`cargo test -p fusionnav --test integration -- --ignored corridor_pillar`).
+#[test]
+#[ignore = "open regression of issue 10's sub-goal rule: astar-ga-dwa gives up here"]
+fn corridor_pillar_regression() {
+    let map = OccupancyGrid::new(16, 4, 1.0).unwrap();
+    let mut scenario = Scenario::new(map, Pose::new(1.5, 1.5, 0.0), (14.5, 1.5));
+    scenario.unknown_obstacles = vec![Cell::new(8, 1)];
+    let episode = run_episode(&scenario, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(
+        episode.metrics.outcome,
+        Outcome::Reached,
+        "{}",
+        episode.reason
+    );
+}
