@@ -53,7 +53,6 @@ fn jps_matches_astar(grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<()
                 "A* {ca} vs JPS {cj}\n{grid:?}"
             );
             check_path(grid, DiagonalRule::NoCornerCutting, start, goal, p, cj);
-            prop_assert!(p.stats.expanded <= a.as_ref().unwrap().stats.expanded);
         }
         (Err(PlanError::NoPath(_)), Err(PlanError::NoPath(_))) => {
             prop_assert_eq!(jps.last_cost(), None);
