@@ -18,8 +18,8 @@ mod baselines;
 
 use baselines::{pathfinding_astar, GridPathfindingJps};
 use criterion::{criterion_group, criterion_main, Criterion, SamplingMode, Throughput};
-use fusionnav::experiment::stress::walled_off_goal;
 use fusionnav::global::{AStar, GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch};
+use fusionnav::grid::stress::walled_off_goal;
 use fusionnav::grid::{Cell, OccupancyGrid};
 use fusionnav::io::movingai;
 use std::hint::black_box;

@@ -91,7 +91,7 @@ pub struct BenchNavArgs {
     pub barn: Option<PathBuf>,
     /// With `--barn`: which worlds (tune: index a multiple of 4; report: the other even ones).
     #[arg(long, default_value = "report", value_parser = parse_split)]
-    pub split: fusionnav::experiment::barn::Split,
+    pub split: fusionnav_experiments::barn::Split,
     /// Reference path lengths for the BARN score (`world,reference_path_m`); default with
     /// `--barn`: its `reference_paths.csv`.
     #[arg(long, value_name = "FILE.csv")]
@@ -128,7 +128,7 @@ pub struct BenchNavArgs {
     pub json: bool,
 }
 
-fn parse_split(s: &str) -> Result<fusionnav::experiment::barn::Split, String> {
+fn parse_split(s: &str) -> Result<fusionnav_experiments::barn::Split, String> {
     s.parse()
 }
 

@@ -1,8 +1,8 @@
 //! Charts of the experiments: the improved A*'s ablation and the paper's Table 9.
 
 use crate::chart::{BarChart, SERIES_COLORS};
-use fusionnav::experiment::fusion::{CompareReport, PAPER_TABLE9};
-use fusionnav::experiment::global::{MapReport, MethodRow};
+use fusionnav_experiments::fusion::{CompareReport, PAPER_TABLE9};
+use fusionnav_experiments::global::{MapReport, MethodRow};
 
 /// The ablation of the improved A*: expanded nodes, turning angle and path length of each
 /// configuration as % of `none` (the conventional A* with the improved one's heuristic and
@@ -97,7 +97,7 @@ pub fn paired_ratio_chart(report: &CompareReport) -> BarChart {
     c.value_decimals(2);
     let mut k = 0;
     for p in &report.paired {
-        type Pick = fn(&fusionnav::experiment::fusion::ScenarioRatio) -> Option<f64>;
+        type Pick = fn(&fusionnav_experiments::fusion::ScenarioRatio) -> Option<f64>;
         let picks: [(&str, Pick); 2] = [("length", |s| s.length_ratio), ("time", |s| s.time_ratio)];
         for (what, pick) in picks {
             let values = report
@@ -127,7 +127,7 @@ pub fn paired_ratio_chart(report: &CompareReport) -> BarChart {
 /// where the paper's Table 9 values do not apply.
 ///
 /// ```
-/// use fusionnav::experiment::fusion::compare;
+/// use fusionnav_experiments::fusion::compare;
 /// use fusionnav::grid::OccupancyGrid;
 /// use fusionnav::local::Pose;
 /// use fusionnav::sim::Scenario;

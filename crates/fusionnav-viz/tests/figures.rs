@@ -382,7 +382,7 @@ fn report_links_only_to_files_it_was_given() {
 
 #[test]
 fn paired_ratio_chart_has_one_group_per_scenario_and_a_series_per_ratio() {
-    use fusionnav::experiment::fusion::compare;
+    use fusionnav_experiments::fusion::compare;
     let mut a = Scenario::new(
         OccupancyGrid::new(14, 6, 1.0).unwrap(),
         Pose::new(1.5, 3.0, 0.0),

@@ -12,8 +12,8 @@
 //! results bit-identical); `time` (the default) prints the totals; `walled` times the planners
 //! on the 4096 x 4096 open map whose goal is walled off, as the planners bench does.
 
-use fusionnav::experiment::stress::walled_off_goal;
 use fusionnav::global::{AStar, GlobalPlanner, ImprovedAStar, ImprovedConfig, Plan, PlanError};
+use fusionnav::grid::stress::walled_off_goal;
 use fusionnav::grid::{Cell, OccupancyGrid};
 use fusionnav::io::movingai;
 use std::path::Path;

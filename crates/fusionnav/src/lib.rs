@@ -2,7 +2,7 @@
 //!
 //! Data flows one way: map file -> [`io`] -> [`grid::OccupancyGrid`] -> [`global`] planners ->
 //! [`nav`] key nodes -> the [`local`] DWA inside the [`sim`] episode loop -> metrics;
-//! [`experiment`] reruns the paper's experiments on top.
+//! the paper's experiments live in the `fusionnav-experiments` crate on top.
 //!
 //! ```
 //! use fusionnav::global::{AStar, AStarConfig, GlobalPlanner, ImprovedAStar, ImprovedConfig};
@@ -23,7 +23,6 @@
 //! assert!(smooth.metrics(grid.resolution()).turns <= m.turns);
 //! ```
 
-pub mod experiment;
 pub mod global;
 pub mod grid;
 pub mod io;

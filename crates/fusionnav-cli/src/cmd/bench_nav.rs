@@ -4,9 +4,9 @@ use super::load_scenarios;
 use crate::args::BenchNavArgs;
 use crate::output::Table;
 use anyhow::Result;
-use fusionnav::experiment::barn;
-use fusionnav::experiment::nav_bench::{make_set, run_benchmark, Proportion, SetSpec};
 use fusionnav::nav::read_weights;
+use fusionnav_experiments::barn;
+use fusionnav_experiments::nav_bench::{make_set, run_benchmark, Proportion, SetSpec};
 use std::process::ExitCode;
 
 fn prop(p: &Proportion) -> String {

@@ -6,13 +6,13 @@ use crate::exit::Exit;
 use crate::output::Table;
 use crate::outputs::Outputs;
 use anyhow::{Context, Result};
-use fusionnav::experiment::fusion::{
+use fusionnav::local::DwaWeights;
+use fusionnav::nav::{read_weights, Method, Profile};
+use fusionnav_experiments::fusion::{
     jobs, report_of_runs, run_jobs, CompareError, CompareReport, MeanSd, RunRecord, BOOTSTRAP_SEED,
     PAPER_TABLE9,
 };
-use fusionnav::experiment::stats::MedianInterval;
-use fusionnav::local::DwaWeights;
-use fusionnav::nav::{read_weights, Method, Profile};
+use fusionnav_experiments::stats::MedianInterval;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
 use std::process::ExitCode;

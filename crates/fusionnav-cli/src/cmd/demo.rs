@@ -11,16 +11,17 @@
 use crate::args::DemoArgs;
 use crate::output::Table;
 use anyhow::{Context, Result};
-use fusionnav::experiment::fusion::PAPER_TABLE9;
-use fusionnav::experiment::global::{
-    global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap, PaperRow,
-    CONVENTIONAL_PAPER, IMPROVED_PAPER,
-};
 use fusionnav::grid::Cell;
 use fusionnav::nav::parse_weights;
 use fusionnav::nav::Method;
 use fusionnav::sim::{run_episode, Episode, Outcome, Scenario};
 use fusionnav::tune::{minimise, DwaObjective, GaConfig, GaResult};
+use fusionnav_experiments::assets::{PAPER_SCENARIOS, TRAIN_WEIGHTS};
+use fusionnav_experiments::fusion::PAPER_TABLE9;
+use fusionnav_experiments::global::{
+    global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap, PaperRow,
+    CONVENTIONAL_PAPER, IMPROVED_PAPER,
+};
 use fusionnav_viz::animation::{save_episode_animation, AnimationOptions};
 use fusionnav_viz::chart::{BarChart, SERIES_COLORS};
 use fusionnav_viz::episode::episode_figure;
@@ -52,24 +53,6 @@ const GLOBAL_COLUMNS: [&str; 7] = [
 /// GA of the demo: far smaller than the paper's 20 individuals x 30 generations.
 const GA_POPULATION: usize = 8;
 const GA_GENERATIONS: usize = 6;
-
-/// The paper's fusion scenarios, built in: (file name, text). Their `map` key names one of the
-/// embedded paper maps by file name.
-const SCENARIOS: [(&str, &str); 2] = [
-    (
-        "paper-static.toml",
-        include_str!("../../../../experiments/scenarios/paper-static.toml"),
-    ),
-    (
-        "paper-dynamic.toml",
-        include_str!("../../../../experiments/scenarios/paper-dynamic.toml"),
-    ),
-];
-
-/// The DWA weights of `astar-ga-dwa`: tuned by `fusionnav tune --scenarios experiments/train
-/// --seed 1` (the weights that generalise to the held-out set; see the README).
-const TUNED_WEIGHTS_FILE: &str = "experiments/weights/train.toml";
-const TUNED_WEIGHTS: &str = include_str!("../../../../experiments/weights/train.toml");
 
 /// The scenario whose `astar-ga-dwa` episode is animated.
 const ANIMATED: &str = "paper-dynamic";
@@ -147,7 +130,7 @@ fn prepare(dir: &Path, force: bool) -> Result<()> {
 /// The built-in scenarios on the embedded paper maps.
 fn scenarios(maps: &[PaperMap]) -> Result<Vec<Scenario>> {
     let mut out = Vec::new();
-    for (file, text) in SCENARIOS {
+    for (file, text) in PAPER_SCENARIOS {
         let path = Path::new("experiments/scenarios").join(file);
         let table: toml::Table = text
             .parse()
@@ -314,7 +297,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
     )?;
 
     // 3. Fusion: Table 9, Figures 11-12.
-    let tuned = parse_weights(TUNED_WEIGHTS, Path::new(TUNED_WEIGHTS_FILE))?;
+    let tuned = parse_weights(TRAIN_WEIGHTS.1, Path::new(TRAIN_WEIGHTS.0))?;
     let mut episodes: Vec<(usize, Method, Episode)> = Vec::new();
     for (si, s) in scenarios.iter().enumerate() {
         for m in Method::ALL {
@@ -572,8 +555,8 @@ fn fusion(
             "Path length (Table 9)",
             "path length / m",
             (|m: &fusionnav::sim::Metrics| m.path_length) as fn(&fusionnav::sim::Metrics) -> f64,
-            (|p: &fusionnav::experiment::fusion::PaperRow| p.path_length)
-                as fn(&fusionnav::experiment::fusion::PaperRow) -> f64,
+            (|p: &fusionnav_experiments::fusion::PaperRow| p.path_length)
+                as fn(&fusionnav_experiments::fusion::PaperRow) -> f64,
         ),
         (
             "table9-time",

@@ -3,12 +3,12 @@
 use crate::args::{ExperimentArgs, ExperimentKind, GlobalExperimentArgs};
 use crate::output::Table;
 use anyhow::Result;
-use fusionnav::experiment::global::{
+use fusionnav_experiments::global::{
     global_report, paper_maps, paper_maps_embedded, verdict, MapReport, MethodRow, PaperRow,
     VerdictRow, IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER, RUN_BATCH,
 };
-use fusionnav::experiment::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
-use fusionnav::experiment::stats::{MedianInterval, PairedTTest, Wilcoxon};
+use fusionnav_experiments::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
+use fusionnav_experiments::stats::{MedianInterval, PairedTTest, Wilcoxon};
 use std::path::PathBuf;
 use std::process::ExitCode;
 

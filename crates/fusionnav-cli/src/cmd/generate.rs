@@ -4,7 +4,7 @@ use crate::args::GenerateArgs;
 use crate::outputs::Outputs;
 use crate::usage;
 use anyhow::{Context, Result};
-use fusionnav::experiment::scenario_gen::{check_prefix, generate, GenConfig};
+use fusionnav_experiments::scenario_gen::{check_prefix, generate, GenConfig};
 use std::process::ExitCode;
 
 /// Parses `N`, `A..B` (inclusive) or `A,B,C`.

@@ -9,6 +9,7 @@ mod distance_field;
 mod dynamic_distance;
 mod inflation;
 mod occupancy;
+pub mod stress;
 mod summed_area;
 
 pub use cell::{Cell, CellState, Direction};

@@ -418,7 +418,7 @@ pub fn read_map_within(
 }
 
 /// Reads a whole file as UTF-8 text within the default [`Budget`]; see [`read_text_within`].
-pub(crate) fn read_text(path: &Path) -> Result<String, FormatError> {
+pub fn read_text(path: &Path) -> Result<String, FormatError> {
     read_text_within(path, &Budget::default())
 }
 

@@ -119,6 +119,14 @@ pub struct Metrics {
     pub moving_collisions: usize,
 }
 
+impl Metrics {
+    /// Reached the goal without touching anything: what the GA, the comparisons and the
+    /// benchmarks count as a success.
+    pub fn succeeded(&self) -> bool {
+        self.outcome == Outcome::Reached && self.collisions == 0
+    }
+}
+
 /// A number, or `null` (how JSON writes an infinite clearance) as `f64::INFINITY`.
 fn null_as_infinity<'de, D: Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
     Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::INFINITY))

@@ -330,7 +330,7 @@ impl DwaObjective {
             let run = match episode {
                 Some(e) => {
                     let m = &e.metrics;
-                    let failed = !succeeded(m);
+                    let failed = !m.succeeded();
                     ScenarioCost {
                         scenario: s.name.clone(),
                         outcome: Some(m.outcome),
@@ -374,11 +374,6 @@ impl DwaObjective {
     /// The cost of one run, `None` on failure.
     fn run(&self, s: &Scenario, w: DwaWeights) -> Option<f64> {
         let e = run_episode(s, Method::AStarGaDwa, Some(w)).ok()?;
-        succeeded(&e.metrics).then(|| self.kind.cost(&e.metrics))
+        e.metrics.succeeded().then(|| self.kind.cost(&e.metrics))
     }
-}
-
-/// Reached the goal without touching anything.
-pub(crate) fn succeeded(m: &Metrics) -> bool {
-    m.outcome == Outcome::Reached && m.collisions == 0
 }

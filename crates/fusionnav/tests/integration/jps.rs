@@ -7,11 +7,11 @@
 //! no-corner-cutting rule.
 
 use super::astar::{arb_case, check_path, every_query_is_optimal};
-use fusionnav::experiment::stress::walled_off_goal;
 use fusionnav::global::{
     AStar, GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch, LimitHit, PlanError,
     SearchLimits,
 };
+use fusionnav::grid::stress::walled_off_goal;
 use fusionnav::grid::{Cell, CellState, DiagonalRule, OccupancyGrid};
 use fusionnav::nav::ClearanceAStar;
 use proptest::prelude::*;

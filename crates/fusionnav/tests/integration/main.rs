@@ -1,7 +1,6 @@
 //! Integration tests of the fusionnav library (one binary; one module per stage).
 
 mod astar;
-mod barn;
 mod costmap;
 mod fuzz;
 mod improved;
@@ -12,4 +11,3 @@ mod paper_profile;
 mod reach;
 mod realtime;
 mod sim;
-mod tune;

@@ -4,7 +4,7 @@
 //! # Protocol of [`compare`]
 //! - Every scenario is run with each of the three methods ([`Method::ALL`]). `astar-ga-dwa` uses
 //!   the given weights (a tuned weights file), else the scenario's `[dwa.weights]`, else its
-//!   defaults; the baselines always use their own weights (see [`nav::methods`](crate::nav::methods)).
+//!   defaults; the baselines always use their own weights (see [`nav::methods`](fusionnav::nav::methods)).
 //! - **Seeds.** A scenario has randomness only when its sensor noise is positive (the episode's
 //!   generator draws nothing else). Such a scenario is run `seeds` times per method, with the seed
 //!   replaced by `seed, seed + 1, ..., seed + seeds - 1` (its own seed first); a deterministic
@@ -22,7 +22,7 @@
 //! timings). Everything except the CPU-time fields is deterministic.
 //!
 //! ```
-//! use fusionnav::experiment::fusion::{compare, PAPER_TABLE9};
+//! use fusionnav_experiments::fusion::{compare, PAPER_TABLE9};
 //! use fusionnav::grid::OccupancyGrid;
 //! use fusionnav::local::Pose;
 //! use fusionnav::nav::Method;
@@ -41,10 +41,9 @@
 //! ```
 
 use super::stats::{mean, paired_ratio, sample_sd, MedianInterval};
-use crate::local::DwaWeights;
-use crate::nav::Method;
-use crate::sim::{run_episode, Metrics, Outcome, Scenario, SimError};
-use crate::tune::objective::succeeded;
+use fusionnav::local::DwaWeights;
+use fusionnav::nav::Method;
+use fusionnav::sim::{run_episode, Metrics, Outcome, Scenario, SimError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
@@ -101,7 +100,7 @@ impl MeanSd {
     /// Of these values; `None` when there are none.
     ///
     /// ```
-    /// use fusionnav::experiment::fusion::MeanSd;
+    /// use fusionnav_experiments::fusion::MeanSd;
     /// let m = MeanSd::of(&[1.0, 3.0]).unwrap();
     /// assert_eq!((m.mean, m.sd, m.n), (2.0, Some(2f64.sqrt()), 2));
     /// assert!(MeanSd::of(&[]).is_none());
@@ -359,7 +358,7 @@ pub fn run_jobs(
                 seed,
                 method,
                 weights: e.weights,
-                success: succeeded(&e.metrics),
+                success: e.metrics.succeeded(),
                 metrics: e.metrics,
             })
         })
@@ -589,8 +588,8 @@ mod tests {
             compare(&[], None, 1),
             Err(CompareError::NoScenarios)
         ));
-        let map = crate::grid::OccupancyGrid::new(6, 4, 1.0).unwrap();
-        let s = Scenario::new(map, crate::local::Pose::new(0.5, 1.5, 0.0), (5.5, 1.5));
+        let map = fusionnav::grid::OccupancyGrid::new(6, 4, 1.0).unwrap();
+        let s = Scenario::new(map, fusionnav::local::Pose::new(0.5, 1.5, 0.0), (5.5, 1.5));
         assert!(matches!(compare(&[s], None, 0), Err(CompareError::NoSeeds)));
     }
 
@@ -662,8 +661,8 @@ mod tests {
 
     #[test]
     fn noisy_scenarios_run_once_per_seed() {
-        let map = crate::grid::OccupancyGrid::new(10, 5, 1.0).unwrap();
-        let mut s = Scenario::new(map, crate::local::Pose::new(1.5, 2.5, 0.0), (8.5, 2.5));
+        let map = fusionnav::grid::OccupancyGrid::new(10, 5, 1.0).unwrap();
+        let mut s = Scenario::new(map, fusionnav::local::Pose::new(1.5, 2.5, 0.0), (8.5, 2.5));
         s.robot.sensor_noise = 0.05;
         s.seed = 10;
         let report = compare(&[s], None, 2).unwrap();

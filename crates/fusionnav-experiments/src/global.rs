@@ -21,7 +21,7 @@
 //! The other columns are deterministic; they are taken from the first run.
 //!
 //! ```
-//! use fusionnav::experiment::global::{compare_global, paper_maps_embedded, paper_methods};
+//! use fusionnav_experiments::global::{compare_global, paper_maps_embedded, paper_methods};
 //! let maps = paper_maps_embedded().unwrap();
 //! assert_eq!(maps.len(), 4);
 //! let rows = compare_global(&maps[0], 3, &paper_methods());
@@ -35,12 +35,12 @@ use super::stats::{
     PairedTTest, Wilcoxon,
 };
 use super::{ExperimentError, PlannerSpec};
-use crate::global::astar::{AStarConfig, Heuristic};
-use crate::global::improved::{AdaptiveHeuristic, ImprovedConfig};
-use crate::global::smoothing::Smoothing;
-use crate::global::PlanError;
-use crate::grid::{Cell, DiagonalRule, OccupancyGrid};
-use crate::io::ascii;
+use fusionnav::global::astar::{AStarConfig, Heuristic};
+use fusionnav::global::improved::{AdaptiveHeuristic, ImprovedConfig};
+use fusionnav::global::smoothing::Smoothing;
+use fusionnav::global::PlanError;
+use fusionnav::grid::{Cell, DiagonalRule, OccupancyGrid};
+use fusionnav::io::ascii;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -130,7 +130,7 @@ struct ManifestEntry {
 /// outside the grid.
 ///
 /// ```
-/// use fusionnav::experiment::global::paper_cell;
+/// use fusionnav_experiments::global::paper_cell;
 /// use fusionnav::grid::{Cell, OccupancyGrid};
 /// let grid = OccupancyGrid::new(30, 30, 1.0).unwrap();
 /// assert_eq!(paper_cell(&grid, 1, 30), Some(Cell::new(0, 29))); // top-left
@@ -165,22 +165,22 @@ pub fn paper_maps_embedded() -> Result<Vec<PaperMap>, ExperimentError> {
     const FILES: [(&str, &str); 4] = [
         (
             "paper-10x10.txt",
-            include_str!("../../../../experiments/maps/paper-10x10.txt"),
+            include_str!("../assets/maps/paper-10x10.txt"),
         ),
         (
             "paper-30x30.txt",
-            include_str!("../../../../experiments/maps/paper-30x30.txt"),
+            include_str!("../assets/maps/paper-30x30.txt"),
         ),
         (
             "paper-50x50.txt",
-            include_str!("../../../../experiments/maps/paper-50x50.txt"),
+            include_str!("../assets/maps/paper-50x50.txt"),
         ),
         (
             "paper-50x50-extreme.txt",
-            include_str!("../../../../experiments/maps/paper-50x50-extreme.txt"),
+            include_str!("../assets/maps/paper-50x50-extreme.txt"),
         ),
     ];
-    let manifest = include_str!("../../../../experiments/maps/paper-maps.toml");
+    let manifest = include_str!("../assets/maps/paper-maps.toml");
     let dir = Path::new(DIR);
     load(manifest, &dir.join(MANIFEST), |file| {
         let path = dir.join(file);
@@ -340,7 +340,7 @@ pub const MODULES: [&str; 4] = ["prune", "adaptive heuristic", "turn cost", "smo
 /// weight, fallback, inflation, detour guard) are `base`'s.
 ///
 /// ```
-/// use fusionnav::experiment::global::ablation_configs;
+/// use fusionnav_experiments::global::ablation_configs;
 /// use fusionnav::global::improved::ImprovedConfig;
 /// let a = ablation_configs(&ImprovedConfig::paper());
 /// assert_eq!(a.len(), 10);
@@ -405,7 +405,7 @@ pub struct MethodRow {
     pub turns: usize,
     /// Length of the waypoint polyline, metres.
     pub length: f64,
-    /// Expanded nodes ([`SearchStats::expanded`](crate::global::SearchStats::expanded)).
+    /// Expanded nodes ([`SearchStats::expanded`](fusionnav::global::SearchStats::expanded)).
     pub expanded: usize,
     /// Whether the improved A*'s pruned search failed and the eight-neighbour fallback ran.
     pub fallback_used: bool,
@@ -634,8 +634,8 @@ pub fn verdict(reports: &[MapReport]) -> Vec<VerdictRow> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::global::astar::AStar;
-    use crate::global::GlobalPlanner;
+    use fusionnav::global::astar::AStar;
+    use fusionnav::global::GlobalPlanner;
 
     fn maps_dir() -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/maps")

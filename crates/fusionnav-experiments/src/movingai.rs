@@ -9,9 +9,9 @@
 //! reuses one planner per map (warm workspace), and `total_ms` sums its `plan` calls.
 //!
 //! ```
-//! use fusionnav::experiment::movingai::{load_scen_set, movingai_aggregate, movingai_methods};
+//! use fusionnav_experiments::movingai::{load_scen_set, movingai_aggregate, movingai_methods};
 //! use std::path::Path;
-//! let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/movingai");
+//! let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../fusionnav/tests/data/movingai");
 //! let set = load_scen_set(&dir.join("room-32-32-4-random-1.scen")).unwrap();
 //! let rows = movingai_aggregate(&[set], &movingai_methods()[..2]);
 //! assert_eq!(rows[0].no_path, 0);
@@ -24,11 +24,11 @@ use super::global::{
 };
 use super::stats::{mean, median};
 use super::{ExperimentError, PlannerSpec};
-use crate::global::astar::{AStarConfig, Heuristic};
-use crate::global::improved::ImprovedConfig;
-use crate::global::PlanError;
-use crate::grid::{DiagonalRule, OccupancyGrid};
-use crate::io::movingai::{read_map, read_scen, Scenario};
+use fusionnav::global::astar::{AStarConfig, Heuristic};
+use fusionnav::global::improved::ImprovedConfig;
+use fusionnav::global::PlanError;
+use fusionnav::grid::{DiagonalRule, OccupancyGrid};
+use fusionnav::io::movingai::{read_map, read_scen, Scenario};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -270,7 +270,7 @@ mod tests {
 
     fn data(name: &str) -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR"))
-            .join("tests/data/movingai")
+            .join("../fusionnav/tests/data/movingai")
             .join(name)
     }
 
@@ -317,7 +317,7 @@ mod tests {
         assert!(rows[1].length_ratio_worst <= 1.0 + 1e-4);
         for r in &rows[2..] {
             if let PlannerSpec::Improved(c) = r.config {
-                if c.smoothing == crate::global::smoothing::Smoothing::None {
+                if c.smoothing == fusionnav::global::smoothing::Smoothing::None {
                     assert!(r.length_ratio_median >= 1.0 - 1e-4, "{}", r.method);
                 }
             }

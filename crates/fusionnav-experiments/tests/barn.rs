@@ -2,13 +2,16 @@
 //! passable by the Jackal's disc; the splits are disjoint halves; the improved navigator crosses
 //! a handful of report-split worlds chosen by a rule before any tuning on BARN.
 
-use fusionnav::experiment::barn::{self, Split, JACKAL_RADIUS};
 use fusionnav::nav::{Method, Profile};
 use fusionnav::sim::{run_episode, Outcome};
+use fusionnav_experiments::barn::{self, Split, JACKAL_RADIUS};
 use std::path::Path;
 
 fn dir() -> &'static Path {
-    Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/barn"))
+    Path::new(concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../fusionnav/tests/data/barn"
+    ))
 }
 
 #[test]

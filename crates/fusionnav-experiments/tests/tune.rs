@@ -1,7 +1,5 @@
 //! The GA tuner, the DWA-weight objective, the fusion comparison and the scenario generator.
 
-use fusionnav::experiment::fusion::compare;
-use fusionnav::experiment::scenario_gen::{generate, write_set, GenConfig, GenError};
 use fusionnav::grid::{Cell, OccupancyGrid};
 use fusionnav::local::{DwaWeights, Pose};
 use fusionnav::nav::Method;
@@ -10,6 +8,8 @@ use fusionnav::tune::ga::{
     mutate, one_point_crossover, roulette_index, selection_probabilities, MutationScope,
 };
 use fusionnav::tune::{minimise, DwaObjective, GaConfig, GaResult, ObjectiveKind, SetAggregate};
+use fusionnav_experiments::fusion::compare;
+use fusionnav_experiments::scenario_gen::{generate, write_set, GenConfig, GenError};
 use proptest::prelude::*;
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;

@@ -12,6 +12,7 @@
 //!
 //! Every result is deterministic except the timing columns.
 
+pub mod assets;
 pub mod barn;
 pub mod fusion;
 pub mod global;
@@ -19,19 +20,18 @@ pub mod movingai;
 pub mod nav_bench;
 pub mod scenario_gen;
 pub mod stats;
-pub mod stress;
 
-use crate::global::astar::{AStar, AStarConfig};
-use crate::global::improved::{ImprovedAStar, ImprovedConfig};
-use crate::global::GlobalPlanner;
-use crate::io::FormatError;
+use fusionnav::global::astar::{AStar, AStarConfig};
+use fusionnav::global::improved::{ImprovedAStar, ImprovedConfig};
+use fusionnav::global::GlobalPlanner;
+use fusionnav::io::FormatError;
 use serde::Serialize;
 use std::path::PathBuf;
 
 /// Which planner to run, with its configuration.
 ///
 /// ```
-/// use fusionnav::experiment::PlannerSpec;
+/// use fusionnav_experiments::PlannerSpec;
 /// use fusionnav::global::improved::ImprovedConfig;
 /// let spec = PlannerSpec::Improved(ImprovedConfig::default());
 /// assert_eq!(spec.build().name(), "improved");
@@ -43,7 +43,7 @@ pub enum PlannerSpec {
     Astar(AStarConfig),
     /// The paper's improved A* ([`ImprovedAStar`]).
     Improved(ImprovedConfig),
-    /// Jump Point Search ([`JumpPointSearch`](crate::global::JumpPointSearch)): the conventional
+    /// Jump Point Search ([`JumpPointSearch`](fusionnav::global::JumpPointSearch)): the conventional
     /// A*'s lengths under the Moving AI rule, found faster.
     Jps,
 }
@@ -54,7 +54,7 @@ impl PlannerSpec {
         match *self {
             PlannerSpec::Astar(c) => Box::new(AStar::new(c)),
             PlannerSpec::Improved(c) => Box::new(ImprovedAStar::new(c)),
-            PlannerSpec::Jps => Box::new(crate::global::JumpPointSearch::default()),
+            PlannerSpec::Jps => Box::new(fusionnav::global::JumpPointSearch::default()),
         }
     }
 }

@@ -7,7 +7,7 @@ use crate::grid::{Cell, CellState, OccupancyGrid};
 /// expands every other cell before it can answer "no path".
 ///
 /// ```
-/// use fusionnav::experiment::stress::walled_off_goal;
+/// use fusionnav::grid::stress::walled_off_goal;
 /// let (grid, start, goal) = walled_off_goal(64);
 /// assert_eq!(grid.counts().occupied, 16);
 /// assert!(!grid.is_blocked(start) && !grid.is_blocked(goal));

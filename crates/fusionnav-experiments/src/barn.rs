@@ -31,7 +31,7 @@
 //! in `reference_paths.csv`.
 //!
 //! ```
-//! use fusionnav::experiment::barn::{parse_world, score};
+//! use fusionnav_experiments::barn::{parse_world, score};
 //! let mut text = String::new();
 //! for r in 0..64 {
 //!     text.push_str(if r == 40 { "#....#.......................#\n" } else { "#............................#\n" });
@@ -46,8 +46,8 @@
 //! assert_eq!(score(false, 20.0, 10.0), 0.0);
 //! ```
 
-use crate::grid::{CellState, Components, DiagonalRule, OccupancyGrid, Origin};
-use crate::sim::{Scenario, ScenarioError};
+use fusionnav::grid::{CellState, Components, DiagonalRule, OccupancyGrid, Origin};
+use fusionnav::sim::{Scenario, ScenarioError};
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -159,7 +159,7 @@ pub fn parse_world(text: &str, path: &Path) -> Result<World, BarnError> {
 
 /// Reads a world file.
 pub fn read_world(path: &Path) -> Result<World, BarnError> {
-    let text = crate::io::read_text(path).map_err(|e| BarnError::File {
+    let text = fusionnav::io::read_text(path).map_err(|e| BarnError::File {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;
@@ -217,7 +217,7 @@ obstacle_inset = 0.0
 /// The DWA weights of `astar-ga-dwa` in every BARN scenario (its `[dwa.weights]`): the GA's
 /// result on the tune split (robust profile), `experiments/weights/barn-robust.toml`, whose
 /// header says how it was made. Nothing was tuned on the report split.
-pub const TUNED_WEIGHTS: crate::local::DwaWeights = crate::local::DwaWeights {
+pub const TUNED_WEIGHTS: fusionnav::local::DwaWeights = fusionnav::local::DwaWeights {
     heading: 0.13324391242530798,
     clearance: 0.10045458891458559,
     velocity: 0.9471174769069746,
@@ -237,7 +237,7 @@ impl World {
         let mut t = String::new();
         let _ = writeln!(
             t,
-            "# BARN world {} (fusionnav::experiment::barn): the challenge's task, every\n\
+            "# BARN world {} (fusionnav_experiments::barn): the challenge's task, every\n\
              # cylinder unknown to the robot, the Jackal as its circumscribed disc.",
             self.index
         );
@@ -324,7 +324,7 @@ pub fn score(success: bool, time: f64, reference_length: f64) -> f64 {
 /// Reads `reference_paths.csv` (`world,reference_path_m` per line after a header) into lengths
 /// keyed by scenario name (`world_NNN`).
 pub fn read_reference_lengths(path: &Path) -> Result<BTreeMap<String, f64>, BarnError> {
-    let text = crate::io::read_text(path).map_err(|e| BarnError::File {
+    let text = fusionnav::io::read_text(path).map_err(|e| BarnError::File {
         path: path.to_path_buf(),
         message: e.to_string(),
     })?;

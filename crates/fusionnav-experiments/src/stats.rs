@@ -9,7 +9,7 @@
 //! of freedom) and scipy values. No dependency beyond `std`.
 //!
 //! ```
-//! use fusionnav::experiment::stats::{mean, paired_t_test, sample_sd};
+//! use fusionnav_experiments::stats::{mean, paired_t_test, sample_sd};
 //! assert_eq!(mean(&[1.0, 2.0, 3.0]), Some(2.0));
 //! assert_eq!(sample_sd(&[1.0, 2.0, 3.0]), Some(1.0));
 //! let t = paired_t_test(&[1.0, 2.0, 3.0, 4.0], &[1.5, 2.4, 3.6, 4.3]).unwrap();
@@ -29,7 +29,7 @@ pub fn mean(xs: &[f64]) -> Option<f64> {
 /// Sample standard deviation (divisor `n - 1`); `None` for fewer than two values.
 ///
 /// ```
-/// use fusionnav::experiment::stats::sample_sd;
+/// use fusionnav_experiments::stats::sample_sd;
 /// assert!((sample_sd(&[2.0, 4.0, 4.0, 4.0, 5.0, 5.0, 7.0, 9.0]).unwrap() - 2.13808993529939).abs() < 1e-12);
 /// assert_eq!(sample_sd(&[1.0]), None);
 /// ```
@@ -46,7 +46,7 @@ pub fn sample_sd(xs: &[f64]) -> Option<f64> {
 /// when a value is NaN.
 ///
 /// ```
-/// use fusionnav::experiment::stats::median;
+/// use fusionnav_experiments::stats::median;
 /// assert_eq!(median(&[3.0, 1.0, 2.0]), Some(2.0));
 /// assert_eq!(median(&[4.0, 1.0, 2.0, 3.0]), Some(2.5));
 /// assert_eq!(median(&[]), None);
@@ -129,7 +129,7 @@ pub fn paired_t_test(a: &[f64], b: &[f64]) -> Option<PairedTTest> {
 /// freedom; `None` for a non-positive or non-finite `dof` or a NaN `t`.
 ///
 /// ```
-/// use fusionnav::experiment::stats::t_two_sided_p;
+/// use fusionnav_experiments::stats::t_two_sided_p;
 /// assert!((t_two_sided_p(2.0, 10.0).unwrap() - 0.073388).abs() < 1e-6);
 /// ```
 pub fn t_two_sided_p(t: f64, dof: f64) -> Option<f64> {
@@ -147,7 +147,7 @@ pub fn t_two_sided_p(t: f64, dof: f64) -> Option<f64> {
 /// `None` outside that domain.
 ///
 /// ```
-/// use fusionnav::experiment::stats::reg_incomplete_beta;
+/// use fusionnav_experiments::stats::reg_incomplete_beta;
 /// assert!((reg_incomplete_beta(2.0, 1.0, 0.3).unwrap() - 0.09).abs() < 1e-14);
 /// assert!((reg_incomplete_beta(3.0, 3.0, 0.5).unwrap() - 0.5).abs() < 1e-14);
 /// ```
@@ -272,7 +272,7 @@ pub struct Wilcoxon {
 /// differ in length, a difference is not finite, or every difference is zero.
 ///
 /// ```
-/// use fusionnav::experiment::stats::wilcoxon_signed_rank;
+/// use fusionnav_experiments::stats::wilcoxon_signed_rank;
 /// // Differences 1, 2, -0.5, 3, 4: |d| ranks 2, 3, 1, 4, 5; W- = 1, W+ = 14.
 /// let w = wilcoxon_signed_rank(&[10.0; 5], &[11.0, 12.0, 9.5, 13.0, 14.0]).unwrap();
 /// assert_eq!((w.w_plus, w.w_minus), (14.0, 1.0));
@@ -360,7 +360,7 @@ fn exact_signed_rank_p(n: usize, w: usize) -> f64 {
 /// Recipes' `erfcc`: relative error below 1.2e-7).
 ///
 /// ```
-/// use fusionnav::experiment::stats::normal_upper_tail;
+/// use fusionnav_experiments::stats::normal_upper_tail;
 /// assert!((normal_upper_tail(1.959963984540054) - 0.025).abs() < 1e-7);
 /// assert!((normal_upper_tail(0.0) - 0.5).abs() < 1e-6);
 /// ```
@@ -403,7 +403,7 @@ pub const BOOTSTRAP_RESAMPLES: usize = 2000;
 /// `seed`, so the same values and seed give the same interval. `None` for no values or a NaN.
 ///
 /// ```
-/// use fusionnav::experiment::stats::bootstrap_median;
+/// use fusionnav_experiments::stats::bootstrap_median;
 /// let m = bootstrap_median(&[0.9, 1.1, 1.0, 0.95, 1.2], 0.95, 7).unwrap();
 /// assert_eq!(m.median, 1.0);
 /// assert!(m.low <= m.median && m.median <= m.high);
@@ -442,7 +442,7 @@ pub fn bootstrap_median(xs: &[f64], level: f64, seed: u64) -> Option<MedianInter
 /// unit, so a 46 m scenario weighs as much as a 4.5 m one). `None` without a usable pair.
 ///
 /// ```
-/// use fusionnav::experiment::stats::paired_ratio;
+/// use fusionnav_experiments::stats::paired_ratio;
 /// // Ratios 0.5, 1.0, 2.0 (the pair with a = 0 is left out): median 1.0.
 /// let r = paired_ratio(&[2.0, 3.0, 1.0, 0.0], &[1.0, 3.0, 2.0, 5.0], 1).unwrap();
 /// assert_eq!((r.n, r.median), (3, 1.0));
