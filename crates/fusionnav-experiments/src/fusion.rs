@@ -22,7 +22,8 @@
 //! timings). Everything except the CPU-time fields is deterministic.
 //!
 //! ```
-//! use fusionnav_experiments::fusion::{compare, PAPER_TABLE9};
+//! use fusionnav_experiments::fusion::compare;
+//! use fusionnav_experiments::paper::TABLE9;
 //! use fusionnav::grid::OccupancyGrid;
 //! use fusionnav::local::Pose;
 //! use fusionnav::nav::Method;
@@ -37,53 +38,16 @@
 //! assert!(ga.path_length.unwrap().mean > 10.0);
 //! assert_eq!(report.reductions[0].baseline, Method::AStarDwa);
 //! assert_eq!(report.reductions[0].paper_quoted_path_length_pct, 14.07);
-//! assert_eq!(PAPER_TABLE9[2].path_length, 34.76);
+//! assert_eq!(TABLE9[2].path_length, 34.76);
 //! ```
 
+use super::paper::{Table9Row, QUOTED_REDUCTIONS, TABLE9};
 use super::stats::{mean, paired_ratio, sample_sd, MedianInterval};
 use fusionnav::local::DwaWeights;
 use fusionnav::nav::Method;
 use fusionnav::sim::{run_episode, Metrics, Outcome, Scenario, SimError};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
-
-/// One row of the paper's Table 9.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct PaperRow {
-    /// The method.
-    pub method: Method,
-    /// Path length, m.
-    pub path_length: f64,
-    /// Navigation execution time, s.
-    pub nav_time_s: f64,
-}
-
-/// The paper's Table 9 (dynamic-obstacle scenario, section 4.3).
-pub const PAPER_TABLE9: [PaperRow; 3] = [
-    PaperRow {
-        method: Method::AStarDwa,
-        path_length: 40.46,
-        nav_time_s: 260.23,
-    },
-    PaperRow {
-        method: Method::MAStarDwa,
-        path_length: 34.88,
-        nav_time_s: 178.48,
-    },
-    PaperRow {
-        method: Method::AStarGaDwa,
-        path_length: 34.76,
-        nav_time_s: 140.58,
-    },
-];
-
-/// The reductions the paper's text quotes for A*-GA-DWA, `(baseline, length %, time %)`: 14.07 /
-/// 45.98 against A*-DWA and 0.32 / 21.23 against M-A*-DWA (section 4.3). Recomputed from
-/// Table 9 they are 14.09 / 45.98 and 0.34 / 21.23.
-pub const PAPER_QUOTED_REDUCTIONS: [(Method, f64, f64); 2] = [
-    (Method::AStarDwa, 14.07, 45.98),
-    (Method::MAStarDwa, 0.32, 21.23),
-];
 
 /// Mean and sample standard deviation of `n` values.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
@@ -232,7 +196,7 @@ pub struct CompareReport {
     /// Against `astar-dwa`, then `m-astar-dwa`.
     pub reductions: Vec<Reduction>,
     /// The paper's Table 9.
-    pub paper: Vec<PaperRow>,
+    pub paper: Vec<Table9Row>,
     /// `astar-ga-dwa` against each baseline, scenario by scenario (the summary to use when the
     /// scenarios are unlike: no pooling of a 4.5 m scenario with a 46 m one).
     pub paired: Vec<PairedComparison>,
@@ -375,11 +339,11 @@ pub fn report_of_runs(
     runs: Vec<RunRecord>,
 ) -> CompareReport {
     let methods: Vec<MethodSummary> = Method::ALL.iter().map(|&m| summarise(m, &runs)).collect();
-    let reductions = PAPER_QUOTED_REDUCTIONS
+    let reductions = QUOTED_REDUCTIONS
         .iter()
         .map(|&(baseline, ql, qt)| reduction(baseline, ql, qt, &methods, &runs))
         .collect();
-    let paired = PAPER_QUOTED_REDUCTIONS
+    let paired = QUOTED_REDUCTIONS
         .iter()
         .map(|&(baseline, _, _)| paired_comparison(baseline, &scenario_names, &runs))
         .collect();
@@ -389,7 +353,7 @@ pub fn report_of_runs(
         weights,
         methods,
         reductions,
-        paper: PAPER_TABLE9.to_vec(),
+        paper: TABLE9.to_vec(),
         paired,
         runs,
     }
@@ -543,7 +507,7 @@ fn reduction(
         ol.push(o.metrics.path_length);
         ot.push(o.metrics.nav_time_s);
     }
-    let table = |m: Method| PAPER_TABLE9.iter().find(|r| r.method == m).copied();
+    let table = |m: Method| TABLE9.iter().find(|r| r.method == m).copied();
     let (pb, po) = (table(baseline), table(Method::AStarGaDwa));
     Reduction {
         baseline,
@@ -573,8 +537,8 @@ mod tests {
 
     #[test]
     fn paper_reductions_recompute_from_table9() {
-        let r = |b: usize, f: fn(&PaperRow) -> f64| {
-            pct(Some(f(&PAPER_TABLE9[b])), Some(f(&PAPER_TABLE9[2]))).unwrap()
+        let r = |b: usize, f: fn(&Table9Row) -> f64| {
+            pct(Some(f(&TABLE9[b])), Some(f(&TABLE9[2]))).unwrap()
         };
         assert!((r(0, |p| p.path_length) - 14.088).abs() < 1e-3);
         assert!((r(0, |p| p.nav_time_s) - 45.98).abs() < 5e-3);

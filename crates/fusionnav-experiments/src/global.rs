@@ -30,6 +30,7 @@
 //! assert_eq!(rows[0].turns, 4); // the 10x10 map: 4 turns, like the paper's Table 3
 //! ```
 
+use super::paper::{self, MapId, MapTables};
 use super::stats::{
     mean, paired_ratio, paired_t_test, sample_sd, wilcoxon_signed_rank, MedianInterval,
     PairedTTest, Wilcoxon,
@@ -44,36 +45,6 @@ use fusionnav::io::ascii;
 use serde::{Deserialize, Serialize};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
-
-/// One row of the paper's Tables 3-6.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct PaperRow {
-    /// Planning time, mean over the paper's repeated runs, seconds.
-    pub time_mean_s: f64,
-    /// Planning time, standard deviation, seconds.
-    pub time_sd_s: f64,
-    /// Total turning angle, degrees.
-    pub turning_angle_deg: f64,
-    /// Number of turns.
-    pub turns: usize,
-    /// Path length, metres (1 m cells).
-    pub length_m: f64,
-    /// Expanded nodes.
-    pub nodes: usize,
-}
-
-/// The paper's published numbers for one map.
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-pub struct PaperRows {
-    /// Conventional A* (Tables 3-6).
-    pub conventional: PaperRow,
-    /// Improved A* (Tables 3-6).
-    pub improved: PaperRow,
-    /// Table 7's p-value of the paired t-test of planning times; where the paper prints
-    /// "<0.001" this holds the bound 0.001.
-    pub p_value: f64,
-}
 
 /// One of the paper's maps, loaded.
 #[derive(Clone, Debug, PartialEq, Serialize)]
@@ -99,8 +70,10 @@ pub struct PaperMap {
     pub obstacle_ratio: f64,
     /// Obstacle cells in the file (checked on loading).
     pub obstacle_cells: usize,
-    /// The paper's numbers for this map.
-    pub paper: PaperRows,
+    /// Which of the paper's maps this is.
+    pub id: MapId,
+    /// The paper's numbers for this map (Tables 3-7).
+    pub paper: MapTables,
 }
 
 /// `paper-maps.toml`.
@@ -121,9 +94,6 @@ struct ManifestEntry {
     paper_goal: [u32; 2],
     obstacle_ratio: f64,
     obstacle_cells: usize,
-    paper_conventional: PaperRow,
-    paper_improved: PaperRow,
-    paper_p_value: f64,
 }
 
 /// The internal cell of the paper's 1-based cell (x, y) ((1, 1) the bottom-left, y up), `None`
@@ -215,6 +185,14 @@ fn load(
     })?;
     let mut out = Vec::with_capacity(m.map.len());
     for e in m.map {
+        let id = MapId::from_name(&e.name).ok_or_else(|| ExperimentError::Manifest {
+            path: manifest.to_path_buf(),
+            message: format!(
+                "map `{}` is not one of the paper's maps ({})",
+                e.name,
+                MapId::ALL.map(MapId::name).join(", ")
+            ),
+        })?;
         let (text, path) = open(&e.file)?;
         let grid = ascii::parse(&text, &path)?;
         let got = grid.counts().occupied;
@@ -259,11 +237,8 @@ fn load(
             paper_goal: e.paper_goal,
             obstacle_ratio: e.obstacle_ratio,
             obstacle_cells: got,
-            paper: PaperRows {
-                conventional: e.paper_conventional,
-                improved: e.paper_improved,
-                p_value: e.paper_p_value,
-            },
+            id,
+            paper: paper::tables_3_to_7(id),
         });
     }
     Ok(out)
@@ -840,10 +815,8 @@ mod tests {
         let dir = Path::new("m");
         let toml = |ratio: &str, cells: usize, start: &str| {
             format!(
-                "[[map]]\nname = \"t\"\nfile = \"t.txt\"\npaper_start = {start}\npaper_goal = [3, 1]\n\
-                 obstacle_ratio = {ratio}\nobstacle_cells = {cells}\npaper_p_value = 0.5\n\
-                 paper_conventional = {{ time_mean_s = 0.0, time_sd_s = 0.0, turning_angle_deg = 0.0, turns = 0, length_m = 0.0, nodes = 0 }}\n\
-                 paper_improved = {{ time_mean_s = 0.0, time_sd_s = 0.0, turning_angle_deg = 0.0, turns = 0, length_m = 0.0, nodes = 0 }}\n"
+                "[[map]]\nname = \"10x10\"\nfile = \"t.txt\"\npaper_start = {start}\npaper_goal = [3, 1]\n\
+                 obstacle_ratio = {ratio}\nobstacle_cells = {cells}\n"
             )
         };
         let open = |_: &str| Ok(("...\n.#.\n...\n".to_string(), dir.join("t.txt")));
@@ -863,6 +836,16 @@ mod tests {
         assert!(e.to_string().contains("an obstacle"), "{e}");
         let e = load(&toml("0.1111", 1, "[4, 3]"), &dir.join(MANIFEST), open).unwrap_err();
         assert!(e.to_string().contains("outside the map"), "{e}");
+        let other = toml("0.1111", 1, "[1, 3]").replace("10x10", "mine");
+        let e = load(&other, &dir.join(MANIFEST), open).unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("map `mine` is not one of the paper's maps"),
+            "{e}"
+        );
+        let old = format!("{}paper_p_value = 0.5\n", toml("0.1111", 1, "[1, 3]"));
+        let e = load(&old, &dir.join(MANIFEST), open).unwrap_err();
+        assert!(e.to_string().contains("paper_p_value"), "{e}");
         let e = load("[[map]]\nname = 3\n", &dir.join(MANIFEST), open).unwrap_err();
         assert!(matches!(e, ExperimentError::Manifest { .. }));
         assert!(e.to_string().starts_with("m/paper-maps.toml:"), "{e}");

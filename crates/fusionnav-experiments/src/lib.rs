@@ -18,6 +18,7 @@ pub mod fusion;
 pub mod global;
 pub mod movingai;
 pub mod nav_bench;
+pub mod paper;
 pub mod scenario_gen;
 pub mod stats;
 

@@ -1,8 +1,9 @@
 //! Charts of the experiments: the improved A*'s ablation and the paper's Table 9.
 
 use crate::chart::{BarChart, SERIES_COLORS};
-use fusionnav_experiments::fusion::{CompareReport, PAPER_TABLE9};
+use fusionnav_experiments::fusion::CompareReport;
 use fusionnav_experiments::global::{MapReport, MethodRow};
+use fusionnav_experiments::paper;
 
 /// The ablation of the improved A*: expanded nodes, turning angle and path length of each
 /// configuration as % of `none` (the conventional A* with the improved one's heuristic and
@@ -64,12 +65,7 @@ pub fn table9_time_chart(report: &CompareReport) -> BarChart {
         report
             .methods
             .iter()
-            .map(|m| {
-                PAPER_TABLE9
-                    .iter()
-                    .find(|p| p.method == m.method)
-                    .map(|p| p.nav_time_s)
-            })
+            .map(|m| paper::table9(m.method).map(|p| p.nav_time_s))
             .collect(),
     );
     c.series(

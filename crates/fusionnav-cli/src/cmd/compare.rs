@@ -10,8 +10,8 @@ use fusionnav::local::DwaWeights;
 use fusionnav::nav::{read_weights, Method, Profile};
 use fusionnav_experiments::fusion::{
     jobs, report_of_runs, run_jobs, CompareError, CompareReport, MeanSd, RunRecord, BOOTSTRAP_SEED,
-    PAPER_TABLE9,
 };
+use fusionnav_experiments::paper;
 use fusionnav_experiments::stats::MedianInterval;
 use serde::{Deserialize, Serialize};
 use std::path::PathBuf;
@@ -192,7 +192,7 @@ fn print_report(inputs: &CompareInputs, report: &CompareReport, json: bool) -> R
     }
     let mut t = Table::new(&head);
     for m in &report.methods {
-        let paper = PAPER_TABLE9.iter().find(|p| p.method == m.method);
+        let paper = paper::table9(m.method);
         let mut row = vec![
             m.method.name().into(),
             format!("{}/{}", m.successes, m.runs),

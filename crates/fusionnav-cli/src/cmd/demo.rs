@@ -17,11 +17,11 @@ use fusionnav::nav::Method;
 use fusionnav::sim::{run_episode, Episode, Outcome, Scenario};
 use fusionnav::tune::{minimise, DwaObjective, GaConfig, GaResult};
 use fusionnav_experiments::assets::{PAPER_SCENARIOS, TRAIN_WEIGHTS};
-use fusionnav_experiments::fusion::PAPER_TABLE9;
 use fusionnav_experiments::global::{
-    global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap, PaperRow,
+    global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap,
     CONVENTIONAL_PAPER, IMPROVED_PAPER,
 };
+use fusionnav_experiments::paper::{self, PlannerRow, Table9Row};
 use fusionnav_viz::animation::{save_episode_animation, AnimationOptions};
 use fusionnav_viz::chart::{BarChart, SERIES_COLORS};
 use fusionnav_viz::episode::episode_figure;
@@ -370,7 +370,7 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
 }
 
 /// The table cells of one global-planning row: ours (paper).
-fn global_cells(m: &MethodRow, p: &PaperRow) -> Vec<String> {
+fn global_cells(m: &MethodRow, p: &PlannerRow) -> Vec<String> {
     vec![
         vs(format!("{:.2}", m.length), format!("{:.2}", p.length_m)),
         vs(m.turns.to_string(), p.turns.to_string()),
@@ -454,7 +454,7 @@ fn fusion(
     scenarios: &[Scenario],
     episodes: &[(usize, Method, Episode)],
 ) -> Result<()> {
-    let paper = |m: Method| PAPER_TABLE9.iter().find(|r| r.method == m);
+    let paper = paper::table9;
     let header = [
         "scenario",
         "method",
@@ -555,8 +555,7 @@ fn fusion(
             "Path length (Table 9)",
             "path length / m",
             (|m: &fusionnav::sim::Metrics| m.path_length) as fn(&fusionnav::sim::Metrics) -> f64,
-            (|p: &fusionnav_experiments::fusion::PaperRow| p.path_length)
-                as fn(&fusionnav_experiments::fusion::PaperRow) -> f64,
+            (|p: &Table9Row| p.path_length) as fn(&Table9Row) -> f64,
         ),
         (
             "table9-time",
@@ -571,7 +570,10 @@ fn fusion(
         c.series(
             "paper (dynamic)",
             SERIES_COLORS[4],
-            Method::ALL.iter().map(|&m| paper(m).map(pf)).collect(),
+            Method::ALL
+                .iter()
+                .map(|&m| paper(m).as_ref().map(pf))
+                .collect(),
         );
         for (si, s) in scenarios.iter().enumerate() {
             let values = Method::ALL

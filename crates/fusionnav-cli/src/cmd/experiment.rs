@@ -4,10 +4,11 @@ use crate::args::{ExperimentArgs, ExperimentKind, GlobalExperimentArgs};
 use crate::output::Table;
 use anyhow::Result;
 use fusionnav_experiments::global::{
-    global_report, paper_maps, paper_maps_embedded, verdict, MapReport, MethodRow, PaperRow,
-    VerdictRow, IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER, RUN_BATCH,
+    global_report, paper_maps, paper_maps_embedded, verdict, MapReport, MethodRow, VerdictRow,
+    IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER, RUN_BATCH,
 };
 use fusionnav_experiments::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
+use fusionnav_experiments::paper::PlannerRow;
 use fusionnav_experiments::stats::{MedianInterval, PairedTTest, Wilcoxon};
 use std::path::PathBuf;
 use std::process::ExitCode;
@@ -69,7 +70,7 @@ fn global(args: &GlobalExperimentArgs) -> Result<ExitCode> {
     Ok(ExitCode::SUCCESS)
 }
 
-fn paper_row(t: &mut Table, name: &str, p: &PaperRow) {
+fn paper_row(t: &mut Table, name: &str, p: &PlannerRow) {
     t.row(vec![
         name.to_string(),
         format!("{:.1} ± {:.1}", p.time_mean_s * 1e3, p.time_sd_s * 1e3),
