@@ -29,6 +29,11 @@ pub struct Circle {
     /// Estimated velocity along y, m/s (0 unless tracked).
     #[serde(default)]
     pub vy: f64,
+    /// Distance (m) ahead along its velocity at which the obstacle is expected to turn back,
+    /// when the tracker has seen it patrol (turn back at the ends of the stretch it was seen
+    /// on); `None`: constant velocity. See [`squared_distance_at`](Self::squared_distance_at).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub turn_back: Option<f64>,
 }
 
 impl Circle {
@@ -40,6 +45,7 @@ impl Circle {
             radius,
             vx: 0.0,
             vy: 0.0,
+            turn_back: None,
         }
     }
 
@@ -54,6 +60,56 @@ impl Circle {
     #[inline]
     pub fn at(&self, t: f64) -> (f64, f64) {
         (self.x + self.vx * t, self.y + self.vy * t)
+    }
+
+    /// The same disc, expected to turn back `distance` metres ahead (see
+    /// [`turn_back`](Self::turn_back)).
+    pub const fn with_turn_back(mut self, distance: f64) -> Self {
+        self.turn_back = Some(distance);
+        self
+    }
+
+    /// Squared distance (m^2) from (`x`, `y`) to the centre's predicted place `t` seconds ahead.
+    ///
+    /// Without [`turn_back`](Self::turn_back), the constant-velocity centre ([`at`](Self::at)).
+    /// With it, once the obstacle has covered the distance `d` to its turning point (`s = |v| t >
+    /// d`), the place is the stretch of its line between "turned back at the point and walks
+    /// back" (`2 d - s` ahead) and "went on" (`s` ahead): a swept prediction that holds wherever
+    /// beyond the point it actually turns (a patrol's end seen so far is no farther than its true
+    /// end). Only the rollouts use it; the DWA's stopping check keeps the constant-velocity centre
+    /// (over its longer hold, the sweep covered a patrol's whole lane, the robot stopped in
+    /// narrow places and reached fewer goals on `nav-train`; bouncing at the point alone was worse).
+    ///
+    /// ```
+    /// use fusionnav::local::Circle;
+    /// let c = Circle::new(0.0, 0.0, 0.3).with_velocity(1.0, 0.0);
+    /// assert_eq!(c.squared_distance_at(-1.0, 0.0, 2.0), 9.0); // constant velocity: at x = 2
+    /// let p = c.with_turn_back(0.5); // turns back 0.5 m ahead: after 2 s somewhere on [-1, 2]
+    /// assert_eq!(p.squared_distance_at(-1.0, 0.0, 2.0), 0.0);
+    /// assert_eq!(p.squared_distance_at(-1.0, 1.0, 2.0), 1.0);
+    /// assert!((p.squared_distance_at(-1.0, 0.0, 0.4) - 1.96).abs() < 1e-12); // not there yet
+    /// ```
+    #[inline]
+    pub fn squared_distance_at(&self, x: f64, y: f64, t: f64) -> f64 {
+        let (px, py) = self.at(t);
+        let (dx, dy) = (x - px, y - py);
+        let d2 = dx * dx + dy * dy;
+        let Some(d) = self.turn_back else {
+            return d2;
+        };
+        let speed = self.vx.hypot(self.vy);
+        let s = speed * t;
+        if !(s > d && speed > 0.0) {
+            return d2;
+        }
+        // Along-track (a) and across-track (l) offsets of the point from the current centre.
+        let (ux, uy) = (self.vx / speed, self.vy / speed);
+        let (qx, qy) = (x - self.x, y - self.y);
+        let a = qx * ux + qy * uy;
+        let l = qx * uy - qy * ux;
+        let lo = (2.0 * d - s).min(s);
+        let da = a - a.clamp(lo, s);
+        l * l + da * da
     }
 
     /// Whether the disc has a non-zero estimated velocity.

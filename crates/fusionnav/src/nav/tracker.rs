@@ -9,6 +9,13 @@
 //!    with weight `alpha` (an alpha filter); the position is the measurement.
 //! 3. **Birth and death.** Unmatched detections start tracks at zero velocity; tracks unseen for
 //!    `max_age` seconds are dropped.
+//! 4. **Patrols.** Each track keeps the box of the centres it was seen at. Once its heading
+//!    (while faster than `turn_speed`) has turned back (by more than 120 degrees), it is a
+//!    patrol: its circle carries [`Circle::turn_back`], the distance ahead to the far side of
+//!    that box, so the DWA expects it to turn back there as it did before (see
+//!    [`Circle::squared_distance_at`]) instead of walking on at constant velocity. A lost
+//!    patrol's box is remembered for `patrol_memory` seconds and passed to a new track born
+//!    inside it (the obstacle came back into sight).
 //!
 //! ```
 //! use fusionnav::local::Circle;
@@ -37,6 +44,11 @@ pub struct TrackerConfig {
     pub alpha: f64,
     /// A track unseen this long (s) is dropped. Default 1.0.
     pub max_age: f64,
+    /// Speed (m/s) above which a track's heading counts for telling a patrol's turn back.
+    /// Default 0.1.
+    pub turn_speed: f64,
+    /// How long (s) a lost patrol's box is kept for a new track born inside it. Default 30.
+    pub patrol_memory: f64,
 }
 
 impl Default for TrackerConfig {
@@ -46,6 +58,8 @@ impl Default for TrackerConfig {
             gate_margin: 0.3,
             alpha: 0.5,
             max_age: 1.0,
+            turn_speed: 0.1,
+            patrol_memory: 30.0,
         }
     }
 }
@@ -57,6 +71,52 @@ struct Track {
     last_seen: f64,
     seen_in_cycle: bool,
     updates: u32,
+    /// Box of the centres seen: (min x, min y), (max x, max y).
+    lo: (f64, f64),
+    hi: (f64, f64),
+    /// Unit heading of the last update faster than `turn_speed`.
+    heading: Option<(f64, f64)>,
+    /// The heading has turned back at least once: a patrol.
+    patrol: bool,
+}
+
+impl Track {
+    fn born(d: &Circle, t: f64) -> Self {
+        Self {
+            circle: Circle::new(d.x, d.y, d.radius),
+            last_seen: t,
+            seen_in_cycle: true,
+            updates: 0,
+            lo: (d.x, d.y),
+            hi: (d.x, d.y),
+            heading: None,
+            patrol: false,
+        }
+    }
+
+    /// The circle as the DWA gets it: with the distance to the far side of the box along its
+    /// velocity (the support of the box in that direction), when it is a patrol.
+    fn output(&self, turn_speed: f64) -> Circle {
+        let c = self.circle;
+        let speed = c.vx.hypot(c.vy);
+        if !(self.patrol && speed > turn_speed) {
+            return c;
+        }
+        let (ux, uy) = (c.vx / speed, c.vy / speed);
+        let ahead = [self.lo.0, self.hi.0]
+            .into_iter()
+            .flat_map(|x| [self.lo.1, self.hi.1].map(|y| (x - c.x) * ux + (y - c.y) * uy))
+            .fold(0.0, f64::max);
+        c.with_turn_back(ahead)
+    }
+}
+
+/// A lost patrol's box, kept for a track born inside it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct PatrolMemory {
+    lo: (f64, f64),
+    hi: (f64, f64),
+    until: f64,
 }
 
 /// The tracker (see the [module docs](self)).
@@ -67,6 +127,7 @@ pub struct Tracker {
     out: Vec<Circle>,
     pairs: Vec<(f64, usize, usize)>,
     taken: Vec<bool>,
+    memories: Vec<PatrolMemory>,
 }
 
 impl Tracker {
@@ -115,20 +176,50 @@ impl Tracker {
                 tr.circle.vx += a * (mvx - tr.circle.vx);
                 tr.circle.vy += a * (mvy - tr.circle.vy);
                 tr.updates += 1;
+                let speed = tr.circle.vx.hypot(tr.circle.vy);
+                if speed > c.turn_speed {
+                    let u = (tr.circle.vx / speed, tr.circle.vy / speed);
+                    if let Some(h) = tr.heading {
+                        // Turned back: more than 120 degrees from the last heading.
+                        tr.patrol |= u.0 * h.0 + u.1 * h.1 < -0.5;
+                    }
+                    tr.heading = Some(u);
+                }
             }
             tr.circle.x = d.x;
             tr.circle.y = d.y;
             tr.circle.radius = d.radius;
             tr.last_seen = t;
             tr.seen_in_cycle = true;
+            tr.lo = (tr.lo.0.min(d.x), tr.lo.1.min(d.y));
+            tr.hi = (tr.hi.0.max(d.x), tr.hi.1.max(d.y));
         }
+        self.memories.retain(|m| t <= m.until);
         for (di, d) in detections.iter().enumerate() {
             if !self.taken[di] {
-                self.tracks.push(Track {
-                    circle: Circle::new(d.x, d.y, d.radius),
-                    last_seen: t,
-                    seen_in_cycle: true,
-                    updates: 0,
+                let mut tr = Track::born(d, t);
+                let margin = c.gate_margin + d.radius;
+                let inside = |m: &PatrolMemory| {
+                    d.x >= m.lo.0 - margin
+                        && d.x <= m.hi.0 + margin
+                        && d.y >= m.lo.1 - margin
+                        && d.y <= m.hi.1 + margin
+                };
+                if let Some(i) = self.memories.iter().position(inside) {
+                    let m = self.memories.remove(i);
+                    tr.lo = (m.lo.0.min(d.x), m.lo.1.min(d.y));
+                    tr.hi = (m.hi.0.max(d.x), m.hi.1.max(d.y));
+                    tr.patrol = true;
+                }
+                self.tracks.push(tr);
+            }
+        }
+        for tr in &self.tracks {
+            if tr.patrol && t - tr.last_seen > c.max_age {
+                self.memories.push(PatrolMemory {
+                    lo: tr.lo,
+                    hi: tr.hi,
+                    until: tr.last_seen + c.patrol_memory,
                 });
             }
         }
@@ -138,7 +229,7 @@ impl Tracker {
             self.tracks
                 .iter()
                 .filter(|tr| tr.seen_in_cycle)
-                .map(|tr| tr.circle),
+                .map(|tr| tr.output(c.turn_speed)),
         );
     }
 
@@ -167,6 +258,36 @@ mod tests {
         let slow = cs.iter().find(|c| c.vy > 0.3).unwrap();
         assert!((fast.vx - 1.0).abs() < 1e-6 && fast.vy.abs() < 1e-6);
         assert!((slow.vy - 0.5).abs() < 1e-6 && slow.vx.abs() < 1e-6);
+    }
+
+    #[test]
+    fn a_patrol_seen_turning_back_is_expected_to_turn_back_at_the_end_it_was_seen_at() {
+        let mut tracker = Tracker::new(TrackerConfig::default());
+        // Back and forth along y = 3 between x = 2 and x = 6 at 1 m/s.
+        let at = |t: f64| {
+            let s = t % 8.0;
+            2.0 + if s < 4.0 { s } else { 8.0 - s }
+        };
+        for k in 0..=30 {
+            let t = k as f64 * 0.1;
+            tracker.update(t, &[Circle::new(at(t), 3.0, 0.3)]);
+        }
+        // Not yet seen turning back: constant velocity.
+        assert_eq!(tracker.circles()[0].turn_back, None);
+        for k in 31..=70 {
+            let t = k as f64 * 0.1;
+            tracker.update(t, &[Circle::new(at(t), 3.0, 0.3)]);
+        }
+        // At x = 3 heading west after turning at x = 6: expected to turn back 1 m ahead, at x = 2.
+        let c = tracker.circles()[0];
+        assert!(c.vx < -0.9, "{c:?}");
+        let d = c.turn_back.expect("a patrol");
+        assert!((d - 1.0).abs() < 1e-9, "{d}");
+        // Lost from sight for 2 s and seen again inside its box: still a patrol.
+        tracker.update(9.0, &[]);
+        tracker.update(9.1, &[Circle::new(at(9.1), 3.0, 0.3)]);
+        tracker.update(9.2, &[Circle::new(at(9.2), 3.0, 0.3)]);
+        assert!(tracker.circles()[0].turn_back.is_some());
     }
 
     #[test]

@@ -133,3 +133,23 @@ fn a_sub_goal_behind_a_newly_seen_wall_makes_a_recovery_fire_then_the_goal_is_re
     assert!(paper.reason.starts_with("stuck"), "{}", paper.reason);
     assert_eq!(paper.metrics.recoveries, 0);
 }
+
+#[test]
+fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
+    // Two nav-train scenarios (a 0.5 m/s robot, a patrol walking back and forth at 0.96 m/s
+    // across its route): the robot crosses the lane behind the patrol, which turns back at the
+    // end of its stretch. With constant-velocity prediction only (patrol detection off) the
+    // robot is run into while moving; expecting the turn back where the tracker saw it turn
+    // before, it waits and reaches the goal.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
+    for name in ["train2-maze-5cm-102", "train2-open-5cm-105"] {
+        let s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
+        let mut blind = s.clone();
+        blind.navigator.tracker.turn_speed = f64::INFINITY;
+        let e = run(&blind, Profile::Robust);
+        assert_eq!(e.metrics.moving_collisions, 1, "{name}: {}", e.reason);
+        let e = run(&s, Profile::Robust);
+        assert_eq!(e.metrics.moving_collisions, 0, "{name}: {}", e.reason);
+        assert_eq!(e.metrics.outcome, Outcome::Reached, "{name}: {}", e.reason);
+    }
+}

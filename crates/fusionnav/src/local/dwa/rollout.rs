@@ -225,13 +225,16 @@ impl<'a> RolloutCtx<'a> {
         (ctx, start_clearance)
     }
 
-    /// The centre of circle `o` at rollout step `k` (0-based: time `(k + 1) h`).
+    /// Squared distance from (`x`, `y`) to circle `o`'s centre at rollout step `k` (0-based:
+    /// time `(k + 1) h`): where it stands, or its prediction
+    /// ([`Circle::squared_distance_at`]).
     #[inline]
-    fn circle_at(&self, o: &Circle, k: usize) -> (f64, f64) {
+    fn circle_d2(&self, o: &Circle, x: f64, y: f64, k: usize) -> f64 {
         if self.predict {
-            o.at(self.h * (k + 1) as f64)
+            o.squared_distance_at(x, y, self.h * (k + 1) as f64)
         } else {
-            (o.x, o.y)
+            let (dx, dy) = (x - o.x, y - o.y);
+            dx * dx + dy * dy
         }
     }
 
@@ -280,9 +283,7 @@ impl<'a> RolloutCtx<'a> {
                 .zip(self.circle_near2)
                 .zip(circle_min2.iter_mut())
             {
-                let (ox, oy) = self.circle_at(o, k);
-                let (dx, dy) = (x - ox, y - oy);
-                let c2 = dx * dx + dy * dy;
+                let c2 = self.circle_d2(o, x, y, k);
                 if c2 < *m {
                     *m = c2;
                 }
@@ -321,9 +322,8 @@ impl<'a> RolloutCtx<'a> {
         {
             clearance = clearance.min(m.sqrt() - circle_radius(o));
             if illegal.is_none() {
-                let (ox, oy) = self.circle_at(o, k_done.saturating_sub(1));
-                let (dx, dy) = (x - ox, y - oy);
-                end_margin = end_margin.min((dx * dx + dy * dy).sqrt() - thr2.sqrt());
+                let c2 = self.circle_d2(o, x, y, k_done.saturating_sub(1));
+                end_margin = end_margin.min(c2.sqrt() - thr2.sqrt());
             }
         }
         RolloutResult {
