@@ -14,6 +14,8 @@
 //! - `table8+prediction`, `nav2-20x20-1.7s+prediction`: the same with the robust profile's
 //!   moving-obstacle prediction (the obstacle tracked at 1 m/s, checked at its predicted
 //!   position at every rollout step) and the time-to-collision critic on.
+//! - `table8+patrol`, `nav2-20x20-1.7s+patrol`: the same with the obstacle tracked as a patrol
+//!   expected to turn back 1 m ahead (the swept prediction of `Circle::squared_distance_at`).
 //! - `20x20-3s`: the same 441 samples over the 3 s / 0.1 s horizon of the common Python DWA (which
 //!   takes about 35 ms for 400 rollouts).
 //!
@@ -50,8 +52,19 @@ fn map() -> OccupancyGrid {
     g
 }
 
-/// `(name, settings, path term on, prediction on)`.
-fn configs() -> Vec<(&'static str, DwaConfig, bool, bool)> {
+/// How the moving obstacle is given to the DWA.
+#[derive(Clone, Copy, PartialEq)]
+enum Mover {
+    /// Standing still, no prediction (the paper).
+    Still,
+    /// Tracked at constant velocity, prediction on.
+    Predicted,
+    /// Tracked as a patrol that turns back ahead, prediction on.
+    Patrol,
+}
+
+/// `(name, settings, path term on, how the mover is given)`.
+fn configs() -> Vec<(&'static str, DwaConfig, bool, Mover)> {
     let table8 = DwaConfig::default();
     let nav2 = DwaConfig {
         max_speed: 3.0,
@@ -85,12 +98,29 @@ fn configs() -> Vec<(&'static str, DwaConfig, bool, bool)> {
         ..c.clone()
     };
     vec![
-        ("table8", table8.clone(), false, false),
-        ("table8+prediction", with_ttc(&table8), false, true),
-        ("table8+path", with_path, true, false),
-        ("nav2-20x20-1.7s", nav2.clone(), false, false),
-        ("nav2-20x20-1.7s+prediction", with_ttc(&nav2), false, true),
-        ("20x20-3s", long, false, false),
+        ("table8", table8.clone(), false, Mover::Still),
+        (
+            "table8+prediction",
+            with_ttc(&table8),
+            false,
+            Mover::Predicted,
+        ),
+        ("table8+patrol", with_ttc(&table8), false, Mover::Patrol),
+        ("table8+path", with_path, true, Mover::Still),
+        ("nav2-20x20-1.7s", nav2.clone(), false, Mover::Still),
+        (
+            "nav2-20x20-1.7s+prediction",
+            with_ttc(&nav2),
+            false,
+            Mover::Predicted,
+        ),
+        (
+            "nav2-20x20-1.7s+patrol",
+            with_ttc(&nav2),
+            false,
+            Mover::Patrol,
+        ),
+        ("20x20-3s", long, false, Mover::Still),
     ]
 }
 
@@ -100,6 +130,7 @@ fn bench(c: &mut Criterion) {
     let circles = [Circle::new(17.0, 16.0, 0.5)];
     // The same obstacle as the tracker would give it: walking at 1 m/s across the robot's way.
     let moving = [Circle::new(17.0, 16.0, 0.5).with_velocity(-0.7, -0.7)];
+    let patrol = [moving[0].with_turn_back(1.0)];
     // A remaining global path from the robot toward the goal, 40 vertices.
     let path: Vec<(f64, f64)> = (0..40)
         .map(|i| {
@@ -113,14 +144,16 @@ fn bench(c: &mut Criterion) {
     );
     let goal = (27.0, 27.0);
     let mut group = c.benchmark_group("dwa");
-    for (name, config, use_path, predict) in configs() {
+    for (name, config, use_path, mover) in configs() {
         let mut dwa = Dwa::new(config).expect("valid config");
-        let view = if predict {
-            LocalView::new(&field, &grid)
+        let view = match mover {
+            Mover::Still => LocalView::new(&field, &grid).with_dynamic(&circles),
+            Mover::Predicted => LocalView::new(&field, &grid)
                 .with_dynamic(&moving)
-                .with_prediction(true)
-        } else {
-            LocalView::new(&field, &grid).with_dynamic(&circles)
+                .with_prediction(true),
+            Mover::Patrol => LocalView::new(&field, &grid)
+                .with_dynamic(&patrol)
+                .with_prediction(true),
         };
         let view = if use_path {
             view.with_path(&path)

@@ -91,13 +91,19 @@ impl Circle {
     /// ```
     #[inline]
     pub fn squared_distance_at(&self, x: f64, y: f64, t: f64) -> f64 {
+        self.squared_distance_with_speed(x, y, t, self.vx.hypot(self.vy))
+    }
+
+    /// [`squared_distance_at`](Self::squared_distance_at) with the obstacle's speed
+    /// `vx.hypot(vy)` computed once by the caller (the rollouts ask it at every step).
+    #[inline]
+    pub fn squared_distance_with_speed(&self, x: f64, y: f64, t: f64, speed: f64) -> f64 {
         let (px, py) = self.at(t);
         let (dx, dy) = (x - px, y - py);
         let d2 = dx * dx + dy * dy;
         let Some(d) = self.turn_back else {
             return d2;
         };
-        let speed = self.vx.hypot(self.vy);
         let s = speed * t;
         if !(s > d && speed > 0.0) {
             return d2;

@@ -181,6 +181,7 @@ pub struct Dwa {
     circle_thr2: Vec<f64>,
     circle_min2: Vec<f64>,
     circle_near2: Vec<f64>,
+    circle_speed: Vec<f64>,
     evals: Vec<Evaluation>,
     best: Vec<Pose>,
     critics: Vec<Box<dyn Critic>>,
@@ -200,6 +201,7 @@ impl Dwa {
             circle_thr2: Vec::new(),
             circle_min2: Vec::new(),
             circle_near2: Vec::new(),
+            circle_speed: Vec::new(),
             evals: Vec::new(),
             best: Vec::new(),
             critics: standard_critics(),
@@ -375,6 +377,7 @@ impl LocalPlanner for Dwa {
             )),
             &mut self.circle_thr2,
             &mut self.circle_near2,
+            &mut self.circle_speed,
         );
         self.circle_min2.clear();
         self.circle_min2.resize(view.dynamic.len(), f64::INFINITY);

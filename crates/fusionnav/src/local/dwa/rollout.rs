@@ -99,6 +99,8 @@ pub(super) struct RolloutCtx<'a> {
     pub circle_thr2: &'a [f64],
     /// `(collision_radius + radius + clearance_cap)^2` per circle: the time-to-collision zone.
     pub circle_near2: &'a [f64],
+    /// Speed (m/s) per circle, `vx.hypot(vy)`, for [`Circle::squared_distance_with_speed`].
+    pub circle_speed: &'a [f64],
     /// Static threshold, squared, in cells^2.
     pub static_thr2_cells: f64,
     pub start: Pose,
@@ -181,6 +183,7 @@ impl<'a> RolloutCtx<'a> {
         brake: Option<(BrakeCheck, f64)>,
         circle_thr2: &'a mut Vec<f64>,
         circle_near2: &'a mut Vec<f64>,
+        circle_speed: &'a mut Vec<f64>,
     ) -> (Self, f64) {
         let lookup = FieldLookup::new(view.field, view.grid);
         let r = radius;
@@ -189,6 +192,8 @@ impl<'a> RolloutCtx<'a> {
         let mut start_clearance = start_static2.unwrap_or(0.0).sqrt();
         circle_thr2.clear();
         circle_near2.clear();
+        circle_speed.clear();
+        circle_speed.extend(view.dynamic.iter().map(|o| o.vx.hypot(o.vy)));
         for o in view.dynamic {
             let rad = circle_radius(o);
             let (dx, dy) = (start.x - o.x, start.y - o.y);
@@ -215,6 +220,7 @@ impl<'a> RolloutCtx<'a> {
             circles: view.dynamic,
             circle_thr2,
             circle_near2,
+            circle_speed,
             static_thr2_cells: static_thr2 / lookup.res2,
             g0: lookup.to_grid(start.x, start.y),
             lookup,
@@ -229,9 +235,9 @@ impl<'a> RolloutCtx<'a> {
     /// time `(k + 1) h`): where it stands, or its prediction
     /// ([`Circle::squared_distance_at`]).
     #[inline]
-    fn circle_d2(&self, o: &Circle, x: f64, y: f64, k: usize) -> f64 {
+    fn circle_d2(&self, o: &Circle, speed: f64, x: f64, y: f64, k: usize) -> f64 {
         if self.predict {
-            o.squared_distance_at(x, y, self.h * (k + 1) as f64)
+            o.squared_distance_with_speed(x, y, self.h * (k + 1) as f64, speed)
         } else {
             let (dx, dy) = (x - o.x, y - o.y);
             dx * dx + dy * dy
@@ -276,14 +282,15 @@ impl<'a> RolloutCtx<'a> {
             }
             last_static2 = d2;
             let mut hit = false;
-            for (((o, &thr2), &near2), m) in self
+            for ((((o, &thr2), &near2), m), &speed) in self
                 .circles
                 .iter()
                 .zip(self.circle_thr2)
                 .zip(self.circle_near2)
                 .zip(circle_min2.iter_mut())
+                .zip(self.circle_speed)
             {
-                let c2 = self.circle_d2(o, x, y, k);
+                let c2 = self.circle_d2(o, speed, x, y, k);
                 if c2 < *m {
                     *m = c2;
                 }
@@ -314,15 +321,16 @@ impl<'a> RolloutCtx<'a> {
         let res2 = self.lookup.res2;
         let mut clearance = (min_static2 * res2).sqrt();
         let mut end_margin = (last_static2 * res2).sqrt() - (self.static_thr2_cells * res2).sqrt();
-        for ((o, &thr2), &m) in self
+        for (((o, &thr2), &m), &speed) in self
             .circles
             .iter()
             .zip(self.circle_thr2)
             .zip(circle_min2.iter())
+            .zip(self.circle_speed)
         {
             clearance = clearance.min(m.sqrt() - circle_radius(o));
             if illegal.is_none() {
-                let c2 = self.circle_d2(o, x, y, k_done.saturating_sub(1));
+                let c2 = self.circle_d2(o, speed, x, y, k_done.saturating_sub(1));
                 end_margin = end_margin.min(c2.sqrt() - thr2.sqrt());
             }
         }
