@@ -23,7 +23,13 @@ enum Command {
     /// The navigation node `fusionnav`: /map, /odom, /scan and /goal_pose in; /plan,
     /// /fusionnav/key_nodes, /global_costmap/costmap, /cmd_vel and /tf out. Parameters:
     /// `--ros-args -p dwa.max_speed:=1.0 --params-file nav.yaml`.
-    Navigate,
+    Navigate {
+        /// Record what the node takes and publishes as a rosbag2 bag (metadata.yaml and one
+        /// MCAP file) in this new directory, stamped with the node's clock; finished when the
+        /// node ends (SIGINT, SIGTERM). An existing directory is an error.
+        #[arg(long, value_name = "DIR")]
+        record: Option<PathBuf>,
+    },
     /// The map server `map_server`: publishes a map (ROS YAML, Moving AI .map or text grid)
     /// once on /map, transient local. Parameters: frame_id, use_sim_time.
     MapServer {
@@ -65,7 +71,7 @@ fn run() -> Result<()> {
     let (args, ros) = RosArgs::split(std::env::args())?;
     let cli = Cli::parse_from(args);
     match cli.command {
-        Command::Navigate => navigate::run(ros),
+        Command::Navigate { record } => navigate::run(ros, record.as_deref()),
         Command::MapServer { map } => map_server::run(&map, ros),
         Command::SimRobot {
             scenario,

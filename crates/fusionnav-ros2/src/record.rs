@@ -10,18 +10,22 @@
 //! | `/tf` | tf2_msgs/TFMessage | with each `/odom`: `map -> odom` (identity: perfect odometry) and `odom -> base_link` |
 //! | `/scan` | sensor_msgs/LaserScan | one per control cycle: 360 beams cast in the true world at that time ([`cast_scan`]) |
 //! | `/fusionnav_sim/obstacles` | visualization_msgs/MarkerArray | one per control cycle: the moving obstacles as cylinders |
+//!
+//! A running node records with [`NodeRecorder`] (`fusionnav-ros2 navigate --record DIR`): the
+//! same [`BagWriter`], each message on the topic the node takes it from or publishes it on.
 
 use crate::bag::{BagError, BagSummary, BagWriter};
 use crate::convert::{
     grid_to_msg, obstacles_msg, odom_msg, path_msg, scan_msg, tf_msg, twist_to_msg,
 };
 use crate::msg::builtin_interfaces::Time;
-use crate::msg::{geometry_msgs, nav_msgs, sensor_msgs, tf2_msgs, visualization_msgs};
-use crate::qos::Topic;
+use crate::msg::{geometry_msgs, nav_msgs, sensor_msgs, tf2_msgs, visualization_msgs, RosMsg};
+use crate::qos::{Qos, Topic};
 use fusionnav::local::{Pose, Twist};
 use fusionnav::node::densify;
 use fusionnav::sim::scan::{cast_scan, ScanGeometry};
 use fusionnav::sim::{Episode, Scenario, World};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 /// Beams of the recorded scans (a full turn).
@@ -118,6 +122,51 @@ pub fn record_episode(
     bag.finish()
 }
 
+/// A running node's recording: every message it takes or publishes, on its topic (as remapped),
+/// logged at the node's clock when the node handles it (simulated time with `use_sim_time`, zero
+/// before the first `/clock`), as `ros2 bag record` logs the time a message is received. A topic
+/// is added to the bag with its first message, offered with the QoS given.
+pub struct NodeRecorder {
+    bag: BagWriter,
+    /// (topic, type) -> channel id.
+    channels: BTreeMap<(String, String), u16>,
+}
+
+impl NodeRecorder {
+    /// Starts a bag in the new directory `dir` (an existing one is an error: never overwritten).
+    pub fn create(dir: &Path) -> Result<Self, BagError> {
+        Ok(Self {
+            bag: BagWriter::create(dir)?,
+            channels: BTreeMap::new(),
+        })
+    }
+
+    /// Records `msg` on `topic` at `stamp`.
+    pub fn write<M: RosMsg>(
+        &mut self,
+        topic: &str,
+        qos: Qos,
+        stamp: Time,
+        msg: &M,
+    ) -> Result<(), BagError> {
+        let key = (topic.to_string(), M::type_name());
+        let channel = match self.channels.get(&key) {
+            Some(&c) => c,
+            None => {
+                let c = self.bag.add_topic::<M>(topic, qos)?;
+                self.channels.insert(key, c);
+                c
+            }
+        };
+        self.bag.write(channel, stamp.nanos().max(0) as u64, msg)
+    }
+
+    /// Finishes the bag (the MCAP file's summary and `metadata.yaml`).
+    pub fn finish(self) -> Result<BagSummary, BagError> {
+        self.bag.finish()
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -162,6 +211,41 @@ mod tests {
         // Never overwritten.
         assert!(matches!(
             record_episode(&s, &e, &dir),
+            Err(BagError::Exists(_))
+        ));
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_node_recording_adds_each_topic_once_and_keeps_the_stamps() {
+        let dir = std::env::temp_dir().join(format!("fusionnav-noderec-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        let mut rec = NodeRecorder::create(&dir).unwrap();
+        let twist = twist_to_msg(Twist::new(0.5, 0.1));
+        for i in 0..3 {
+            let t = Time::from_secs_f64(1.0 + 0.1 * i as f64);
+            rec.write("/cmd_vel", Topic::CmdVel.qos(), t, &twist)
+                .unwrap();
+        }
+        let path = path_msg(&[(0.0, 0.0), (1.0, 0.0)], "map", Time::default());
+        rec.write(
+            "/robot/plan",
+            Topic::Plan.qos(),
+            Time::from_secs_f64(1.05),
+            &path,
+        )
+        .unwrap();
+        let sum = rec.finish().unwrap();
+        assert_eq!(sum.message_count, 4);
+        let names: Vec<_> = sum
+            .topics
+            .iter()
+            .map(|t| (t.name.as_str(), t.count))
+            .collect();
+        assert_eq!(names, [("/cmd_vel", 3), ("/robot/plan", 1)]);
+        assert_eq!((sum.start_ns, sum.end_ns), (1_000_000_000, 1_200_000_000));
+        assert!(matches!(
+            NodeRecorder::create(&dir),
             Err(BagError::Exists(_))
         ));
         std::fs::remove_dir_all(&dir).unwrap();

@@ -10,6 +10,10 @@
 #    (rt/goal_pose, geometry_msgs::msg::dds_::PoseStamped_), and asserts (tests/e2e_peer.py):
 #    /plan from the robot to the goal through free cells; a late /map subscriber gets the map;
 #    the goal reached without collision; /cmd_vel within the limits and at the control rate.
+#    The navigator records what it takes and publishes (--record DIR); ended by SIGTERM, it
+#    finishes the bag, which the Python mcap + mcap-ros2-support reader decodes whole
+#    (tests/bag_check.py --node: every topic has messages, the last /odom is at the goal); a
+#    second --record into the same directory must fail.
 # 3. Records the same scenario with `fusionnav simulate --rosbag DIR` and reads the bag back
 #    with the Python mcap + mcap-ros2-support reader (tests/bag_check.py): every message
 #    decodes, the counts and the final pose match the episode's metrics.
@@ -102,10 +106,11 @@ PIDS+=($!)
 log "simulated robot: $SCENARIO"
 "$BIN" sim-robot "$SCENARIO" --summary "$WORK/sim.json" >"$WORK/sim_robot.log" 2>&1 &
 PIDS+=($!)
-log "navigator: --params-file fusionnav.yaml -p use_sim_time:=true"
-"$BIN" navigate --ros-args --params-file "$WORK/fusionnav.yaml" -p use_sim_time:=true \
-    >"$WORK/navigate.log" 2>&1 &
-PIDS+=($!)
+log "navigator: --record, --params-file fusionnav.yaml -p use_sim_time:=true"
+"$BIN" navigate --record "$WORK/navbag" --ros-args --params-file "$WORK/fusionnav.yaml" \
+    -p use_sim_time:=true >"$WORK/navigate.log" 2>&1 &
+NAV_PID=$!
+PIDS+=($NAV_PID)
 
 # --- 3. The goal and the checks, from Cyclone DDS ---------------------------------------------
 set +e
@@ -122,7 +127,19 @@ if [[ $CHECK != 0 || $COLL != 0 ]]; then
     log "FAILED (checks exit $CHECK, simulated robot collisions $COLL)"
     exit 1
 fi
+# The navigator first (SIGTERM: it finishes its bag), then the rest.
+kill -TERM "$NAV_PID" 2>/dev/null || true
+for _ in $(seq 50); do kill -0 "$NAV_PID" 2>/dev/null || break; sleep 0.1; done
+if kill -0 "$NAV_PID" 2>/dev/null; then log "FAIL: the navigator did not end on SIGTERM"; exit 1; fi
+NAV_RC=0; wait "$NAV_PID" || NAV_RC=$?
 for pid in "${PIDS[@]}"; do kill -TERM "$pid" 2>/dev/null || true; done
+grep -E 'recorded' "$WORK/navigate.log" | sed 's/^/    /' || true
+[[ $NAV_RC == 0 ]] || { log "FAIL: the navigator exited $NAV_RC on SIGTERM"; exit 1; }
+"$PY" "$HERE/bag_check.py" --node "$WORK/navbag" "$GOAL_X" "$GOAL_Y" 0.5
+if "$BIN" navigate --record "$WORK/navbag" >"$WORK/nav-again.log" 2>&1; then
+    log "FAIL: a second navigate --record into the same directory did not fail"; exit 1
+fi
+grep -q 'exists already' "$WORK/nav-again.log" || { log "FAIL: no clear error for an existing node bag"; cat "$WORK/nav-again.log"; exit 1; }
 
 # --- 4. rosbag2: record the scenario, read it back independently ------------------------------
 log "recording: fusionnav simulate $(basename "$SCENARIO") --rosbag"

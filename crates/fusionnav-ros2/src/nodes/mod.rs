@@ -1,8 +1,10 @@
 //! The three ROS 2 nodes of the `fusionnav-ros2` binary, and what they share: the DDS context
 //! (domain `ROS_DOMAIN_ID`, loopback-only discovery when `ROS_AUTOMATIC_DISCOVERY_RANGE` is
 //! `LOCALHOST` or `ROS_LOCALHOST_ONLY=1`), typed publishers and subscriptions on the topics of
-//! [`crate::qos`], and the node's clock (`use_sim_time`). A node runs until it is ended (SIGINT
-//! or SIGTERM end the process; its peers drop it when its DDS lease runs out).
+//! [`crate::qos`], and the node's clock (`use_sim_time`). A node runs until it is ended: SIGINT
+//! or SIGTERM end the map server and the simulated robot at once, and the navigator after its
+//! current cycle (a zero twist sent, its recording finished); peers drop a node when its DDS
+//! lease runs out.
 //!
 //! Each node is a plain loop at its own rate that takes what arrived from its subscriptions
 //! (`take`, never blocking) and publishes; RustDDS runs discovery and the wire on its own

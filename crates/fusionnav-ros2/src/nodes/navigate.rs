@@ -24,16 +24,21 @@
 //!
 //! The control timer is the wall clock; with `use_sim_time` the stamps and the navigator's
 //! time are `/clock`'s (the simulated robot runs in real time).
+//!
+//! With `--record DIR` every message the node takes or publishes also goes to a rosbag2 bag
+//! ([`NodeRecorder`]), logged at the cycle's clock; SIGINT or SIGTERM end the loop, send a zero
+//! twist and finish the bag.
 
-use super::{send, sleep_until, take_all, take_latest, Clock, RosNode};
+use super::{send, sleep_until, take_all, Clock, RosNode};
 use crate::convert::{
     costmap_to_msg, msg_to_grid, path_msg, pose_from_msg, scan_geometry, tf_msg, twist_from_msg,
     twist_to_msg,
 };
 use crate::msg::builtin_interfaces::Time;
-use crate::msg::{geometry_msgs, nav_msgs, sensor_msgs, tf2_msgs};
+use crate::msg::{geometry_msgs, nav_msgs, sensor_msgs, tf2_msgs, RosMsg};
 use crate::params::{nav_config, RosArgs};
 use crate::qos::Topic;
+use crate::record::NodeRecorder;
 use anyhow::{anyhow, Result};
 use fusionnav::global::PlanError;
 use fusionnav::grid::{CellState, OccupancyGrid, UnknownPolicy};
@@ -43,7 +48,11 @@ use fusionnav::node::{densify, NavParams};
 use fusionnav::sim::scan::ScanMarks;
 use fusionnav::sim::sensor::{distance_cap, subdivision_for};
 use fusionnav::sim::Knowledge;
+use ros2_client::{Publisher, Subscription};
 use std::collections::VecDeque;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 /// The navigation state between cycles.
@@ -101,28 +110,71 @@ impl Known {
     }
 }
 
-/// Runs the navigation node until it is ended.
-pub fn run(args: RosArgs) -> Result<()> {
+/// Runs the navigation node until it is ended (SIGINT or SIGTERM: a zero twist is sent and the
+/// recording, if any, finished). With `record`, what the node takes and publishes is recorded
+/// as a rosbag2 bag in that new directory ([`NodeRecorder`]).
+pub fn run(args: RosArgs, record: Option<&Path>) -> Result<()> {
     let params = args.parameters(args.node("fusionnav"))?;
     let (resolved, use_sim_time) = nav_config(&params)?;
     resolved.navigator()?; // fail early on bad settings
-    let mut active = resolved.clone(); // with the settings resolved for the map
-    let mut p = resolved.params.clone();
-
+    let rec = record.map(NodeRecorder::create).transpose()?;
+    let ended = Arc::new(AtomicBool::new(false));
+    {
+        let ended = Arc::clone(&ended);
+        ctrlc::set_handler(move || ended.store(true, Ordering::SeqCst))
+            .map_err(|e| anyhow!("cannot handle SIGINT/SIGTERM: {e}"))?;
+    }
     let mut node = RosNode::new("fusionnav", args)?;
     let name = node.name.clone();
-    let mut clock = Clock::new(&mut node, use_sim_time)?;
+    let mut io = Io {
+        cmd: node.publisher(Topic::CmdVel)?,
+        plan: node.publisher(Topic::Plan)?,
+        nodes: node.publisher(Topic::KeyNodes)?,
+        costmap: node.publisher(Topic::Costmap)?,
+        tf: node.publisher(Topic::Tf)?,
+        failed: [false; 5],
+        costmap_sent: None,
+        args: node.args.clone(),
+        rec,
+        rec_failed: false,
+        now: Time::default(),
+    };
+    let result = control(&mut node, &mut io, &resolved, use_sim_time, &ended);
+    io.twist(Twist::ZERO);
+    if let Some(rec) = io.rec.take() {
+        match rec.finish() {
+            Ok(sum) => eprintln!(
+                "[{name}] recorded {} messages on {} topics in {}",
+                sum.message_count,
+                sum.topics.len(),
+                record.map_or_else(String::new, |d| d.display().to_string())
+            ),
+            Err(e) => {
+                eprintln!("[{name}] error: the recording: {e}");
+                result?;
+                return Err(e.into());
+            }
+        }
+    }
+    result
+}
+
+/// The control loop, until `ended`.
+fn control(
+    node: &mut RosNode,
+    io: &mut Io,
+    resolved: &fusionnav::node::NodeConfig,
+    use_sim_time: bool,
+    ended: &AtomicBool,
+) -> Result<()> {
+    let mut active = resolved.clone(); // with the settings resolved for the map
+    let mut p = resolved.params.clone();
+    let name = node.name.clone();
+    let mut clock = Clock::new(node, use_sim_time)?;
     let map_sub = node.subscription::<nav_msgs::OccupancyGrid>(Topic::Map)?;
     let odom_sub = node.subscription::<nav_msgs::Odometry>(Topic::Odom)?;
     let scan_sub = node.subscription::<sensor_msgs::LaserScan>(Topic::ScanIn)?;
     let goal_sub = node.subscription::<geometry_msgs::PoseStamped>(Topic::GoalPose)?;
-    let cmd_pub = node.publisher::<geometry_msgs::Twist>(Topic::CmdVel)?;
-    let plan_pub = node.publisher::<nav_msgs::Path>(Topic::Plan)?;
-    let nodes_pub = node.publisher::<nav_msgs::Path>(Topic::KeyNodes)?;
-    let costmap_pub = node.publisher::<nav_msgs::OccupancyGrid>(Topic::Costmap)?;
-    let tf_pub = node.publisher::<tf2_msgs::TFMessage>(Topic::Tf)?;
-    let mut costmap_sent = None;
-    let mut failed = [false; 5];
 
     eprintln!(
         "[{name}] fusionnav navigator: method {}, control rate {} Hz, v <= {} m/s, |w| <= {} deg/s, robot radius {} m{}",
@@ -152,17 +204,19 @@ pub fn run(args: RosArgs) -> Result<()> {
     let mut points: Vec<(f64, f64)> = Vec::new();
     let period = Duration::from_secs_f64(p.dwa.control_period);
     let mut next = Instant::now() + period;
-    loop {
+    while !ended.load(Ordering::SeqCst) {
         sleep_until(&mut next, period);
         let now = clock.now();
-        let send_twist =
-            |t: Twist, failed: &mut bool| send(&cmd_pub, twist_to_msg(t), "/cmd_vel", failed);
+        io.now = now;
 
-        // 1. Take what arrived.
-        let map_msg = take_latest(&map_sub);
-        let goal_msg = take_latest(&goal_sub);
-        let scan = take_latest(&scan_sub).map(|m| (m, Instant::now()));
+        // 1. Take what arrived (all of it recorded; the newest map, goal and scan used).
+        let map_msg = io.take(&map_sub, Topic::Map);
+        let goal_msg = io.take(&goal_sub, Topic::GoalPose);
+        let scan = io
+            .take(&scan_sub, Topic::ScanOut)
+            .map(|m| (m, Instant::now()));
         for m in take_all(&odom_sub) {
+            io.record(Topic::Odom, &m);
             let pose = pose_from_msg(&m.pose.pose);
             let twist = twist_from_msg(&m.twist.twist);
             odom_hist.push_back((m.header.stamp.secs_f64(), pose, twist, Instant::now()));
@@ -173,12 +227,7 @@ pub fn run(args: RosArgs) -> Result<()> {
         let odom = odom_hist.back().copied();
         if let Some(k) = &st.known {
             // map -> odom: the identity (odometry is taken as the map pose).
-            send(
-                &tf_pub,
-                tf_msg(&k.frame, "odom", Pose::new(0.0, 0.0, 0.0), now),
-                "/tf",
-                &mut failed[4],
-            );
+            io.publish_tf(tf_msg(&k.frame, "odom", Pose::new(0.0, 0.0, 0.0), now));
         }
         if let Some(m) = map_msg {
             match msg_to_grid(&m) {
@@ -279,19 +328,19 @@ pub fn run(args: RosArgs) -> Result<()> {
         let Some(goal) = st.goal else {
             continue;
         };
-        let stop = |st: &mut State, why: String, failed: &mut bool| {
+        let stop = |st: &mut State, why: String, io: &mut Io| {
             if st.stop_reason.as_deref() != Some(why.as_str()) {
                 eprintln!("[{name}] stopping: {why}");
                 st.stop_reason = Some(why);
             }
-            send_twist(Twist::ZERO, failed);
+            io.twist(Twist::ZERO);
         };
         let Some(known) = st.known.as_ref() else {
-            stop(&mut st, "no map received yet".into(), &mut failed[0]);
+            stop(&mut st, "no map received yet".into(), io);
             continue;
         };
         let Some((_, pose, twist, at)) = odom else {
-            stop(&mut st, "no odometry received yet".into(), &mut failed[0]);
+            stop(&mut st, "no odometry received yet".into(), io);
             continue;
         };
         if at.elapsed().as_secs_f64() > p.odom_timeout {
@@ -301,7 +350,7 @@ pub fn run(args: RosArgs) -> Result<()> {
                     "odometry is stale (none for more than {} s)",
                     p.odom_timeout
                 ),
-                &mut failed[0],
+                io,
             );
             continue;
         }
@@ -336,24 +385,8 @@ pub fn run(args: RosArgs) -> Result<()> {
                             fusionnav::nav::Polyline::new(plan.waypoints.clone()).length()
                         );
                     }
-                    publish_plan(
-                        &plan_pub,
-                        &nodes_pub,
-                        &nav,
-                        &frame,
-                        resolution,
-                        now,
-                        &mut failed[1],
-                    );
-                    publish_costmap(
-                        &costmap_pub,
-                        &nav,
-                        known.knowledge.grid(),
-                        &frame,
-                        now,
-                        &mut costmap_sent,
-                        &mut failed[2],
-                    );
+                    io.publish_plan(&nav, &frame, resolution);
+                    io.publish_costmap(&nav, known.knowledge.grid(), &frame);
                     st.nav = Some(nav);
                     st.started = Instant::now();
                     started_at = now;
@@ -364,7 +397,7 @@ pub fn run(args: RosArgs) -> Result<()> {
                         "[{name}] error: no path to the goal ({:.3}, {:.3}): {e}; goal aborted",
                         goal.0, goal.1
                     );
-                    send_twist(Twist::ZERO, &mut failed[0]);
+                    io.twist(Twist::ZERO);
                     st.goal = None;
                     st.nav = None;
                     continue;
@@ -372,7 +405,7 @@ pub fn run(args: RosArgs) -> Result<()> {
             }
         }
         if st.starting.is_some() {
-            send_twist(Twist::ZERO, &mut failed[0]);
+            io.twist(Twist::ZERO);
             continue;
         }
         let elapsed = if clock.simulated() {
@@ -388,7 +421,7 @@ pub fn run(args: RosArgs) -> Result<()> {
                 "[{name}] goal reached: ({:.3}, {:.3}) is {:.3} m from the goal, after {:.1} s",
                 pose.x, pose.y, dist, elapsed
             );
-            send_twist(Twist::ZERO, &mut failed[0]);
+            io.twist(Twist::ZERO);
             st.goal = None;
             st.nav = None;
             continue;
@@ -405,7 +438,7 @@ pub fn run(args: RosArgs) -> Result<()> {
                     "laser scans are stale (none for more than {} s)",
                     p.scan_timeout
                 ),
-                &mut failed[0],
+                io,
             );
             continue;
         }
@@ -424,80 +457,114 @@ pub fn run(args: RosArgs) -> Result<()> {
             generation: st.generation,
         };
         let cmd = nav.step(elapsed, &RobotState::new(pose, twist), &perception);
-        send_twist(cmd.twist, &mut failed[0]);
-        publish_costmap(
-            &costmap_pub,
-            nav,
-            k.grid(),
-            &frame,
-            now,
-            &mut costmap_sent,
-            &mut failed[2],
-        );
+        io.twist(cmd.twist);
+        io.publish_costmap(nav, k.grid(), &frame);
         if cmd.replanned {
             eprintln!(
                 "[{name}] new plan at ({:.2}, {:.2}): an obstacle was seen on the path",
                 pose.x, pose.y
             );
-            publish_plan(
-                &plan_pub,
-                &nodes_pub,
-                nav,
-                &frame,
-                resolution,
-                now,
-                &mut failed[1],
-            );
+            io.publish_plan(nav, &frame, resolution);
         }
         if st.stop_reason.take().is_some() {
             eprintln!("[{name}] moving again");
         }
     }
+    Ok(())
 }
 
-/// Publishes the navigator's latest plan (densified to the map resolution) and its key nodes.
-fn publish_plan(
-    plan_pub: &ros2_client::Publisher<nav_msgs::Path>,
-    nodes_pub: &ros2_client::Publisher<nav_msgs::Path>,
-    nav: &Navigator,
-    frame: &str,
-    res: f64,
-    stamp: Time,
-    failed: &mut bool,
-) {
-    if let Some(plan) = nav.plans().last() {
+/// The node's outputs (publishers), and its recording when `--record` is given: every message
+/// published or taken goes through here, so the bag holds exactly what went over DDS.
+struct Io {
+    cmd: Publisher<geometry_msgs::Twist>,
+    plan: Publisher<nav_msgs::Path>,
+    nodes: Publisher<nav_msgs::Path>,
+    costmap: Publisher<nav_msgs::OccupancyGrid>,
+    tf: Publisher<tf2_msgs::TFMessage>,
+    /// A publish failed last time, per output (logged once).
+    failed: [bool; 5],
+    /// The costmap revision last sent.
+    costmap_sent: Option<u64>,
+    /// Remappings, for the recorded topic names.
+    args: RosArgs,
+    rec: Option<NodeRecorder>,
+    /// Recording failed last time (logged once).
+    rec_failed: bool,
+    /// The node's clock at this cycle.
+    now: Time,
+}
+
+impl Io {
+    /// Records `msg` on `topic` (as remapped), at the cycle's time.
+    fn record<M: RosMsg>(&mut self, topic: Topic, msg: &M) {
+        let Some(rec) = self.rec.as_mut() else {
+            return;
+        };
+        // The bag offers what a publisher offers (/scan reliable, not the sensor-data reader's).
+        let name = self.args.topic(topic.name());
+        match rec.write(&name, topic.qos(), self.now, msg) {
+            Ok(()) => self.rec_failed = false,
+            Err(e) => {
+                if !self.rec_failed {
+                    eprintln!("warning: cannot record {name}: {e}");
+                }
+                self.rec_failed = true;
+            }
+        }
+    }
+
+    /// Every message waiting on `sub`, recorded; the newest one.
+    fn take<M: RosMsg + 'static>(&mut self, sub: &Subscription<M>, topic: Topic) -> Option<M> {
+        let all = take_all(sub);
+        for m in &all {
+            self.record(topic, m);
+        }
+        all.into_iter().last()
+    }
+
+    fn twist(&mut self, t: Twist) {
+        let msg = twist_to_msg(t);
+        self.record(Topic::CmdVel, &msg);
+        send(&self.cmd, msg, "/cmd_vel", &mut self.failed[0]);
+    }
+
+    fn publish_tf(&mut self, msg: tf2_msgs::TFMessage) {
+        self.record(Topic::Tf, &msg);
+        send(&self.tf, msg, "/tf", &mut self.failed[4]);
+    }
+
+    /// Publishes the navigator's latest plan (densified to the map resolution) and its key nodes.
+    fn publish_plan(&mut self, nav: &Navigator, frame: &str, res: f64) {
+        if let Some(plan) = nav.plans().last() {
+            let msg = path_msg(&densify(&plan.waypoints, res), frame, self.now);
+            self.record(Topic::Plan, &msg);
+            send(&self.plan, msg, "/plan", &mut self.failed[1]);
+        }
+        let msg = path_msg(nav.key_nodes(), frame, self.now);
+        self.record(Topic::KeyNodes, &msg);
         send(
-            plan_pub,
-            path_msg(&densify(&plan.waypoints, res), frame, stamp),
-            "/plan",
-            failed,
+            &self.nodes,
+            msg,
+            "/fusionnav/key_nodes",
+            &mut self.failed[3],
         );
     }
-    send(
-        nodes_pub,
-        path_msg(nav.key_nodes(), frame, stamp),
-        "/fusionnav/key_nodes",
-        failed,
-    );
-}
 
-/// Publishes the navigator's costmap when it changed since the last time.
-fn publish_costmap(
-    costmap_pub: &ros2_client::Publisher<nav_msgs::OccupancyGrid>,
-    nav: &Navigator,
-    grid: &OccupancyGrid,
-    frame: &str,
-    stamp: Time,
-    sent: &mut Option<u64>,
-    failed: &mut bool,
-) {
-    if let Some(c) = nav.costmap().filter(|c| *sent != Some(c.revision())) {
-        *sent = Some(c.revision());
-        send(
-            costmap_pub,
-            costmap_to_msg(c, grid, frame, stamp),
-            "/global_costmap/costmap",
-            failed,
-        );
+    /// Publishes the navigator's costmap when it changed since the last time.
+    fn publish_costmap(&mut self, nav: &Navigator, grid: &OccupancyGrid, frame: &str) {
+        if let Some(c) = nav
+            .costmap()
+            .filter(|c| self.costmap_sent != Some(c.revision()))
+        {
+            self.costmap_sent = Some(c.revision());
+            let msg = costmap_to_msg(c, grid, frame, self.now);
+            self.record(Topic::Costmap, &msg);
+            send(
+                &self.costmap,
+                msg,
+                "/global_costmap/costmap",
+                &mut self.failed[2],
+            );
+        }
     }
 }
