@@ -1,6 +1,8 @@
 //! What a navigation node built on the library shares, whatever its middleware (the ROS 1 and
 //! ROS 2 nodes): its parameter table ([`NavParams`]), those parameters turned into a navigator
-//! ([`NodeConfig`]), and the densified path it publishes ([`densify`]).
+//! ([`NodeConfig`]), and the densified path it publishes ([`densify`]); its control loop
+//! ([`navigate::NavNode`]) and the message-neutral half of its map, pose and path conversions
+//! ([`map_msg`]). Each ROS crate keeps only the moves into and out of its message types.
 //!
 //! The parameters are the fusionnav TOML settings with the same names, units and defaults: the
 //! scenario tables `[robot]`, `[dwa]` (with `[dwa.weights]`), `[navigator]`, the improved A*'s
@@ -39,6 +41,9 @@
 //! let err = NavParams::from_toml_str("[dwa]\nmax_sped = 1.0\n").unwrap_err();
 //! assert!(err.to_string().contains("max_sped"));
 //! ```
+
+pub mod map_msg;
+pub mod navigate;
 
 use crate::global::ImprovedAStar;
 use crate::global::ImprovedConfig;

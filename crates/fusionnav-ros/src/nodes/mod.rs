@@ -9,53 +9,7 @@ pub mod map_server;
 pub mod navigate;
 pub mod sim_robot;
 
-use crate::convert::{header, pose_to_msg};
-use crate::msg::{geometry_msgs, nav_msgs};
-use fusionnav::local::Twist;
-
-/// A `geometry_msgs/Twist` of a planar twist (linear x, angular z).
-pub fn twist_to_msg(t: Twist) -> geometry_msgs::Twist {
-    geometry_msgs::Twist {
-        linear: geometry_msgs::Vector3 {
-            x: t.v,
-            y: 0.0,
-            z: 0.0,
-        },
-        angular: geometry_msgs::Vector3 {
-            x: 0.0,
-            y: 0.0,
-            z: t.omega,
-        },
-    }
-}
-
-/// The planar twist of a `geometry_msgs/Twist` (linear x, angular z; the rest is ignored).
-pub fn twist_from_msg(t: &geometry_msgs::Twist) -> Twist {
-    Twist::new(t.linear.x, t.angular.z)
-}
-
-/// A `nav_msgs/Path` through `points` (world metres), each pose facing the next point (the
-/// last facing like the one before it).
-pub fn path_msg(points: &[(f64, f64)], frame_id: &str, stamp: rosrust::Time) -> nav_msgs::Path {
-    let h = header(frame_id, stamp);
-    let mut yaw = 0.0;
-    let poses = points
-        .iter()
-        .enumerate()
-        .map(|(i, &(x, y))| {
-            if let Some(&(nx, ny)) = points.get(i + 1) {
-                if (nx, ny) != (x, y) {
-                    yaw = (ny - y).atan2(nx - x);
-                }
-            }
-            geometry_msgs::PoseStamped {
-                header: h.clone(),
-                pose: pose_to_msg(x, y, yaw),
-            }
-        })
-        .collect();
-    nav_msgs::Path { header: h, poses }
-}
+pub use crate::convert::{path_msg, twist_from_msg, twist_to_msg};
 
 /// The points of a polyline with at most `spacing` metres between neighbours (see
 /// [`fusionnav::node::densify`]).

@@ -9,27 +9,19 @@
 //! `/clock`, or zero).
 
 use super::{send, Clock, RosNode};
-use crate::convert::{grid_to_msg, occupancy_to_msg};
+use crate::convert::map_msg;
 use crate::msg::builtin_interfaces::Time;
 use crate::msg::nav_msgs;
 use crate::params::RosArgs;
 use crate::qos::Topic;
 use anyhow::{Context, Result};
-use fusionnav::io::{ros, MapFormat};
 use std::path::Path;
 
-/// Reads the map file into the message a map server publishes (stamped `stamp`).
+/// Reads the map file into the message a map server publishes (stamped `stamp`; see
+/// [`fusionnav::node::map_msg::load_map`]).
 pub fn load_map_msg(path: &Path, frame_id: &str, stamp: Time) -> Result<nav_msgs::OccupancyGrid> {
-    match MapFormat::from_path(path) {
-        Some(MapFormat::Ros) => {
-            let occ = ros::read_occupancy(path)?;
-            Ok(occupancy_to_msg(&occ, frame_id, stamp))
-        }
-        _ => {
-            let loaded = fusionnav::io::read_map(path, None)?;
-            Ok(grid_to_msg(&loaded.grid, frame_id, stamp))
-        }
-    }
+    let (info, data) = fusionnav::node::map_msg::load_map(path)?;
+    Ok(map_msg(info, data, frame_id, stamp))
 }
 
 /// Runs the map server until it is ended.
