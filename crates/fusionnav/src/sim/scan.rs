@@ -11,6 +11,11 @@
 //! *unexplained point* (the map lacks what reflected it: an unknown static obstacle or a moving
 //! one). Returns on the map's own obstacles or off the map are explained and change nothing; the
 //! map's cells themselves are never changed (the given map is trusted, as in `fusionnav::sim`).
+//! A cell marked for [`STATIC_SCANS`] scans or more (no beam has passed through it since) holds
+//! something that stands still (a box the map lacks): its returns are no longer unexplained
+//! points, so a node does not hand a static obstacle to its local planner as moving ones (which
+//! the navigator waits for, as for people, forever); the mark keeps it in the known map. A
+//! mover's returns land in cells it has just entered, marked a scan or two ago, and stay points.
 //!
 //! ```
 //! use fusionnav::grid::{Cell, CellState, OccupancyGrid};
@@ -188,14 +193,27 @@ pub fn cast_scan(world: &World, t: f64, pose: Pose, geometry: &ScanGeometry) -> 
 #[derive(Clone, Debug)]
 pub struct ScanMarks {
     map: OccupancyGrid,
-    marks: Vec<bool>,
+    /// Per cell: the scan (1-based count of updates) in which it was marked, 0 when unmarked.
+    marked_at: Vec<u32>,
+    /// Updates so far.
+    scans: u32,
     marked: usize,
     /// The cells whose mark the last update changed, in order, with the new mark.
     changes: Vec<(Cell, bool)>,
 }
 
+/// Scans for which a cell must have stayed marked for its returns to be taken as static (see
+/// the [module docs](self)): 1 s at a 10 Hz scan rate, in which a mover at walking speed crosses
+/// many cells of a SLAM map.
+pub const STATIC_SCANS: u32 = 10;
+
 /// How far short of a return (in map cells) clearing stops.
 const SURFACE_EPS: f64 = 1e-4;
+
+/// How far past a return (in map cells) the cell it marks is taken: the obstacle's side of its
+/// surface, not the free cell before it that a return on a cell border rounds into (whose mark
+/// the next scan's beams clear, so it would never age: see [`STATIC_SCANS`]).
+const BEHIND_SURFACE: f64 = 0.01;
 
 /// A return closer than this (in map cells) to a cell that is not free, or to the map's
 /// border, is explained by the map: a beam grazing a wall lands on its face up to the
@@ -209,7 +227,8 @@ impl ScanMarks {
         let n = map.len();
         Self {
             map,
-            marks: vec![false; n],
+            marked_at: vec![0; n],
+            scans: 0,
             marked: 0,
             changes: Vec::new(),
         }
@@ -234,7 +253,7 @@ impl ScanMarks {
     /// The map with the marked cells occupied.
     pub fn known(&self) -> OccupancyGrid {
         let mut g = self.map.clone();
-        for (i, _) in self.marks.iter().enumerate().filter(|(_, &m)| m) {
+        for (i, _) in self.marked_at.iter().enumerate().filter(|(_, &m)| m != 0) {
             g.set(self.map.cell_of(i), CellState::Occupied);
         }
         g
@@ -260,7 +279,8 @@ impl ScanMarks {
     }
 
     /// Takes one scan taken at `pose`: clears, then marks (returns within `max_range` only).
-    /// The unexplained return points (world metres) are appended to `points`. Returns whether
+    /// The unexplained return points (world metres) are appended to `points`, except those in a
+    /// cell marked for [`STATIC_SCANS`] scans or more (static). Returns whether
     /// any mark changed. Non-finite or out-of-limits ranges never mark; `+inf` (no return)
     /// clears up to `range_max`.
     pub fn update(
@@ -276,6 +296,7 @@ impl ScanMarks {
         let from = (pose.x, pose.y);
         let mut changed = false;
         self.changes.clear();
+        self.scans = self.scans.saturating_add(1);
         // 1. Clear along every beam.
         for (i, &r) in ranges.iter().enumerate().take(geometry.beams) {
             let r = r as f64;
@@ -289,7 +310,7 @@ impl ScanMarks {
             let angle = pose.theta + geometry.angle(i);
             let (map, marks, marked, changes) = (
                 &self.map,
-                &mut self.marks,
+                &mut self.marked_at,
                 &mut self.marked,
                 &mut self.changes,
             );
@@ -303,8 +324,8 @@ impl ScanMarks {
                 }
                 if exit < clear_to - eps {
                     let k = map.index(c);
-                    if marks[k] {
-                        marks[k] = false;
+                    if marks[k] != 0 {
+                        marks[k] = 0;
                         *marked -= 1;
                         changes.push((c, false));
                         changed = true;
@@ -313,7 +334,7 @@ impl ScanMarks {
                 exit < clear_to - eps
             });
         }
-        // 2. Mark the returns the map does not explain.
+        // 2. Mark the returns the map does not explain; points of young marks only.
         for (i, &r) in ranges.iter().enumerate().take(geometry.beams) {
             let r = r as f64;
             if !(r.is_finite()
@@ -329,16 +350,22 @@ impl ScanMarks {
             if self.explained(hit) {
                 continue;
             }
-            let Some(cell) = self.map.world_to_cell(hit.0, hit.1) else {
+            let behind = r + BEHIND_SURFACE * self.map.resolution();
+            let Some(cell) = self
+                .map
+                .world_to_cell(from.0 + behind * c, from.1 + behind * s)
+            else {
                 continue;
             };
-            points.push(hit);
             let k = self.map.index(cell);
-            if !self.marks[k] {
-                self.marks[k] = true;
+            if self.marked_at[k] == 0 {
+                self.marked_at[k] = self.scans;
                 self.marked += 1;
                 self.changes.push((cell, true));
                 changed = true;
+            }
+            if self.scans - self.marked_at[k] < STATIC_SCANS {
+                points.push(hit);
             }
         }
         changed
@@ -440,6 +467,37 @@ mod tests {
             &mut points
         ));
         assert!(points.is_empty());
+    }
+
+    #[test]
+    fn returns_of_a_static_obstacle_stop_being_points_and_a_movers_do_not() {
+        // A box the map lacks at x = 8, and a person walking along y = 7.5 at 0.3 m/s, on
+        // 0.1 m cells, scanned at 10 Hz.
+        let map = OccupancyGrid::new(120, 100, 0.1).unwrap();
+        let boxed: Vec<Cell> = (20..30).map(|y| Cell::new(80, y)).collect();
+        let person = MovingObstacle::new(vec![(1.0, 7.5), (11.0, 7.5)], 0.3, 0.2, PathEnd::Stop);
+        let world = World::new(&map, &boxed, vec![person]);
+        let g = ScanGeometry::full_circle(360, 10.0);
+        let pose = Pose::new(5.0, 5.0, 0.0);
+        let mut marks = ScanMarks::new(map);
+        let mut points = Vec::new();
+        for k in 0..3 * STATIC_SCANS {
+            let t = k as f64 * 0.1;
+            points.clear();
+            marks.update(pose, &g, &cast_scan(&world, t, pose, &g), 10.0, &mut points);
+            let on_box = points.iter().filter(|p| p.1 < 3.05).count();
+            let on_person = points.iter().filter(|p| p.1 > 6.5).count();
+            if k < STATIC_SCANS {
+                assert!(on_box > 0, "scan {k}: the box is unexplained at first");
+            } else {
+                assert_eq!(on_box, 0, "scan {k}: the box is static by now");
+            }
+            assert!(on_person > 0, "scan {k}: the person stays a point");
+            assert!(
+                marks.known().is_blocked(Cell::new(80, 25)),
+                "the box stays marked"
+            );
+        }
     }
 
     #[test]

@@ -8,6 +8,7 @@ mod improved;
 mod io;
 mod jps;
 mod navigation;
+mod node_loop;
 mod paper_profile;
 mod reach;
 mod realtime;

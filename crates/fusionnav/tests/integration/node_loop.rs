@@ -1,0 +1,108 @@
+//! The ROS nodes' pipeline without ROS, on the simulated clock: a 360-beam scan cast in the true
+//! world, [`ScanMarks`] marking and clearing, what the robot knows updated with the changed cells
+//! only, the scan's unexplained points handed to the navigator as moving obstacles, and the
+//! navigator the node makes ([`NodeConfig::navigator`]) stepping at the control rate. This is
+//! `crates/fusionnav-ros/tests/e2e-willow.sh` with the transport and the wall clock left out.
+
+use fusionnav::grid::{CellState, UnknownPolicy};
+use fusionnav::local::{Circle, RobotState};
+use fusionnav::nav::{Perception, ReplanClock};
+use fusionnav::node::NodeConfig;
+use fusionnav::sim::robot::SimRobot;
+use fusionnav::sim::scan::{cast_scan, ScanGeometry, ScanMarks};
+use fusionnav::sim::sensor::{distance_cap, subdivision_for};
+use fusionnav::sim::{Knowledge, Scenario};
+use std::path::Path;
+
+/// Where one drive ended: `Ok(time)` at the goal, else `Err((distance to the goal, why))`.
+fn drive(scenario: &Scenario, params: &str, limit_s: f64) -> Result<f64, (f64, String)> {
+    let cfg = NodeConfig::from_value(toml::from_str(params).unwrap()).unwrap();
+    let grid = scenario
+        .map
+        .clone()
+        .with_unknown_policy(UnknownPolicy::Blocked);
+    let resolved = cfg.params.resolve(grid.resolution(), &cfg.given).unwrap();
+    let mut active = cfg.clone();
+    active.params.apply(&resolved);
+    let p = active.params.clone();
+    let res = grid.resolution();
+    let fine = res / subdivision_for(&grid, p.local_resolution) as f64;
+    let cap = distance_cap(&p.dwa, p.robot.radius, res, fine);
+    let mut knowledge =
+        Knowledge::with_distance_cap(&grid, p.local_resolution, p.obstacle_inset, cap);
+    let mut marks = ScanMarks::new(grid);
+    // The simulated replan clock, so that the drive is deterministic.
+    let mut nav = active
+        .navigator()
+        .unwrap()
+        .with_replan_clock(ReplanClock::Simulated);
+    let mut robot = SimRobot::new(scenario);
+    let geometry = ScanGeometry::full_circle(360, scenario.robot.sensor_range);
+    nav.start(knowledge.grid(), robot.pose(), scenario.goal)
+        .unwrap();
+    let period = p.dwa.control_period;
+    let (mut generation, mut circles, mut points, mut changes) = (0u64, vec![], vec![], vec![]);
+    for k in 0..(limit_s / period) as u32 {
+        let t = k as f64 * period;
+        let pose = robot.pose();
+        let d = pose.distance_to(scenario.goal.0, scenario.goal.1);
+        if d <= p.goal_tolerance {
+            assert_eq!(robot.summary().collisions, 0, "no collision on the way");
+            return Ok(t);
+        }
+        let ranges = cast_scan(robot.world(), robot.time(), pose, &geometry);
+        points.clear();
+        if marks.update(pose, &geometry, &ranges, p.robot.sensor_range, &mut points) {
+            changes.clear();
+            changes.extend(marks.last_changes().iter().map(|&(c, m)| {
+                let state = if m {
+                    CellState::Occupied
+                } else {
+                    marks.map().state(c)
+                };
+                (c, state)
+            }));
+            if knowledge.set_cells(&changes) {
+                generation += 1;
+            }
+        }
+        circles.clear();
+        circles.extend(points.iter().map(|&(x, y)| Circle::new(x, y, 0.0)));
+        let perception = Perception {
+            known: knowledge.grid(),
+            fine: knowledge.fine(),
+            field: knowledge.field(),
+            known_field: knowledge.grid_field(),
+            dynamic: &circles,
+            generation,
+        };
+        let cmd = nav.step(t, &RobotState::new(pose, robot.twist()), &perception);
+        for _ in 0..5 {
+            robot.step(cmd.twist, period / 5.0);
+        }
+    }
+    let pose = robot.pose();
+    let why = nav.gave_up().unwrap_or("time limit").to_string();
+    Err((pose.distance_to(scenario.goal.0, scenario.goal.1), why))
+}
+
+/// The Willow corridor of `e2e-willow.sh`, with its navigator parameters. The boxes the map
+/// lacks used to come back in every scan as unexplained points: the navigator took them for
+/// people in the way and waited in front of a box until it gave up (7.4 m short, at the second
+/// box; with only the static-mark rule 17.2 m short at the first, where returns on the box's
+/// face rounded into the free cell before it, whose mark the next scan cleared).
+#[test]
+fn the_node_pipeline_drives_past_the_boxes_on_the_willow_corridor() {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let scenario =
+        Scenario::load(&dir.join("../../experiments/robot-scale/willow-corridor.toml")).unwrap();
+    let params = "goal_tolerance = 0.25\nlocal_resolution = 0.05\n\
+                  [robot]\nradius = 0.2\nsensor_range = 4.0\n\
+                  [dwa]\nmax_speed = 0.6\ncollision_radius = 0.28\nclearance_cap = 0.5\n\
+                  [navigator]\nd_th = 0.4\nlookahead = 1.0\n";
+    match drive(&scenario, params, 240.0) {
+        // `fusionnav simulate` arrives after 75-87 s with the three methods.
+        Ok(t) => assert!(t < 120.0, "reached, but only after {t:.1} s"),
+        Err((d, why)) => panic!("stopped {d:.1} m short of the goal: {why}"),
+    }
+}
