@@ -459,24 +459,30 @@ struct GridCache {
     moves: Vec<u8>,
     counts: Option<ObstacleCounts>,
     inflated: Option<(f64, OccupancyGrid)>,
+    /// The change stamps of the grid `states` were last brought up to date with.
+    stamps: Vec<u64>,
     /// Scratch: the cells that changed.
     changed: Vec<Cell>,
 }
 
 impl GridCache {
     fn new(grid: &OccupancyGrid, diagonal: DiagonalRule) -> Self {
+        let mut states = grid.states().to_vec();
+        let (mut stamps, mut changed) = (Vec::new(), Vec::new());
+        grid.refresh_copy(&mut states, &mut stamps, &mut changed);
         Self {
             revision: grid.revision(),
             diagonal,
             unknown: grid.unknown_policy(),
             width: grid.width(),
-            states: grid.states().to_vec(),
+            states,
             components: Components::new(grid, diagonal),
             components_stale: false,
             moves: move_masks(grid, diagonal),
             counts: None,
             inflated: None,
-            changed: Vec::new(),
+            stamps,
+            changed,
         }
     }
 
@@ -491,7 +497,7 @@ impl GridCache {
     /// Brings the cache up to date with `grid`, which [`fits`](Self::fits) it.
     fn refresh(&mut self, grid: &OccupancyGrid) {
         self.revision = grid.revision();
-        grid.refresh_copy(&mut self.states, &mut self.changed);
+        grid.refresh_copy(&mut self.states, &mut self.stamps, &mut self.changed);
         if self.changed.is_empty() {
             return;
         }
@@ -502,7 +508,10 @@ impl GridCache {
         } else {
             self.components_stale = true;
         }
-        self.counts = None;
+        // In index order: the first changed cell is in the lowest changed row.
+        if let Some(counts) = &mut self.counts {
+            counts.recount_rows(grid, self.changed[0].y);
+        }
         self.inflated = None;
     }
 

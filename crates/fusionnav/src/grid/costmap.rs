@@ -578,16 +578,28 @@ impl Costmap {
     /// this costmap [`blocks`](Self::blocks) occupied. What smoothing checks its segments on.
     /// A grid of another size is returned as it is.
     pub fn blocked_grid(&self, grid: &OccupancyGrid) -> OccupancyGrid {
-        let mut out = grid.clone();
         if grid.len() != self.costs.len() {
-            return out;
+            return grid.clone();
         }
-        for (i, &c) in self.costs.iter().enumerate() {
-            if self.blocks(c) && !grid.is_blocked_index(i) {
-                out.set(grid.cell_of(i), CellState::Occupied);
-            }
-        }
-        out
+        // One pass building the states (a `set` per blocked cell would take a revision each).
+        let states = grid
+            .states()
+            .iter()
+            .zip(&self.costs)
+            .map(|(&s, &c)| {
+                if self.blocks(c) && !grid.blocks(s) {
+                    CellState::Occupied
+                } else {
+                    s
+                }
+            })
+            .collect();
+        OccupancyGrid::from_states(grid.width(), grid.height(), grid.resolution(), states)
+            .map(|g| {
+                g.with_origin(grid.origin())
+                    .with_unknown_policy(grid.unknown_policy())
+            })
+            .unwrap_or_else(|_| grid.clone())
     }
 
     /// The Nav2 cost of travelling the straight segment between two cell centres, in cells:

@@ -80,7 +80,15 @@ pub struct OccupancyGrid {
     states: Vec<CellState>,
     /// See [`revision`](Self::revision).
     revision: u64,
+    /// Per block of [`STAMP_BLOCK`] cells (in index order): the revision of the last change of a
+    /// cell in it (the grid's first revision when none changed). Revisions are never handed out
+    /// twice and a clone copies them, so two grids whose stamps of a block agree hold the same
+    /// cells there: [`refresh_copy`](Self::refresh_copy) looks only at blocks whose stamp moved.
+    stamps: Vec<u64>,
 }
+
+/// Cells per change stamp (see `OccupancyGrid::stamps`).
+const STAMP_BLOCK: usize = 256;
 
 /// Equal when size, resolution, origin, policy and every cell agree (revisions are ignored).
 impl PartialEq for OccupancyGrid {
@@ -125,14 +133,16 @@ impl OccupancyGrid {
                 got: states.len(),
             });
         }
+        let revision = fresh_revision();
         Ok(Self {
             width,
             height,
             resolution,
             origin: Origin::default(),
             unknown: UnknownPolicy::default(),
+            stamps: vec![revision; n.div_ceil(STAMP_BLOCK)],
             states,
-            revision: fresh_revision(),
+            revision,
         })
     }
 
@@ -259,16 +269,29 @@ impl OccupancyGrid {
     }
 
     /// Brings `copy` (this grid's states as last seen; `len()` of them) up to date and puts
-    /// the cells that changed into `changed`, in index order. Blocks of cells are compared
-    /// without branches (a byte difference folded over the block), so an unchanged block costs
-    /// a few instructions per cell: a fraction of a millisecond on 4.4 M cells, where a
-    /// cell-by-cell comparison took ~10 ms. What keeps a structure derived from a grid up to
-    /// date with its changes (the navigator's costmap, the improved A*'s move masks) uses it.
-    pub(crate) fn refresh_copy(&self, copy: &mut [CellState], changed: &mut Vec<Cell>) {
-        const BLOCK: usize = 256;
+    /// the cells that changed into `changed`, in index order. `seen` holds the change stamps of
+    /// the grid `copy` was last brought up to date with (empty or of another length at first:
+    /// then every block is compared); only the blocks whose stamp differs are compared, so the
+    /// cost follows the changed region, not the map (a few microseconds on 4.4 M cells when a
+    /// scan changed a few blocks). Without a stamp to go by, blocks are compared without
+    /// branches (a byte difference folded over the block). What keeps a structure derived from
+    /// a grid up to date with its changes (the navigator's costmap, the improved A*'s move
+    /// masks) uses it.
+    pub(crate) fn refresh_copy(
+        &self,
+        copy: &mut [CellState],
+        seen: &mut Vec<u64>,
+        changed: &mut Vec<Cell>,
+    ) {
         changed.clear();
-        let blocks = copy.chunks_mut(BLOCK).zip(self.states.chunks(BLOCK));
+        let known = seen.len() == self.stamps.len() && copy.len() == self.states.len();
+        let blocks = copy
+            .chunks_mut(STAMP_BLOCK)
+            .zip(self.states.chunks(STAMP_BLOCK));
         for (b, (old, new)) in blocks.enumerate() {
+            if known && seen[b] == self.stamps[b] {
+                continue;
+            }
             let differs = old
                 .iter()
                 .zip(new)
@@ -279,10 +302,12 @@ impl OccupancyGrid {
             for (j, (o, &n)) in old.iter_mut().zip(new).enumerate() {
                 if *o != n {
                     *o = n;
-                    changed.push(self.cell_of(b * BLOCK + j));
+                    changed.push(self.cell_of(b * STAMP_BLOCK + j));
                 }
             }
         }
+        seen.clear();
+        seen.extend_from_slice(&self.stamps);
     }
 
     /// The cell with a given index.
@@ -305,6 +330,7 @@ impl OccupancyGrid {
         if self.states[i] != state {
             self.states[i] = state;
             self.revision = fresh_revision();
+            self.stamps[i / STAMP_BLOCK] = self.revision;
         }
     }
 
@@ -459,23 +485,34 @@ mod tests {
 
     #[test]
     fn refresh_copy_finds_every_change_in_index_order() {
+        // One copy refreshed against a grid that changes and, every other round, against a
+        // clone of it changed apart (as the navigator's grid with impassable cells marked).
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
         let states = [CellState::Free, CellState::Occupied, CellState::Unknown];
         let mut grid = OccupancyGrid::new(97, 31, 1.0).unwrap();
-        let mut seen = grid.states().to_vec();
-        let mut changed = Vec::new();
-        for round in 0..20 {
+        let mut copy = grid.states().to_vec();
+        let (mut stamps, mut changed) = (Vec::new(), Vec::new());
+        for round in 0..40 {
             for _ in 0..rng.random_range(0..40) {
                 let c = Cell::new(rng.random_range(0..97), rng.random_range(0..31));
                 grid.set(c, states[rng.random_range(0..3)]);
             }
-            let expected: Vec<Cell> = (0..seen.len())
-                .filter(|&i| seen[i] != grid.states()[i])
-                .map(|i| grid.cell_of(i))
+            let mut other = grid.clone();
+            for _ in 0..rng.random_range(0..5) {
+                let c = Cell::new(rng.random_range(0..97), rng.random_range(0..31));
+                other.set(c, states[rng.random_range(0..3)]);
+            }
+            let target = if round % 2 == 1 { &other } else { &grid };
+            let expected: Vec<Cell> = (0..copy.len())
+                .filter(|&i| copy[i] != target.states()[i])
+                .map(|i| target.cell_of(i))
                 .collect();
-            grid.refresh_copy(&mut seen, &mut changed);
+            target.refresh_copy(&mut copy, &mut stamps, &mut changed);
             assert_eq!(changed, expected, "round {round}");
-            assert_eq!(seen, grid.states());
+            assert_eq!(copy, target.states());
+            // Again at once: nothing to do.
+            target.refresh_copy(&mut copy, &mut stamps, &mut changed);
+            assert!(changed.is_empty());
         }
     }
 }

@@ -26,15 +26,28 @@ impl ObstacleCounts {
     pub fn new(grid: &OccupancyGrid) -> Self {
         let (w, h) = (grid.width() as usize, grid.height() as usize);
         let stride = w + 1;
-        let mut sums = vec![0u32; stride * (h + 1)];
-        for y in 0..h {
+        let mut counts = Self {
+            stride,
+            sums: vec![0u32; stride * (h + 1)],
+        };
+        counts.recount_rows(grid, 0);
+        counts
+    }
+
+    /// Brings the table up to date with `grid` (of the size it was built for) when only cells in
+    /// rows `from_row` and above changed: those rows are recounted in place (the table's
+    /// entries below them do not depend on them), with no allocation.
+    pub fn recount_rows(&mut self, grid: &OccupancyGrid, from_row: u32) {
+        let (w, h) = (grid.width() as usize, grid.height() as usize);
+        let stride = self.stride;
+        debug_assert_eq!(self.sums.len(), stride * (h + 1));
+        for y in (from_row as usize).min(h)..h {
             let mut row = 0u32;
             for x in 0..w {
                 row += grid.is_blocked_index(y * w + x) as u32;
-                sums[(y + 1) * stride + x + 1] = sums[y * stride + x + 1] + row;
+                self.sums[(y + 1) * stride + x + 1] = self.sums[y * stride + x + 1] + row;
             }
         }
-        Self { stride, sums }
     }
 
     /// Blocked cells in the rectangle with corners `a` and `b` (inclusive, any order).

@@ -371,6 +371,8 @@ struct PlanCostmap {
     states: Vec<crate::grid::CellState>,
     /// That grid's [`revision`](OccupancyGrid::revision): the same revision again needs no look.
     revision: Option<u64>,
+    /// The change stamps of the grid `states` were last brought up to date with.
+    stamps: Vec<u64>,
     /// Scratch: cells changed since.
     changed: Vec<Cell>,
 }
@@ -391,8 +393,10 @@ impl PlanCostmap {
             let params = self.config.resolve(robot_radius, grid).ok()?;
             self.map = Some(Costmap::new(grid, params));
             self.states = grid.states().to_vec();
+            self.stamps.clear();
+            grid.refresh_copy(&mut self.states, &mut self.stamps, &mut self.changed);
         } else if self.revision != Some(grid.revision()) {
-            grid.refresh_copy(&mut self.states, &mut self.changed);
+            grid.refresh_copy(&mut self.states, &mut self.stamps, &mut self.changed);
             if !self.changed.is_empty() {
                 let map = self.map.as_mut()?;
                 // Sizes agree (checked above), so the update cannot fail.

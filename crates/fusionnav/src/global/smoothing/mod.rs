@@ -146,8 +146,11 @@ impl Smoothing {
         if self == Smoothing::None {
             return self.apply_inflated(grid, grid, cells);
         }
-        let blocked = costmap.blocked_grid(grid);
-        let clear = clearance_grid(grid, &blocked, cells);
+        // `clearance_grid` in place: the blocked grid is this call's own.
+        let mut clear = costmap.blocked_grid(grid);
+        for c in clearance_cells(grid, &clear, cells) {
+            clear.set(c, CellState::Free);
+        }
         let cost = |a: Cell, b: Cell| costmap.segment_cost(a, b);
         let waypoints = match self {
             Smoothing::Fold => fold::fold_with(&clear, &turning_points(cells), Some(&cost)),
