@@ -28,7 +28,7 @@
 //! assert!(!passed_node((0.0, 0.0), (5.0, 0.0), (4.8, 1.0)));
 //! ```
 
-use crate::grid::{DistanceField, OccupancyGrid};
+use crate::grid::{Cell, DistanceField, OccupancyGrid};
 use crate::local::{normalize_angle, Pose};
 
 /// Whether `pos` lies beyond the line through `node` perpendicular to the segment `prev -> node`.
@@ -143,6 +143,49 @@ pub fn reachable_point(
         .find(|&q| segment_is_clear(field, grid, pos, q, radius))
 }
 
+/// The largest clearance (m) that a robot centre anywhere in map cell `cell` of `known` can have:
+/// the largest value of `field` (the distance field of the local map `fine`, which splits each
+/// map cell into fine cells) over the fine cells inside it; 0 when none of them is on `fine`.
+/// Below the DWA's collision radius, no rollout pose may lie in the cell (the DWA reads the
+/// clearance of the fine cell containing a pose), so a path through it cannot be driven, however
+/// the costmap the path was planned on rates the cell.
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, DistanceField, OccupancyGrid};
+/// use fusionnav::nav::following::cell_clearance;
+/// // 1 m map cells, 0.1 m local cells; an obstacle row at y = 2 leaves rows 0-1 free.
+/// let mut known = OccupancyGrid::new(4, 3, 1.0).unwrap();
+/// let mut fine = OccupancyGrid::new(40, 30, 0.1).unwrap();
+/// for x in 0..40 { for y in 20..30 { fine.set(Cell::new(x, y), CellState::Occupied); } }
+/// let field = DistanceField::new(&fine);
+/// // From the lowest fine centres of row 1 (y = 1.05) to the obstacles' (y = 2.05): 1 m; row 0 2 m.
+/// assert!((cell_clearance(&field, &fine, &known, Cell::new(1, 1)) - 1.0).abs() < 1e-9);
+/// assert!((cell_clearance(&field, &fine, &known, Cell::new(1, 0)) - 2.0).abs() < 1e-9);
+/// ```
+pub fn cell_clearance(
+    field: &DistanceField,
+    fine: &OccupancyGrid,
+    known: &OccupancyGrid,
+    cell: Cell,
+) -> f64 {
+    let res = known.resolution();
+    let k = (res / fine.resolution()).round().max(1.0) as u32;
+    let l = res / k as f64;
+    let (cx, cy) = known.cell_center(cell);
+    let (x0, y0) = (cx - 0.5 * res, cy - 0.5 * res);
+    let mut best: f64 = 0.0;
+    for j in 0..k {
+        for i in 0..k {
+            let (wx, wy) = (x0 + (i as f64 + 0.5) * l, y0 + (j as f64 + 0.5) * l);
+            let (gx, gy) = fine.world_to_grid(wx, wy);
+            if let Some(d) = field.at_grid_point(gx, gy) {
+                best = best.max(d);
+            }
+        }
+    }
+    best
+}
+
 /// The highest speed (m/s) from which braking at `accel` reaches `v_target` within `distance`:
 /// `sqrt(v_target^2 + 2 accel distance)`.
 pub fn approach_speed(distance: f64, v_target: f64, accel: f64) -> f64 {
@@ -183,7 +226,7 @@ pub fn heading_error(pose: Pose, target: (f64, f64)) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::grid::{Cell, CellState};
+    use crate::grid::CellState;
 
     #[test]
     fn a_wall_blocks_the_line_of_sight() {

@@ -4,8 +4,8 @@
 //! of [`recovery`](super::recovery).
 
 use super::following::{
-    approach_speed, corner_speed, heading_error, passed_node, push_clear, reachable_point,
-    segment_is_clear, turn_angle,
+    approach_speed, cell_clearance, corner_speed, heading_error, passed_node, push_clear,
+    reachable_point, segment_is_clear, turn_angle,
 };
 use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
@@ -355,6 +355,9 @@ pub struct Navigator {
     braking_since: Option<f64>,
     last_illegal: Option<IllegalReason>,
     impassable: Vec<Cell>,
+    /// The (plan count, known-map generation) at which the path was last checked for cells too
+    /// narrow for the DWA ([`mark_too_narrow_cells`](Self::mark_too_narrow_cells)).
+    narrow_checked: Option<(usize, u64)>,
     costmap: PlanCostmap,
     replanner: Replanner,
     /// The known map's generation when the replan in flight was requested.
@@ -532,6 +535,7 @@ impl Navigator {
             braking_since: None,
             last_illegal: None,
             impassable: Vec::new(),
+            narrow_checked: None,
             costmap: PlanCostmap::default(),
             replanner: Replanner::new(
                 ReplanClock::Simulated,
@@ -854,6 +858,15 @@ impl Navigator {
         }
         self.track(p.known, pose.x, pose.y);
         let robust = self.profile == Profile::Robust;
+        if robust && self.config.replan && !self.replanner.is_pending() {
+            let key = (self.plans.len(), p.generation);
+            if self.narrow_checked != Some(key) {
+                self.narrow_checked = Some(key);
+                if self.mark_too_narrow_cells(pose, p) {
+                    replanned |= self.replan(p.known, pose, time, "too-narrow");
+                }
+            }
+        }
         let subgoal = match self.spec.guidance {
             Guidance::KeyNodes => {
                 while self.node_index + 1 < self.nodes.len() && self.should_advance(pose, p, robust)
@@ -1191,6 +1204,37 @@ impl Navigator {
                 self.impassable.push(c);
             }
         }
+    }
+
+    /// Robust profile: marks the remaining path cells in which no pose keeps the DWA's collision
+    /// radius ([`cell_clearance`] below it) as impassable for the plans that follow; true when it
+    /// marked one. The costmap rates a cell by its centre's distance to obstacle cells and the
+    /// robot's own radius, the DWA by its larger collision radius on the local map (fenced at the
+    /// map's border), so a plan may run through a gap the DWA cannot enter (a one-cell row between
+    /// an obstacle and the border): the robot would stop in front of it until a recovery
+    /// replans. Cells within `R + res` of the robot (where it stands it may be squeezed already)
+    /// or of the goal are left as they are.
+    fn mark_too_narrow_cells(&mut self, pose: Pose, p: &Perception) -> bool {
+        let r = self.dwa.config().collision_radius;
+        let keep = r + p.known.resolution();
+        let near = |c: (f64, f64), q: (f64, f64)| (c.0 - q.0).hypot(c.1 - q.1) <= keep;
+        let mut marked = false;
+        for &c in &self.cells[self.cell_index.min(self.cells.len())..] {
+            let centre = p.known.cell_center(c);
+            if c == self.goal_cell
+                || near(centre, (pose.x, pose.y))
+                || near(centre, self.goal)
+                || p.known.is_blocked(c)
+                || self.impassable.contains(&c)
+            {
+                continue;
+            }
+            if cell_clearance(p.field, p.fine, p.known, c) < r {
+                self.impassable.push(c);
+                marked = true;
+            }
+        }
+        marked
     }
 
     /// Counter-clockwise (+1) when the remaining path lies to the left of the heading, else -1.

@@ -38,7 +38,7 @@ use crate::local::{
     Twist,
 };
 use crate::nav::recovery::NavEvent;
-use crate::nav::{Method, NavCommand, Perception, PlanRecord, ReplanRecord};
+use crate::nav::{Method, NavCommand, Perception, PlanRecord, Profile, ReplanRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -347,6 +347,10 @@ pub fn run_episode(
     let cap = distance_cap(&resolved.dwa, scenario.robot.radius, map_res, fine_res);
     let mut knowledge =
         Knowledge::with_distance_cap(&scenario.map, sim.local_resolution, sim.obstacle_inset, cap);
+    if scenario.profile == Profile::Robust {
+        // The border as far as a wall of map cells (the same as today unless obstacles are inset).
+        knowledge = knowledge.border_as_cells();
+    }
     let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
     let robot = &scenario.robot;
     let dt = resolved.dwa.control_period;

@@ -19,9 +19,7 @@
 //! let map = OccupancyGrid::new(16, 4, 1.0).unwrap();
 //! let mut scenario = Scenario::new(map, Pose::new(1.5, 1.5, 0.0), (14.5, 1.5));
 //! scenario.unknown_obstacles = vec![Cell::new(8, 1)];
-//! // (`Method::AStarGaDwa` gives up here since issue 10's sub-goal rule: an open regression,
-//! // kept as the ignored test `integration::sim::corridor_pillar_regression`.)
-//! let episode = run_episode(&scenario, Method::AStarDwa, None).unwrap();
+//! let episode = run_episode(&scenario, Method::AStarGaDwa, None).unwrap();
 //! assert_eq!(episode.metrics.outcome, Outcome::Reached);
 //! assert_eq!(episode.metrics.collisions, 0);
 //! assert!(episode.metrics.replans >= 1); // the pillar blocked the path: replanned round it

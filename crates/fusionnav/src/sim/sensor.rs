@@ -171,6 +171,11 @@ pub struct Knowledge {
     k: u32,
     /// Fine-cell offsets (0..k) marked inside an occupied map cell, per axis.
     marked: Vec<u32>,
+    /// Fine cells between the map and the outer edge of the fine map (the fence is the
+    /// outermost ring): 1, or with [`border_as_cells`](Knowledge::border_as_cells) as far out as
+    /// the marked fine cells of a map cell beyond the border.
+    pad: u32,
+    cap: f64,
     generation: u64,
     last_update: UpdateStats,
 }
@@ -245,7 +250,7 @@ impl Knowledge {
     ) -> Self {
         let k = subdivision_for(map, local_resolution);
         let marked = marked_offsets(k, inset / map.resolution());
-        let fine = subdivide(map, k, &marked);
+        let fine = subdivide(map, k, &marked, 1);
         let field = DynamicDistanceField::new(&fine, cap);
         let grid_field = DynamicDistanceField::new(map, cap);
         Self {
@@ -255,9 +260,43 @@ impl Knowledge {
             grid_field,
             k,
             marked,
+            pad: 1,
+            cap,
             generation: 0,
             last_update: UpdateStats::default(),
         }
+    }
+
+    /// The same knowledge (made before any obstacle was added) with the map's border drawn on the
+    /// fine map as the obstacle cells beyond it would be: the fence moves out to where the
+    /// marked fine cells of a map cell just outside the border lie. With `obstacle_inset` 0
+    /// nothing changes (the fence is right outside the map); with the paper's model (obstacles
+    /// shrunk to their centres, the collision radius grown by the inset) the border keeps the
+    /// same distance as a wall of map cells, instead of standing `inset` closer: a one-cell
+    /// corridor along the border is then as wide for the DWA as one between two walls.
+    ///
+    /// ```
+    /// use fusionnav::grid::OccupancyGrid;
+    /// use fusionnav::sim::sensor::Knowledge;
+    /// let map = OccupancyGrid::new(4, 3, 1.0).unwrap();
+    /// let k = Knowledge::new(&map, 0.1, 0.5).border_as_cells();
+    /// // Marked: the two middle fine cells of 10; the fence 5 fine cells outside the map.
+    /// assert_eq!((k.fine().width(), k.fine().height()), (50, 40));
+    /// let (gx, gy) = k.fine().world_to_grid(0.55, 1.55);
+    /// assert!((k.field().at_grid_point(gx, gy).unwrap() - 1.0).abs() < 1e-9);
+    /// let plain = Knowledge::new(&map, 0.1, 0.0).border_as_cells();
+    /// assert_eq!((plain.fine().width(), plain.fine().height()), (42, 32));
+    /// ```
+    pub fn border_as_cells(mut self) -> Self {
+        let last = self.marked.iter().copied().max().unwrap_or(self.k - 1);
+        let pad = self.k - last;
+        if pad == self.pad {
+            return self;
+        }
+        self.pad = pad;
+        self.fine = subdivide(&self.grid, self.k, &self.marked, pad);
+        self.field = DynamicDistanceField::new(&self.fine, self.cap);
+        self
     }
 
     /// The known map at the given map's resolution (for global planning).
@@ -266,8 +305,9 @@ impl Knowledge {
     }
 
     /// The known map at the local resolution, fenced by one fine cell of obstacle (for the DWA).
-    /// Map cell (x, y) is fine cells `(k x + 1 ..= k x + k, k y + 1 ..= k y + k)`; the world
-    /// frame is the map's.
+    /// Map cell (x, y) is fine cells `(k x + p ..= k x + k + p - 1, ...)`, `p` 1 (the fence
+    /// right outside the map) unless [`border_as_cells`](Self::border_as_cells); the world frame
+    /// is the map's.
     pub fn fine(&self) -> &OccupancyGrid {
         &self.fine
     }
@@ -360,7 +400,7 @@ impl Knowledge {
                 } else {
                     state
                 };
-                let f = Cell::new(c.x * self.k + 1 + i, c.y * self.k + 1 + j);
+                let f = Cell::new(c.x * self.k + self.pad + i, c.y * self.k + self.pad + j);
                 self.fine.set(f, fine_state);
                 self.field.set(f, self.fine.blocks(fine_state));
             }
@@ -423,24 +463,28 @@ fn marked_offsets(k: u32, inset: f64) -> Vec<u32> {
     }
 }
 
-/// `map` with every cell split into `k x k` cells, fenced by one occupied fine cell all round,
-/// in the same world frame. Free cells stay free; a blocking cell (occupied, or unknown when
+/// `map` with every cell split into `k x k` cells, fenced by one occupied fine cell all round
+/// `pad` fine cells out (the cells between are free), in the same world frame. Free cells stay free; a blocking cell (occupied, or unknown when
 /// unknown cells block) is drawn on its `marked` offsets only, in its own state.
-fn subdivide(map: &OccupancyGrid, k: u32, marked: &[u32]) -> OccupancyGrid {
-    let (w, h) = (map.width() * k + 2, map.height() * k + 2);
+fn subdivide(map: &OccupancyGrid, k: u32, marked: &[u32], pad: u32) -> OccupancyGrid {
+    let (w, h) = (map.width() * k + 2 * pad, map.height() * k + 2 * pad);
     let mut on = vec![false; k as usize];
     for &i in marked {
         on[i as usize] = true;
     }
+    let (mw, mh) = (map.width() * k, map.height() * k);
     let mut states = Vec::with_capacity(w as usize * h as usize);
     for fy in 0..h {
         for fx in 0..w {
             let fence = fx == 0 || fy == 0 || fx == w - 1 || fy == h - 1;
+            let inside = fx >= pad && fy >= pad && fx - pad < mw && fy - pad < mh;
             states.push(if fence {
                 CellState::Occupied
+            } else if !inside {
+                CellState::Free
             } else {
-                let (i, j) = ((fx - 1) % k, (fy - 1) % k);
-                let state = map.state(Cell::new((fx - 1) / k, (fy - 1) / k));
+                let (i, j) = ((fx - pad) % k, (fy - pad) % k);
+                let state = map.state(Cell::new((fx - pad) / k, (fy - pad) / k));
                 if map.blocks(state) && !(on[i as usize] && on[j as usize]) {
                     CellState::Free
                 } else {
@@ -449,7 +493,7 @@ fn subdivide(map: &OccupancyGrid, k: u32, marked: &[u32]) -> OccupancyGrid {
             });
         }
     }
-    let step = 1.0 / k as f64;
+    let step = pad as f64 / k as f64;
     let (ox, oy) = map.grid_to_world(-step, -step);
     let mut origin = map.origin();
     origin.x = ox;

@@ -449,13 +449,12 @@ fn a_start_in_an_obstacle_names_the_field_and_cell() {
     assert!(err.contains("`start`") && err.contains("touches"), "{err}");
 }
 
-/// Open regression (issue 10): since the robust navigator's sub-goal rule (path points tried
-/// unpushed first, a reachable point nearer than `d_th` taken), the improved `astar-ga-dwa`
-/// gives up in this 16 x 4 m corridor with one unknown pillar, which it crossed before; the
-/// other two methods cross it. Ignored until fixed, so that it is tracked and runnable
-/// (`cargo test -p fusionnav --test integration -- --ignored corridor_pillar`).
+/// Issue 10's corridor regression: the improved `astar-ga-dwa` gave up in this 16 x 4 m
+/// corridor with one unknown pillar. The replan round the pillar ran along the one-cell row
+/// between it and the map's border, which the costmap allows for the 0.4 m robot but in which
+/// no pose keeps the DWA's 0.54 m collision radius; the robot stopped at the pillar's corner.
+/// Now the navigator marks such path cells impassable and replans before it gets there.
 #[test]
-#[ignore = "open regression of issue 10's sub-goal rule: astar-ga-dwa gives up here"]
 fn corridor_pillar_regression() {
     let map = OccupancyGrid::new(16, 4, 1.0).unwrap();
     let mut scenario = Scenario::new(map, Pose::new(1.5, 1.5, 0.0), (14.5, 1.5));
@@ -467,4 +466,41 @@ fn corridor_pillar_regression() {
         "{}",
         episode.reason
     );
+    // Round the pillar's open side at once, not after a recovery.
+    assert_eq!(episode.metrics.recoveries, 0, "{:?}", episode.events);
+    assert!(episode
+        .trace
+        .iter()
+        .all(|s| s.pose.y > 1.0 || s.pose.x < 7.0 || s.pose.x > 10.0));
+}
+
+/// Issue 10's stuck runs in 1 m corridors along the map's border (nav-train's mazes and rooms):
+/// with the paper's obstacle model (obstacles inset to their centres, the collision radius grown
+/// by the inset) the local map's fence stood right at the border, so a one-cell corridor
+/// between a wall and the border was 0.7 m wide for the 0.74 m collision radius of a 0.1 m
+/// robot, and the robot stopped in it. The robust profile draws the border where a wall of map
+/// cells beyond it would be, as wide as a corridor between two walls.
+#[test]
+fn a_one_cell_corridor_along_the_border_is_driven_through() {
+    // 14 x 5 cells: open for x = 0..=1, walled above row 0 for x >= 2, so the way runs from the
+    // open end into the row along the bottom border (the robot enters it from outside).
+    let mut map = OccupancyGrid::new(14, 5, 1.0).unwrap();
+    for x in 2..14 {
+        for y in 1..5 {
+            map.set(Cell::new(x, y), CellState::Occupied);
+        }
+    }
+    let text = "map = \"border.txt\"\ncoordinates = \"world\"\n[start]\nx = 0.9\ny = 3.5\n\
+                yaw_deg = -90.0\n[goal]\nx = 12.5\ny = 0.5\n[robot]\nradius = 0.1\n\
+                sensor_range = 10.0\n[sim]\nobstacle_inset = 0.5\n";
+    let scenario = Scenario::from_toml_str_with_map(text, Path::new("border.toml"), map).unwrap();
+    let episode = run_episode(&scenario, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(
+        episode.metrics.outcome,
+        Outcome::Reached,
+        "{}",
+        episode.reason
+    );
+    assert_eq!(episode.metrics.collisions, 0);
+    assert_eq!(episode.metrics.recoveries, 0, "{:?}", episode.events);
 }
