@@ -152,11 +152,21 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
             .filter(|r| r.outcome != Some(fusionnav::sim::Outcome::Reached))
             .map(|r| r.scenario.as_str())
             .collect();
+        // Under `any-failure` a failed run makes J the penalty, so the weights say nothing; under
+        // `mean-with-penalties` J still ranks them by the runs that succeed and how many fail.
+        if objective.aggregate() == SetAggregate::AnyFailure {
+            eprintln!(
+                "error: the best weights found do not reach the goal on {}; no output written (try more generations or a larger population)",
+                failed.join(", ")
+            );
+            return Ok(Exit::NotReached.into());
+        }
         eprintln!(
-            "error: the best weights found do not reach the goal on {}; no output written (try more generations or a larger population)",
+            "warning: the best weights found do not reach the goal on {} of {} scenarios: {}",
+            failed.len(),
+            detail.runs.len(),
             failed.join(", ")
         );
-        return Ok(Exit::NotReached.into());
     }
     if let Some(p) = &out {
         let p = p.path();

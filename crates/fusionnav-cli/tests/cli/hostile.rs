@@ -629,4 +629,20 @@ fn tune_whose_best_run_fails_says_so_writes_nothing_and_exits_4() {
         ],
     );
     assert_eq!(names(&d), ["short.toml"]);
+    // Under mean-with-penalties J still ranks the weights: written, with a warning.
+    let o = run(&[
+        "tune",
+        "--scenarios",
+        s(&sc),
+        "--population",
+        "2",
+        "--generations",
+        "1",
+        "--aggregate",
+        "mean-with-penalties",
+        "--out",
+        s(&w),
+    ]);
+    expect(&o, 0, &["do not reach the goal on 1 of 1 scenarios"]);
+    assert_eq!(names(&d), ["short.toml", "w.toml"]);
 }

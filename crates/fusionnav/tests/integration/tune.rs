@@ -392,3 +392,24 @@ proptest! {
         }
     }
 }
+
+/// The weights tuned for the robust profile on nav-train are shipped as a file (opt-in with
+/// `--weights`, see its header), beside those tuned by the paper's protocol; the default of
+/// `astar-ga-dwa` stays the hand weights in both profiles, because the tuned ones orbit the sharp
+/// key node of `navigation::a_sharp_key_node_approached_at_full_speed_is_passed_without_orbiting`.
+#[test]
+fn the_tuned_weights_files_are_shipped_and_the_default_stays_the_hand_weights() {
+    use fusionnav::nav::{read_weights, Profile, GA_DEFAULT_WEIGHTS};
+    let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../experiments/weights");
+    let tuned = read_weights(&dir.join("nav-robust.toml")).unwrap();
+    assert_ne!(tuned, GA_DEFAULT_WEIGHTS);
+    assert!(read_weights(&dir.join("paper-dynamic.toml")).is_ok());
+    let mut scenario = corridor();
+    for profile in [Profile::Robust, Profile::Paper] {
+        scenario.profile = profile;
+        let episode = run_episode(&scenario, Method::AStarGaDwa, None).unwrap();
+        assert_eq!(episode.weights, GA_DEFAULT_WEIGHTS, "{profile:?}");
+        let tuned_run = run_episode(&scenario, Method::AStarGaDwa, Some(tuned)).unwrap();
+        assert_eq!(tuned_run.weights, tuned, "{profile:?}");
+    }
+}
