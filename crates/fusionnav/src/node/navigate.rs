@@ -83,29 +83,51 @@ const ODOM_HISTORY: usize = 100;
 /// The map and what the robot has seen on it.
 struct Known {
     frame: String,
+    scans: ScanKnowledge,
+}
+
+/// What a robot knows from a map and the scans it takes, as the navigation node keeps it: the
+/// scan's marks on the map ([`ScanMarks`]) and, updated with the cells they change only, the
+/// robot's [`Knowledge`] (distance fields capped at [`distance_cap`]).
+pub struct ScanKnowledge {
     marks: ScanMarks,
     knowledge: Knowledge,
     /// Scratch: the cells the last scan changed and their new states.
     changes: Vec<(Cell, CellState)>,
 }
 
-impl Known {
-    fn new(grid: OccupancyGrid, frame: String, p: &NavParams) -> Self {
+impl ScanKnowledge {
+    /// Knowledge of `grid` for a robot with the (resolved) parameters `p`.
+    pub fn new(grid: OccupancyGrid, p: &NavParams) -> Self {
         let res = grid.resolution();
         let fine = res / subdivision_for(&grid, p.local_resolution) as f64;
         let cap = distance_cap(&p.dwa, p.robot.radius, res, fine);
         let knowledge =
             Knowledge::with_distance_cap(&grid, p.local_resolution, p.obstacle_inset, cap);
         Self {
-            frame,
             marks: ScanMarks::new(grid),
             knowledge,
             changes: Vec::new(),
         }
     }
 
-    /// Brings what the robot knows up to date with the marks the last scan changed (locally).
-    fn apply_scan(&mut self) -> bool {
+    /// Marks and clears the cells of one scan taken at `pose` ([`ScanMarks::update`], which
+    /// leaves the scan's unexplained points in `points`) and brings what the robot knows up to
+    /// date with the cells it changed; true when what the robot knows changed.
+    pub fn update(
+        &mut self,
+        pose: Pose,
+        geometry: &ScanGeometry,
+        ranges: &[f32],
+        sensor_range: f64,
+        points: &mut Vec<(f64, f64)>,
+    ) -> bool {
+        if !self
+            .marks
+            .update(pose, geometry, ranges, sensor_range, points)
+        {
+            return false;
+        }
         self.changes.clear();
         self.changes
             .extend(self.marks.last_changes().iter().map(|&(c, marked)| {
@@ -117,6 +139,16 @@ impl Known {
                 (c, state)
             }));
         self.knowledge.set_cells(&self.changes)
+    }
+
+    /// What the robot knows.
+    pub fn knowledge(&self) -> &Knowledge {
+        &self.knowledge
+    }
+
+    /// The map with the scans' marks.
+    pub fn marks(&self) -> &ScanMarks {
+        &self.marks
     }
 }
 
@@ -231,7 +263,10 @@ impl NavNode {
             }
             Err(e) => out.log(Level::Error, &format!("settings for this map: {e}")),
         }
-        self.known = Some(Known::new(grid, frame.to_string(), &self.active.params));
+        self.known = Some(Known {
+            frame: frame.to_string(),
+            scans: ScanKnowledge::new(grid, &self.active.params),
+        });
         self.generation += 1;
         if self.goal.is_some() {
             self.need_plan = true;
@@ -276,14 +311,13 @@ impl NavNode {
         };
         let p = &self.active.params;
         self.points.clear();
-        if k.marks.update(
+        if k.scans.update(
             pose,
             geometry,
             ranges,
             p.robot.sensor_range,
             &mut self.points,
-        ) && k.apply_scan()
-        {
+        ) {
             self.generation += 1;
         }
         let spacing = 0.5 * p.local_resolution;
@@ -358,7 +392,7 @@ impl NavNode {
             self.stop(why, Level::Error, out);
             return Ok(());
         }
-        let resolution = known.marks.map().resolution();
+        let resolution = known.scans.marks().map().resolution();
         let frame = known.frame.clone();
 
         // 3. Plan when asked, on a planner thread: the control timer never waits for it. A
@@ -367,7 +401,7 @@ impl NavNode {
             self.need_plan = false;
             self.nav = None;
             let mut nav = self.active.navigator()?;
-            let grid = known.knowledge.grid().clone();
+            let grid = known.scans.knowledge().grid().clone();
             self.starting = Some(std::thread::spawn(move || {
                 let result = nav.start(&grid, pose, goal);
                 (nav, result)
@@ -392,7 +426,7 @@ impl NavNode {
                     Self::publish_costmap(
                         &mut self.costmap_sent,
                         &nav,
-                        known.knowledge.grid(),
+                        known.scans.knowledge().grid(),
                         &frame,
                         out,
                     );
@@ -459,7 +493,7 @@ impl NavNode {
         let (Some(nav), Some(known)) = (self.nav.as_mut(), self.known.as_ref()) else {
             return Ok(());
         };
-        let k = &known.knowledge;
+        let k = known.scans.knowledge();
         let perception = Perception {
             known: k.grid(),
             fine: k.fine(),

@@ -1,17 +1,17 @@
 //! The ROS nodes' pipeline without ROS, on the simulated clock: a 360-beam scan cast in the true
-//! world, [`ScanMarks`] marking and clearing, what the robot knows updated with the changed cells
-//! only, the scan's unexplained points handed to the navigator as moving obstacles, and the
-//! navigator the node makes ([`NodeConfig::navigator`]) stepping at the control rate. This is
+//! world, marking and clearing and what the robot knows updated with the changed cells only
+//! ([`ScanKnowledge`], as the node keeps it), the scan's unexplained points handed to the
+//! navigator as moving obstacles, and the navigator the node makes ([`NodeConfig::navigator`]) stepping at the control rate. This is
 //! `crates/fusionnav-ros/tests/e2e-willow.sh` with the transport and the wall clock left out.
 
-use fusionnav::grid::{CellState, UnknownPolicy};
+use fusionnav::grid::UnknownPolicy;
 use fusionnav::local::{Circle, RobotState};
 use fusionnav::nav::{Perception, ReplanClock};
+use fusionnav::node::navigate::ScanKnowledge;
 use fusionnav::node::NodeConfig;
 use fusionnav::sim::robot::SimRobot;
-use fusionnav::sim::scan::{cast_scan, ScanGeometry, ScanMarks};
-use fusionnav::sim::sensor::{distance_cap, subdivision_for};
-use fusionnav::sim::{Knowledge, Scenario};
+use fusionnav::sim::scan::{cast_scan, ScanGeometry};
+use fusionnav::sim::Scenario;
 use std::path::Path;
 
 /// Where one drive ended: `Ok(time)` at the goal, else `Err((distance to the goal, why))`.
@@ -25,12 +25,7 @@ fn drive(scenario: &Scenario, params: &str, limit_s: f64) -> Result<f64, (f64, S
     let mut active = cfg.clone();
     active.params.apply(&resolved);
     let p = active.params.clone();
-    let res = grid.resolution();
-    let fine = res / subdivision_for(&grid, p.local_resolution) as f64;
-    let cap = distance_cap(&p.dwa, p.robot.radius, res, fine);
-    let mut knowledge =
-        Knowledge::with_distance_cap(&grid, p.local_resolution, p.obstacle_inset, cap);
-    let mut marks = ScanMarks::new(grid);
+    let mut scans = ScanKnowledge::new(grid, &p);
     // The simulated replan clock, so that the drive is deterministic.
     let mut nav = active
         .navigator()
@@ -38,10 +33,10 @@ fn drive(scenario: &Scenario, params: &str, limit_s: f64) -> Result<f64, (f64, S
         .with_replan_clock(ReplanClock::Simulated);
     let mut robot = SimRobot::new(scenario);
     let geometry = ScanGeometry::full_circle(360, scenario.robot.sensor_range);
-    nav.start(knowledge.grid(), robot.pose(), scenario.goal)
+    nav.start(scans.knowledge().grid(), robot.pose(), scenario.goal)
         .unwrap();
     let period = p.dwa.control_period;
-    let (mut generation, mut circles, mut points, mut changes) = (0u64, vec![], vec![], vec![]);
+    let (mut generation, mut circles, mut points) = (0u64, vec![], vec![]);
     for k in 0..(limit_s / period) as u32 {
         let t = k as f64 * period;
         let pose = robot.pose();
@@ -52,22 +47,12 @@ fn drive(scenario: &Scenario, params: &str, limit_s: f64) -> Result<f64, (f64, S
         }
         let ranges = cast_scan(robot.world(), robot.time(), pose, &geometry);
         points.clear();
-        if marks.update(pose, &geometry, &ranges, p.robot.sensor_range, &mut points) {
-            changes.clear();
-            changes.extend(marks.last_changes().iter().map(|&(c, m)| {
-                let state = if m {
-                    CellState::Occupied
-                } else {
-                    marks.map().state(c)
-                };
-                (c, state)
-            }));
-            if knowledge.set_cells(&changes) {
-                generation += 1;
-            }
+        if scans.update(pose, &geometry, &ranges, p.robot.sensor_range, &mut points) {
+            generation += 1;
         }
         circles.clear();
         circles.extend(points.iter().map(|&(x, y)| Circle::new(x, y, 0.0)));
+        let knowledge = scans.knowledge();
         let perception = Perception {
             known: knowledge.grid(),
             fine: knowledge.fine(),
