@@ -431,6 +431,49 @@ pub fn safe_start_search_radius(costmap: &Costmap) -> f64 {
     (SAFE_START_SEARCH_RADII * costmap.params().inscribed_radius).max(2.0 * costmap.resolution())
 }
 
+/// The largest clearance (m, on the local map's distance field) across the passage that path
+/// cell `cells[i]` lies in, capped at `radius`: read at points half a local cell apart along the
+/// normal to the path's direction there (from the path cells `ceil(radius / res)` before and
+/// after it), on both sides of the cell's centre, out to `radius + res` or the first obstacle or
+/// the map's edge. A robot keeping the collision radius `radius` can pass the cell's cross-section
+/// only where this reaches `radius`; in a passage at least `2 radius` wide it does, wherever in the
+/// passage the path runs.
+fn passage_clearance(p: &Perception, cells: &[Cell], i: usize, radius: f64) -> f64 {
+    let res = p.known.resolution();
+    let k = ((radius / res).ceil() as usize).max(1);
+    let a = p.known.cell_center(cells[i.saturating_sub(k)]);
+    let b = p.known.cell_center(cells[(i + k).min(cells.len() - 1)]);
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len = dx.hypot(dy);
+    if len <= 0.0 {
+        return 0.0;
+    }
+    let normal = (-dy / len, dx / len);
+    let centre = p.known.cell_center(cells[i]);
+    let step = 0.5 * p.fine.resolution();
+    let reach = radius + res;
+    let steps = (reach / step).ceil() as usize;
+    let mut best: f64 = 0.0;
+    for side in [1.0, -1.0] {
+        for s in 0..=steps {
+            let t = side * s as f64 * step;
+            let (wx, wy) = (centre.0 + t * normal.0, centre.1 + t * normal.1);
+            let (gx, gy) = p.fine.world_to_grid(wx, wy);
+            let Some(d) = p.field.at_grid_point(gx, gy) else {
+                break;
+            };
+            if d <= 0.0 && s > 0 {
+                break;
+            }
+            best = best.max(d);
+            if best >= radius {
+                return radius;
+            }
+        }
+    }
+    best
+}
+
 /// Plans on `costmap` when one is given, else on `grid` itself. On the costmap:
 /// 1. from `from` (an inscribed start may leave through the inscribed cells within the
 ///    inscribed radius of it, the costmap search's own rule);
@@ -1210,20 +1253,26 @@ impl Navigator {
         }
     }
 
-    /// Robust profile: marks the remaining path cells in which no pose keeps the DWA's collision
-    /// radius ([`cell_clearance`] below it) as impassable for the plans that follow; true when it
-    /// marked one. The costmap rates a cell by its centre's distance to obstacle cells and the
-    /// robot's own radius, the DWA by its larger collision radius on the local map (fenced at the
-    /// map's border), so a plan may run through a gap the DWA cannot enter (a one-cell row between
-    /// an obstacle and the border): the robot would stop in front of it until a recovery
-    /// replans. Cells within `R + res` of the robot (where it stands it may be squeezed already)
-    /// or of the goal are left as they are.
+    /// Robust profile: marks the remaining path cells that lie in a passage narrower than the
+    /// DWA's collision diameter as impassable for the plans that follow; true when it marked one.
+    /// The costmap rates a cell by its centre's distance to obstacle cells and the robot's own
+    /// radius, the DWA by its larger collision radius `R` on the local map (fenced at the map's
+    /// border), so a plan may run through a gap the DWA cannot enter (a one-cell row between an
+    /// obstacle and the border): the robot would stop in front of it until a recovery replans.
+    /// A cell counts only when no pose in it keeps `R` ([`cell_clearance`] below it) *and* none
+    /// does across the passage ([`passage_clearance`] below it): on a map whose cells are small
+    /// against the robot a path may run a few cells off a corridor's middle, which the DWA drives
+    /// by keeping to the middle, and marking those cells (each inflated by the inscribed radius
+    /// when planned round) narrowed wide corridors into dead ends. Cells within `R + res` of the
+    /// robot (where it stands it may be squeezed already) or of the goal are left as they are.
     fn mark_too_narrow_cells(&mut self, pose: Pose, p: &Perception) -> bool {
         let r = self.dwa.config().collision_radius;
         let keep = r + p.known.resolution();
         let near = |c: (f64, f64), q: (f64, f64)| (c.0 - q.0).hypot(c.1 - q.1) <= keep;
         let mut marked = false;
-        for &c in &self.cells[self.cell_index.min(self.cells.len())..] {
+        let first = self.cell_index.min(self.cells.len());
+        for i in first..self.cells.len() {
+            let c = self.cells[i];
             let centre = p.known.cell_center(c);
             if c == self.goal_cell
                 || near(centre, (pose.x, pose.y))
@@ -1233,7 +1282,9 @@ impl Navigator {
             {
                 continue;
             }
-            if cell_clearance(p.field, p.fine, p.known, c) < r {
+            if cell_clearance(p.field, p.fine, p.known, c) < r
+                && passage_clearance(p, &self.cells, i, r) < r
+            {
                 self.impassable.push(c);
                 marked = true;
             }
@@ -1409,6 +1460,39 @@ fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {
 mod tests {
     use super::*;
     use crate::grid::CellState;
+
+    #[test]
+    fn passage_clearance_reads_across_the_passage_not_the_cell() {
+        use crate::sim::sensor::Knowledge;
+        // 0.05 m cells, walls along rows 0 and `top`: a path 4 cells above the lower wall
+        // (0.2 m centre to centre) is off the middle of the passage.
+        let clearance = |top: u32| {
+            let mut map = OccupancyGrid::new(60, top + 1, 0.05).unwrap();
+            for x in 0..60 {
+                map.set(Cell::new(x, 0), CellState::Occupied);
+                map.set(Cell::new(x, top), CellState::Occupied);
+            }
+            let k = Knowledge::new(&map, 0.05, 0.0);
+            let p = Perception {
+                known: k.grid(),
+                fine: k.fine(),
+                field: k.field(),
+                known_field: k.grid_field(),
+                dynamic: &[],
+                generation: 0,
+            };
+            let cells: Vec<Cell> = (5..55).map(|x| Cell::new(x, 4)).collect();
+            let own = cell_clearance(p.field, p.fine, p.known, cells[20]);
+            (own, passage_clearance(&p, &cells, 20, 0.28))
+        };
+        // 1 m between the walls: the cell keeps 0.2 m, the middle of the passage 0.28 m.
+        let (own, across) = clearance(20);
+        assert!((own - 0.2).abs() < 1e-9, "{own}");
+        assert_eq!(across, 0.28);
+        // 0.5 m between them: nowhere across keeps 0.28 m (at most 0.25 m).
+        let (_, across) = clearance(10);
+        assert!((across - 0.25).abs() < 1e-9, "{across}");
+    }
 
     #[test]
     fn the_plan_costmap_is_updated_where_the_grid_changed() {
