@@ -510,7 +510,8 @@ impl GridCache {
         }
         // In index order: the first changed cell is in the lowest changed row.
         if let Some(counts) = &mut self.counts {
-            counts.recount_rows(grid, self.changed[0].y);
+            let from_col = self.changed.iter().map(|c| c.x).min().unwrap_or(0);
+            counts.recount_from(grid, from_col, self.changed[0].y);
         }
         self.inflated = None;
     }

@@ -257,7 +257,7 @@ pub fn compute_cost(distance_m: f64, p: &CostmapParams) -> u8 {
 
 /// A grid of Nav2 costs built from an [`OccupancyGrid`] (see the [module docs](self)).
 /// Equal when size, resolution, settings and every cost agree (revisions are ignored).
-#[derive(Clone, Debug)]
+#[derive(Debug)]
 pub struct Costmap {
     width: u32,
     height: u32,
@@ -268,6 +268,31 @@ pub struct Costmap {
     table: Vec<u8>,
     /// See [`Costmap::revision`].
     revision: u64,
+}
+
+/// `clone_from` reuses the target's buffers (no allocation when the sizes agree).
+impl Clone for Costmap {
+    fn clone(&self) -> Self {
+        Self {
+            width: self.width,
+            height: self.height,
+            resolution: self.resolution,
+            params: self.params,
+            costs: self.costs.clone(),
+            table: self.table.clone(),
+            revision: self.revision,
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        self.width = source.width;
+        self.height = source.height;
+        self.resolution = source.resolution;
+        self.params = source.params;
+        self.costs.clone_from(&source.costs);
+        self.table.clone_from(&source.table);
+        self.revision = source.revision;
+    }
 }
 
 impl PartialEq for Costmap {

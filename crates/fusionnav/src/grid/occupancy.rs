@@ -70,7 +70,6 @@ pub enum GridError {
 /// assert!(grid.is_blocked(Cell::new(3, 1))); // unknown is blocked by default
 /// assert_eq!(grid.cell_center(Cell::new(1, 0)), (0.75, 0.25));
 /// ```
-#[derive(Clone)]
 pub struct OccupancyGrid {
     width: u32,
     height: u32,
@@ -85,6 +84,49 @@ pub struct OccupancyGrid {
     /// twice and a clone copies them, so two grids whose stamps of a block agree hold the same
     /// cells there: [`refresh_copy`](Self::refresh_copy) looks only at blocks whose stamp moved.
     stamps: Vec<u64>,
+}
+
+/// `clone_from` into a grid of the same size copies only the blocks of [`STAMP_BLOCK`] cells
+/// whose change stamps differ (equal stamps hold equal cells) and allocates nothing, so a
+/// snapshot kept beside a changing grid (the navigator's replan input) is brought up to date at
+/// a cost that follows the changed region, not the map.
+impl Clone for OccupancyGrid {
+    fn clone(&self) -> Self {
+        Self {
+            width: self.width,
+            height: self.height,
+            resolution: self.resolution,
+            origin: self.origin,
+            unknown: self.unknown,
+            states: self.states.clone(),
+            revision: self.revision,
+            stamps: self.stamps.clone(),
+        }
+    }
+
+    fn clone_from(&mut self, source: &Self) {
+        if self.states.len() == source.states.len() && self.stamps.len() == source.stamps.len() {
+            let blocks = self
+                .states
+                .chunks_mut(STAMP_BLOCK)
+                .zip(source.states.chunks(STAMP_BLOCK));
+            for (b, (dst, src)) in blocks.enumerate() {
+                if self.stamps[b] != source.stamps[b] {
+                    dst.copy_from_slice(src);
+                }
+            }
+            self.stamps.copy_from_slice(&source.stamps);
+        } else {
+            self.states.clone_from(&source.states);
+            self.stamps.clone_from(&source.stamps);
+        }
+        self.width = source.width;
+        self.height = source.height;
+        self.resolution = source.resolution;
+        self.origin = source.origin;
+        self.unknown = source.unknown;
+        self.revision = source.revision;
+    }
 }
 
 /// Cells per change stamp (see `OccupancyGrid::stamps`).
@@ -482,6 +524,34 @@ fn checked_len(width: u32, height: u32) -> Result<usize, GridError> {
 mod tests {
     use super::*;
     use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn clone_from_equals_a_clone_and_keeps_the_stamps() {
+        // A snapshot brought up to date by `clone_from` after changes to the source and to
+        // the snapshot itself (the navigator marks cells on it) is the source's clone.
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let states = [CellState::Free, CellState::Occupied, CellState::Unknown];
+        let mut grid = OccupancyGrid::new(61, 53, 0.5).unwrap();
+        let mut snapshot = grid.clone();
+        for round in 0..30 {
+            for _ in 0..rng.random_range(0..30) {
+                let c = Cell::new(rng.random_range(0..61), rng.random_range(0..53));
+                grid.set(c, states[rng.random_range(0..3)]);
+            }
+            for _ in 0..rng.random_range(0..4) {
+                let c = Cell::new(rng.random_range(0..61), rng.random_range(0..53));
+                snapshot.set(c, states[rng.random_range(0..3)]);
+            }
+            snapshot.clone_from(&grid);
+            assert_eq!(snapshot, grid, "round {round}");
+            assert_eq!(snapshot.revision(), grid.revision());
+            assert_eq!(snapshot.stamps, grid.stamps);
+        }
+        // Of another size: a plain copy.
+        let mut small = OccupancyGrid::new(3, 2, 1.0).unwrap();
+        small.clone_from(&grid);
+        assert_eq!(small, grid);
+    }
 
     #[test]
     fn refresh_copy_finds_every_change_in_index_order() {

@@ -34,6 +34,26 @@ impl ObstacleCounts {
         counts
     }
 
+    /// Brings the table up to date with `grid` (of the size it was built for) when only cells
+    /// at columns `from_col` and right of it, in rows `from_row` and above, changed: only the
+    /// entries those cells count in (`x >= from_col`, `y >= from_row`) are recounted, each row
+    /// starting from the unchanged count of its cells left of `from_col`
+    /// (`sums[y + 1][from_col] - sums[y][from_col]`). Cost `(w - from_col) (h - from_row)`.
+    pub fn recount_from(&mut self, grid: &OccupancyGrid, from_col: u32, from_row: u32) {
+        let (w, h) = (grid.width() as usize, grid.height() as usize);
+        let stride = self.stride;
+        debug_assert_eq!(self.sums.len(), stride * (h + 1));
+        let x0 = (from_col as usize).min(w);
+        for y in (from_row as usize).min(h)..h {
+            let (above, here) = (y * stride, (y + 1) * stride);
+            let mut row = self.sums[here + x0] - self.sums[above + x0];
+            for x in x0..w {
+                row += grid.is_blocked_index(y * w + x) as u32;
+                self.sums[here + x + 1] = self.sums[above + x + 1] + row;
+            }
+        }
+    }
+
     /// Brings the table up to date with `grid` (of the size it was built for) when only cells in
     /// rows `from_row` and above changed: those rows are recounted in place (the table's
     /// entries below them do not depend on them), with no allocation.
@@ -66,5 +86,30 @@ impl ObstacleCounts {
     pub fn ratio(&self, a: Cell, b: Cell) -> f64 {
         let area = (a.x.abs_diff(b.x) as f64 + 1.0) * (a.y.abs_diff(b.y) as f64 + 1.0);
         self.count(a, b) as f64 / area
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::grid::CellState;
+    use rand::{Rng, SeedableRng};
+
+    #[test]
+    fn recount_from_the_changed_corner_equals_a_new_table() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        let states = [CellState::Free, CellState::Occupied, CellState::Unknown];
+        let mut grid = OccupancyGrid::new(47, 39, 1.0).unwrap();
+        let mut table = ObstacleCounts::new(&grid);
+        for round in 0..50 {
+            let (mut x0, mut y0) = (u32::MAX, u32::MAX);
+            for _ in 0..rng.random_range(1..12) {
+                let c = Cell::new(rng.random_range(0..47), rng.random_range(0..39));
+                grid.set(c, states[rng.random_range(0..3)]);
+                (x0, y0) = (x0.min(c.x), y0.min(c.y));
+            }
+            table.recount_from(&grid, x0, y0);
+            assert_eq!(table, ObstacleCounts::new(&grid), "round {round}");
+        }
     }
 }

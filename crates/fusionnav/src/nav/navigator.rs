@@ -738,9 +738,25 @@ impl Navigator {
             self.replan_failures += 1;
             return false;
         };
-        let grid = self.marked_grid(known, from);
+        // The snapshot of the last replan, brought up to date in place (see `take_buffers`).
+        let (grid, costmap) = match self.replanner.take_buffers() {
+            Some((mut grid, spare)) => {
+                grid.clone_from(known);
+                (grid, spare)
+            }
+            None => (known.clone(), None),
+        };
+        let mut grid = grid;
+        self.mark_impassable(&mut grid, from);
         let uses = self.uses_costmap();
-        let costmap = self.costmap.of_if(uses, &grid, self.robot_radius).cloned();
+        let costmap = match (self.costmap.of_if(uses, &grid, self.robot_radius), costmap) {
+            (Some(current), Some(mut spare)) => {
+                spare.clone_from(current);
+                Some(spare)
+            }
+            (Some(current), None) => Some(current.clone()),
+            (None, _) => None,
+        };
         let placeholder = Planner::AStar(crate::global::AStar::default());
         let planner = std::mem::replace(&mut self.spec.planner, placeholder);
         self.request_generation = self.generation;
@@ -788,12 +804,17 @@ impl Navigator {
     /// `known` with the impassable cells marked occupied (except `from` and the goal).
     fn marked_grid(&self, known: &OccupancyGrid, from: Cell) -> OccupancyGrid {
         let mut g = known.clone();
+        self.mark_impassable(&mut g, from);
+        g
+    }
+
+    /// Marks the impassable cells occupied on `g` (except `from` and the goal).
+    fn mark_impassable(&self, g: &mut OccupancyGrid, from: Cell) {
         for &c in &self.impassable {
             if c != from && c != self.goal_cell {
                 g.set(c, crate::grid::CellState::Occupied);
             }
         }
-        g
     }
 
     /// Makes `plan` the current path, made at `time`.

@@ -87,7 +87,12 @@ struct Output {
     planner: Planner,
     result: Result<Plan, PlanError>,
     wall: Duration,
+    buffers: Buffers,
 }
+
+/// The snapshot a replan searched, handed back for the next request to refill in place
+/// ([`Replanner::take_buffers`]).
+pub type Buffers = (OccupancyGrid, Option<Costmap>);
 
 /// The job in flight.
 struct Job {
@@ -143,6 +148,7 @@ pub struct Replanner {
     records: Vec<ReplanRecord>,
     wall_ms: Vec<f64>,
     waited: Duration,
+    buffers: Option<Buffers>,
 }
 
 impl std::fmt::Debug for Replanner {
@@ -180,6 +186,7 @@ impl Replanner {
             records: Vec::new(),
             wall_ms: Vec::new(),
             waited: Duration::ZERO,
+            buffers: None,
         }
     }
 
@@ -207,6 +214,14 @@ impl Replanner {
     /// deterministic).
     pub fn waited(&self) -> Duration {
         self.waited
+    }
+
+    /// The map and costmap of the last finished replan, to be brought up to date in place
+    /// (`clone_from`: only the changed blocks of the map are copied, the costmap's buffer is
+    /// reused) for the next [`request`](Self::request) instead of allocating a map-sized
+    /// snapshot per replan.
+    pub fn take_buffers(&mut self) -> Option<Buffers> {
+        self.buffers.take()
     }
 
     /// Modelled duration of a search of `expansions` nodes, s.
@@ -270,6 +285,7 @@ impl Replanner {
                 planner,
                 result,
                 wall: t0.elapsed(),
+                buffers: (grid, costmap),
             }
         });
         self.records.push(ReplanRecord {
@@ -312,12 +328,14 @@ impl Replanner {
                 planner,
                 result,
                 wall,
+                buffers,
             } = match joined {
                 Ok(o) => o,
                 // The search panicked: a bug, surfaced as on the calling thread.
                 Err(e) => std::panic::resume_unwind(e),
             };
             out.planner = Some(planner);
+            self.buffers = Some(buffers);
             self.wall_ms.push(wall.as_secs_f64() * 1e3);
             let expansions = result.as_ref().map_or(0, |p| p.stats.expanded);
             let modelled = self.modelled(expansions);
