@@ -685,6 +685,11 @@ impl Navigator {
     fn plan_from(&mut self, known: &OccupancyGrid, pose: Pose, time: f64) -> Result<(), PlanError> {
         let plan = self.plan_now(known, pose)?;
         self.adopt(known, plan, time);
+        if self.replans_asynchronously() && self.config.replan {
+            // The replans' snapshot, allocated here rather than in the cycle of the first one.
+            let costmap = self.costmap.map.clone().filter(|_| self.uses_costmap());
+            self.replanner.give_buffers((known.clone(), costmap));
+        }
         Ok(())
     }
 

@@ -224,6 +224,12 @@ impl Replanner {
         self.buffers.take()
     }
 
+    /// Hands the replanner buffers for the first [`request`](Self::request) (made before the
+    /// control loop starts, so that no control cycle allocates a map-sized snapshot).
+    pub fn give_buffers(&mut self, buffers: Buffers) {
+        self.buffers = Some(buffers);
+    }
+
     /// Modelled duration of a search of `expansions` nodes, s.
     pub fn modelled(&self, expansions: usize) -> f64 {
         expansions as f64 * self.seconds_per_expansion
