@@ -508,10 +508,8 @@ impl GridCache {
         } else {
             self.components_stale = true;
         }
-        // In index order: the first changed cell is in the lowest changed row.
         if let Some(counts) = &mut self.counts {
-            let from_col = self.changed.iter().map(|c| c.x).min().unwrap_or(0);
-            counts.recount_from(grid, from_col, self.changed[0].y);
+            counts.apply_changes(grid, &self.changed);
         }
         self.inflated = None;
     }

@@ -70,6 +70,56 @@ impl ObstacleCounts {
         }
     }
 
+    /// Brings the table up to date with `grid` (of the size it was built for) when only the
+    /// cells `changed` may differ from the grid it last counted: each one's change (+1, 0 or -1,
+    /// the old state read back from the table itself) is summed over their bounding box
+    /// `[x0, x1] x [y0, y1]`, and every entry right of and above `(x0, y0)` gets the box's
+    /// cumulative change at its clamped corner `(min(x, x1), min(y, y1))` added: the same
+    /// `(w - x0) (h - y0)` entries as [`recount_from`](Self::recount_from), but by a plain add
+    /// per entry (no read of the grid, no carried row sum), so it vectorises.
+    pub fn apply_changes(&mut self, grid: &OccupancyGrid, changed: &[Cell]) {
+        let (w, h) = (grid.width() as usize, grid.height() as usize);
+        let inside = |c: &&Cell| (c.x as usize) < w && (c.y as usize) < h;
+        let Some(first) = changed.iter().find(inside) else {
+            return;
+        };
+        let (mut x0, mut y0, mut x1, mut y1) = (first.x, first.y, first.x, first.y);
+        for c in changed.iter().filter(inside) {
+            (x0, y0) = (x0.min(c.x), y0.min(c.y));
+            (x1, y1) = (x1.max(c.x), y1.max(c.y));
+        }
+        let (x0, y0, x1, y1) = (x0 as usize, y0 as usize, x1 as usize, y1 as usize);
+        let (bw, bh) = (x1 - x0 + 1, y1 - y0 + 1);
+        // Each changed cell's change, then its 2-D prefix sum over the box.
+        let mut delta = vec![0i32; bw * bh];
+        for c in changed.iter().filter(inside) {
+            let (x, y) = (c.x as usize, c.y as usize);
+            let old = self.count(*c, *c) as i32;
+            delta[(y - y0) * bw + (x - x0)] = grid.is_blocked_index(y * w + x) as i32 - old;
+        }
+        for y in 0..bh {
+            let mut row = 0i32;
+            for x in 0..bw {
+                row += delta[y * bw + x];
+                let above = if y > 0 { delta[(y - 1) * bw + x] } else { 0 };
+                delta[y * bw + x] = row + above;
+            }
+        }
+        let stride = self.stride;
+        for y in y0..h {
+            let d = &delta[(y.min(y1) - y0) * bw..][..bw];
+            let row = &mut self.sums[(y + 1) * stride + x0 + 1..(y + 1) * stride + w + 1];
+            let (boxed, beyond) = row.split_at_mut(bw);
+            for (v, &dv) in boxed.iter_mut().zip(d) {
+                *v = v.wrapping_add_signed(dv);
+            }
+            let last = d[bw - 1];
+            for v in beyond {
+                *v = v.wrapping_add_signed(last);
+            }
+        }
+    }
+
     /// Blocked cells in the rectangle with corners `a` and `b` (inclusive, any order).
     #[inline]
     pub fn count(&self, a: Cell, b: Cell) -> u32 {
@@ -109,6 +159,29 @@ mod tests {
                 (x0, y0) = (x0.min(c.x), y0.min(c.y));
             }
             table.recount_from(&grid, x0, y0);
+            assert_eq!(table, ObstacleCounts::new(&grid), "round {round}");
+        }
+    }
+
+    #[test]
+    fn applied_changes_equal_a_new_table() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(4);
+        let states = [CellState::Free, CellState::Occupied, CellState::Unknown];
+        let mut grid = OccupancyGrid::new(53, 41, 1.0).unwrap();
+        let mut table = ObstacleCounts::new(&grid);
+        for round in 0..60 {
+            // Listed cells may be unchanged, listed twice, or (the last) outside the grid.
+            let mut changed = Vec::new();
+            for _ in 0..rng.random_range(0..15) {
+                let c = Cell::new(rng.random_range(0..53), rng.random_range(0..41));
+                grid.set(c, states[rng.random_range(0..3)]);
+                changed.push(c);
+                if rng.random_range(0..4) == 0 {
+                    changed.push(c);
+                }
+            }
+            changed.push(Cell::new(60, 3));
+            table.apply_changes(&grid, &changed);
             assert_eq!(table, ObstacleCounts::new(&grid), "round {round}");
         }
     }
