@@ -17,6 +17,13 @@
 //! - **Wall** (a real robot): the plan arrives at the first cycle after the thread has finished;
 //!   the control loop never waits.
 //!
+//! The model counts the search only. What a replan does besides on a large map is kept
+//! proportional to the changed region where it can be: the snapshot is the last replan's, refilled
+//! in place ([`take_buffers`](Replanner::take_buffers); only changed 256-cell blocks of the map are
+//! copied, the costmap's buffer is reused), and the improved A*'s obstacle table takes the changed
+//! cells' change by one add per entry right of and above them. One pass over the map per search
+//! remains (the costmap smoothing's blocked grid, about 1-2 ms on 4.4 M cells), unmodelled.
+//!
 //! Every replan is recorded ([`ReplanRecord`]: when requested, when it arrived, expansions,
 //! modelled duration: all deterministic under the simulated clock); the wall-clock duration of
 //! each search is kept apart ([`Replanner::wall_ms`]), never in the deterministic records.
