@@ -36,6 +36,7 @@ use super::stats::{
     PairedTTest, Wilcoxon,
 };
 use super::{ExperimentError, PlannerSpec};
+use fusionnav::config::FileError;
 use fusionnav::global::astar::{AStarConfig, Heuristic};
 use fusionnav::global::improved::{AdaptiveHeuristic, ImprovedConfig};
 use fusionnav::global::smoothing::Smoothing;
@@ -156,22 +157,20 @@ pub fn paper_maps_embedded() -> Result<Vec<PaperMap>, ExperimentError> {
         let path = dir.join(file);
         match FILES.iter().find(|(name, _)| *name == file) {
             Some((_, text)) => Ok(((*text).to_string(), path)),
-            None => Err(ExperimentError::Io {
+            None => Err(FileError::Io {
                 path,
                 source: std::io::Error::new(
                     std::io::ErrorKind::NotFound,
                     "not among the embedded paper maps",
                 ),
-            }),
+            }
+            .into()),
         }
     })
 }
 
 fn read(path: &Path) -> Result<String, ExperimentError> {
-    std::fs::read_to_string(path).map_err(|source| ExperimentError::Io {
-        path: path.to_path_buf(),
-        source,
-    })
+    Ok(FileError::read(path)?)
 }
 
 fn load(
@@ -179,13 +178,10 @@ fn load(
     manifest: &Path,
     mut open: impl FnMut(&str) -> Result<(String, PathBuf), ExperimentError>,
 ) -> Result<Vec<PaperMap>, ExperimentError> {
-    let m: Manifest = toml::from_str(manifest_text).map_err(|e| ExperimentError::Manifest {
-        path: manifest.to_path_buf(),
-        message: e.to_string(),
-    })?;
+    let m: Manifest = FileError::parse(manifest_text, manifest)?;
     let mut out = Vec::with_capacity(m.map.len());
     for e in m.map {
-        let id = MapId::from_name(&e.name).ok_or_else(|| ExperimentError::Manifest {
+        let id = MapId::from_name(&e.name).ok_or_else(|| FileError::Toml {
             path: manifest.to_path_buf(),
             message: format!(
                 "map `{}` is not one of the paper's maps ({})",
@@ -847,7 +843,7 @@ mod tests {
         let e = load(&old, &dir.join(MANIFEST), open).unwrap_err();
         assert!(e.to_string().contains("paper_p_value"), "{e}");
         let e = load("[[map]]\nname = 3\n", &dir.join(MANIFEST), open).unwrap_err();
-        assert!(matches!(e, ExperimentError::Manifest { .. }));
+        assert!(matches!(e, ExperimentError::File(FileError::Toml { .. })));
         assert!(e.to_string().starts_with("m/paper-maps.toml:"), "{e}");
     }
 }

@@ -22,6 +22,7 @@ pub mod paper;
 pub mod scenario_gen;
 pub mod stats;
 
+use fusionnav::config::FileError;
 use fusionnav::global::astar::{AStar, AStarConfig};
 use fusionnav::global::improved::{ImprovedAStar, ImprovedConfig};
 use fusionnav::global::GlobalPlanner;
@@ -63,23 +64,10 @@ impl PlannerSpec {
 /// Why an experiment's inputs could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum ExperimentError {
-    /// A file could not be read.
-    #[error("{}: {source}", .path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What the operating system said.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The map list (`paper-maps.toml`) is malformed; the message names the key and line.
-    #[error("{}: {message}", .path.display())]
-    Manifest {
-        /// The manifest file.
-        path: PathBuf,
-        /// What the TOML parser said.
-        message: String,
-    },
+    /// A file could not be read, or the map list (`paper-maps.toml`) is malformed (the message
+    /// names the key and line).
+    #[error(transparent)]
+    File(#[from] FileError),
     /// A map or scenario file is malformed.
     #[error(transparent)]
     Format(#[from] FormatError),

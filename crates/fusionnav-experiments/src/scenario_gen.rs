@@ -40,12 +40,15 @@
 //! assert_eq!(a.scenario.moving_obstacles.len(), 1);
 //! ```
 
+use fusionnav::config::InvalidField;
 use fusionnav::global::{AStar, AStarConfig, GlobalPlanner};
 use fusionnav::grid::{Cell, CellState, DiagonalRule, Direction, OccupancyGrid};
 use fusionnav::io::ascii;
-use fusionnav::local::Pose;
 use fusionnav::nav::Method;
-use fusionnav::sim::{run_episode, Coordinates, MovingObstacle, PathEnd, Scenario};
+use fusionnav::sim::scenario::{
+    FileMoving, FilePoint, FileStart, FileUnknown, ScenarioFile, Settings,
+};
+use fusionnav::sim::{run_episode, Coordinates, PathEnd, RobotConfig, Scenario, SimConfig};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -138,15 +141,8 @@ impl Default for GenConfig {
 #[derive(Debug, thiserror::Error)]
 pub enum GenError {
     /// A setting is out of range.
-    #[error("generator setting `{field}` = {value}: {reason}")]
-    Invalid {
-        /// The field.
-        field: &'static str,
-        /// Its value.
-        value: String,
-        /// What is wrong.
-        reason: &'static str,
-    },
+    #[error("generator setting {0}")]
+    Invalid(InvalidField),
     /// No draw passed the checks.
     #[error("seed {seed}: no valid scenario in {attempts} draws (relax the settings)")]
     Exhausted {
@@ -164,6 +160,9 @@ pub enum GenError {
     /// The base map could not be read.
     #[error("base map: {0}")]
     Map(#[from] fusionnav::io::FormatError),
+    /// The scenario file could not be serialised.
+    #[error("scenario file: {0}")]
+    Toml(String),
     /// A file or folder could not be written.
     #[error("{}: {source}", .path.display())]
     Io {
@@ -178,10 +177,8 @@ pub enum GenError {
 impl GenConfig {
     /// Checks the settings; the error names the first field at fault.
     pub fn validate(&self) -> Result<(), GenError> {
-        let bad = |field, value: String, reason| GenError::Invalid {
-            field,
-            value,
-            reason,
+        let bad = |field: &'static str, value: String, reason: &'static str| {
+            GenError::Invalid(InvalidField::new(field, value, reason))
         };
         if self.width < 8 || self.width > 4096 {
             return Err(bad("width", self.width.to_string(), "must be in 8..=4096"));
@@ -258,7 +255,8 @@ pub struct Generated {
     pub seed: u64,
     /// Draws it took (1 when the first one passed).
     pub attempts: usize,
-    /// The scenario as loaded from the files would be (`source` and `map_path` aside).
+    /// The scenario as loading the files gives it (read from the scenario file's types, on
+    /// the map in memory; `source` is `{name}.toml`).
     pub scenario: Scenario,
     /// The map file (`{name}.txt`, a text grid).
     pub map_text: String,
@@ -335,11 +333,11 @@ pub fn check_prefix(prefix: &str) -> Result<(), GenError> {
             .chars()
             .any(|c| c == '/' || c == '\\' || c.is_control())
     {
-        return Err(GenError::Invalid {
-            field: "prefix",
-            value: format!("{prefix:?}"),
-            reason: "must be a file-name prefix: not empty, no `/` or `\\`, no control characters, not starting with `.`",
-        });
+        return Err(GenError::Invalid(InvalidField::new(
+            "prefix",
+            format!("{prefix:?}"),
+            "must be a file-name prefix: not empty, no `/` or `\\`, no control characters, not starting with `.`",
+        )));
     }
     Ok(())
 }
@@ -363,12 +361,17 @@ pub fn generate(config: &GenConfig, seed: u64, prefix: &str) -> Result<Generated
         let Some(draw) = drawn else {
             continue;
         };
-        let scenario = draw.scenario(config, &name, seed);
-        if scenario.validate().is_err() || !solvable(&scenario) {
+        let file = scenario_file(&draw, config, &name, seed);
+        let source = PathBuf::from(format!("{name}.toml"));
+        let Ok(scenario) = Scenario::from_file(file.clone(), &source, Some(draw.map.clone()))
+        else {
+            continue;
+        };
+        if !solvable(&scenario) {
             continue;
         }
         let map_text = map_text(&draw.map, &name, seed, config);
-        let scenario_toml = scenario_toml(&draw, config, &name, seed, attempt);
+        let scenario_toml = scenario_toml(&file, seed, attempt)?;
         return Ok(Generated {
             name,
             seed,
@@ -403,49 +406,6 @@ struct Draw {
     unknown: Vec<(Cell, Cell)>,
     /// Segments `(a, b)` between cell centres, and the speed.
     moving: Vec<(Cell, Cell, f64)>,
-}
-
-impl Draw {
-    fn scenario(&self, config: &GenConfig, name: &str, seed: u64) -> Scenario {
-        let c = |cell: Cell| self.map.cell_center(cell);
-        let (sx, sy) = c(self.start);
-        let mut s = Scenario::new(
-            self.map.clone(),
-            Pose::new(sx, sy, self.yaw_deg.to_radians()),
-            c(self.goal),
-        );
-        s.name = name.to_string();
-        s.description = description(config, seed);
-        s.coordinates = Coordinates::Paper;
-        s.seed = seed;
-        let mut unknown = Vec::new();
-        for &(lo, hi) in &self.unknown {
-            for y in lo.y..=hi.y {
-                for x in lo.x..=hi.x {
-                    unknown.push(Cell::new(x, y));
-                }
-            }
-        }
-        unknown.sort();
-        unknown.dedup();
-        s.unknown_obstacles = unknown;
-        s.moving_obstacles = self
-            .moving
-            .iter()
-            .map(|&(a, b, speed)| {
-                MovingObstacle::new(
-                    vec![c(a), c(b)],
-                    speed,
-                    config.moving_radius,
-                    PathEnd::Reverse,
-                )
-            })
-            .collect();
-        s.robot.radius = config.robot_radius;
-        s.robot.sensor_range = config.sensor_range;
-        s.sim.obstacle_inset = config.obstacle_inset;
-        s
-    }
 }
 
 fn description(config: &GenConfig, seed: u64) -> String {
@@ -741,53 +701,67 @@ fn paper(c: Cell) -> (u64, u64) {
     (c.x as u64 + 1, c.y as u64 + 1)
 }
 
-fn scenario_toml(d: &Draw, config: &GenConfig, name: &str, seed: u64, attempt: usize) -> String {
-    let mut s = String::new();
-    let _ = writeln!(
-        s,
-        "# Generated by fusionnav_experiments::scenario_gen::generate (seed {seed}, draw {attempt})."
+/// The scenario file of a draw, built from the types [`Scenario::load`] reads.
+fn scenario_file(d: &Draw, config: &GenConfig, name: &str, seed: u64) -> ScenarioFile {
+    let cell = |c: Cell| {
+        let (x, y) = paper(c);
+        [x as f64, y as f64]
+    };
+    let [sx, sy] = cell(d.start);
+    let [gx, gy] = cell(d.goal);
+    let mut file = ScenarioFile::new(
+        &format!("{name}.txt"),
+        Coordinates::Paper,
+        FileStart {
+            x: sx,
+            y: sy,
+            yaw_deg: d.yaw_deg,
+        },
+        FilePoint { x: gx, y: gy },
     );
-    let _ = writeln!(
-        s,
-        "# Paper coordinates: 1-based cells, (1, 1) the bottom-left cell, y up, 1 m cells."
-    );
-    let quoted = |t: String| toml::Value::String(t).to_string();
-    let _ = writeln!(s, "name = {}", quoted(name.to_string()));
-    let _ = writeln!(s, "description = {}", quoted(description(config, seed)));
-    let _ = writeln!(s, "map = {}", quoted(format!("{name}.txt")));
-    let _ = writeln!(s, "coordinates = \"paper\"");
-    let _ = writeln!(s, "seed = {seed}");
-    let (sx, sy) = paper(d.start);
-    let (gx, gy) = paper(d.goal);
-    let _ = writeln!(
-        s,
-        "\n[start]\nx = {sx}\ny = {sy}\nyaw_deg = {:?}",
-        d.yaw_deg
-    );
-    let _ = writeln!(s, "\n[goal]\nx = {gx}\ny = {gy}");
-    for &(lo, hi) in &d.unknown {
-        let (a, b) = (paper(lo), paper(hi));
-        let _ = writeln!(
-            s,
-            "\n[[unknown_obstacles]]\nmin = [{}, {}]\nmax = [{}, {}]",
-            a.0, a.1, b.0, b.1
-        );
-    }
-    for &(a, b, speed) in &d.moving {
-        let (a, b) = (paper(a), paper(b));
-        let _ = writeln!(
-            s,
-            "\n[[moving_obstacles]]\npath = [[{}, {}], [{}, {}]]\nspeed = {:?}\nradius = {:?}\nend = \"reverse\"",
-            a.0, a.1, b.0, b.1, speed, config.moving_radius
-        );
-    }
-    let _ = writeln!(
-        s,
-        "\n[robot]\nradius = {:?}\nsensor_range = {:?}",
-        config.robot_radius, config.sensor_range
-    );
-    let _ = writeln!(s, "\n[sim]\nobstacle_inset = {:?}", config.obstacle_inset);
-    s
+    file.name = Some(name.to_string());
+    file.description = Some(description(config, seed));
+    file.seed = seed;
+    file.unknown_obstacles = d
+        .unknown
+        .iter()
+        .map(|&(lo, hi)| FileUnknown {
+            cell: None,
+            min: Some(cell(lo)),
+            max: Some(cell(hi)),
+        })
+        .collect();
+    file.moving_obstacles = d
+        .moving
+        .iter()
+        .map(|&(a, b, speed)| FileMoving {
+            path: vec![cell(a), cell(b)],
+            speed,
+            radius: config.moving_radius,
+            end: PathEnd::Reverse,
+        })
+        .collect();
+    let robot = RobotConfig {
+        radius: config.robot_radius,
+        sensor_range: config.sensor_range,
+        ..RobotConfig::default()
+    };
+    file.robot = Settings::new(robot, ["radius", "sensor_range"]);
+    let sim = SimConfig {
+        obstacle_inset: config.obstacle_inset,
+        ..SimConfig::default()
+    };
+    file.sim = Settings::new(sim, ["obstacle_inset"]);
+    file
+}
+
+/// The scenario file's text: a comment naming the draw, then the file.
+fn scenario_toml(file: &ScenarioFile, seed: u64, attempt: usize) -> Result<String, GenError> {
+    let body = file.to_toml().map_err(|e| GenError::Toml(e.to_string()))?;
+    Ok(format!(
+        "# Generated by fusionnav_experiments::scenario_gen::generate (seed {seed}, draw {attempt}).\n\
+         # Paper coordinates: 1-based cells, (1, 1) the bottom-left cell, y up, 1 m cells.\n{body}"
+    ))
 }
 
 #[cfg(test)]
@@ -819,11 +793,25 @@ mod tests {
         };
         assert!(matches!(
             generate(&c, 1, "x"),
-            Err(GenError::Invalid {
-                field: "obstacle_density",
-                ..
-            })
+            Err(GenError::Invalid(InvalidField { field, .. })) if field == "obstacle_density"
         ));
+    }
+
+    #[test]
+    fn the_written_file_loads_to_the_generated_scenario() {
+        for seed in [2, 7] {
+            let g = generate(&GenConfig::default(), seed, "t").unwrap();
+            let source = PathBuf::from(format!("{}.toml", g.name));
+            let loaded =
+                Scenario::from_toml_str_with_map(&g.scenario_toml, &source, g.scenario.map.clone())
+                    .unwrap();
+            assert_eq!(format!("{loaded:?}"), format!("{:?}", g.scenario));
+            for key in ["robot.radius", "robot.sensor_range", "sim.obstacle_inset"] {
+                assert!(loaded.given.contains(key), "{key}");
+            }
+            assert!(!loaded.given.contains("sim.goal_tolerance"));
+            assert!(g.scenario_toml.starts_with("# Generated by"));
+        }
     }
 
     #[test]

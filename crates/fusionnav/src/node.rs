@@ -45,10 +45,12 @@
 pub mod map_msg;
 pub mod navigate;
 
+use crate::config::InvalidField;
+use crate::global::improved::ImprovedConfigError;
 use crate::global::ImprovedAStar;
 use crate::global::ImprovedConfig;
 use crate::grid::CostmapConfig;
-use crate::local::DwaConfig;
+use crate::local::{ConfigError, DwaConfig};
 use crate::nav::{Method, Navigator, NavigatorConfig, Planner, ReplanClock};
 use crate::sim::RobotConfig;
 use serde::Deserialize;
@@ -116,16 +118,9 @@ pub enum ParamError {
     /// Wrong name or type (the message names the key).
     #[error("parameters: {0}")]
     Parse(String),
-    /// A value out of range.
-    #[error("parameter `{key}` = {value}: {reason}")]
-    Invalid {
-        /// The parameter, e.g. `dwa.max_speed`.
-        key: String,
-        /// Its value.
-        value: String,
-        /// Why.
-        reason: String,
-    },
+    /// A value out of range (the parameter dotted, e.g. `dwa.max_speed`).
+    #[error("parameter {0}")]
+    Invalid(InvalidField),
     /// The weights file cannot be read.
     #[error("parameter `weights`: {0}")]
     Weights(#[from] crate::nav::WeightsError),
@@ -188,20 +183,16 @@ impl NavParams {
 
     /// The method.
     pub fn method(&self) -> Result<Method, ParamError> {
-        self.method.parse().map_err(|reason| ParamError::Invalid {
-            key: "method".into(),
-            value: self.method.clone(),
-            reason,
+        self.method.parse().map_err(|reason: String| {
+            ParamError::Invalid(InvalidField::new("method", &self.method, reason))
         })
     }
 
     /// Checks every value; the error names the first parameter at fault.
     pub fn validate(&self) -> Result<(), ParamError> {
         self.method()?;
-        let invalid = |key: &str, value: f64, reason: &str| ParamError::Invalid {
-            key: key.to_string(),
-            value: value.to_string(),
-            reason: reason.to_string(),
+        let invalid = |key: &'static str, value: f64, reason: &'static str| {
+            ParamError::Invalid(InvalidField::new(key, value, reason))
         };
         for (key, v) in [
             ("goal_tolerance", self.goal_tolerance),
@@ -225,31 +216,25 @@ impl NavParams {
         if self.odom_timeout == 0.0 {
             return Err(invalid("odom_timeout", 0.0, "must be positive"));
         }
-        self.dwa.validate().map_err(|e| ParamError::Invalid {
-            key: "dwa".into(),
-            value: String::new(),
-            reason: e.to_string(),
+        self.dwa.validate().map_err(|e| match e {
+            ConfigError::Invalid(f) => ParamError::Invalid(f.within("dwa")),
+            other => ParamError::Parse(other.to_string()),
         })?;
-        if let Err((field, v)) = self.navigator.validate() {
-            return Err(invalid(
-                &format!("navigator.{field}"),
-                v,
-                "must be a positive number",
-            ));
-        }
-        self.improved.validate().map_err(|e| ParamError::Invalid {
-            key: "improved".into(),
-            value: String::new(),
-            reason: e.to_string(),
+        self.navigator
+            .validate()
+            .map_err(|f| ParamError::Invalid(f.within("navigator")))?;
+        self.improved.validate().map_err(|e| match e {
+            ImprovedConfigError::Invalid(f) => ParamError::Invalid(f.within("improved")),
+            other => ParamError::Parse(other.to_string()),
         })?;
         // Checked against a map of the finest plausible resolution; the node resolves the
         // derived values again against the real map.
         let probe = crate::grid::OccupancyGrid::new(1, 1, 0.01)
             .map_err(|e| ParamError::Parse(e.to_string()))?;
-        if let Err(crate::grid::CostmapError::Invalid { key, value, reason }) =
+        if let Err(crate::grid::CostmapError::Invalid(f)) =
             self.costmap.resolve(self.robot.radius, &probe)
         {
-            return Err(invalid(&format!("costmap.{key}"), value, reason));
+            return Err(ParamError::Invalid(f.within("costmap")));
         }
         Ok(())
     }

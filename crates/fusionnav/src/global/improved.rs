@@ -98,6 +98,7 @@ use super::{
     cells_of_indices, check_costmap, check_endpoints, check_terrain, pruning, GlobalPlanner,
     LimitHit, Plan, PlanError, SearchLimits, SearchStats,
 };
+use crate::config::InvalidField;
 use crate::grid::{
     Cell, CellState, Components, Costmap, DiagonalRule, ObstacleCounts, OccupancyGrid,
     UnknownPolicy,
@@ -316,16 +317,9 @@ pub enum ImprovedConfigError {
     /// its line).
     #[error("improved A* config: {0}")]
     Toml(String),
-    /// A numeric field is out of range.
-    #[error("improved A* config: `{key}` = {value:?} is not allowed: {reason}")]
-    Invalid {
-        /// The field's name as in TOML.
-        key: &'static str,
-        /// The value given.
-        value: f64,
-        /// What is allowed.
-        reason: &'static str,
-    },
+    /// A numeric field is out of range (named as in TOML).
+    #[error("improved A* config: {0}")]
+    Invalid(InvalidField),
 }
 
 impl ImprovedConfig {
@@ -375,28 +369,24 @@ impl ImprovedConfig {
             if value.is_finite() && value >= 0.0 {
                 Ok(())
             } else {
-                Err(ImprovedConfigError::Invalid {
+                Err(ImprovedConfigError::Invalid(InvalidField::new(
                     key,
                     value,
-                    reason: "must be a finite number >= 0",
-                })
+                    "must be a finite number >= 0",
+                )))
             }
         };
         check("turn_weight", self.turn_weight)?;
         if self.turn_weight > MAX_TURN_WEIGHT {
-            return Err(ImprovedConfigError::Invalid {
-                key: "turn_weight",
-                value: self.turn_weight,
-                reason: "must be at most 1000 (a turn worth 1000 cells of path; larger weights leave the range of the search's fixed-point costs)",
-            });
+            return Err(ImprovedConfigError::Invalid(InvalidField::new("turn_weight", self.turn_weight, "must be at most 1000 (a turn worth 1000 cells of path; larger weights leave the range of the search's fixed-point costs)")));
         }
         check("inflation_radius_m", self.inflation_radius_m)?;
         if !(self.detour_bound.is_finite() && self.detour_bound >= 1.0) {
-            return Err(ImprovedConfigError::Invalid {
-                key: "detour_bound",
-                value: self.detour_bound,
-                reason: "must be a finite number >= 1",
-            });
+            return Err(ImprovedConfigError::Invalid(InvalidField::new(
+                "detour_bound",
+                self.detour_bound,
+                "must be a finite number >= 1",
+            )));
         }
         Ok(())
     }
@@ -1170,10 +1160,7 @@ mod tests {
         };
         assert!(matches!(
             bad.validate(),
-            Err(ImprovedConfigError::Invalid {
-                key: "inflation_radius_m",
-                ..
-            })
+            Err(ImprovedConfigError::Invalid(InvalidField { field, .. })) if field == "inflation_radius_m"
         ));
         let e = ImprovedConfig::from_toml_str("prune = 3").unwrap_err();
         assert!(e.to_string().contains("prune"), "{e}");

@@ -50,6 +50,7 @@
 //! ```
 
 use super::{Cell, CellState, DistanceField, OccupancyGrid, UnknownPolicy};
+use crate::config::InvalidField;
 use serde::{Deserialize, Serialize};
 
 /// Nav2's cost of a cell no obstacle's inflation reaches.
@@ -135,16 +136,9 @@ pub struct CostmapParams {
 /// Why costmap settings were rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum CostmapError {
-    /// A value is out of range.
-    #[error("costmap: `{key}` = {value} is not allowed: {reason}")]
-    Invalid {
-        /// Its name, as in `[costmap]`.
-        key: &'static str,
-        /// The value.
-        value: f64,
-        /// What is allowed.
-        reason: &'static str,
-    },
+    /// A value is out of range (named as in `[costmap]`).
+    #[error("costmap: {0}")]
+    Invalid(InvalidField),
     /// The grid given to [`Costmap::update`] has another size than the costmap.
     #[error("costmap is {width}x{height} cells but the grid is {grid_width}x{grid_height}")]
     SizeMismatch {
@@ -178,7 +172,9 @@ impl CostmapConfig {
         robot_radius: f64,
         grid: &OccupancyGrid,
     ) -> Result<CostmapParams, CostmapError> {
-        let invalid = |key, value, reason| Err(CostmapError::Invalid { key, value, reason });
+        let invalid = |key: &'static str, value: f64, reason: &'static str| {
+            Err(CostmapError::Invalid(InvalidField::new(key, value, reason)))
+        };
         let inscribed = self.inscribed_radius.unwrap_or(robot_radius);
         if !(inscribed.is_finite() && inscribed >= 0.0) {
             return invalid(

@@ -40,7 +40,7 @@ use crate::global::{
 use crate::grid::{Cell, CellState, Costmap, OccupancyGrid};
 use crate::local::{ConfigError, DwaConfig, DwaWeights};
 use serde::Deserialize;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 /// The classic hand weights of the MATLAB DWA code (heading 0.05, clearance 0.2, velocity 0.1),
 /// used by `astar-dwa`.
@@ -179,7 +179,7 @@ impl Method {
         config: NavigatorConfig,
         dwa: DwaConfig,
         robot_radius: f64,
-    ) -> Result<Navigator, ConfigError> {
+    ) -> Result<Navigator, super::NavigatorError> {
         let mut spec = self.spec(weights);
         if let Planner::Clearance(p) = &mut spec.planner {
             *p = ClearanceAStar::new(config.mastar_margin);
@@ -309,36 +309,9 @@ impl GlobalPlanner for ClearanceAStar {
     }
 }
 
-/// Why a weights file could not be read.
-#[derive(Debug, thiserror::Error)]
-pub enum WeightsError {
-    /// The file could not be read.
-    #[error("{}: {source}", .path.display())]
-    Io {
-        /// The file.
-        path: PathBuf,
-        /// What the operating system said.
-        #[source]
-        source: std::io::Error,
-    },
-    /// Not a valid weights TOML (the message names the line and the key).
-    #[error("{}: {message}", .path.display())]
-    Toml {
-        /// The file.
-        path: PathBuf,
-        /// The parser's message.
-        message: String,
-    },
-    /// A weight is negative or not finite.
-    #[error("{}: {source}", .path.display())]
-    Invalid {
-        /// The file.
-        path: PathBuf,
-        /// Which weight and why.
-        #[source]
-        source: ConfigError,
-    },
-}
+/// Why a weights file could not be read: the file, its TOML (a missing weight among them), or a
+/// weight that is negative or not finite (`weights.velocity`).
+pub type WeightsError = crate::config::FileError;
 
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -362,17 +335,8 @@ struct WeightsFile {
 /// assert!(parse_weights("[weights]\nvelocity = -1.0\n", Path::new("w.toml")).is_err());
 /// ```
 pub fn parse_weights(text: &str, path: &Path) -> Result<DwaWeights, WeightsError> {
-    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-    let file: WeightsFile = toml::from_str(text).map_err(|e| WeightsError::Toml {
-        path: path.to_path_buf(),
-        message: e.to_string(),
-    })?;
-    let table: toml::Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| WeightsError::Toml {
-            path: path.to_path_buf(),
-            message: e.to_string(),
-        })?;
+    let file: WeightsFile = WeightsError::parse(text, path)?;
+    let table: toml::Table = WeightsError::parse(text, path)?;
     let given = table.get("weights").and_then(toml::Value::as_table);
     let mut every = toml::Table::try_from(DwaWeights::default()).unwrap_or_default();
     // The time-to-collision critic came after the weights files of the paper's protocol; it
@@ -393,20 +357,14 @@ pub fn parse_weights(text: &str, path: &Path) -> Result<DwaWeights, WeightsError
             ),
         });
     }
-    file.weights
-        .validate()
-        .map_err(|source| WeightsError::Invalid {
-            path: path.to_path_buf(),
-            source,
-        })?;
+    file.weights.validate().map_err(|e| match e {
+        ConfigError::Invalid(f) => WeightsError::invalid(path, f.within("weights")),
+        other => WeightsError::toml(path, &other),
+    })?;
     Ok(file.weights)
 }
 
 /// Reads a weights file (see [`parse_weights`]).
 pub fn read_weights(path: &Path) -> Result<DwaWeights, WeightsError> {
-    let text = std::fs::read_to_string(path).map_err(|source| WeightsError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
-    parse_weights(&text, path)
+    parse_weights(&WeightsError::read(path)?, path)
 }

@@ -63,8 +63,8 @@ pub use methods::{
     GA_DEFAULT_WEIGHTS, MASTAR_HEADING, MASTAR_MARGIN_M, MASTAR_WEIGHTS,
 };
 pub use navigator::{
-    Guidance, HeadingSchedule, MethodSpec, NavCommand, Navigator, NavigatorConfig, Perception,
-    PlanRecord, Planner,
+    Guidance, HeadingSchedule, MethodSpec, NavCommand, Navigator, NavigatorConfig, NavigatorError,
+    Perception, PlanRecord, Planner,
 };
 pub use polyline::Polyline;
 pub use profile::Profile;

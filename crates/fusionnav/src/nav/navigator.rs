@@ -13,6 +13,7 @@ use super::profile::Profile;
 use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
 use super::replanner::{PlanInput, ReplanClock, ReplanRecord, Replanner};
 use super::tracker::{Tracker, TrackerConfig};
+use crate::config::InvalidField;
 use crate::global::{GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, Costmap, CostmapConfig, DistanceField, OccupancyGrid};
 use crate::local::{
@@ -100,9 +101,11 @@ impl NavigatorConfig {
     /// ```
     /// use fusionnav::nav::NavigatorConfig;
     /// let c = NavigatorConfig { d_th: -1.0, ..NavigatorConfig::default() };
-    /// assert_eq!(c.validate().unwrap_err().0, "d_th");
+    /// let e = c.validate().unwrap_err();
+    /// assert_eq!(e.field, "d_th");
+    /// assert_eq!(e.to_string(), "`d_th` = -1: must be a positive finite number");
     /// ```
-    pub fn validate(&self) -> Result<(), (&'static str, f64)> {
+    pub fn validate(&self) -> Result<(), InvalidField> {
         for (field, v) in [
             ("d_th", self.d_th),
             ("lookahead", self.lookahead),
@@ -121,15 +124,41 @@ impl NavigatorConfig {
             ),
         ] {
             if !(v.is_finite() && v > 0.0) {
-                return Err((field, v));
+                return Err(InvalidField::new(
+                    field,
+                    v,
+                    "must be a positive finite number",
+                ));
             }
         }
         let spe = self.planner_seconds_per_expansion;
         if !(spe.is_finite() && spe >= 0.0) {
-            return Err(("planner_seconds_per_expansion", spe));
+            return Err(InvalidField::new(
+                "planner_seconds_per_expansion",
+                spe,
+                "must be a finite number >= 0 (s)",
+            ));
         }
-        self.recovery.validate()
+        self.recovery.validate().map_err(|(field, v)| {
+            let reason = if field == "recovery.backup_speed" {
+                "must be a negative finite number (m/s)"
+            } else {
+                "must be a positive finite number"
+            };
+            InvalidField::new(field, v, reason)
+        })
     }
+}
+
+/// Why a [`Navigator`] could not be built.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum NavigatorError {
+    /// A navigator setting is out of range (named as in `[navigator]`).
+    #[error("navigator setting {0}")]
+    Invalid(InvalidField),
+    /// The DWA settings or weights are invalid.
+    #[error(transparent)]
+    Dwa(#[from] ConfigError),
 }
 
 /// How the navigator chooses the local planner's sub-goal.
@@ -490,21 +519,14 @@ pub(crate) fn plan_with_costmap(
 
 impl Navigator {
     /// A navigator for a method. `robot_radius` (m) inflates the known map for the blocked-path
-    /// check. Fails when the DWA settings or weights are invalid, or `config` is (reported as
-    /// the DWA error of the field).
+    /// check. Fails when `config` is invalid, or the DWA settings or weights are.
     pub fn new(
         spec: MethodSpec,
         config: NavigatorConfig,
         dwa: DwaConfig,
         robot_radius: f64,
-    ) -> Result<Self, ConfigError> {
-        if let Err((field, value)) = config.validate() {
-            return Err(ConfigError::Invalid {
-                field,
-                value,
-                reason: "navigator setting must be a positive finite number",
-            });
-        }
+    ) -> Result<Self, NavigatorError> {
+        config.validate().map_err(NavigatorError::Invalid)?;
         let period = dwa.control_period;
         let mut dwa = Dwa::new(dwa)?;
         dwa.set_weights(spec.weights)?;

@@ -71,6 +71,7 @@
 
 use super::navigator::NavigatorConfig;
 use super::profile::Profile;
+use crate::config::InvalidField;
 use crate::grid::costmap::{DEFAULT_COST_SCALING_FACTOR, DEFAULT_INFLATION_RADIUS};
 use crate::grid::CostmapConfig;
 use crate::local::{ConfigError, DwaConfig};
@@ -156,10 +157,8 @@ impl RobotConfig {
     /// assert!(r.validate().unwrap_err().to_string().contains("robot.max_vel_x"));
     /// ```
     pub fn validate(&self) -> Result<(), RobotError> {
-        let bad = |field: &'static str, value: f64, reason: &'static str| RobotError::Invalid {
-            field,
-            value: value.to_string(),
-            reason,
+        let bad = |field: &'static str, value: f64, reason: &'static str| {
+            RobotError::Invalid(InvalidField::new(field, value, reason))
         };
         for (field, v) in [
             ("robot.radius", self.radius),
@@ -200,18 +199,18 @@ impl RobotConfig {
         }
         if let Some(fp) = &self.footprint {
             if fp.len() < 3 {
-                return Err(RobotError::Invalid {
-                    field: "robot.footprint",
-                    value: format!("{} vertices", fp.len()),
-                    reason: "needs at least three [x, y] vertices",
-                });
+                return Err(RobotError::Invalid(InvalidField::new(
+                    "robot.footprint",
+                    format!("{} vertices", fp.len()),
+                    "needs at least three [x, y] vertices",
+                )));
             }
             if let Some(p) = fp.iter().find(|p| !(p[0].is_finite() && p[1].is_finite())) {
-                return Err(RobotError::Invalid {
-                    field: "robot.footprint",
-                    value: format!("[{}, {}]", p[0], p[1]),
-                    reason: "vertices must be finite",
-                });
+                return Err(RobotError::Invalid(InvalidField::new(
+                    "robot.footprint",
+                    format!("[{}, {}]", p[0], p[1]),
+                    "vertices must be finite",
+                )));
             }
         }
         Ok(())
@@ -265,16 +264,9 @@ impl RobotConfig {
 /// Why a robot or its resolved settings are not usable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum RobotError {
-    /// A value out of range.
-    #[error("`{field}` = {value}: {reason}")]
-    Invalid {
-        /// The key, e.g. `robot.max_vel_x`.
-        field: &'static str,
-        /// The value given.
-        value: String,
-        /// What is allowed.
-        reason: &'static str,
-    },
+    /// A value out of range (the key dotted, e.g. `robot.max_vel_x`).
+    #[error("{0}")]
+    Invalid(InvalidField),
     /// Two names of the same limit set to different values.
     #[error("`{a}` = {va} and `{b}` = {vb} set the same limit; give one")]
     Conflict {
@@ -291,8 +283,8 @@ pub enum RobotError {
     #[error("resolved DWA settings: {0}")]
     Dwa(#[from] ConfigError),
     /// A resolved navigator setting is invalid.
-    #[error("resolved navigator setting `{0}` = {1}: must be a positive finite number")]
-    Navigator(&'static str, f64),
+    #[error("resolved navigator setting {0}")]
+    Navigator(InvalidField),
 }
 
 /// The keys a settings file gave, dotted (`robot.radius`, `dwa.max_speed`,
@@ -338,6 +330,14 @@ impl Given {
     /// Whether the file gave this dotted key.
     pub fn contains(&self, key: &str) -> bool {
         self.0.contains(key)
+    }
+
+    /// The keys under `table` (`radius` for `robot.radius`), in order.
+    pub fn under<'a>(&'a self, table: &'a str) -> impl Iterator<Item = &'a str> + 'a {
+        self.0.iter().filter_map(move |k| {
+            k.strip_prefix(table)
+                .and_then(|rest| rest.strip_prefix('.'))
+        })
     }
 
     /// Adds a key (a value set by other means, e.g. a ROS parameter).
@@ -692,11 +692,11 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         s_min = Source::Derived(formula::MIN_VEL_X);
     }
     if robot.can_reverse == Some(false) && v_min < 0.0 {
-        return Err(RobotError::Invalid {
-            field: "robot.can_reverse",
-            value: "false".into(),
-            reason: "but the minimum speed (dwa.min_speed) is negative",
-        });
+        return Err(RobotError::Invalid(InvalidField::new(
+            "robot.can_reverse",
+            "false",
+            "but the minimum speed (dwa.min_speed) is negative",
+        )));
     }
     book.push("robot.min_vel_x", fmt_num(v_min), s_min);
     let deg = std::f64::consts::PI / 180.0;
@@ -734,11 +734,11 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         || nav.rotate_in_place != nd.rotate_in_place;
     let (rip, s) = match (robot.rotate_in_place, nav_rip_given) {
         (Some(x), true) if x != nav.rotate_in_place => {
-            return Err(RobotError::Invalid {
-                field: "robot.rotate_in_place",
-                value: x.to_string(),
-                reason: "disagrees with navigator.rotate_in_place",
-            })
+            return Err(RobotError::Invalid(InvalidField::new(
+                "robot.rotate_in_place",
+                x.to_string(),
+                "disagrees with navigator.rotate_in_place",
+            )))
         }
         (Some(x), _) => (x, Source::File("robot.rotate_in_place")),
         (None, true) if book.given.contains("navigator.rotate_in_place") => (
@@ -962,8 +962,7 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
     };
 
     dwa.validate()?;
-    nav.validate()
-        .map_err(|(f, v)| RobotError::Navigator(f, v))?;
+    nav.validate().map_err(RobotError::Navigator)?;
     Ok(Resolved {
         robot,
         dwa,

@@ -34,8 +34,7 @@ use super::sensor::{distance_cap, enclosed, line_of_sight, subdivision_for, Know
 use super::world::World;
 use crate::grid::Cell;
 use crate::local::{
-    integrate, Circle, ConfigError, CriticScores, Dwa, DwaWeights, LocalPlanner, Pose, RobotState,
-    Twist,
+    integrate, Circle, CriticScores, Dwa, DwaWeights, LocalPlanner, Pose, RobotState, Twist,
 };
 use crate::nav::recovery::NavEvent;
 use crate::nav::{Method, NavCommand, Perception, PlanRecord, Profile, ReplanRecord};
@@ -300,7 +299,7 @@ fn chosen_critics(dwa: &Dwa, twist: Twist, braking: bool) -> CriticScores {
 pub enum SimError {
     /// The scenario's DWA or navigator settings, or the weights, are invalid.
     #[error("invalid settings: {0}")]
-    Config(#[from] ConfigError),
+    Config(#[from] crate::nav::NavigatorError),
     /// The scenario failed its checks.
     #[error(transparent)]
     Scenario(#[from] super::scenario::ScenarioError),

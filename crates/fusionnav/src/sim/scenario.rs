@@ -2,8 +2,9 @@
 //! settings of the robot, the planners and the simulation.
 //!
 //! # Schema
-//! A scenario is a TOML file. Unknown keys are rejected everywhere with their name and line;
-//! missing optional keys take the defaults below. Lengths are metres, speeds m/s, times s,
+//! A scenario is a TOML file, read and written through one set of serde types, [`ScenarioFile`]
+//! (the scenario generator writes its files through them). Unknown keys are rejected everywhere
+//! with their name and line; missing optional keys take the defaults below. Lengths are metres, speeds m/s, times s,
 //! angles degrees where the name says `_deg`.
 //!
 //! | key | type | meaning |
@@ -38,7 +39,8 @@
 //! formulas in [`nav::robot`](crate::nav::robot); `fusionnav simulate --print-config` prints
 //! them). The paper profile keeps the paper's values.
 //!
-//! **Checks.** After parsing, a scenario is checked and the error names the field and value:
+//! **Checks.** After parsing, a scenario is checked and the error names the file, the field and
+//! its value ([`FileError::Invalid`]; every settings table reports the same way):
 //! start and goal on the map and in free cells (neither in an unknown obstacle), the robot's disc
 //! not touching a true obstacle at the start, every waypoint on the map, speeds and radii finite
 //! and non-negative, every setting in range.
@@ -116,12 +118,14 @@
 //! ```
 
 use super::world::{MovingObstacle, PathEnd, World};
+use crate::config::{FileError, InvalidField};
 use crate::grid::{Cell, CostmapConfig, OccupancyGrid};
 use crate::io::{read_map, FormatError};
 use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
 use crate::nav::robot::{Given, Resolved, SimSettings};
 use crate::nav::{NavigatorConfig, Profile};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeSet;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -209,24 +213,12 @@ impl Default for SimConfig {
 /// Why a scenario could not be loaded. Every variant names the scenario file.
 #[derive(Debug, thiserror::Error)]
 pub enum ScenarioError {
-    /// The scenario file could not be read.
-    #[error("{}: {source}", .path.display())]
-    Io {
-        /// The scenario file.
-        path: PathBuf,
-        /// What the operating system said.
-        #[source]
-        source: std::io::Error,
-    },
-    /// The TOML is malformed, has an unknown key, or a value of the wrong type (the message
-    /// gives the line, the column and the key).
-    #[error("{}: {message}", .path.display())]
-    Toml {
-        /// The scenario file.
-        path: PathBuf,
-        /// The parser's message.
-        message: String,
-    },
+    /// The file could not be read, its TOML is malformed (an unknown key, a value of the wrong
+    /// type: the message gives the line, the column and the key), or a value is out of range or
+    /// inconsistent with the map (the field as in the file: `start`,
+    /// `moving_obstacles[0].speed`, `dwa.max_speed`).
+    #[error(transparent)]
+    File(#[from] FileError),
     /// The map file could not be read.
     #[error("{}: map: {source}", .path.display())]
     Map {
@@ -236,81 +228,252 @@ pub enum ScenarioError {
         #[source]
         source: Box<FormatError>,
     },
-    /// A value is out of range or inconsistent with the map.
-    #[error("{}: `{field}` = {value}: {reason}", .path.display())]
-    Invalid {
-        /// The scenario file.
-        path: PathBuf,
-        /// The field, as in the file (`start`, `moving_obstacles[0].speed`, `dwa.max_speed`).
-        field: String,
-        /// The value given.
-        value: String,
-        /// What is wrong.
-        reason: String,
-    },
 }
 
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawScenario {
-    name: Option<String>,
-    description: Option<String>,
-    map: String,
-    coordinates: Coordinates,
-    #[serde(default)]
-    seed: u64,
-    #[serde(default)]
-    profile: Profile,
-    start: RawStart,
-    goal: RawPoint,
-    #[serde(default)]
-    unknown_obstacles: Vec<RawUnknown>,
-    #[serde(default)]
-    moving_obstacles: Vec<RawMoving>,
-    #[serde(default)]
-    robot: RobotConfig,
-    #[serde(default)]
-    dwa: DwaConfig,
-    #[serde(default)]
-    navigator: NavigatorConfig,
-    #[serde(default)]
-    costmap: CostmapConfig,
-    #[serde(default)]
-    sim: SimConfig,
+impl ScenarioError {
+    /// The bad field, when that is what is wrong.
+    pub fn field(&self) -> Option<&InvalidField> {
+        match self {
+            Self::File(f) => f.field(),
+            Self::Map { .. } => None,
+        }
+    }
 }
 
-#[derive(Deserialize)]
+/// A scenario file as written: the schema of the [module docs](self), read by
+/// [`Scenario::load`] and written by the scenario generator through the same serde types.
+/// Positions are in the file's `coordinates`.
+///
+/// ```
+/// use fusionnav::sim::scenario::{Coordinates, FilePoint, FileStart, ScenarioFile, Settings};
+/// use fusionnav::sim::RobotConfig;
+/// use std::path::Path;
+/// let mut file = ScenarioFile::new("room.txt", Coordinates::Paper, FileStart { x: 1.0, y: 3.0, yaw_deg: 0.0 }, FilePoint { x: 10.0, y: 3.0 });
+/// file.robot = Settings::new(RobotConfig { radius: 0.3, ..RobotConfig::default() }, ["radius"]);
+/// let text = file.to_toml().unwrap();
+/// assert!(text.contains("[robot]\nradius = 0.3\n") && !text.contains("sensor_range"), "{text}");
+/// let back = ScenarioFile::from_toml_str(&text, Path::new("room.toml")).unwrap();
+/// assert_eq!(back, file);
+/// ```
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawStart {
-    x: f64,
-    y: f64,
+pub struct ScenarioFile {
+    /// `name`; the file stem when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub name: Option<String>,
+    /// `description`.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub description: Option<String>,
+    /// `map`: the map file, relative to the scenario file.
+    pub map: String,
+    /// `coordinates`.
+    pub coordinates: Coordinates,
+    /// `seed`.
     #[serde(default)]
-    yaw_deg: f64,
+    pub seed: u64,
+    /// `profile`; [`Profile::Robust`] when absent.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub profile: Option<Profile>,
+    /// `[start]`.
+    pub start: FileStart,
+    /// `[goal]`.
+    pub goal: FilePoint,
+    /// `[[unknown_obstacles]]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub unknown_obstacles: Vec<FileUnknown>,
+    /// `[[moving_obstacles]]`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub moving_obstacles: Vec<FileMoving>,
+    /// `[robot]`.
+    #[serde(default, skip_serializing_if = "Settings::is_empty")]
+    pub robot: Settings<RobotConfig>,
+    /// `[dwa]` (and `[dwa.weights]`).
+    #[serde(default, skip_serializing_if = "Settings::is_empty")]
+    pub dwa: Settings<DwaConfig>,
+    /// `[navigator]`.
+    #[serde(default, skip_serializing_if = "Settings::is_empty")]
+    pub navigator: Settings<NavigatorConfig>,
+    /// `[costmap]`.
+    #[serde(default, skip_serializing_if = "Settings::is_empty")]
+    pub costmap: Settings<CostmapConfig>,
+    /// `[sim]`.
+    #[serde(default, skip_serializing_if = "Settings::is_empty")]
+    pub sim: Settings<SimConfig>,
 }
 
-#[derive(Deserialize)]
+/// The `[start]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
-struct RawPoint {
-    x: f64,
-    y: f64,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawUnknown {
-    cell: Option<[f64; 2]>,
-    min: Option<[f64; 2]>,
-    max: Option<[f64; 2]>,
-}
-
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct RawMoving {
-    path: Vec<[f64; 2]>,
-    speed: f64,
-    radius: f64,
+pub struct FileStart {
+    /// Position.
+    pub x: f64,
+    /// Position.
+    pub y: f64,
+    /// Heading, degrees counter-clockwise from +x. Default 0.
     #[serde(default)]
-    end: PathEnd,
+    pub yaw_deg: f64,
+}
+
+/// The `[goal]` table.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FilePoint {
+    /// Position.
+    pub x: f64,
+    /// Position.
+    pub y: f64,
+}
+
+/// One `[[unknown_obstacles]]` entry: `cell`, or `min` and `max` (an inclusive rectangle).
+#[derive(Clone, Copy, Debug, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileUnknown {
+    /// One cell.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cell: Option<[f64; 2]>,
+    /// A rectangle's first corner.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub min: Option<[f64; 2]>,
+    /// Its opposite corner.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max: Option<[f64; 2]>,
+}
+
+/// One `[[moving_obstacles]]` entry.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct FileMoving {
+    /// Waypoints.
+    pub path: Vec<[f64; 2]>,
+    /// m/s.
+    pub speed: f64,
+    /// m.
+    pub radius: f64,
+    /// What it does at the last waypoint. Default [`PathEnd::Reverse`].
+    #[serde(default)]
+    pub end: PathEnd,
+}
+
+/// A settings table of a scenario file: the settings (defaults where the file is silent) and
+/// the keys the file sets (dotted inside the table: `radius`, `weights.heading`), which are the
+/// keys it writes. A key left out is derived in the robust profile, a key given is kept, so the
+/// keys matter as much as the values.
+///
+/// Reading one alone with serde records no keys; [`ScenarioFile::from_toml_str`] records them.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Settings<T> {
+    /// The settings.
+    pub value: T,
+    /// The keys given.
+    pub keys: BTreeSet<String>,
+}
+
+impl<T> Settings<T> {
+    /// `value`, of which the file gives `keys`.
+    pub fn new<'a>(value: T, keys: impl IntoIterator<Item = &'a str>) -> Self {
+        Self {
+            value,
+            keys: keys.into_iter().map(str::to_string).collect(),
+        }
+    }
+
+    /// Whether the file gives no key of the table.
+    pub fn is_empty(&self) -> bool {
+        self.keys.is_empty()
+    }
+}
+
+impl<T: Serialize> Serialize for Settings<T> {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        let mut table = toml::Table::try_from(&self.value).map_err(serde::ser::Error::custom)?;
+        keep_keys(&mut table, "", &self.keys);
+        table.serialize(serializer)
+    }
+}
+
+impl<'de, T: Deserialize<'de>> Deserialize<'de> for Settings<T> {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        Ok(Self {
+            value: T::deserialize(deserializer)?,
+            keys: BTreeSet::new(),
+        })
+    }
+}
+
+/// Keeps the entries of `table` whose dotted key (after `prefix`) is in `keys`, or under one.
+fn keep_keys(table: &mut toml::Table, prefix: &str, keys: &BTreeSet<String>) {
+    table.retain(|k, v| {
+        let key = format!("{prefix}{k}");
+        if keys.contains(&key) {
+            return true;
+        }
+        match v {
+            toml::Value::Table(sub) => {
+                keep_keys(sub, &format!("{key}."), keys);
+                !sub.is_empty()
+            }
+            _ => false,
+        }
+    });
+}
+
+impl ScenarioFile {
+    /// A file with these required keys and nothing else.
+    pub fn new(map: &str, coordinates: Coordinates, start: FileStart, goal: FilePoint) -> Self {
+        Self {
+            name: None,
+            description: None,
+            map: map.to_string(),
+            coordinates,
+            seed: 0,
+            profile: None,
+            start,
+            goal,
+            unknown_obstacles: Vec::new(),
+            moving_obstacles: Vec::new(),
+            robot: Settings::default(),
+            dwa: Settings::default(),
+            navigator: Settings::default(),
+            costmap: Settings::default(),
+            sim: Settings::default(),
+        }
+    }
+
+    /// Parses the text of the scenario file at `path` (a leading byte-order mark skipped),
+    /// recording the keys each settings table gives. Checks nothing beyond the schema.
+    pub fn from_toml_str(text: &str, path: &Path) -> Result<Self, FileError> {
+        let mut file: Self = FileError::parse(text, path)?;
+        let table: toml::Table = FileError::parse(text, path)?;
+        let given = Given::from_table(&table);
+        let keys = |name: &str| -> BTreeSet<String> {
+            let mut keys: BTreeSet<String> = given.under(name).map(str::to_string).collect();
+            // An empty sub-table (`[dwa.weights]`) is given too.
+            if let Some(toml::Value::Table(t)) = table.get(name) {
+                for (k, v) in t {
+                    if matches!(v, toml::Value::Table(sub) if sub.is_empty()) {
+                        keys.insert(k.clone());
+                    }
+                }
+            }
+            keys
+        };
+        file.robot.keys = keys("robot");
+        file.dwa.keys = keys("dwa");
+        file.navigator.keys = keys("navigator");
+        file.costmap.keys = keys("costmap");
+        file.sim.keys = keys("sim");
+        Ok(file)
+    }
+
+    /// The file's TOML text; of each settings table, only the keys it gives.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string(self)
+    }
+
+    /// The keys of the file, dotted (`robot.radius`): what makes a resolved value's source `file`.
+    pub fn given(&self) -> Result<Given, toml::ser::Error> {
+        Ok(Given::from_table(&toml::Table::try_from(self)?))
+    }
 }
 
 /// A checked scenario, every position in world metres.
@@ -397,10 +560,7 @@ impl Scenario {
 
     /// Reads and checks a scenario file.
     pub fn load(path: &Path) -> Result<Self, ScenarioError> {
-        let text = std::fs::read_to_string(path).map_err(|source| ScenarioError::Io {
-            path: path.to_path_buf(),
-            source,
-        })?;
+        let text = FileError::read(path)?;
         Self::from_toml_str(&text, path)
     }
 
@@ -432,16 +592,25 @@ impl Scenario {
     }
 
     fn parse(text: &str, path: &Path, map: Option<OccupancyGrid>) -> Result<Self, ScenarioError> {
-        let text = text.strip_prefix('\u{feff}').unwrap_or(text);
-        let toml_err = |e: toml::de::Error| ScenarioError::Toml {
-            path: path.to_path_buf(),
-            message: e.to_string().trim_end().to_string(),
-        };
-        let raw: RawScenario = toml::from_str(text).map_err(toml_err)?;
-        let table: toml::Table = text.parse().map_err(toml_err)?;
-        let has_weights = table.get("dwa").and_then(|d| d.get("weights")).is_some();
-        let given = Given::from_table(&table);
-        let mut robot = raw.robot;
+        Self::from_file(ScenarioFile::from_toml_str(text, path)?, path, map)
+    }
+
+    /// Checks a parsed scenario file: its positions to world metres, the map loaded (or `map`),
+    /// every field [validated](Self::validate). `path` is where it lives (the map file is
+    /// relative to its directory) and names it in errors.
+    pub fn from_file(
+        raw: ScenarioFile,
+        path: &Path,
+        map: Option<OccupancyGrid>,
+    ) -> Result<Self, ScenarioError> {
+        let toml_err = |e: toml::ser::Error| FileError::toml(path, &e);
+        let given = raw.given().map_err(toml_err)?;
+        let has_weights = raw
+            .dwa
+            .keys
+            .iter()
+            .any(|k| k == "weights" || k.starts_with("weights."));
+        let mut robot = raw.robot.value;
         robot.apply_footprint(given.contains("robot.radius"));
         let map_path = path
             .parent()
@@ -460,7 +629,7 @@ impl Scenario {
         };
         // Unknown space allowed to the planner is free space everywhere: the checks accept a
         // goal in it and the world has nothing there but the obstacles the file lists.
-        let map = if raw.costmap.allow_unknown == Some(true) {
+        let map = if raw.costmap.value.allow_unknown == Some(true) {
             map.with_unknown_policy(crate::grid::UnknownPolicy::Free)
         } else {
             map
@@ -474,9 +643,11 @@ impl Scenario {
         if !raw.start.yaw_deg.is_finite() {
             return Err(invalid(
                 path,
-                "start.yaw_deg",
-                raw.start.yaw_deg,
-                "must be a finite number",
+                InvalidField::new(
+                    "start.yaw_deg",
+                    raw.start.yaw_deg,
+                    "must be a finite number",
+                ),
             ));
         }
         let goal = conv.point("goal", raw.goal.x, raw.goal.y)?;
@@ -495,14 +666,14 @@ impl Scenario {
                     }
                 }
                 _ => {
-                    return Err(ScenarioError::Invalid {
-                        path: path.to_path_buf(),
-                        field,
-                        value: "{..}".into(),
-                        reason:
-                            "give either `cell = [x, y]` or both `min = [x, y]` and `max = [x, y]`"
-                                .into(),
-                    })
+                    return Err(invalid(
+                        path,
+                        InvalidField::new(
+                            field,
+                            "{..}",
+                            "give either `cell = [x, y]` or both `min = [x, y]` and `max = [x, y]`",
+                        ),
+                    ))
                 }
             }
         }
@@ -533,13 +704,13 @@ impl Scenario {
             unknown_obstacles: unknown,
             moving_obstacles: moving,
             robot,
-            dwa_weights: has_weights.then_some(raw.dwa.weights),
-            dwa: raw.dwa,
-            navigator: raw.navigator,
-            costmap: raw.costmap,
-            sim: raw.sim,
+            dwa_weights: has_weights.then_some(raw.dwa.value.weights),
+            dwa: raw.dwa.value,
+            navigator: raw.navigator.value,
+            costmap: raw.costmap.value,
+            sim: raw.sim.value,
             seed: raw.seed,
-            profile: raw.profile,
+            profile: raw.profile.unwrap_or_default(),
             given,
         };
         scenario.validate()?;
@@ -560,11 +731,11 @@ impl Scenario {
     /// [`validate`](Self::validate) against this scenario's true world, already built.
     pub(crate) fn validate_with(&self, world: &World) -> Result<(), ScenarioError> {
         let path = &self.source;
-        let err = |field: &str, value: String, reason: &str| ScenarioError::Invalid {
-            path: path.clone(),
-            field: field.to_string(),
-            value,
-            reason: reason.to_string(),
+        let err = |field: &str, value: String, reason: &str| {
+            invalid(
+                path,
+                InvalidField::new(field.to_string(), value, reason.to_string()),
+            )
         };
         let grid = &self.map;
         // Points: start and goal.
@@ -660,33 +831,17 @@ impl Scenario {
                 return Err(err(field, v.to_string(), "must be a finite number >= 0"));
             }
         }
-        if let Err(e) = self.dwa.validate() {
-            return Err(match e {
-                ConfigError::Invalid {
-                    field,
-                    value,
-                    reason,
-                } => err(&format!("dwa.{field}"), value.to_string(), reason),
-                other => err("dwa", String::new(), &other.to_string()),
-            });
-        }
+        let dwa_err = |e: ConfigError| match e {
+            ConfigError::Invalid(f) => invalid(path, f.within("dwa")),
+            other => err("dwa", String::new(), &other.to_string()),
+        };
+        self.dwa.validate().map_err(dwa_err)?;
         if let Some(w) = &self.dwa_weights {
-            if let Err(ConfigError::Invalid {
-                field,
-                value,
-                reason,
-            }) = w.validate()
-            {
-                return Err(err(&format!("dwa.{field}"), value.to_string(), reason));
-            }
+            w.validate().map_err(dwa_err)?;
         }
-        if let Err((field, value)) = self.navigator.validate() {
-            return Err(err(
-                &format!("navigator.{field}"),
-                value.to_string(),
-                "must be a positive finite number",
-            ));
-        }
+        self.navigator
+            .validate()
+            .map_err(|f| invalid(path, f.within("navigator")))?;
         // The robot must not start in contact with anything true.
         let gap = world.clearance(self.start.x, self.start.y, 0.0);
         if gap < r.radius {
@@ -700,10 +855,8 @@ impl Scenario {
             ));
         }
         self.resolve()?;
-        if let Err(crate::grid::CostmapError::Invalid { key, value, reason }) =
-            self.costmap.resolve(r.radius, grid)
-        {
-            return Err(err(&format!("costmap.{key}"), value.to_string(), reason));
+        if let Err(crate::grid::CostmapError::Invalid(f)) = self.costmap.resolve(r.radius, grid) {
+            return Err(invalid(path, f.within("costmap")));
         }
         Ok(())
     }
@@ -763,25 +916,18 @@ impl Scenario {
 /// A robot or resolution error as the scenario's.
 fn robot_err(path: &Path, e: crate::nav::robot::RobotError) -> ScenarioError {
     use crate::nav::robot::RobotError;
-    let (field, value, reason) = match &e {
-        RobotError::Invalid {
-            field,
-            value,
-            reason,
-        } => (field.to_string(), value.clone(), reason.to_string()),
-        RobotError::Conflict { a, va, b, vb } => (
-            a.to_string(),
-            va.to_string(),
+    let field = match e {
+        RobotError::Invalid(f) => f,
+        RobotError::Navigator(f) => f.within("navigator"),
+        RobotError::Dwa(ConfigError::Invalid(f)) => f.within("dwa"),
+        RobotError::Conflict { a, va, b, vb } => InvalidField::new(
+            a,
+            va,
             format!("and `{b}` = {vb} set the same limit; give one"),
         ),
-        other => ("settings".to_string(), String::new(), other.to_string()),
+        other => InvalidField::new("settings", "", other.to_string()),
     };
-    ScenarioError::Invalid {
-        path: path.to_path_buf(),
-        field,
-        value,
-        reason,
-    }
+    invalid(path, field)
 }
 
 /// Rounds away binary noise for messages.
@@ -789,13 +935,8 @@ fn round6(v: f64) -> f64 {
     (v * 1e6).round() / 1e6
 }
 
-fn invalid(path: &Path, field: &str, value: f64, reason: &str) -> ScenarioError {
-    ScenarioError::Invalid {
-        path: path.to_path_buf(),
-        field: field.to_string(),
-        value: value.to_string(),
-        reason: reason.to_string(),
-    }
+fn invalid(path: &Path, field: InvalidField) -> ScenarioError {
+    FileError::invalid(path, field).into()
 }
 
 /// Turns file positions into world metres and cells.
@@ -808,12 +949,14 @@ struct Converter<'a> {
 impl Converter<'_> {
     fn point(&self, field: &str, x: f64, y: f64) -> Result<(f64, f64), ScenarioError> {
         if !(x.is_finite() && y.is_finite()) {
-            return Err(ScenarioError::Invalid {
-                path: self.path.to_path_buf(),
-                field: field.to_string(),
-                value: format!("({x}, {y})"),
-                reason: "coordinates must be finite numbers".into(),
-            });
+            return Err(invalid(
+                self.path,
+                InvalidField::new(
+                    field.to_string(),
+                    format!("({x}, {y})"),
+                    "coordinates must be finite numbers",
+                ),
+            ));
         }
         Ok(match self.coords {
             Coordinates::Paper => self.grid.grid_to_world(x - 0.5, y - 0.5),
@@ -823,11 +966,15 @@ impl Converter<'_> {
     }
 
     fn cell(&self, field: &str, c: [f64; 2]) -> Result<Cell, ScenarioError> {
-        let bad = |reason: &str| ScenarioError::Invalid {
-            path: self.path.to_path_buf(),
-            field: field.to_string(),
-            value: format!("[{}, {}]", c[0], c[1]),
-            reason: reason.to_string(),
+        let bad = |reason: &str| {
+            invalid(
+                self.path,
+                InvalidField::new(
+                    field.to_string(),
+                    format!("[{}, {}]", c[0], c[1]),
+                    reason.to_string(),
+                ),
+            )
         };
         let (x, y) = match self.coords {
             Coordinates::World => {

@@ -504,3 +504,94 @@ fn a_one_cell_corridor_along_the_border_is_driven_through() {
     assert_eq!(episode.metrics.collisions, 0);
     assert_eq!(episode.metrics.recoveries, 0, "{:?}", episode.events);
 }
+
+/// Every value a loaded scenario holds, exactly (`{:?}` of `f64` round-trips).
+fn values(s: &Scenario) -> String {
+    format!(
+        "{:?}",
+        (
+            (&s.name, &s.description, s.coordinates, s.seed, s.profile),
+            (s.start, s.goal, &s.unknown_obstacles, &s.moving_obstacles),
+            (&s.robot, &s.dwa, &s.dwa_weights, &s.navigator),
+            (&s.costmap, &s.sim, &s.given, &s.map_path),
+        )
+    )
+}
+
+#[test]
+fn every_committed_scenario_file_survives_being_written_through_the_schema() {
+    use fusionnav::sim::scenario::ScenarioFile;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments");
+    let mut checked = 0;
+    for set in [
+        "scenarios",
+        "train",
+        "heldout",
+        "nav-train",
+        "nav-heldout",
+        "robot-scale",
+    ] {
+        let mut files: Vec<PathBuf> = std::fs::read_dir(root.join(set))
+            .unwrap()
+            .map(|e| e.unwrap().path())
+            .filter(|p| p.extension().is_some_and(|e| e == "toml"))
+            .collect();
+        files.sort();
+        for path in files {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let Ok(loaded) = Scenario::from_toml_str(&text, &path) else {
+                continue; // not a scenario (a weights or settings file)
+            };
+            let file = ScenarioFile::from_toml_str(&text, &path).unwrap();
+            let written = file.to_toml().unwrap();
+            let again = Scenario::from_toml_str_with_map(&written, &path, loaded.map.clone())
+                .unwrap_or_else(|e| panic!("{}: {e}\n{written}", path.display()));
+            assert_eq!(values(&again), values(&loaded), "{}", path.display());
+            assert_eq!(
+                ScenarioFile::from_toml_str(&written, &path).unwrap(),
+                file,
+                "{}",
+                path.display()
+            );
+            checked += 1;
+        }
+    }
+    assert!(checked >= 100, "only {checked} scenario files");
+}
+
+#[test]
+fn a_bad_navigator_setting_is_named_as_the_navigators() {
+    let text = std::fs::read_to_string(scenarios_dir().join("paper-static.toml")).unwrap();
+    let path = scenarios_dir().join("paper-static.toml");
+    let bad = format!("{text}\n[navigator]\nlookahead = -2\n");
+    let bad = if text.contains("[navigator]") {
+        text.replace("[navigator]", "[navigator]\nlookahead = -2")
+    } else {
+        bad
+    };
+    let err = Scenario::from_toml_str(&bad, &path).unwrap_err();
+    let field = err.field().expect("a field error");
+    assert_eq!(field.field, "navigator.lookahead");
+    assert_eq!(field.value, "-2");
+    let msg = err.to_string();
+    assert!(
+        msg.contains("paper-static.toml") && msg.contains("`navigator.lookahead` = -2"),
+        "{msg}"
+    );
+    assert!(!msg.contains("DWA"), "{msg}");
+    // Built in code, the navigator names it too.
+    let config = fusionnav::nav::NavigatorConfig {
+        lookahead: -2.0,
+        ..Default::default()
+    };
+    let Err(e) =
+        Method::AStarDwa.navigator(None, config, fusionnav::local::DwaConfig::default(), 0.3)
+    else {
+        panic!("a negative lookahead was accepted");
+    };
+    assert!(matches!(e, fusionnav::nav::NavigatorError::Invalid(ref f) if f.field == "lookahead"));
+    assert_eq!(
+        e.to_string(),
+        "navigator setting `lookahead` = -2: must be a positive finite number"
+    );
+}

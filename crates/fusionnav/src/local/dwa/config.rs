@@ -1,6 +1,7 @@
 //! The DWA's settings and weights, read from TOML and checked field by field.
 
 use super::super::critics::{CriticKind, CRITIC_COUNT};
+use crate::config::InvalidField;
 use serde::{Deserialize, Serialize};
 
 /// The weights of the scoring terms: one per critic, in the order of the critic list
@@ -321,16 +322,10 @@ impl DwaConfig {
 /// Why a DWA configuration or weight vector was rejected.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ConfigError {
-    /// A field has a value outside its allowed range.
-    #[error("DWA setting `{field}` = {value}: {reason}")]
-    Invalid {
-        /// The field's name (as in TOML; `weights.heading` for nested ones).
-        field: &'static str,
-        /// The value given.
-        value: f64,
-        /// What is allowed.
-        reason: &'static str,
-    },
+    /// A field has a value outside its allowed range (named as in TOML; `weights.heading` for
+    /// nested ones).
+    #[error("DWA setting {0}")]
+    Invalid(InvalidField),
     /// A weight vector with neither 3 nor 4 entries.
     #[error(
         "DWA weight vector has {got} entries; expected 3 ([alpha, beta, gamma]), 4 (plus path) or 5 (plus time_to_collision)"
@@ -346,10 +341,6 @@ pub enum ConfigError {
 
 impl ConfigError {
     fn invalid(field: &'static str, value: f64, reason: &'static str) -> Self {
-        ConfigError::Invalid {
-            field,
-            value,
-            reason,
-        }
+        ConfigError::Invalid(InvalidField::new(field, value, reason))
     }
 }

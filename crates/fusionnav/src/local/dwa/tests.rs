@@ -454,7 +454,7 @@ fn validation_names_the_field() {
     for (config, field) in cases {
         let err = Dwa::new(config).unwrap_err();
         match &err {
-            ConfigError::Invalid { field: f, .. } => assert_eq!(*f, field),
+            ConfigError::Invalid(e) => assert_eq!(e.field, field),
             other => panic!("unexpected {other:?}"),
         }
         assert!(err.to_string().contains(field), "{err}");
