@@ -5,6 +5,9 @@
 //! episode. Prints the tables (ours beside the paper's) and writes the figures (SVG and PNG), the
 //! animation (SVG) and `index.html` into DIR.
 //!
+//! Each part is computed once into a [`Section`], which is then rendered twice: to the terminal
+//! ([`Section::terminal`]) and into the report ([`Section::html`]).
+//!
 //! DIR is refused when it is not empty and holds no [`MARKER`] file (that is, `demo` did not
 //! make it), unless `--force`.
 
@@ -14,9 +17,10 @@ use anyhow::{Context, Result};
 use fusionnav::grid::Cell;
 use fusionnav::nav::parse_weights;
 use fusionnav::nav::Method;
-use fusionnav::sim::{run_episode, Episode, Outcome, Scenario};
+use fusionnav::sim::{run_episode, Episode, Metrics, Outcome, Scenario};
 use fusionnav::tune::{minimise, DwaObjective, GaConfig, GaResult};
 use fusionnav_experiments::assets::{PAPER_SCENARIOS, TRAIN_WEIGHTS};
+use fusionnav_experiments::fusion::{report_of_runs, RunRecord};
 use fusionnav_experiments::global::{
     global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap,
     CONVENTIONAL_PAPER, IMPROVED_PAPER,
@@ -50,6 +54,17 @@ const GLOBAL_COLUMNS: [&str; 7] = [
     "time/ms",
 ];
 
+/// The columns of the fusion table (Table 9).
+const FUSION_COLUMNS: [&str; 7] = [
+    "scenario",
+    "method",
+    "outcome",
+    "length/m",
+    "nav time/s",
+    "min clearance/m",
+    "replans",
+];
+
 /// GA of the demo: far smaller than the paper's 20 individuals x 30 generations.
 const GA_POPULATION: usize = 8;
 const GA_GENERATIONS: usize = 6;
@@ -65,12 +80,13 @@ struct Out {
 
 impl Out {
     /// Writes `stem.svg` and `stem.png` (the same picture, rasterised) through `save`; returns
-    /// the PNG's name (shown in the report) and the SVG's (linked).
+    /// the report's figure: the PNG shown with `caption`, the SVG linked.
     fn both(
         &mut self,
         stem: &str,
+        caption: String,
         save: impl Fn(&Path) -> Result<(), VizError>,
-    ) -> Result<(String, String)> {
+    ) -> Result<Item> {
         let svg = format!("{stem}.svg");
         let png = format!("{stem}.png");
         for name in [&svg, &png] {
@@ -79,7 +95,132 @@ impl Out {
             })?;
             self.files.push(name.clone());
         }
-        Ok((png, svg))
+        Ok(Item::Image {
+            src: png,
+            caption,
+            link: Some(svg),
+        })
+    }
+
+    /// Writes `name` through `save`.
+    fn file(&mut self, name: &str, save: impl FnOnce(&Path) -> Result<()>) -> Result<()> {
+        crate::outputs::write_atomic(&self.dir.join(name), save)?;
+        self.files.push(name.to_string());
+        Ok(())
+    }
+}
+
+/// A table: column titles and rows of cells.
+struct Grid {
+    header: Vec<String>,
+    rows: Vec<Vec<String>>,
+}
+
+impl Grid {
+    fn new(header: &[&str]) -> Self {
+        Self {
+            header: header.iter().map(|h| h.to_string()).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    fn header(&self) -> Vec<&str> {
+        self.header.iter().map(String::as_str).collect()
+    }
+}
+
+/// What the report shows below a section's table.
+enum Item {
+    /// A figure with its caption, and the file it links to.
+    Image {
+        src: String,
+        caption: String,
+        link: Option<String>,
+    },
+    /// A paragraph that is one link.
+    Link { href: String, text: String },
+}
+
+/// One part of the demo, computed once and rendered to the terminal and into the report.
+struct Section {
+    /// The terminal's lines above the table (the number first).
+    title: String,
+    /// The report's heading.
+    heading: String,
+    /// The report's text under the heading.
+    intro: String,
+    /// The table of results.
+    table: Option<Grid>,
+    /// The terminal's line above the notes.
+    notes_lead: &'static str,
+    /// Lines under the table (the report's paragraphs after it).
+    notes: Vec<String>,
+    /// The report's figures and links.
+    items: Vec<Item>,
+}
+
+impl Section {
+    /// A section of a title, a heading and an intro, with no table, notes or figures yet.
+    fn new(title: String, heading: &str, intro: String) -> Self {
+        Self {
+            title,
+            heading: heading.to_string(),
+            intro,
+            table: None,
+            notes_lead: "",
+            notes: Vec::new(),
+            items: Vec::new(),
+        }
+    }
+
+    /// The terminal text: the title, then the table and its notes and a blank line.
+    fn terminal(&self) -> String {
+        let mut s = format!("{}\n", self.title);
+        if let Some(g) = &self.table {
+            let mut t = Table::new(&g.header());
+            for r in &g.rows {
+                t.row(r.clone());
+            }
+            s.push_str(&t.to_string());
+            if !self.notes.is_empty() {
+                s.push_str(self.notes_lead);
+                s.push('\n');
+                for n in &self.notes {
+                    s.push_str(n);
+                    s.push('\n');
+                }
+            }
+            s.push('\n');
+        }
+        s
+    }
+
+    /// The report's blocks: heading, intro, table, notes, figures and links.
+    fn html(&self, report: &mut Report) -> Result<()> {
+        report.heading(self.heading.clone());
+        report.paragraph(self.intro.clone());
+        if let Some(g) = &self.table {
+            report.table(&g.header(), g.rows.clone());
+        }
+        for n in &self.notes {
+            report.paragraph(n.trim().to_string());
+        }
+        for item in &self.items {
+            match item {
+                Item::Image {
+                    src,
+                    caption,
+                    link: Some(link),
+                } => report.image_with_link(src, caption.clone(), link)?,
+                Item::Image {
+                    src,
+                    caption,
+                    link: None,
+                } => report.image(src, caption.clone())?,
+                Item::Link { href, text } => report.link(href, text.clone())?,
+            };
+        }
+        Ok(())
     }
 }
 
@@ -190,6 +331,9 @@ fn search_figure(map: &PaperMap, method: &str, title: &str) -> Result<(Figure, V
     Ok((fig, plan.waypoints))
 }
 
+/// An episode of the fusion section: (scenario index, method, episode).
+type Run = (usize, Method, Episode);
+
 pub fn run(args: &DemoArgs) -> Result<ExitCode> {
     let started = Instant::now();
     prepare(&args.out, args.force)?;
@@ -207,98 +351,24 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
          binary (experiments/maps, experiments/scenarios). The paper's own numbers are in parentheses \
          or in their own series. Our maps are rebuilt to the paper's description, so the numbers differ.",
     );
-    let say = |pb: &ProgressBar, text: String| pb.suspend(|| print!("{text}"));
-    say(
-        &pb,
-        format!(
+    let mut show = |pb: &ProgressBar, section: &Section| -> Result<()> {
+        let text = section.terminal();
+        pb.suspend(|| print!("{text}"));
+        section.html(&mut report)
+    };
+    pb.suspend(|| {
+        print!(
             "fusionnav demo: the paper's experiments on built-in maps and scenarios -> {}/index.html\n\n",
             args.out.display()
-        ),
-    );
+        )
+    });
 
-    // 1. Global planning: Tables 3-6 and Figures 7-10.
-    let mut reports = Vec::new();
-    let mut t = Table::new(&GLOBAL_COLUMNS);
-    let mut html_rows = Vec::new();
-    report.heading("1. Conventional vs improved A* (Tables 3-6, Figures 7-10)");
-    report.paragraph(format!(
-        "Conventional A*: Euclidean heuristic, any diagonal (the paper's Figure 7 path touches obstacle corners). \
-         Improved A*: pruned neighbourhoods, adaptive heuristic, turn cost, smoothing, no corner cutting. \
-         Planning time: mean ± sd of {REPEATS} runs here; the paper's are MATLAB times."
-    ));
-    for map in &maps {
-        pb.set_message(format!("global planning on {}", map.name));
-        let r = global_report(map, REPEATS);
-        for (label, name, paper) in [
-            (
-                "conventional A*",
-                CONVENTIONAL_PAPER,
-                &map.paper.conventional,
-            ),
-            ("improved A*", IMPROVED_PAPER, &map.paper.improved),
-        ] {
-            let m = row_named(&r, name)?;
-            let cells = global_cells(m, paper);
-            let mut row = vec![map.name.clone(), label.to_string()];
-            row.extend(cells);
-            t.row(row.clone());
-            html_rows.push(row);
-        }
-        let stem = slug(&map.name);
-        let (conv_fig, conv_path) = search_figure(
-            map,
-            CONVENTIONAL_PAPER,
-            &format!("{}: conventional A* search", map.name),
-        )?;
-        let (imp_fig, imp_path) = search_figure(
-            map,
-            IMPROVED_PAPER,
-            &format!("{}: improved A* search", map.name),
-        )?;
-        let mut both = Figure::map(&map.grid);
-        both.title(format!("{}: the two paths", map.name));
-        both.path(&conv_path, palette::PATH, "conventional A*");
-        both.path(&imp_path, palette::PATH_B, "improved A*");
-        both.start_goal(map.start, map.goal);
-        let a = out.both(&format!("search-{stem}-conventional"), |p| conv_fig.save(p))?;
-        let b = out.both(&format!("search-{stem}-improved"), |p| imp_fig.save(p))?;
-        let c = out.both(&format!("paths-{stem}"), |p| both.save(p))?;
-        reports.push((r, [a, b, c]));
-        pb.inc(1);
-    }
-    say(
-        &pb,
-        format!(
-            "1. Conventional vs improved A* on the four paper maps (Tables 3-6), ours (paper); time: mean of {REPEATS} runs\n{t}\n"
-        ),
-    );
-    report.table(&GLOBAL_COLUMNS, html_rows);
-    for (r, [a, b, c]) in &reports {
-        let n = &r.map.name;
-        report.image_with_link(
-            &a.0,
-            format!("{n} (a): conventional A*, explored cells gray"),
-            &a.1,
-        )?;
-        report.image_with_link(
-            &b.0,
-            format!("{n} (b): improved A*, explored cells gray"),
-            &b.1,
-        )?;
-        report.image_with_link(&c.0, format!("{n} (c): both paths"), &c.1)?;
-    }
+    let (global, reports) = global_section(&pb, &mut out, &maps)?;
+    show(&pb, &global)?;
+    show(&pb, &ablation_section(&mut out, &reports)?)?;
 
-    // 2. Ablation.
-    ablation(
-        &pb,
-        &mut out,
-        &mut report,
-        &reports.iter().map(|(r, _)| r).collect::<Vec<_>>(),
-    )?;
-
-    // 3. Fusion: Table 9, Figures 11-12.
     let tuned = parse_weights(TRAIN_WEIGHTS.1, Path::new(TRAIN_WEIGHTS.0))?;
-    let mut episodes: Vec<(usize, Method, Episode)> = Vec::new();
+    let mut episodes: Vec<Run> = Vec::new();
     for (si, s) in scenarios.iter().enumerate() {
         for m in Method::ALL {
             pb.set_message(format!("{} on {}", m.name(), s.name));
@@ -308,50 +378,15 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
             pb.inc(1);
         }
     }
-    fusion(&pb, &mut out, &mut report, &scenarios, &episodes)?;
+    show(&pb, &fusion_section(&mut out, &scenarios, &episodes)?)?;
 
-    // 4. GA convergence.
     pb.set_message("GA");
     let ga = ga(&scenarios, &pb)?;
-    ga_section(&pb, &mut out, &mut report, &ga)?;
+    show(&pb, &ga_section(&mut out, &ga)?)?;
 
-    // 5. Animation.
     pb.set_message("animation");
-    if let Some((si, _, e)) = episodes
-        .iter()
-        .find(|(si, m, _)| scenarios[*si].name == ANIMATED && *m == Method::AStarGaDwa)
-    {
-        let s = &scenarios[*si];
-        let name = format!("animation-{}-{}.svg", s.name, Method::AStarGaDwa.name());
-        crate::outputs::write_atomic(&out.dir.join(&name), |t| {
-            save_episode_animation(t, s, e, &AnimationOptions::default())
-                .map_err(anyhow::Error::from)
-        })?;
-        out.files.push(name.clone());
-        report.heading("5. An episode, animated");
-        report.paragraph(
-            "astar-ga-dwa on the dynamic scenario. Shown: the robot (disc of its radius, heading, dashed DWA \
-             collision radius), the DWA's chosen trajectory each cycle (green: the commanded velocities held over \
-             the prediction horizon; the other rollouts are not recorded), the current sub-goal (cyan diamond), \
-             the current global path (red) and its key nodes (orange squares), the moving obstacle (yellow), \
-             unknown obstacles (gray, black once seen), the trajectory so far and the simulated clock. At most \
-             300 frames.",
-        );
-        report.image(&name, "animated SVG (plays in a browser)")?;
-        let viewer = format!("viewer-{}-{}.html", s.name, Method::AStarGaDwa.name());
-        let page = fusionnav_viz::viewer::page(&fusionnav_viz::viewer::episode_data(s, e));
-        std::fs::write(out.dir.join(&viewer), page)
-            .with_context(|| format!("cannot write {}", out.dir.join(&viewer).display()))?;
-        out.files.push(viewer.clone());
-        report.link(
-            &viewer,
-            "the same episode in the viewer: a time slider over the map, the costmap, every plan, the rollout, \
-             the moving obstacle and plots of speed, clearance and the critics (no network needed)",
-        )?;
-        say(
-            &pb,
-            format!("5. Animation of astar-ga-dwa on {}: {name}\n", s.name),
-        );
+    if let Some(section) = animation_section(&mut out, &scenarios, &episodes)? {
+        show(&pb, &section)?;
     }
     pb.inc(1);
 
@@ -367,6 +402,73 @@ pub fn run(args: &DemoArgs) -> Result<ExitCode> {
         index.display()
     );
     Ok(ExitCode::SUCCESS)
+}
+
+/// Section 1: Tables 3-6 and Figures 7-10; also returns the maps' reports for the ablation.
+fn global_section(
+    pb: &ProgressBar,
+    out: &mut Out,
+    maps: &[PaperMap],
+) -> Result<(Section, Vec<MapReport>)> {
+    let mut section = Section::new(
+        format!("1. Conventional vs improved A* on the four paper maps (Tables 3-6), ours (paper); time: mean of {REPEATS} runs"),
+        "1. Conventional vs improved A* (Tables 3-6, Figures 7-10)",
+        format!(
+            "Conventional A*: Euclidean heuristic, any diagonal (the paper's Figure 7 path touches obstacle corners). \
+             Improved A*: pruned neighbourhoods, adaptive heuristic, turn cost, smoothing, no corner cutting. \
+             Planning time: mean ± sd of {REPEATS} runs here; the paper's are MATLAB times."
+        ),
+    );
+    let mut grid = Grid::new(&GLOBAL_COLUMNS);
+    let mut reports = Vec::new();
+    for map in maps {
+        pb.set_message(format!("global planning on {}", map.name));
+        let r = global_report(map, REPEATS);
+        for (label, name, paper) in [
+            (
+                "conventional A*",
+                CONVENTIONAL_PAPER,
+                &map.paper.conventional,
+            ),
+            ("improved A*", IMPROVED_PAPER, &map.paper.improved),
+        ] {
+            let mut row = vec![map.name.clone(), label.to_string()];
+            row.extend(global_cells(row_named(&r, name)?, paper));
+            grid.rows.push(row);
+        }
+        let (stem, n) = (slug(&map.name), &map.name);
+        let (conv_fig, conv_path) = search_figure(
+            map,
+            CONVENTIONAL_PAPER,
+            &format!("{n}: conventional A* search"),
+        )?;
+        let (imp_fig, imp_path) =
+            search_figure(map, IMPROVED_PAPER, &format!("{n}: improved A* search"))?;
+        let mut both = Figure::map(&map.grid);
+        both.title(format!("{n}: the two paths"));
+        both.path(&conv_path, palette::PATH, "conventional A*");
+        both.path(&imp_path, palette::PATH_B, "improved A*");
+        both.start_goal(map.start, map.goal);
+        section.items.push(out.both(
+            &format!("search-{stem}-conventional"),
+            format!("{n} (a): conventional A*, explored cells gray"),
+            |p| conv_fig.save(p),
+        )?);
+        section.items.push(out.both(
+            &format!("search-{stem}-improved"),
+            format!("{n} (b): improved A*, explored cells gray"),
+            |p| imp_fig.save(p),
+        )?);
+        section.items.push(out.both(
+            &format!("paths-{stem}"),
+            format!("{n} (c): both paths"),
+            |p| both.save(p),
+        )?);
+        reports.push(r);
+        pb.inc(1);
+    }
+    section.table = Some(grid);
+    Ok((section, reports))
 }
 
 /// The table cells of one global-planning row: ours (paper).
@@ -386,16 +488,18 @@ fn global_cells(m: &MethodRow, p: &PlannerRow) -> Vec<String> {
     ]
 }
 
-fn ablation(
-    pb: &ProgressBar,
-    out: &mut Out,
-    report: &mut Report,
-    reports: &[&MapReport],
-) -> Result<()> {
+/// Section 2: the ablation of the improved A*'s modules, from the maps' reports.
+fn ablation_section(out: &mut Out, reports: &[MapReport]) -> Result<Section> {
+    let mut section = Section::new(
+        "2. Ablation of the improved A*'s modules: expanded nodes and turning angle per map (extreme = 50x50 extreme)\n   ('none' = conventional A* with the improved one's heuristic and diagonal rule)".into(),
+        "2. Ablation of the improved A*'s modules",
+        "Each module alone, all but one, none and all, on each map. 'none' is the conventional A* with the \
+         improved one's heuristic and diagonal rule; the chart shows each metric as % of 'none', averaged over the maps."
+            .into(),
+    );
     let Some(first) = reports.first() else {
-        return Ok(());
+        return Ok(section);
     };
-    let configs: Vec<String> = first.ablation.iter().map(|r| r.method.clone()).collect();
     let mut header: Vec<String> = vec!["configuration".into()];
     // Short map names: "nodes 10x10", then "30x30", ...; "turning/° 10x10", then "30x30", ...
     let short = |name: &str| name.replace("50x50 extreme", "extreme");
@@ -408,11 +512,12 @@ fn ablation(
             }
         }));
     }
-    let header_ref: Vec<&str> = header.iter().map(String::as_str).collect();
-    let mut t = Table::new(&header_ref);
-    let mut rows = Vec::new();
-    for (i, c) in configs.iter().enumerate() {
-        let mut row = vec![c.clone()];
+    let mut grid = Grid {
+        header,
+        rows: Vec::new(),
+    };
+    for (i, c) in first.ablation.iter().enumerate() {
+        let mut row = vec![c.method.clone()];
         row.extend(reports.iter().map(|r| {
             r.ablation
                 .get(i)
@@ -423,49 +528,32 @@ fn ablation(
                 .get(i)
                 .map_or("-".into(), |a| format!("{:.1}", a.turning_angle_deg))
         }));
-        t.row(row.clone());
-        rows.push(row);
+        grid.rows.push(row);
     }
-    pb.suspend(|| {
-        print!(
-            "2. Ablation of the improved A*'s modules: expanded nodes and turning angle per map (extreme = 50x50 extreme)\n   ('none' = conventional A* with the improved one's heuristic and diagonal rule)\n{t}\n"
-        )
-    });
-    let chart = fusionnav_viz::experiment::ablation_chart(reports);
-    let (shown, link) = out.both("ablation", |p| chart.save(p))?;
-    report.heading("2. Ablation of the improved A*'s modules");
-    report.paragraph(
-        "Each module alone, all but one, none and all, on each map. 'none' is the conventional A* with the \
-         improved one's heuristic and diagonal rule; the chart shows each metric as % of 'none', averaged over the maps.",
-    );
-    report.table(&header_ref, rows);
-    report.image_with_link(
-        &shown,
-        "ablation: expanded nodes, turning angle and length, % of 'none'",
-        &link,
-    )?;
-    Ok(())
+    section.table = Some(grid);
+    let refs: Vec<&MapReport> = reports.iter().collect();
+    let chart = fusionnav_viz::experiment::ablation_chart(&refs);
+    section.items.push(out.both(
+        "ablation",
+        "ablation: expanded nodes, turning angle and length, % of 'none'".into(),
+        |p| chart.save(p),
+    )?);
+    Ok(section)
 }
 
-fn fusion(
-    pb: &ProgressBar,
-    out: &mut Out,
-    report: &mut Report,
-    scenarios: &[Scenario],
-    episodes: &[(usize, Method, Episode)],
-) -> Result<()> {
+/// Section 3: Table 9 and Figures 11-12, with the reductions of section 4.3 as
+/// [`fusionnav_experiments::fusion`] computes them.
+fn fusion_section(out: &mut Out, scenarios: &[Scenario], episodes: &[Run]) -> Result<Section> {
     let paper = paper::table9;
-    let header = [
-        "scenario",
-        "method",
-        "outcome",
-        "length/m",
-        "nav time/s",
-        "min clearance/m",
-        "replans",
-    ];
-    let mut t = Table::new(&header);
-    let mut rows = Vec::new();
+    let mut section = Section::new(
+        "3. The three fusion methods (Table 9; paper values, for the dynamic scenario, in parentheses)".into(),
+        "3. The three fusion methods (Table 9, Figures 11-12)",
+        "astar-dwa: conventional A* + classic DWA; m-astar-dwa: clearance-keeping A* + DWA with a path term; \
+         astar-ga-dwa: improved A* + key nodes + DWA weights tuned offline by the GA on the training scenarios (experiments/weights/train.toml, built in). \
+         The paper's Table 9 is the dynamic scenario; its values are in parentheses."
+            .into(),
+    );
+    let mut grid = Grid::new(&FUSION_COLUMNS);
     for (si, m, e) in episodes {
         let s = &scenarios[*si];
         let k = &e.metrics;
@@ -474,7 +562,7 @@ fn fusion(
             (true, Some(p)) => vs(ours, format!("{p:.2}")),
             _ => ours,
         };
-        let row = vec![
+        grid.rows.push(vec![
             s.name.clone(),
             m.name().to_string(),
             k.outcome.to_string(),
@@ -488,65 +576,11 @@ fn fusion(
             ),
             format!("{:.3}", k.min_clearance),
             k.replans.to_string(),
-        ];
-        t.row(row.clone());
-        rows.push(row);
+        ]);
     }
-    // Reductions of astar-ga-dwa on the dynamic scenario, as section 4.3 quotes them.
-    let mut notes = Vec::new();
-    for (si, s) in scenarios.iter().enumerate() {
-        if s.moving_obstacles.is_empty() {
-            continue;
-        }
-        let get = |m: Method| {
-            episodes
-                .iter()
-                .find(|(i, mm, e)| *i == si && *mm == m && e.metrics.outcome == Outcome::Reached)
-                .map(|(_, _, e)| e.metrics)
-        };
-        let Some(ours) = get(Method::AStarGaDwa) else {
-            continue;
-        };
-        for base in [Method::AStarDwa, Method::MAStarDwa] {
-            let (Some(b), Some(pb_), Some(pg)) =
-                (get(base), paper(base), paper(Method::AStarGaDwa))
-            else {
-                continue;
-            };
-            let red = |a: f64, b: f64| 100.0 * (b - a) / b;
-            notes.push(format!(
-                "   {} vs {}: length -{:.1}% (paper -{:.2}%), time -{:.1}% (paper -{:.2}%)",
-                Method::AStarGaDwa.name(),
-                base.name(),
-                red(ours.path_length, b.path_length),
-                red(pg.path_length, pb_.path_length),
-                red(ours.nav_time_s, b.nav_time_s),
-                red(pg.nav_time_s, pb_.nav_time_s),
-            ));
-        }
-    }
-    pb.suspend(|| {
-        print!(
-            "3. The three fusion methods (Table 9; paper values, for the dynamic scenario, in parentheses)\n{t}"
-        );
-        if !notes.is_empty() {
-            println!("   reductions on the dynamic scenario (section 4.3):");
-            for n in &notes {
-                println!("{n}");
-            }
-        }
-        println!();
-    });
-    report.heading("3. The three fusion methods (Table 9, Figures 11-12)");
-    report.paragraph(
-        "astar-dwa: conventional A* + classic DWA; m-astar-dwa: clearance-keeping A* + DWA with a path term; \
-         astar-ga-dwa: improved A* + key nodes + DWA weights tuned offline by the GA on the training scenarios (experiments/weights/train.toml, built in). \
-         The paper's Table 9 is the dynamic scenario; its values are in parentheses.",
-    );
-    report.table(&header, rows);
-    for n in &notes {
-        report.paragraph(n.trim().to_string());
-    }
+    section.table = Some(grid);
+    section.notes_lead = "   reductions on the dynamic scenario (section 4.3):";
+    section.notes = reduction_notes(scenarios, episodes);
     // Table 9 charts.
     let names: Vec<String> = Method::ALL.iter().map(|m| m.name().to_string()).collect();
     for (stem, title, unit, f, pf) in [
@@ -554,7 +588,7 @@ fn fusion(
             "table9-length",
             "Path length (Table 9)",
             "path length / m",
-            (|m: &fusionnav::sim::Metrics| m.path_length) as fn(&fusionnav::sim::Metrics) -> f64,
+            (|m: &Metrics| m.path_length) as fn(&Metrics) -> f64,
             (|p: &Table9Row| p.path_length) as fn(&Table9Row) -> f64,
         ),
         (
@@ -588,33 +622,70 @@ fn fusion(
                 .collect();
             c.series(format!("ours: {}", s.name), SERIES_COLORS[si % 4], values);
         }
-        let (shown, link) = out.both(stem, |p| c.save(p))?;
-        report.image_with_link(
-            &shown,
+        section.items.push(out.both(
+            stem,
             format!("{title}: the paper's vs ours (reached runs only)"),
-            &link,
-        )?;
+            |p| c.save(p),
+        )?);
     }
     // Trajectory figures.
     for (si, m, e) in episodes {
         let s = &scenarios[*si];
         let fig = episode_figure(s, e);
-        let (shown, link) =
-            out.both(&format!("fusion-{}-{}", s.name, m.name()), |p| fig.save(p))?;
-        report.image_with_link(
-            &shown,
-            format!(
-                "{}: {} ({}, {:.2} m, {:.1} s)",
-                s.name,
-                m.name(),
-                e.metrics.outcome,
-                e.metrics.path_length,
-                e.metrics.nav_time_s
-            ),
-            &link,
-        )?;
+        let caption = format!(
+            "{}: {} ({}, {:.2} m, {:.1} s)",
+            s.name,
+            m.name(),
+            e.metrics.outcome,
+            e.metrics.path_length,
+            e.metrics.nav_time_s
+        );
+        section.items.push(
+            out.both(&format!("fusion-{}-{}", s.name, m.name()), caption, |p| {
+                fig.save(p)
+            })?,
+        );
     }
-    Ok(())
+    Ok(section)
+}
+
+/// The reductions of `astar-ga-dwa` on each dynamic scenario, as section 4.3 quotes them:
+/// [`report_of_runs`] of that scenario's episodes (ours; the paper's from its Table 9).
+fn reduction_notes(scenarios: &[Scenario], episodes: &[Run]) -> Vec<String> {
+    let mut notes = Vec::new();
+    for (si, s) in scenarios.iter().enumerate() {
+        if s.moving_obstacles.is_empty() {
+            continue;
+        }
+        let runs: Vec<RunRecord> = episodes
+            .iter()
+            .filter(|(i, ..)| *i == si)
+            .map(|(_, m, e)| RunRecord {
+                scenario: s.name.clone(),
+                seed: s.seed,
+                method: *m,
+                weights: e.weights,
+                success: e.metrics.succeeded(),
+                metrics: e.metrics,
+            })
+            .collect();
+        let report = report_of_runs(vec![s.name.clone()], None, 1, runs);
+        for r in &report.reductions {
+            let (Some(length), Some(time)) = (r.path_length_pct, r.nav_time_pct) else {
+                continue;
+            };
+            notes.push(format!(
+                "   {} vs {}: length -{:.1}% (paper -{:.2}%), time -{:.1}% (paper -{:.2}%)",
+                Method::AStarGaDwa.name(),
+                r.baseline.name(),
+                length,
+                r.paper_table_path_length_pct,
+                time,
+                r.paper_table_nav_time_pct,
+            ));
+        }
+    }
+    notes
 }
 
 /// A short GA run of the DWA weights of `astar-ga-dwa` on the built-in scenarios.
@@ -629,27 +700,79 @@ fn ga(scenarios: &[Scenario], pb: &ProgressBar) -> Result<GaResult> {
     Ok(result)
 }
 
-fn ga_section(pb: &ProgressBar, out: &mut Out, report: &mut Report, ga: &GaResult) -> Result<()> {
+/// Section 4: the GA's convergence.
+fn ga_section(out: &mut Out, ga: &GaResult) -> Result<Section> {
     let penalty = GaConfig::default().penalty;
     let hist = &ga.history;
-    let c = fusionnav_viz::tuning::convergence_chart(hist, penalty, "fitness: time/s + length/m");
-    let (shown, link) = out.both("ga-convergence", |p| c.save(p))?;
     let failures: usize = hist.iter().map(|g| g.failures).sum();
     let first = hist.first().map_or(f64::NAN, |g| g.best);
     let line = format!(
-        "4. GA of the DWA weights (a short run: {GA_POPULATION} x {GA_GENERATIONS}; the paper's is 20 x 30): best fitness {:.1} -> {:.1} \
-         (time/s + length/m, mean over the 2 scenarios); best genes [velocity, heading, clearance] = [{}]; {} failed runs\n",
+        "GA of the DWA weights (a short run: {GA_POPULATION} x {GA_GENERATIONS}; the paper's is 20 x 30): best fitness {:.1} -> {:.1} \
+         (time/s + length/m, mean over the 2 scenarios); best genes [velocity, heading, clearance] = [{}]; {} failed runs",
         first,
         ga.best_fitness,
         ga.best.iter().map(|v| format!("{v:.3}")).collect::<Vec<_>>().join(", "),
         failures
     );
-    pb.suspend(|| print!("{line}"));
-    report.heading("4. GA convergence");
-    report.paragraph(format!(
-        "{} Failed runs cost the penalty {penalty:.0e}; lines above the plot's top are clipped.",
-        line.trim_start_matches("4. ").trim()
-    ));
-    report.image_with_link(&shown, "best, mean and worst fitness per generation", &link)?;
-    Ok(())
+    let mut section = Section::new(
+        format!("4. {line}"),
+        "4. GA convergence",
+        format!("{line} Failed runs cost the penalty {penalty:.0e}; lines above the plot's top are clipped."),
+    );
+    let c = fusionnav_viz::tuning::convergence_chart(hist, penalty, "fitness: time/s + length/m");
+    section.items.push(out.both(
+        "ga-convergence",
+        "best, mean and worst fitness per generation".into(),
+        |p| c.save(p),
+    )?);
+    Ok(section)
+}
+
+/// Section 5: the animated `astar-ga-dwa` episode of [`ANIMATED`] and its viewer page, when
+/// that scenario is built in.
+fn animation_section(
+    out: &mut Out,
+    scenarios: &[Scenario],
+    episodes: &[Run],
+) -> Result<Option<Section>> {
+    let method = Method::AStarGaDwa;
+    let Some((si, _, e)) = episodes
+        .iter()
+        .find(|(si, m, _)| scenarios[*si].name == ANIMATED && *m == method)
+    else {
+        return Ok(None);
+    };
+    let s = &scenarios[*si];
+    let name = format!("animation-{}-{}.svg", s.name, method.name());
+    out.file(&name, |t| {
+        save_episode_animation(t, s, e, &AnimationOptions::default()).map_err(anyhow::Error::from)
+    })?;
+    let viewer = format!("viewer-{}-{}.html", s.name, method.name());
+    let page = fusionnav_viz::viewer::page(&fusionnav_viz::viewer::episode_data(s, e));
+    std::fs::write(out.dir.join(&viewer), page)
+        .with_context(|| format!("cannot write {}", out.dir.join(&viewer).display()))?;
+    out.files.push(viewer.clone());
+    let mut section = Section::new(
+        format!("5. Animation of {} on {}: {name}", method.name(), s.name),
+        "5. An episode, animated",
+        "astar-ga-dwa on the dynamic scenario. Shown: the robot (disc of its radius, heading, dashed DWA \
+         collision radius), the DWA's chosen trajectory each cycle (green: the commanded velocities held over \
+         the prediction horizon; the other rollouts are not recorded), the current sub-goal (cyan diamond), \
+         the current global path (red) and its key nodes (orange squares), the moving obstacle (yellow), \
+         unknown obstacles (gray, black once seen), the trajectory so far and the simulated clock. At most \
+         300 frames."
+            .into(),
+    );
+    section.items.push(Item::Image {
+        src: name,
+        caption: "animated SVG (plays in a browser)".into(),
+        link: None,
+    });
+    section.items.push(Item::Link {
+        href: viewer,
+        text: "the same episode in the viewer: a time slider over the map, the costmap, every plan, the rollout, \
+               the moving obstacle and plots of speed, clearance and the critics (no network needed)"
+            .into(),
+    });
+    Ok(Some(section))
 }
