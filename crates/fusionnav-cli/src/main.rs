@@ -5,6 +5,7 @@
 mod args;
 mod baselines;
 mod cmd;
+mod config;
 mod exit;
 mod output;
 mod outputs;

@@ -1,7 +1,7 @@
 //! `fusionnav bench-nav DIR`: the navigation benchmark.
 
-use super::load_scenarios;
 use crate::args::BenchNavArgs;
+use crate::config::RunConfig;
 use crate::output::Table;
 use anyhow::Result;
 use fusionnav::nav::read_weights;
@@ -19,7 +19,7 @@ fn prop(p: &Proportion) -> String {
     )
 }
 
-pub fn run(args: &BenchNavArgs) -> Result<ExitCode> {
+pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let worlds = args
         .barn
         .as_deref()
@@ -50,7 +50,7 @@ pub fn run(args: &BenchNavArgs) -> Result<ExitCode> {
             .iter()
             .map(|w| w.scenario())
             .collect::<Result<Vec<_>, _>>()?,
-        None => load_scenarios(std::slice::from_ref(dir), None)?,
+        None => cfg.load_scenarios(std::slice::from_ref(dir), None)?,
     };
     if scenarios.is_empty() {
         anyhow::bail!("{}: no scenario files (*.toml) to run", dir.display());

@@ -1,7 +1,8 @@
 //! `fusionnav compare`: the three fusion methods on scenarios, as the paper's Table 9.
 
-use super::{figure_outputs, load_scenarios, save_figure};
+use super::{figure_outputs, save_figure};
 use crate::args::CompareArgs;
+use crate::config::RunConfig;
 use crate::exit::Exit;
 use crate::output::Table;
 use crate::outputs::Outputs;
@@ -42,12 +43,12 @@ pub struct CompareInputs {
     paper: bool,
 }
 
-pub fn run(args: &CompareArgs) -> Result<ExitCode> {
+pub fn run(args: &CompareArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.out.force);
     let figures = figure_outputs(&mut outs, &args.out)?;
     // Whether these are the paper's scenarios is what their files say; `--profile` then only
     // chooses the navigator they are run with.
-    let mut scenarios = load_scenarios(&args.scenarios, None)?;
+    let mut scenarios = cfg.load_scenarios(&args.scenarios, None)?;
     let paper = scenarios.iter().all(|s| s.profile == Profile::Paper);
     if let Some(p) = args.profile {
         for s in &mut scenarios {

@@ -1,12 +1,12 @@
 //! `fusionnav info MAP`.
 
-use super::load_map;
 use crate::args::InfoArgs;
+use crate::config::RunConfig;
 use anyhow::Result;
 use std::process::ExitCode;
 
-pub fn run(args: &InfoArgs) -> Result<ExitCode> {
-    let map = load_map(&args.map, &args.map_args)?;
+pub fn run(args: &InfoArgs, cfg: &RunConfig) -> Result<ExitCode> {
+    let map = cfg.load_map(&args.map, &args.map_args)?;
     let g = &map.grid;
     let c = g.counts();
     let o = g.origin();

@@ -1,10 +1,8 @@
 //! `fusionnav plan`.
 
-use super::{
-    build_planner, figure_outputs, load_map, parse_cell_pair, parse_pair, plan_error_text,
-    save_figure,
-};
+use super::{figure_outputs, plan_error_text, save_figure};
 use crate::args::PlanArgs;
+use crate::config::{build_planner, parse_cell_pair, parse_pair, RunConfig};
 use crate::exit::Exit;
 use crate::outputs::Outputs;
 use crate::usage;
@@ -14,28 +12,47 @@ use fusionnav::grid::{Cell, Costmap, CostmapConfig};
 use fusionnav::io::{LoadedMap, MapFormat};
 use std::process::ExitCode;
 
-/// Resolves a `--start`/`--goal` value to an internal cell.
-fn endpoint(map: &LoadedMap, flag: &str, text: &str, world: bool) -> Result<Cell> {
-    if world {
-        if map.format != MapFormat::Ros {
-            return Err(usage!(
-                "{flag}: --world needs a ROS map (a map with a resolution and an origin)"
-            ));
-        }
-        let (x, y) = parse_pair(flag, text)?;
-        return map
-            .grid
-            .world_to_cell(x, y)
-            .ok_or_else(|| usage!("{flag} ({x}, {y}) m lies outside the map"));
+/// A `--start`/`--goal` value, parsed before any work: metres (`--world`) or a cell in the
+/// map file's convention.
+#[derive(Clone, Copy, Debug)]
+enum Endpoint {
+    World(f64, f64),
+    Cell(i64, i64),
+}
+
+impl Endpoint {
+    fn parse(flag: &str, text: &str, world: bool) -> Result<Self> {
+        Ok(if world {
+            let (x, y) = parse_pair(flag, text)?;
+            Self::World(x, y)
+        } else {
+            let (x, y) = parse_cell_pair(flag, text)?;
+            Self::Cell(x, y)
+        })
     }
-    let (x, y) = parse_cell_pair(flag, text)?;
-    map.to_cell(x, y).ok_or_else(|| {
-        usage!(
-            "{flag} cell ({x}, {y}) is outside the map ({} x {} cells)",
-            map.grid.width(),
-            map.grid.height()
-        )
-    })
+
+    /// The internal cell on `map`.
+    fn cell(self, map: &LoadedMap, flag: &str) -> Result<Cell> {
+        match self {
+            Self::World(x, y) => {
+                if map.format != MapFormat::Ros {
+                    return Err(usage!(
+                        "{flag}: --world needs a ROS map (a map with a resolution and an origin)"
+                    ));
+                }
+                map.grid
+                    .world_to_cell(x, y)
+                    .ok_or_else(|| usage!("{flag} ({x}, {y}) m lies outside the map"))
+            }
+            Self::Cell(x, y) => map.to_cell(x, y).ok_or_else(|| {
+                usage!(
+                    "{flag} cell ({x}, {y}) is outside the map ({} x {} cells)",
+                    map.grid.width(),
+                    map.grid.height()
+                )
+            }),
+        }
+    }
 }
 
 /// World metres (map frame) of cell centres as `[[x, y], ...]`, rounded to a micrometre.
@@ -95,7 +112,7 @@ fn clearance(grid: &fusionnav::grid::OccupancyGrid, cells: &[Cell]) -> (f64, f64
     (min, mean)
 }
 
-pub fn run(args: &PlanArgs) -> Result<ExitCode> {
+pub fn run(args: &PlanArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.out.force);
     let figures = figure_outputs(&mut outs, &args.out)?;
     if let Some(r) = args.robot_radius {
@@ -106,11 +123,13 @@ pub fn run(args: &PlanArgs) -> Result<ExitCode> {
         }
     }
     let mut planner = build_planner(&args.planner)?;
-    let mut map = load_map(&args.map, &args.map_args)?;
+    let start = Endpoint::parse("--start", &args.start, args.world)?;
+    let goal = Endpoint::parse("--goal", &args.goal, args.world)?;
+    let mut map = cfg.load_map(&args.map, &args.map_args)?;
     // The map as read, for the figure (the inflation is drawn as its own layer).
     let as_read = map.grid.clone();
-    let start = endpoint(&map, "--start", &args.start, args.world)?;
-    let goal = endpoint(&map, "--goal", &args.goal, args.world)?;
+    let start = start.cell(&map, "--start")?;
+    let goal = goal.cell(&map, "--goal")?;
     let mut costmap = None;
     if args.costmap {
         // Unset, the inflation radius follows the robot model's formula.

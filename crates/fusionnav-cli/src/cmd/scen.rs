@@ -1,8 +1,8 @@
 //! `fusionnav scen FILE.scen`: every query of a Moving AI scenario against its optimal length.
 
-use super::{build_planner, diagonal_rule, load_map};
 use crate::args::{MapArgs, PlannerArg, ScenArgs, UnknownArg};
 use crate::baselines::{pathfinding_astar, GridPathfindingJps};
+use crate::config::{build_planner, diagonal_rule, search_limits, RunConfig};
 use anyhow::{Context, Result};
 use fusionnav::global::astar::{AStar, AStarConfig};
 use fusionnav::global::GlobalPlanner;
@@ -49,14 +49,18 @@ pub struct ScenInputs {
     queries: usize,
 }
 
-pub fn run(args: &ScenArgs) -> Result<ExitCode> {
+pub fn run(args: &ScenArgs, cfg: &RunConfig) -> Result<ExitCode> {
+    let mut planner = build_planner(&args.planner)?;
+    if args.compare && (planner.name() != "astar" || args.planner.diagonal.is_some()) {
+        anyhow::bail!("--compare runs its own four planners: drop --planner, --diagonal and the planner options");
+    }
     let scen = movingai::read_scen(&args.scen)?;
     one_map(&args.scen, &scen)?;
     let map_path = match &args.map {
         Some(p) => p.clone(),
         None => default_map_path(&args.scen, &scen)?,
     };
-    let map = load_map(
+    let map = cfg.load_map(
         &map_path,
         &MapArgs {
             format: None,
@@ -67,7 +71,6 @@ pub fn run(args: &ScenArgs) -> Result<ExitCode> {
     if args.compare {
         return compare(args, &scen, &map.grid);
     }
-    let mut planner = build_planner(&args.planner)?;
     let optimal_planner = args.planner.planner != PlannerArg::Improved;
     let mut reference = AStar::new(AStarConfig {
         diagonal: diagonal_rule(args.planner.diagonal),
@@ -250,10 +253,7 @@ pub fn report(
 /// checked against the file's optimal ones. Fails unless our two planners and `pathfinding`'s are
 /// right on every query; `grid_pathfinding`'s wrong lengths are counted.
 fn compare(args: &ScenArgs, scen: &movingai::Scenario, grid: &OccupancyGrid) -> Result<ExitCode> {
-    if build_planner(&args.planner)?.name() != "astar" || args.planner.diagonal.is_some() {
-        anyhow::bail!("--compare runs its own four planners: drop --planner, --diagonal and the planner options");
-    }
-    let limits = super::search_limits(&args.planner)?;
+    let limits = search_limits(&args.planner)?;
     let mut jps = JumpPointSearch::new(limits);
     let mut astar = AStar::default();
     astar.set_limits(limits);

@@ -1,7 +1,8 @@
 //! `fusionnav simulate SCENARIO.toml`.
 
-use super::{figure_outputs, load_scenario, save_figure};
+use super::{figure_outputs, save_figure};
 use crate::args::SimulateArgs;
+use crate::config::RunConfig;
 use crate::exit::Exit;
 use crate::outputs::Outputs;
 use crate::usage;
@@ -15,7 +16,7 @@ pub fn parse_method(name: &str) -> Result<Method> {
     name.parse::<Method>().map_err(|e| usage!("--method: {e}"))
 }
 
-pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
+pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let method = parse_method(&args.method)?;
     let mut outs = Outputs::new(args.out.force);
     let trace = outs.declare("--trace", args.trace.as_deref(), &["csv"])?;
@@ -45,7 +46,7 @@ pub fn run(args: &SimulateArgs) -> Result<ExitCode> {
             ));
         }
     }
-    let scenario = load_scenario(&args.scenario, args.profile)?;
+    let scenario = cfg.load_scenario(&args.scenario, args.profile)?;
     if args.print_config {
         let resolved = scenario.resolve()?;
         if args.json {

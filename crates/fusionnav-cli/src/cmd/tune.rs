@@ -1,7 +1,7 @@
 //! `fusionnav tune`: offline GA tuning of the DWA weights (paper eq. 23-29).
 
-use super::{budget, load_scenarios};
 use crate::args::{AggregateArg, ObjectiveArg, TuneArgs};
+use crate::config::RunConfig;
 use crate::exit::Exit;
 use crate::outputs::Outputs;
 use crate::usage;
@@ -47,7 +47,7 @@ fn history_csv(history: &[GenerationStats]) -> String {
     s
 }
 
-pub fn run(args: &TuneArgs) -> Result<ExitCode> {
+pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.force);
     let out = outs.declare("--out", args.out.as_deref(), &["toml"])?;
     let csv = outs.declare("--csv", args.csv.as_deref(), &["csv"])?;
@@ -60,13 +60,13 @@ pub fn run(args: &TuneArgs) -> Result<ExitCode> {
         ..GaConfig::default()
     };
     config.validate().map_err(|e| usage!("{e}"))?;
-    budget()
+    cfg.budget
         .check_ga(config.population, config.generations)
         .map_err(|e| usage!("{e}"))?;
     if args.threads == Some(0) {
         return Err(usage!("--threads 0: expected at least 1"));
     }
-    let scenarios = load_scenarios(&args.scenarios, args.profile)?;
+    let scenarios = cfg.load_scenarios(&args.scenarios, args.profile)?;
     let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
     let objective = DwaObjective::new(scenarios)?
         .with_kind(match args.objective {

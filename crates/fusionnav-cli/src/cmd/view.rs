@@ -1,8 +1,8 @@
 //! `fusionnav view EPISODE_DIR|SCENARIO`: the episode viewer, served on 127.0.0.1.
 
-use super::load_scenario;
 use super::simulate::parse_method;
 use crate::args::ViewArgs;
+use crate::config::RunConfig;
 use crate::exit::Exit;
 use crate::outputs::Outputs;
 use anyhow::{bail, Context, Result};
@@ -43,12 +43,12 @@ fn read_episode_dir(dir: &Path) -> Result<Value> {
 }
 
 /// The viewer's data for the argument: an episode folder, or a scenario simulated now.
-fn load(args: &ViewArgs) -> Result<Value> {
+fn load(args: &ViewArgs, cfg: &RunConfig) -> Result<Value> {
     if args.episode.is_dir() {
         return read_episode_dir(&args.episode);
     }
     let method = parse_method(&args.method)?;
-    let scenario = load_scenario(&args.episode, None)?;
+    let scenario = cfg.load_scenario(&args.episode, None)?;
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.episode.display()))?;
@@ -69,10 +69,10 @@ fn open_browser(url: &str) -> std::io::Result<()> {
     cmd.arg(url).spawn().map(|_| ())
 }
 
-pub fn run(args: &ViewArgs) -> Result<ExitCode> {
+pub fn run(args: &ViewArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let mut outs = Outputs::new(args.force);
     let html = outs.declare("--html", args.html.as_deref(), &["html", "htm"])?;
-    let data = load(args)?;
+    let data = load(args, cfg)?;
     let page = fusionnav_viz::viewer::page(&data);
     if let Some(h) = &html {
         outs.put(Some(h), &page)?;
