@@ -1,48 +1,17 @@
-//! End-to-end tests of the `fusionnav` binary.
+//! End-to-end tests of the `fusionnav` binary: one test binary, the commands' tests here and
+//! in `cli/`, the shared helpers and the argument builder in `cli/support.rs`.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+#[path = "cli/demo.rs"]
+mod demo;
 #[path = "cli/hostile.rs"]
 mod hostile;
+#[path = "cli/support.rs"]
+mod support;
 
-fn data(rel: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../fusionnav/tests/data")
-        .join(rel)
-}
-
-fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fusionnav"))
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-fn json(o: &Output) -> serde_json::Value {
-    serde_json::from_str(stdout(o).trim()).expect("stdout is one JSON object")
-}
-
-/// A path in the test folder with no file at it.
-fn fresh(name: &str) -> PathBuf {
-    let p = tmp(name);
-    let _ = std::fs::remove_file(&p);
-    p
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir = std::env::temp_dir().join(format!("fusionnav-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    dir.join(name)
-}
+use support::*;
 
 #[test]
 fn info_json_has_the_documented_keys() {
@@ -267,12 +236,6 @@ fn malformed_maps_name_the_file_and_line() {
     assert_eq!(o.status.code(), Some(1));
     let err = stderr(&o);
     assert!(err.contains("bad.map") && err.contains(":6"), "{err}");
-}
-
-fn scenario(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("../../experiments/scenarios")
-        .join(name)
 }
 
 #[test]
@@ -525,41 +488,25 @@ fn compare_prints_table9_rows_for_the_three_methods() {
 
 #[test]
 fn generate_is_deterministic_and_refuses_to_overwrite() {
-    let dir = tmp("generated");
-    let _ = std::fs::remove_dir_all(&dir);
-    let o = run(&[
-        "generate",
-        "--out",
-        dir.to_str().unwrap(),
-        "--prefix",
-        "g",
-        "--seeds",
-        "5",
-    ]);
+    let dir = folder("generated");
+    let gen = fusionnav("generate")
+        .flag("--out", &dir)
+        .flag("--prefix", "g")
+        .flag("--seeds", "5");
+    let o = gen.run();
     assert!(o.status.success(), "{}", stderr(&o));
     let first = std::fs::read(dir.join("g-005.toml")).unwrap();
-    let o = run(&[
-        "generate",
-        "--out",
-        dir.to_str().unwrap(),
-        "--prefix",
-        "g",
-        "--seeds",
-        "5",
-    ]);
-    assert_eq!(o.status.code(), Some(2));
-    let o = run(&[
-        "generate",
-        "--out",
-        dir.to_str().unwrap(),
-        "--prefix",
-        "g",
-        "--seeds",
-        "5",
-        "--force",
-    ]);
-    assert!(o.status.success());
+    assert_eq!(gen.run().status.code(), Some(2));
+    assert!(gen.clone().arg("--force").run().status.success());
     assert_eq!(std::fs::read(dir.join("g-005.toml")).unwrap(), first);
+    // The file is the schema's: it loads, and names its map and coordinates.
+    let text = String::from_utf8(first).unwrap();
+    assert!(text.contains("map = \"g-005.txt\"") && text.contains("coordinates = \"paper\""));
+    let o = fusionnav("simulate")
+        .arg(dir.join("g-005.toml"))
+        .arg("--print-config")
+        .run();
+    assert!(o.status.success(), "{}", stderr(&o));
 }
 
 /// `plan` on the TurtleBot3 sandbox from (-1.5, -0.5) m to (1.5, 0.5) m, with more flags.

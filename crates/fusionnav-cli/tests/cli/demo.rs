@@ -1,23 +1,7 @@
 //! `fusionnav demo`: what it writes, and the folders it refuses.
 
-use std::path::{Component, Path, PathBuf};
-use std::process::{Command, Output};
-
-fn fusionnav(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_fusionnav"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run fusionnav")
-}
-
-fn tmp(name: &str) -> PathBuf {
-    let dir =
-        std::env::temp_dir().join(format!("fusionnav-demo-test-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&dir);
-    std::fs::create_dir_all(&dir).unwrap();
-    dir
-}
+use super::support::{folder, fusionnav};
+use std::path::{Component, Path};
 
 /// Every `src="..."` and `href="..."` value of an HTML document.
 fn references(html: &str) -> Vec<String> {
@@ -37,9 +21,12 @@ fn references(html: &str) -> Vec<String> {
 #[test]
 fn demo_writes_a_report_whose_links_are_files_it_wrote() {
     // Run from an unrelated folder: everything the demo needs is built into the binary.
-    let cwd = tmp("run");
+    let cwd = folder("demo-run");
     let out = cwd.join("out");
-    let r = fusionnav(&["demo", "--out", out.to_str().unwrap()], &cwd);
+    let r = fusionnav("demo")
+        .flag("--out", &out)
+        .current_dir(&cwd)
+        .run();
     let stdout = String::from_utf8_lossy(&r.stdout);
     assert!(
         r.status.success(),
@@ -92,7 +79,10 @@ fn demo_writes_a_report_whose_links_are_files_it_wrote() {
     check_report_pictures(&out, &html, &refs);
     // The folder is the demo's now: a second run may overwrite it without --force.
     assert!(out.join(".fusionnav-demo").is_file());
-    let again = fusionnav(&["demo", "--out", out.to_str().unwrap()], &cwd);
+    let again = fusionnav("demo")
+        .flag("--out", &out)
+        .current_dir(&cwd)
+        .run();
     assert!(again.status.success());
     let _ = std::fs::remove_dir_all(&cwd);
 }
@@ -143,11 +133,14 @@ fn image_size(path: &Path) -> (u32, u32) {
 
 #[test]
 fn demo_refuses_a_foreign_non_empty_folder() {
-    let cwd = tmp("refuse");
+    let cwd = folder("demo-refuse");
     let foreign = cwd.join("mine");
     std::fs::create_dir_all(&foreign).unwrap();
     std::fs::write(foreign.join("notes.txt"), "keep me").unwrap();
-    let r = fusionnav(&["demo", "--out", "mine"], &cwd);
+    let r = fusionnav("demo")
+        .flag("--out", "mine")
+        .current_dir(&cwd)
+        .run();
     assert_eq!(r.status.code(), Some(2));
     let err = String::from_utf8_lossy(&r.stderr);
     assert!(err.contains("mine") && err.contains("--force"), "{err}");
@@ -158,14 +151,24 @@ fn demo_refuses_a_foreign_non_empty_folder() {
     );
     // A file in the way is refused too.
     std::fs::write(cwd.join("afile"), "x").unwrap();
-    let r = fusionnav(&["demo", "--out", "afile"], &cwd);
+    let r = fusionnav("demo")
+        .flag("--out", "afile")
+        .current_dir(&cwd)
+        .run();
     assert_eq!(r.status.code(), Some(2));
     // An existing empty folder is fine; --force writes into a foreign one, keeping its files.
     std::fs::create_dir_all(cwd.join("empty")).unwrap();
-    assert!(fusionnav(&["demo", "--out", "empty"], &cwd)
+    assert!(fusionnav("demo")
+        .flag("--out", "empty")
+        .current_dir(&cwd)
+        .run()
         .status
         .success());
-    let r = fusionnav(&["demo", "--out", "mine", "--force"], &cwd);
+    let r = fusionnav("demo")
+        .flag("--out", "mine")
+        .arg("--force")
+        .current_dir(&cwd)
+        .run();
     assert!(r.status.success());
     assert!(foreign.join("index.html").is_file());
     assert_eq!(

@@ -1,21 +1,9 @@
 //! Hostile input and careless use (issue 12): each case gets a clear error naming the limit or
 //! the flag, a bounded run, or the right answer, with the exit code of the documented table.
 
-use super::{data, run, scenario, stderr, stdout, tmp};
+use super::support::{data, folder, run, s, scenario, stderr, stdout, text_map};
 use std::path::{Path, PathBuf};
 use std::process::Output;
-
-/// A fresh, empty folder for one test.
-fn folder(name: &str) -> PathBuf {
-    let d = tmp(name);
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
 
 fn expect(o: &Output, code: i32, needles: &[&str]) {
     let err = stderr(o);
@@ -489,8 +477,7 @@ fn a_byte_order_mark_is_accepted_in_every_text_format() {
 fn messages_say_what_blocked_in_the_given_units_and_conventions() {
     let d = folder("messages");
     // A start free on the map but within the robot radius of an obstacle.
-    let grid = d.join("g.txt");
-    std::fs::write(&grid, ".....\n.#...\n.....\n").unwrap();
+    let grid = text_map(&d, "g.txt", ".....\n.#...\n.....\n");
     expect(
         &run(&[
             "plan",
