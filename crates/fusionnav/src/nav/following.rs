@@ -16,6 +16,9 @@
 //! - **Rotate in place** ([`heading_error`]): while the sub-goal lies more than
 //!   `angular_dist_threshold_deg` off the robot's heading, the speed cap is 0, so the DWA brakes
 //!   and turns on the spot; it drives again once the error is below a third of the threshold.
+//! - **Yield outside a mover's lane** ([`lane_exit`]): a robot that stands (or the DWA braked)
+//!   on the line a tracked mover walks along, ahead of it, drives to the nearer clear side of
+//!   that lane first (by any arc, no rotating in place), instead of waiting inside it.
 //!
 //! ```
 //! use fusionnav::nav::following::{approach_speed, corner_speed, passed_node};
@@ -29,7 +32,7 @@
 //! ```
 
 use crate::grid::{Cell, DistanceField, OccupancyGrid};
-use crate::local::{normalize_angle, Pose};
+use crate::local::{normalize_angle, Circle, Pose};
 
 /// Whether `pos` lies beyond the line through `node` perpendicular to the segment `prev -> node`.
 pub fn passed_node(prev: (f64, f64), node: (f64, f64), pos: (f64, f64)) -> bool {
@@ -221,6 +224,95 @@ pub fn heading_error(pose: Pose, target: (f64, f64)) -> f64 {
         return 0.0;
     }
     normalize_angle(dy.atan2(dx) - pose.theta).abs()
+}
+
+/// Settings of [`lane_exit`], from the DWA's values.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LaneRule {
+    /// The DWA's collision radius (m): the lane's half width is the mover's radius plus this
+    /// plus `margin`, and the way out keeps it from the known obstacles.
+    pub collision_radius: f64,
+    /// Extra half width of the lane (m).
+    pub margin: f64,
+    /// A mover that is not a patrol counts when it reaches the robot within this time (s).
+    pub warn_time: f64,
+    /// Slowest speed (m/s) of a tracked obstacle that counts as moving.
+    pub min_speed: f64,
+}
+
+/// The yield rule of the robust profile: the point just outside the lane of the most urgent
+/// tracked mover whose lane the robot at `pos` stands in, or `None` when it stands in none (or
+/// no side is reachable in a straight line keeping the collision radius).
+///
+/// A mover's lane is the strip along its velocity, `radius + collision_radius + margin` to
+/// each side of its line. The robot is in it when it is on that strip ahead of the mover (or
+/// beside its disc) and the mover's disc gets there within `warn_time` at constant velocity.
+/// The exit lies beyond the nearer edge by half the collision radius (at least a cell), or
+/// beyond the other edge when the nearer is not reachable in a straight line (keeping the
+/// collision radius, or the clearance the robot has where it stands); a point in another
+/// mover's lane is no exit.
+///
+/// ```
+/// use fusionnav::grid::{DistanceField, OccupancyGrid};
+/// use fusionnav::local::Circle;
+/// use fusionnav::nav::following::{lane_exit, LaneRule};
+/// let grid = OccupancyGrid::new(100, 100, 0.1).unwrap();
+/// let field = DistanceField::new(&grid);
+/// let rule = LaneRule { collision_radius: 0.2, margin: 0.1, warn_time: 6.0, min_speed: 0.05 };
+/// // A mover 3 m west walking east at 1 m/s; the robot stands 0.1 m north of its line.
+/// let mover = [Circle::new(2.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
+/// let exit = lane_exit(&field, &grid, (5.0, 5.1), &mover, &rule).unwrap();
+/// assert!((exit.0 - 5.0).abs() < 1e-9 && exit.1 > 5.6); // steps north, out of the lane
+/// // Behind a mover that is walking away there is nothing to yield to.
+/// assert_eq!(lane_exit(&field, &grid, (1.0, 5.1), &mover, &rule), None);
+/// ```
+pub fn lane_exit(
+    field: &DistanceField,
+    grid: &OccupancyGrid,
+    pos: (f64, f64),
+    circles: &[Circle],
+    rule: &LaneRule,
+) -> Option<(f64, f64)> {
+    // (time until the mover is there, circle index, across-track offset, half width, normal)
+    let in_lane = |o: &Circle, p: (f64, f64)| -> Option<(f64, f64, f64, (f64, f64))> {
+        let speed = o.vx.hypot(o.vy);
+        if !(speed >= rule.min_speed && speed.is_finite()) {
+            return None;
+        }
+        let (ux, uy) = (o.vx / speed, o.vy / speed);
+        let (qx, qy) = (p.0 - o.x, p.1 - o.y);
+        let a = qx * ux + qy * uy;
+        let l = qx * (-uy) + qy * ux;
+        let w = o.radius.max(0.0) + rule.collision_radius + rule.margin;
+        if l.abs() >= w {
+            return None;
+        }
+        // Ahead of the mover (or beside its disc): the time until its disc gets there.
+        if a <= -w {
+            return None;
+        }
+        let time = (a - w).max(0.0) / speed;
+        (time <= rule.warn_time).then_some((time, l, w, (-uy, ux)))
+    };
+    let (_, l, w, n) = circles
+        .iter()
+        .filter_map(|o| in_lane(o, pos))
+        .min_by(|x, y| x.0.total_cmp(&y.0))?;
+    // Beyond the edge by half the collision radius (at least a cell), so the robot gets out
+    // with room instead of stopping on the edge.
+    let step = grid.resolution().max(0.5 * rule.collision_radius);
+    // Room along the way out: the collision radius, or what the robot has where it stands.
+    let (gx, gy) = grid.world_to_grid(pos.0, pos.1);
+    let room = field
+        .at_grid_point(gx, gy)
+        .map_or(rule.collision_radius, |d| d.min(rule.collision_radius));
+    let side = if l >= 0.0 { 1.0 } else { -1.0 };
+    [side, -side].into_iter().find_map(|sgn| {
+        let off = sgn * (w + step) - l;
+        let p = (pos.0 + off * n.0, pos.1 + off * n.1);
+        let free = circles.iter().all(|o| in_lane(o, p).is_none());
+        (free && segment_is_clear(field, grid, pos, p, room)).then_some(p)
+    })
 }
 
 #[cfg(test)]

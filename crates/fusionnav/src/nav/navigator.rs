@@ -897,7 +897,16 @@ impl Navigator {
         } else {
             chosen
         };
-        if robust {
+        // Robust: the tracker first, then the yield rule (`following::lane_exit`): standing in
+        // a mover's lane, the robot drives out of it before anything else.
+        let yield_to = if robust {
+            self.tracker.update(time, p.dynamic);
+            self.lane_exit(state, p)
+        } else {
+            None
+        };
+        let subgoal = yield_to.unwrap_or(subgoal);
+        if robust && yield_to.is_none() {
             let plans_before = self.plans.len();
             let commanded = self.recover(time, state, p, chosen);
             replanned |= self.plans.len() > plans_before;
@@ -922,13 +931,18 @@ impl Navigator {
             let _ = self.dwa.set_weights(w);
         }
         let limit = if robust {
-            Some(self.speed_limit(pose, subgoal))
+            // Yielding, the DWA drives out of the lane by any arc (no rotating in place first).
+            let cap = self.speed_limit(pose, subgoal);
+            Some(if yield_to.is_some() {
+                self.dwa.config().max_speed
+            } else {
+                cap
+            })
         } else {
             None
         };
         self.dwa.set_speed_limit(limit);
         let dynamic: &[Circle] = if robust {
-            self.tracker.update(time, p.dynamic);
             self.tracker.circles()
         } else {
             p.dynamic
@@ -955,6 +969,24 @@ impl Navigator {
             replanned,
             recovery: None,
         }
+    }
+
+    /// The yield rule's way out of a tracked mover's lane
+    /// ([`lane_exit`](super::following::lane_exit)), while the robot is
+    /// standing (below 5% of `max_speed`) or braked in the last cycle.
+    fn lane_exit(&self, state: &RobotState, p: &Perception) -> Option<(f64, f64)> {
+        let c = self.dwa.config();
+        if state.twist.v.abs() > 0.05 * c.max_speed && self.braking_since.is_none() {
+            return None;
+        }
+        let rule = super::following::LaneRule {
+            collision_radius: c.collision_radius,
+            margin: p.fine.resolution().max(0.05),
+            warn_time: c.predict_time,
+            min_speed: 0.05,
+        };
+        let pos = (state.pose.x, state.pose.y);
+        super::following::lane_exit(p.field, p.fine, pos, self.tracker.circles(), &rule)
     }
 
     /// Whether to switch from the current key node to the next: inside `d_th` (eq. 31); in the

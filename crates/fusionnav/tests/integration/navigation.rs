@@ -140,14 +140,18 @@ fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
     // across its route): the robot crosses the lane behind the patrol, which turns back at the
     // end of its stretch. With constant-velocity prediction only (patrol detection off) the
     // robot is run into while moving; expecting the turn back where the tracker saw it turn
-    // before, it waits and reaches the goal.
+    // before, it waits and reaches the goal. (Since the yield rule and the pass check of the
+    // DWA, the blind robot also gets through train2-open-5cm-105; the contrast is kept on the
+    // maze one.)
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
     for name in ["train2-maze-5cm-102", "train2-open-5cm-105"] {
         let s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
-        let mut blind = s.clone();
-        blind.navigator.tracker.turn_speed = f64::INFINITY;
-        let e = run(&blind, Profile::Robust);
-        assert_eq!(e.metrics.moving_collisions, 1, "{name}: {}", e.reason);
+        if name == "train2-maze-5cm-102" {
+            let mut blind = s.clone();
+            blind.navigator.tracker.turn_speed = f64::INFINITY;
+            let e = run(&blind, Profile::Robust);
+            assert_eq!(e.metrics.moving_collisions, 1, "{name}: {}", e.reason);
+        }
         let e = run(&s, Profile::Robust);
         assert_eq!(e.metrics.moving_collisions, 0, "{name}: {}", e.reason);
         assert_eq!(e.metrics.outcome, Outcome::Reached, "{name}: {}", e.reason);

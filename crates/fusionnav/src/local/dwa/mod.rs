@@ -39,10 +39,12 @@
 //!    wins; ties go to the first sample in (v ascending, omega ascending) order.
 //! 6. **No admissible sample:** brake — `v` toward 0 by `max_accel * control_period`, `omega`
 //!    toward 0 by `max_yaw_accel * control_period` — and report `braking = true`. With
-//!    prediction on, a rollout must also leave a safe stop (braking straight on from its end,
-//!    then standing, clear of every mover's prediction); when braking now already fails that
-//!    (the robot stands in a mover's way), the check is off for the cycle and, with no
-//!    admissible sample, the rollout that meets a mover latest is taken instead of braking.
+//!    prediction on, a rollout must also leave a safe way on (braking straight on from its
+//!    end, then standing, clear of every mover's prediction; or driving straight on through a
+//!    mover's lane and out of it first); when that already fails from the current pose (the
+//!    robot stands in a mover's way), or no rollout passes it, the check is off for the cycle
+//!    (the rollouts are checked again without it) and, with no admissible sample, the rollout
+//!    that meets a mover latest is taken instead of braking.
 //!
 //! The parts: [`window`](self::window) (V_s, V_d, samples, stopping distance), [`rollout`](self::rollout)
 //! (the trajectory generator's rollouts and their checks), [`evaluate`] (eq. 11) and the critics.
@@ -361,7 +363,7 @@ impl LocalPlanner for Dwa {
         );
         // 2. The rollouts' per-cycle context (escape rule thresholds) and the critics' prepare.
         let start = state.pose;
-        let (ctx, start_clearance) = RolloutCtx::new(
+        let (mut ctx, start_clearance) = RolloutCtx::new(
             view,
             start,
             l.radius,
@@ -396,77 +398,90 @@ impl LocalPlanner for Dwa {
                 critic.prepare(&cycle);
             }
         }
-        // 3. Roll out, check, score.
+        // 3. Roll out, check, score; a second time without the stopping check when it left
+        // nothing admissible (no rollout can stop safely: the robot is committed after all).
         let nw = self.w_samples.len();
         let mut escape: Option<(f64, Twist)> = None;
-        self.evals
-            .resize(self.v_samples.len() * nw, Evaluation::UNSCORED);
-        for (iw, &omega) in self.w_samples.iter().enumerate() {
-            unit_offsets(
-                start.theta,
-                omega,
-                l.step_dt,
-                l.steps,
-                &ctx.lookup,
-                &mut self.unit,
-            );
-            for (iv, &v) in self.v_samples.iter().enumerate() {
-                let stop = stopping_distance(v, l.accel, l.dt);
-                let ro = ctx.run(v, omega, &self.unit, &mut self.circle_min2);
-                if ctx.committed
-                    && ro.hit_time.is_finite()
-                    && escape.is_none_or(|(t, _)| ro.hit_time > t)
-                {
-                    escape = Some((ro.hit_time, Twist::new(v, omega)));
-                }
-                let free_distance = if ro.illegal.is_none() {
-                    v.abs() * horizon + ro.end_margin
-                } else {
-                    0.0
-                };
-                let mut illegal = ro.illegal;
-                if illegal.is_none()
-                    && !(stop <= free_distance
-                        && omega.abs() <= (2.0 * free_distance * l.yaw_accel).sqrt())
-                {
-                    illegal = Some(IllegalReason::CannotStop);
-                }
-                let twist = Twist::new(v, omega);
-                let mut raw = CriticScores::default();
-                match illegal {
-                    Some(reason) => out.illegal.count(reason),
-                    None => {
-                        out.admissible += 1;
-                        let t = Trajectory {
-                            twist,
-                            end: ro.end,
-                            clearance: ro.clearance,
-                            time_to_collision: ro.time_to_collision,
-                        };
-                        for ((r, critic), &w) in
-                            raw.0.iter_mut().zip(&self.critics).zip(&self.weights)
-                        {
-                            if w != 0.0 {
-                                *r = critic.score(&t);
+        let mut chosen = None;
+        for _pass in 0..2 {
+            out.admissible = 0;
+            out.illegal = IllegalCounts::default();
+            self.evals.clear();
+            self.evals
+                .resize(self.v_samples.len() * nw, Evaluation::UNSCORED);
+            for (iw, &omega) in self.w_samples.iter().enumerate() {
+                unit_offsets(
+                    start.theta,
+                    omega,
+                    l.step_dt,
+                    l.steps,
+                    &ctx.lookup,
+                    &mut self.unit,
+                );
+                for (iv, &v) in self.v_samples.iter().enumerate() {
+                    let stop = stopping_distance(v, l.accel, l.dt);
+                    let ro = ctx.run(v, omega, &self.unit, &mut self.circle_min2);
+                    if ctx.committed
+                        && ro.hit_time.is_finite()
+                        && escape.is_none_or(|(t, _)| ro.hit_time > t)
+                    {
+                        escape = Some((ro.hit_time, Twist::new(v, omega)));
+                    }
+                    let free_distance = if ro.illegal.is_none() {
+                        v.abs() * horizon + ro.end_margin
+                    } else {
+                        0.0
+                    };
+                    let mut illegal = ro.illegal;
+                    if illegal.is_none()
+                        && !(stop <= free_distance
+                            && omega.abs() <= (2.0 * free_distance * l.yaw_accel).sqrt())
+                    {
+                        illegal = Some(IllegalReason::CannotStop);
+                    }
+                    let twist = Twist::new(v, omega);
+                    let mut raw = CriticScores::default();
+                    match illegal {
+                        Some(reason) => out.illegal.count(reason),
+                        None => {
+                            out.admissible += 1;
+                            let t = Trajectory {
+                                twist,
+                                end: ro.end,
+                                clearance: ro.clearance,
+                                time_to_collision: ro.time_to_collision,
+                            };
+                            for ((r, critic), &w) in
+                                raw.0.iter_mut().zip(&self.critics).zip(&self.weights)
+                            {
+                                if w != 0.0 {
+                                    *r = critic.score(&t);
+                                }
                             }
                         }
                     }
+                    self.evals[iv * nw + iw] = Evaluation {
+                        twist,
+                        illegal,
+                        end: ro.end,
+                        clearance: ro.clearance,
+                        free_distance,
+                        raw,
+                        score: 0.0,
+                    };
                 }
-                self.evals[iv * nw + iw] = Evaluation {
-                    twist,
-                    illegal,
-                    end: ro.end,
-                    clearance: ro.clearance,
-                    free_distance,
-                    raw,
-                    score: 0.0,
-                };
             }
+            out.sampled = self.evals.len();
+            chosen = evaluate(&mut self.evals, &CriticScores(self.weights));
+            if chosen.is_some() || ctx.brake.is_none() {
+                break;
+            }
+            ctx.brake = None;
+            ctx.committed = true;
         }
-        out.sampled = self.evals.len();
 
-        // 4. Eq. 11, then the command.
-        match evaluate(&mut self.evals, &CriticScores(self.weights)) {
+        // 4. Eq. 11 (above), then the command.
+        match chosen {
             // Committed (a predicted mover reaches the robot wherever it stops) and nothing is
             // admissible: braking waits for the hit; the rollout that meets the mover latest
             // gets out of its way, if anything does.

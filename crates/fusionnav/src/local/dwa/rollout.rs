@@ -116,13 +116,19 @@ pub(super) struct RolloutCtx<'a> {
     pub committed: bool,
 }
 
-/// With prediction on, a legal rollout must also leave the robot a safe way to stop: braking
-/// straight on from the rollout's end at `accel` until it stands, then standing for `hold`
-/// seconds, it keeps the collision radius from every mover's constant-velocity prediction at the
-/// same times (checked every `step` s). Without it the robot, waiting for a mover, stops where
-/// the mover is about to pass (in its lane) and is run into. The check is dropped for the whole
-/// cycle when braking now already fails it (the robot is committed: the rollouts' own checks
-/// and the escape rule then decide).
+/// With prediction on, a legal rollout must also leave the robot a safe way on from its end,
+/// checked against every mover's constant-velocity prediction at the same times (every `step`
+/// s; a patrol's swept prediction here made the robot stop short of every lane on `nav-train`):
+/// - **stop:** braking straight on from the end at `accel` until it stands, then standing for
+///   `hold` seconds, it keeps the collision radius from every mover; or
+/// - **pass:** driving straight on at the end's speed for `hold` seconds, clear of the known
+///   obstacles and of every mover, and then the stop above: the robot may cross a mover's lane
+///   ahead of it when it gets out on the far side in time, where stopping in the lane is unsafe.
+///
+/// Without it the robot, waiting for a mover, stops where the mover is about to pass (in its
+/// lane) and is run into. The check is dropped for the whole cycle when neither way is safe from
+/// the current pose and speed (the robot is committed: the rollouts' own checks and the escape
+/// rule then decide).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct BrakeCheck {
     /// Deceleration, m/s^2 (positive).
@@ -134,8 +140,9 @@ pub(super) struct BrakeCheck {
 }
 
 impl BrakeCheck {
-    /// Whether braking from `pose` at speed `v` (m/s), starting `t0` s from now, and then
-    /// standing keeps `thr2` (m^2, squared centre distance, per circle) from every circle.
+    /// Whether braking from `pose` at speed `v` (m/s, negative when reversing), starting `t0` s
+    /// from now, and then standing keeps `thr2` (m^2, squared centre distance, per circle) from
+    /// every circle.
     pub(super) fn is_safe(
         &self,
         pose: Pose,
@@ -144,8 +151,8 @@ impl BrakeCheck {
         circles: &[Circle],
         thr2: &[f64],
     ) -> bool {
+        let dir = v.signum();
         let v = v.abs();
-        let dir = if v > 0.0 { 1.0 } else { 0.0 };
         let (s, c) = pose.theta.sin_cos();
         let t_stop = v / self.accel;
         let s_stop = 0.5 * v * t_stop;
@@ -159,14 +166,20 @@ impl BrakeCheck {
                 s_stop
             } * dir;
             let (x, y) = (pose.x + dist * c, pose.y + dist * s);
-            // As the rollouts' own check: a hit is a squared distance below the threshold.
-            !circles.iter().zip(thr2).any(|(o, &t2)| {
-                let (ox, oy) = o.at(t0 + tau);
-                let (dx, dy) = (x - ox, y - oy);
-                dx * dx + dy * dy < t2
-            })
+            !hits(circles, thr2, x, y, t0 + tau)
         })
     }
+}
+
+/// Whether a pose at (`x`, `y`) at time `t` comes closer than `thr2` to any circle's prediction
+/// (as the rollouts' own check: a hit is a squared distance below the threshold).
+#[inline]
+fn hits(circles: &[Circle], thr2: &[f64], x: f64, y: f64, t: f64) -> bool {
+    circles.iter().zip(thr2).any(|(o, &t2)| {
+        let (ox, oy) = o.at(t);
+        let (dx, dy) = (x - ox, y - oy);
+        dx * dx + dy * dy < t2
+    })
 }
 
 impl<'a> RolloutCtx<'a> {
@@ -212,11 +225,9 @@ impl<'a> RolloutCtx<'a> {
         }
         // The stopping check, unless braking now (at the current speed `v0`) already fails it.
         let brake = brake.filter(|_| view.predict && view.dynamic.iter().any(Circle::is_moving));
-        let committed = brake
-            .is_some_and(|(check, v0)| !check.is_safe(start, v0, 0.0, view.dynamic, circle_thr2));
-        let ctx = RolloutCtx {
-            brake: brake.map(|(check, _)| check).filter(|_| !committed),
-            committed,
+        let mut ctx = RolloutCtx {
+            brake: brake.map(|(check, _)| check),
+            committed: false,
             circles: view.dynamic,
             circle_thr2,
             circle_near2,
@@ -228,7 +239,39 @@ impl<'a> RolloutCtx<'a> {
             h,
             predict: view.predict,
         };
+        if let (Some(check), Some((_, v0))) = (ctx.brake, brake) {
+            if !ctx.has_safe_way(&check, start, v0, 0.0) {
+                ctx.committed = true;
+                ctx.brake = None;
+            }
+        }
         (ctx, start_clearance)
+    }
+
+    /// Whether the robot at `pose` moving at `v` (m/s), `t0` s from now, can stop or pass safely
+    /// (see [`BrakeCheck`]).
+    pub(super) fn has_safe_way(&self, check: &BrakeCheck, pose: Pose, v: f64, t0: f64) -> bool {
+        let (circles, thr2) = (self.circles, self.circle_thr2);
+        if check.is_safe(pose, v, t0, circles, thr2) {
+            return true;
+        }
+        if v == 0.0 {
+            return false;
+        }
+        let (s, c) = pose.theta.sin_cos();
+        let static_thr2 = self.static_thr2_cells * self.lookup.res2;
+        let n = (check.hold / check.step).ceil().max(1.0) as usize;
+        let clear = (1..=n).all(|i| {
+            let tau = (i as f64 * check.step).min(check.hold);
+            let (x, y) = (pose.x + v * tau * c, pose.y + v * tau * s);
+            self.lookup
+                .squared(x, y)
+                .is_some_and(|d2| d2 >= static_thr2)
+                && !hits(circles, thr2, x, y, t0 + tau)
+        });
+        let d = v * check.hold;
+        let on = Pose::new(pose.x + d * c, pose.y + d * s, pose.theta);
+        clear && check.is_safe(on, v, t0 + check.hold, circles, thr2)
     }
 
     /// Squared distance from (`x`, `y`) to circle `o`'s centre at rollout step `k` (0-based:
@@ -314,7 +357,7 @@ impl<'a> RolloutCtx<'a> {
         );
         if let (None, Some(check)) = (illegal, &self.brake) {
             let t_end = self.h * k_done as f64;
-            if !check.is_safe(end, v, t_end, self.circles, self.circle_thr2) {
+            if !self.has_safe_way(check, end, v, t_end) {
                 illegal = Some(IllegalReason::DynamicObstacle);
             }
         }
