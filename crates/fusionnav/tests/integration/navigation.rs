@@ -157,3 +157,25 @@ fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
         assert_eq!(e.metrics.outcome, Outcome::Reached, "{name}: {}", e.reason);
     }
 }
+
+#[test]
+fn a_robot_in_a_patrols_lane_drives_out_of_it_instead_of_standing_there() {
+    // nav-train's rooms-5cm-001: an unknown block turns the route east along the lane of a
+    // patrol (0.44 m/s between x = 25.5 and 29.5, y = 17.5); the robot, turning into the lane
+    // behind it, used to stop there and be run into standing at 31.8 s when it came back. Now
+    // it follows the patrol out of the lane's far end before it turns back (the DWA's pass
+    // check), and reaches the goal.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
+    let s = Scenario::load(&dir.join("train-rooms-5cm-001.toml")).unwrap();
+    let e = run(&s, Profile::Robust);
+    assert_eq!(e.metrics.collisions, 0, "{}", e.reason);
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    // It was past the lane's east end (x > 29.5 + 0.3 + 0.22) by 34 s.
+    let out = e
+        .trace
+        .iter()
+        .find(|r| r.pose.x > 30.02)
+        .map(|r| r.time)
+        .unwrap();
+    assert!(out < 34.5, "{out}");
+}

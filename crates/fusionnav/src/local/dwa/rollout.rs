@@ -451,4 +451,47 @@ mod tests {
         let away = [Circle::new(3.0, 2.0, 0.3).with_velocity(1.0, 0.0)];
         assert!(check.is_safe(north, 1.4, 0.0, &away, &thr2));
     }
+
+    #[test]
+    fn a_lane_where_stopping_is_unsafe_may_be_crossed_when_the_way_on_is_clear() {
+        use crate::grid::{Cell, CellState};
+        let check = BrakeCheck {
+            accel: 0.5,
+            hold: 2.0,
+            step: 0.1,
+        };
+        // The robot at (5, 4) drives north at 1 m/s; a mover walks west along y = 5 at 1 m/s
+        // and reaches x = 5 after 3.5 s: braking stops the robot at y = 5, in its way, while
+        // driving on for 2 s and then braking leaves the lane (y = 7) before it comes.
+        let mover = [Circle::new(8.5, 5.0, 0.3).with_velocity(-1.0, 0.0)];
+        let north = Pose::new(5.0, 4.0, std::f64::consts::FRAC_PI_2);
+        let safe_way = |grid: &OccupancyGrid| {
+            let field = DistanceField::new(grid);
+            let view = LocalView::new(&field, grid)
+                .with_dynamic(&mover)
+                .with_prediction(true);
+            let (mut thr2, mut near2, mut speed) = (Vec::new(), Vec::new(), Vec::new());
+            let (ctx, _) = RolloutCtx::new(
+                &view,
+                north,
+                0.2,
+                0.3,
+                0.1,
+                Some((check, 1.0)),
+                &mut thr2,
+                &mut near2,
+                &mut speed,
+            );
+            assert!(!check.is_safe(north, 1.0, 0.0, &mover, ctx.circle_thr2));
+            (ctx.has_safe_way(&check, north, 1.0, 0.0), ctx.committed)
+        };
+        let open = OccupancyGrid::new(100, 100, 0.1).unwrap();
+        assert_eq!(safe_way(&open), (true, false));
+        // A wall across the way on at y = 5.85: no pass, and braking is unsafe: committed.
+        let mut walled = open.clone();
+        for x in 0..100 {
+            walled.set(Cell::new(x, 58), CellState::Occupied);
+        }
+        assert_eq!(safe_way(&walled), (false, true));
+    }
 }
