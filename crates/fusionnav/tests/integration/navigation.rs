@@ -140,16 +140,42 @@ fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
     // across its route): the robot crosses the lane behind the patrol, which turns back at the
     // end of its stretch. With constant-velocity prediction only (patrol detection off) the
     // robot is run into while moving; expecting the turn back where the tracker saw it turn
-    // before, it waits and reaches the goal.
+    // before, it waits and reaches the goal. (Since the yield rule and the pass check of the
+    // DWA, the blind robot also gets through train2-open-5cm-105; the contrast is kept on the
+    // maze one.)
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
     for name in ["train2-maze-5cm-102", "train2-open-5cm-105"] {
         let s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
-        let mut blind = s.clone();
-        blind.navigator.tracker.turn_speed = f64::INFINITY;
-        let e = run(&blind, Profile::Robust);
-        assert_eq!(e.metrics.moving_collisions, 1, "{name}: {}", e.reason);
+        if name == "train2-maze-5cm-102" {
+            let mut blind = s.clone();
+            blind.navigator.tracker.turn_speed = f64::INFINITY;
+            let e = run(&blind, Profile::Robust);
+            assert_eq!(e.metrics.moving_collisions, 1, "{name}: {}", e.reason);
+        }
         let e = run(&s, Profile::Robust);
         assert_eq!(e.metrics.moving_collisions, 0, "{name}: {}", e.reason);
         assert_eq!(e.metrics.outcome, Outcome::Reached, "{name}: {}", e.reason);
     }
+}
+
+#[test]
+fn a_robot_in_a_patrols_lane_drives_out_of_it_instead_of_standing_there() {
+    // nav-train's rooms-5cm-001: an unknown block turns the route east along the lane of a
+    // patrol (0.44 m/s between x = 25.5 and 29.5, y = 17.5); the robot, turning into the lane
+    // behind it, used to stop there and be run into standing at 31.8 s when it came back. Now
+    // it follows the patrol out of the lane's far end before it turns back (the DWA's pass
+    // check), and reaches the goal.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
+    let s = Scenario::load(&dir.join("train-rooms-5cm-001.toml")).unwrap();
+    let e = run(&s, Profile::Robust);
+    assert_eq!(e.metrics.collisions, 0, "{}", e.reason);
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    // It was past the lane's east end (x > 29.5 + 0.3 + 0.22) by 34 s.
+    let out = e
+        .trace
+        .iter()
+        .find(|r| r.pose.x > 30.02)
+        .map(|r| r.time)
+        .unwrap();
+    assert!(out < 34.5, "{out}");
 }
