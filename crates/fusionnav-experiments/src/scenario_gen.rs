@@ -40,6 +40,7 @@
 //! assert_eq!(a.scenario.moving_obstacles.len(), 1);
 //! ```
 
+use fusionnav::geom::point_segment_distance as seg_dist;
 use fusionnav::global::{AStar, AStarConfig, GlobalPlanner};
 use fusionnav::grid::{Cell, CellState, DiagonalRule, Direction, OccupancyGrid};
 use fusionnav::io::ascii;
@@ -707,18 +708,6 @@ fn connected(map: &OccupancyGrid, a: Cell, b: Cell) -> bool {
         }
     }
     false
-}
-
-/// Distance from `p` to the segment `a`-`b`.
-fn seg_dist(p: (f64, f64), a: (f64, f64), b: (f64, f64)) -> f64 {
-    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-    let l2 = dx * dx + dy * dy;
-    let t = if l2 > 0.0 {
-        (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / l2).clamp(0.0, 1.0)
-    } else {
-        0.0
-    };
-    (p.0 - a.0 - t * dx).hypot(p.1 - a.1 - t * dy)
 }
 
 fn map_text(map: &OccupancyGrid, name: &str, seed: u64, config: &GenConfig) -> String {

@@ -23,6 +23,7 @@
 //! assert!(smooth.metrics(grid.resolution()).turns <= m.turns);
 //! ```
 
+pub mod geom;
 pub mod global;
 pub mod grid;
 pub mod io;

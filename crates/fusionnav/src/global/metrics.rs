@@ -60,16 +60,7 @@ impl PathMetrics {
     }
 }
 
-/// Signed smallest difference `a - b` wrapped to (-pi, pi].
-pub fn angle_diff(a: f64, b: f64) -> f64 {
-    let mut d = (a - b) % std::f64::consts::TAU;
-    if d > std::f64::consts::PI {
-        d -= std::f64::consts::TAU;
-    } else if d <= -std::f64::consts::PI {
-        d += std::f64::consts::TAU;
-    }
-    d
-}
+pub use crate::geom::angle_diff;
 
 /// Length in cells of the polyline through these cells' centres.
 pub fn polyline_length_cells(cells: &[Cell]) -> f64 {

@@ -2,8 +2,9 @@
 //!
 //! SI units throughout: metres, seconds, radians (counter-clockwise from the world +x axis).
 
+/// The one angle wrap, in [`geom`](crate::geom).
+pub use crate::geom::normalize_angle;
 use serde::{Deserialize, Serialize};
-use std::f64::consts::{PI, TAU};
 
 /// A robot pose in the world frame.
 ///
@@ -120,32 +121,10 @@ pub fn integrate(pose: Pose, twist: Twist, dt: f64) -> Pose {
     }
 }
 
-/// The same angle wrapped into (-pi, pi]. Non-finite input is returned unchanged.
-///
-/// ```
-/// use fusionnav::local::normalize_angle;
-/// use std::f64::consts::PI;
-/// assert!((normalize_angle(3.0 * PI / 2.0) + PI / 2.0).abs() < 1e-12);
-/// assert_eq!(normalize_angle(-PI), PI);
-/// ```
-pub fn normalize_angle(a: f64) -> f64 {
-    if !a.is_finite() {
-        return a;
-    }
-    if a > -PI && a <= PI {
-        return a;
-    }
-    let r = (a + PI).rem_euclid(TAU) - PI; // in [-pi, pi)
-    if r <= -PI {
-        r + TAU
-    } else {
-        r
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
+    use std::f64::consts::{PI, TAU};
 
     #[test]
     fn integrate_matches_eq_4_to_6() {
@@ -160,16 +139,5 @@ mod tests {
     fn integrate_wraps_heading() {
         let q = integrate(Pose::new(0.0, 0.0, 3.1), Twist::new(0.0, 1.0), 0.1);
         assert!(q.theta < 0.0 && (q.theta - (3.2 - TAU)).abs() < 1e-12);
-    }
-
-    #[test]
-    fn normalize_angle_range() {
-        for i in -100..100 {
-            let a = i as f64 * 0.37;
-            let n = normalize_angle(a);
-            assert!(n > -PI && n <= PI, "{a} -> {n}");
-            assert!(((a - n) / TAU - ((a - n) / TAU).round()).abs() < 1e-9);
-        }
-        assert!(normalize_angle(f64::NAN).is_nan());
     }
 }

@@ -1,5 +1,7 @@
 //! A path polyline in world metres with arc lengths, and where the robot is along it.
 
+use crate::geom::{closest_on_segment, dist2, Point};
+
 /// A polyline with cumulative arc lengths.
 ///
 /// ```
@@ -12,13 +14,13 @@
 /// ```
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct Polyline {
-    points: Vec<(f64, f64)>,
+    points: Vec<Point>,
     cum: Vec<f64>,
 }
 
 impl Polyline {
     /// The polyline through these points (consecutive duplicates kept; they have zero length).
-    pub fn new(points: Vec<(f64, f64)>) -> Self {
+    pub fn new(points: Vec<Point>) -> Self {
         let mut cum = Vec::with_capacity(points.len());
         let mut s = 0.0;
         for (i, p) in points.iter().enumerate() {
@@ -32,7 +34,7 @@ impl Polyline {
     }
 
     /// The vertices.
-    pub fn points(&self) -> &[(f64, f64)] {
+    pub fn points(&self) -> &[Point] {
         &self.points
     }
 
@@ -47,7 +49,7 @@ impl Polyline {
     }
 
     /// The point at arc length `s` (clamped to the ends). An empty polyline gives (0, 0).
-    pub fn point_at(&self, s: f64) -> (f64, f64) {
+    pub fn point_at(&self, s: f64) -> Point {
         let n = self.points.len();
         if n == 0 {
             return (0.0, 0.0);
@@ -72,7 +74,7 @@ impl Polyline {
     /// start lies at arc length `max_arc` or less (so a path that doubles back near itself is not
     /// short-cut): `(segment, arc length)`. Ties go to the earlier segment. A polyline of fewer
     /// than two points gives `(0, 0)`.
-    pub fn project(&self, p: (f64, f64), from_segment: usize, max_arc: f64) -> (usize, f64) {
+    pub fn project(&self, p: Point, from_segment: usize, max_arc: f64) -> (usize, f64) {
         let n = self.points.len();
         if n < 2 {
             return (0, 0.0);
@@ -85,17 +87,10 @@ impl Polyline {
                 break;
             }
             let (a, b) = (self.points[i], self.points[i + 1]);
-            let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-            let len2 = dx * dx + dy * dy;
-            let f = if len2 > 0.0 {
-                (((p.0 - a.0) * dx + (p.1 - a.1) * dy) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let (qx, qy) = (a.0 + f * dx, a.1 + f * dy);
-            let d2 = (p.0 - qx).powi(2) + (p.1 - qy).powi(2);
+            let (f, q) = closest_on_segment(p, a, b);
+            let d2 = dist2(p, q);
             if d2 < best.2 {
-                best = (i, self.cum[i] + f * len2.sqrt(), d2);
+                best = (i, self.cum[i] + f * dist2(a, b).sqrt(), d2);
             }
         }
         (best.0, best.1)
@@ -103,7 +98,7 @@ impl Polyline {
 
     /// The part of the polyline from arc length `s` (starting at the point there) to the end,
     /// written into `out` (cleared first).
-    pub fn remaining_from(&self, segment: usize, s: f64, out: &mut Vec<(f64, f64)>) {
+    pub fn remaining_from(&self, segment: usize, s: f64, out: &mut Vec<Point>) {
         out.clear();
         if self.points.is_empty() {
             return;

@@ -71,6 +71,7 @@
 
 use super::navigator::NavigatorConfig;
 use super::profile::Profile;
+use crate::geom::point_segment_distance;
 use crate::grid::costmap::{DEFAULT_COST_SCALING_FACTOR, DEFAULT_INFLATION_RADIUS};
 use crate::grid::CostmapConfig;
 use crate::local::{ConfigError, DwaConfig};
@@ -239,14 +240,11 @@ impl RobotConfig {
         let mut best = f64::INFINITY;
         for (i, a) in fp.iter().enumerate() {
             let b = fp[(i + 1) % fp.len()];
-            let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
-            let len2 = dx * dx + dy * dy;
-            let t = if len2 > 0.0 {
-                (-(a[0] * dx + a[1] * dy) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            best = best.min((a[0] + t * dx).hypot(a[1] + t * dy));
+            best = best.min(point_segment_distance(
+                (0.0, 0.0),
+                (a[0], a[1]),
+                (b[0], b[1]),
+            ));
         }
         best
     }

@@ -30,7 +30,7 @@
 //! (the most any reader needs), so a newly seen obstacle updates them locally.
 
 use super::scenario::Scenario;
-use super::sensor::{distance_cap, enclosed, line_of_sight, subdivision_for, Knowledge};
+use super::sensor::{distance_cap, enclosed, is_visible, subdivision_for, Knowledge};
 use super::world::World;
 use crate::grid::Cell;
 use crate::local::{
@@ -444,7 +444,7 @@ pub fn run_episode(
             let near = (c.x as f64 - rx).abs() <= 1.0 && (c.y as f64 - ry).abs() <= 1.0;
             let seen = d <= robot.sensor_range
                 && (!enclosed || near)
-                && line_of_sight(world.truth(), pos, centre, Some(c));
+                && is_visible(world.truth(), pos, centre, Some(c));
             if seen {
                 seen_now.push(c);
             }
@@ -459,7 +459,7 @@ pub fn run_episode(
         for o in world.moving() {
             let c = o.circle_at(t);
             let d = (c.x - pos.0).hypot(c.y - pos.1) - c.radius;
-            if d <= robot.sensor_range && line_of_sight(world.truth(), pos, (c.x, c.y), None) {
+            if d <= robot.sensor_range && is_visible(world.truth(), pos, (c.x, c.y), None) {
                 let mut seen = c;
                 if robot.sensor_noise > 0.0 {
                     seen.x += rng.random_range(-robot.sensor_noise..=robot.sensor_noise);

@@ -37,5 +37,5 @@ pub use episode::{
     run_episode, summary, Discovery, Episode, Metrics, Outcome, SimError, Timing, TraceRow,
 };
 pub use scenario::{Coordinates, RobotConfig, Scenario, ScenarioError, SimConfig};
-pub use sensor::{line_of_sight, Knowledge};
+pub use sensor::{is_visible, Knowledge};
 pub use world::{MovingObstacle, PathEnd, World};

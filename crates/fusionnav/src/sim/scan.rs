@@ -39,6 +39,7 @@
 //! assert_eq!(marks.known().state(Cell::new(6, 2)), CellState::Occupied);
 //! ```
 
+use crate::geom::{GridRay, Point};
 use crate::grid::{Cell, CellState, OccupancyGrid};
 use crate::local::Pose;
 use crate::sim::World;
@@ -81,10 +82,11 @@ impl ScanGeometry {
 /// Walks the cells of `grid` along a ray from world point `from` in world direction `angle`,
 /// calling `visit(x, y, enter, exit)` with each cell (possibly off the grid) and the distances
 /// (m) at which the ray enters and leaves it, until `visit` returns false or `max_dist` is
-/// passed. Amanatides-Woo traversal in grid units.
+/// passed. The crate's [`GridRay`] with a unit direction (its parameter in cells), always
+/// stepping across an edge.
 fn trace<F: FnMut(i64, i64, f64, f64) -> bool>(
     grid: &OccupancyGrid,
-    from: (f64, f64),
+    from: Point,
     angle: f64,
     max_dist: f64,
     mut visit: F,
@@ -96,49 +98,26 @@ fn trace<F: FnMut(i64, i64, f64, f64) -> bool>(
     let res = grid.resolution();
     let local = angle - grid.origin().yaw;
     let (dy, dx) = local.sin_cos();
-    let (mut cx, mut cy) = (gx.floor() as i64, gy.floor() as i64);
-    let step_x: i64 = if dx > 0.0 { 1 } else { -1 };
-    let step_y: i64 = if dy > 0.0 { 1 } else { -1 };
-    let axis = |p: f64, c: i64, d: f64| -> (f64, f64) {
-        if d > 0.0 {
-            ((c as f64 + 1.0 - p) / d, 1.0 / d)
-        } else if d < 0.0 {
-            ((p - c as f64) / -d, -1.0 / d)
-        } else {
-            (f64::INFINITY, f64::INFINITY)
-        }
-    };
-    let (mut tmx, tdx) = axis(gx, cx, dx);
-    let (mut tmy, tdy) = axis(gy, cy, dy);
+    let mut ray = GridRay::new((gx, gy), (dx, dy));
     let max_t = max_dist / res;
     let mut t = 0.0;
     // A ray can cross at most this many cells before max_dist (bounds the loop).
     let limit = 2 * (max_t.min(1e7) as u64 + 2) + 2;
     for _ in 0..limit {
-        let exit = tmx.min(tmy);
+        let exit = ray.exit();
+        let (cx, cy) = ray.cell();
         if !visit(cx, cy, t * res, exit * res) || exit >= max_t {
             return;
         }
         t = exit;
-        if tmx < tmy {
-            tmx += tdx;
-            cx += step_x;
-        } else {
-            tmy += tdy;
-            cy += step_y;
-        }
+        ray.step();
     }
 }
 
 /// Distance (m) from `from` along world direction `angle` to the first blocked cell of `grid`
 /// or the grid's border, if within `max_dist`. A start inside a blocked cell or off the grid
 /// gives 0.
-pub fn cast_static(
-    grid: &OccupancyGrid,
-    from: (f64, f64),
-    angle: f64,
-    max_dist: f64,
-) -> Option<f64> {
+pub fn cast_static(grid: &OccupancyGrid, from: Point, angle: f64, max_dist: f64) -> Option<f64> {
     let mut hit = None;
     trace(grid, from, angle, max_dist, |x, y, enter, _| {
         if !grid.contains(x, y) || grid.is_blocked(Cell::new(x as u32, y as u32)) {
@@ -152,7 +131,7 @@ pub fn cast_static(
 
 /// Distance along a ray from `from` in direction (`c`, `s`) (a unit vector) to a disc, if it
 /// is hit in front (0 when `from` is inside it).
-fn cast_disc(from: (f64, f64), c: f64, s: f64, centre: (f64, f64), radius: f64) -> Option<f64> {
+fn cast_disc(from: Point, c: f64, s: f64, centre: Point, radius: f64) -> Option<f64> {
     let (fx, fy) = (from.0 - centre.0, from.1 - centre.1);
     let b = fx * c + fy * s;
     let q = fx * fx + fy * fy - radius * radius;
@@ -260,7 +239,7 @@ impl ScanMarks {
     }
 
     /// Whether a return at world point `p` is explained by the map (see [`EXPLAIN_TOL`]).
-    fn explained(&self, p: (f64, f64)) -> bool {
+    fn explained(&self, p: Point) -> bool {
         let (gx, gy) = self.map.world_to_grid(p.0, p.1);
         if !(gx.is_finite() && gy.is_finite()) {
             return true;
@@ -289,7 +268,7 @@ impl ScanMarks {
         geometry: &ScanGeometry,
         ranges: &[f32],
         max_range: f64,
-        points: &mut Vec<(f64, f64)>,
+        points: &mut Vec<Point>,
     ) -> bool {
         let reach = geometry.range_max.min(max_range);
         let eps = SURFACE_EPS * self.map.resolution();

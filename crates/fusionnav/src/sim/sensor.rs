@@ -3,7 +3,7 @@
 //! The sensor sees, from the robot's centre, every cell whose centre lies within
 //! [`RobotConfig::sensor_range`](super::scenario::RobotConfig::sensor_range) metres and in line of
 //! sight, and every moving obstacle whose nearest point is within range and whose centre is in line
-//! of sight. Lines of sight are cast on the *true* static world ([`line_of_sight`]); moving
+//! of sight. Lines of sight are cast on the *true* static world ([`is_visible`]); moving
 //! obstacles do not hide anything.
 //!
 //! The given map is trusted: seeing a cell can only add an obstacle the map lacked (the unknown
@@ -25,6 +25,7 @@
 //! capped ([`Knowledge::with_distance_cap`], what the episode runner uses, with the cap of
 //! [`distance_cap`]); uncapped ([`Knowledge::new`]) every change recomputes them whole.
 
+use crate::geom::{GridRay, Point};
 use crate::grid::{
     Cell, CellState, DistanceField, DynamicDistanceField, OccupancyGrid, UpdateStats,
 };
@@ -33,99 +34,64 @@ use crate::local::DwaConfig;
 /// Whether the straight segment from world point `from` to world point `to` crosses no blocked
 /// cell of `grid` other than `target` (the cell being looked at) and the cell `from` lies in.
 ///
-/// The segment is traced cell by cell (Amanatides-Woo). Where it passes exactly through a cell
+/// The segment is traced cell by cell ([`GridRay`], Amanatides-Woo). Where it passes exactly through a cell
 /// corner it is blocked only if both cells beside the corner are blocked. Segments leaving the
 /// grid are blocked.
 ///
 /// ```
 /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
-/// use fusionnav::sim::sensor::line_of_sight;
+/// use fusionnav::sim::sensor::is_visible;
 /// let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
 /// grid.set(Cell::new(2, 2), CellState::Occupied);
 /// grid.set(Cell::new(4, 2), CellState::Occupied);
-/// assert!(!line_of_sight(&grid, (0.5, 2.5), (4.5, 2.5), Some(Cell::new(4, 2)))); // hidden
-/// assert!(line_of_sight(&grid, (0.5, 2.5), (2.5, 2.5), Some(Cell::new(2, 2)))); // the wall
-/// assert!(line_of_sight(&grid, (0.5, 0.5), (4.5, 0.5), None));
+/// assert!(!is_visible(&grid, (0.5, 2.5), (4.5, 2.5), Some(Cell::new(4, 2)))); // hidden
+/// assert!(is_visible(&grid, (0.5, 2.5), (2.5, 2.5), Some(Cell::new(2, 2)))); // the wall
+/// assert!(is_visible(&grid, (0.5, 0.5), (4.5, 0.5), None));
 /// ```
-pub fn line_of_sight(
-    grid: &OccupancyGrid,
-    from: (f64, f64),
-    to: (f64, f64),
-    target: Option<Cell>,
-) -> bool {
+pub fn is_visible(grid: &OccupancyGrid, from: Point, to: Point, target: Option<Cell>) -> bool {
     let (ax, ay) = grid.world_to_grid(from.0, from.1);
     let (bx, by) = grid.world_to_grid(to.0, to.1);
     if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
         return false;
     }
-    let inside = |x: i64, y: i64| grid.contains(x, y);
-    let (mut x, mut y) = (ax.floor() as i64, ay.floor() as i64);
-    let (ex, ey) = (bx.floor() as i64, by.floor() as i64);
-    if !inside(x, y) || !inside(ex, ey) {
+    let inside = |(x, y): (i64, i64)| grid.contains(x, y);
+    let end = (bx.floor() as i64, by.floor() as i64);
+    let mut ray = GridRay::new((ax, ay), (bx - ax, by - ay));
+    if !inside(ray.cell()) || !inside(end) {
         return false;
     }
-    let blocked = |x: i64, y: i64| -> bool {
-        if !inside(x, y) {
+    let blocked = |(x, y): (i64, i64)| -> bool {
+        if !inside((x, y)) {
             return true;
         }
         let c = Cell::new(x as u32, y as u32);
         Some(c) != target && grid.is_blocked(c)
     };
-    let (dx, dy) = (bx - ax, by - ay);
-    let step_x: i64 = if dx > 0.0 { 1 } else { -1 };
-    let step_y: i64 = if dy > 0.0 { 1 } else { -1 };
-    let t_delta_x = if dx != 0.0 {
-        1.0 / dx.abs()
-    } else {
-        f64::INFINITY
-    };
-    let t_delta_y = if dy != 0.0 {
-        1.0 / dy.abs()
-    } else {
-        f64::INFINITY
-    };
-    let first = |a: f64, d: f64, cell: i64| -> f64 {
-        if d > 0.0 {
-            ((cell + 1) as f64 - a) / d
-        } else if d < 0.0 {
-            (a - cell as f64) / -d
-        } else {
-            f64::INFINITY
-        }
-    };
-    let mut t_max_x = first(ax, dx, x);
-    let mut t_max_y = first(ay, dy, y);
-    // At most |ex - x| + |ey - y| steps; the bound guards against rounding.
-    let budget = (ex - x).abs() + (ey - y).abs() + 2;
+    // At most |dx| + |dy| steps in cells; the bound guards against rounding.
+    let (x, y) = ray.cell();
+    let budget = (end.0 - x).abs() + (end.1 - y).abs() + 2;
     for _ in 0..budget {
-        if (x, y) == (ex, ey) {
+        if ray.cell() == end {
             return true;
         }
-        let tie = (t_max_x - t_max_y).abs() <= 1e-12 * (1.0 + t_max_x.abs());
-        if tie {
-            if blocked(x + step_x, y) && blocked(x, y + step_y) {
+        if ray.at_corner() {
+            let [side_x, side_y] = ray.corner_sides();
+            if blocked(side_x) && blocked(side_y) {
                 return false;
             }
-            x += step_x;
-            y += step_y;
-            t_max_x += t_delta_x;
-            t_max_y += t_delta_y;
-        } else if t_max_x < t_max_y {
-            x += step_x;
-            t_max_x += t_delta_x;
+            ray.step_corner();
         } else {
-            y += step_y;
-            t_max_y += t_delta_y;
+            ray.step();
         }
-        if (x, y) != (ex, ey) && blocked(x, y) {
+        if ray.cell() != end && blocked(ray.cell()) {
             return false;
         }
     }
-    (x, y) == (ex, ey)
+    ray.cell() == end
 }
 
-/// Whether every edge neighbour of `cell` is blocked on `grid` or off it. A [`line_of_sight`]
-/// to such a cell is then false unless it starts in the cell or one of its eight neighbours:
+/// Whether every edge neighbour of `cell` is blocked on `grid` or off it. A line of sight
+/// ([`is_visible`]) to such a cell is then false unless it starts in the cell or one of its eight neighbours:
 /// the traversal steps along edges, checking each cell it enters, and diagonally only where one
 /// of the two cells beside the step is free; so the sim skips these rays.
 ///
@@ -541,10 +507,7 @@ mod tests {
                 if !near {
                     checked += 1;
                     let to = grid.cell_center(c);
-                    assert!(
-                        !line_of_sight(&grid, from, to, Some(c)),
-                        "{from:?} -> {c:?}"
-                    );
+                    assert!(!is_visible(&grid, from, to, Some(c)), "{from:?} -> {c:?}");
                 }
             }
         }
@@ -555,9 +518,9 @@ mod tests {
     fn corners_block_only_when_both_sides_do() {
         let mut grid = OccupancyGrid::new(4, 4, 1.0).unwrap();
         grid.set(Cell::new(1, 0), CellState::Occupied);
-        assert!(line_of_sight(&grid, (0.5, 0.5), (2.5, 2.5), None));
+        assert!(is_visible(&grid, (0.5, 0.5), (2.5, 2.5), None));
         grid.set(Cell::new(0, 1), CellState::Occupied);
-        assert!(!line_of_sight(&grid, (0.5, 0.5), (2.5, 2.5), None));
+        assert!(!is_visible(&grid, (0.5, 0.5), (2.5, 2.5), None));
     }
 
     #[test]
@@ -581,8 +544,8 @@ mod tests {
         for (n, &a) in free.iter().enumerate().step_by(7) {
             for &b in free.iter().skip(n % 3).step_by(5) {
                 let (pa, pb) = (grid.cell_center(a), grid.cell_center(b));
-                let ab = line_of_sight(&grid, pa, pb, None);
-                assert_eq!(ab, line_of_sight(&grid, pb, pa, None), "{a} {b}");
+                let ab = is_visible(&grid, pa, pb, None);
+                assert_eq!(ab, is_visible(&grid, pb, pa, None), "{a} {b}");
                 visible += ab as usize;
             }
         }
@@ -592,8 +555,8 @@ mod tests {
     #[test]
     fn segments_off_the_map_are_blocked() {
         let grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
-        assert!(!line_of_sight(&grid, (0.5, 0.5), (5.0, 0.5), None));
-        assert!(!line_of_sight(&grid, (f64::NAN, 0.5), (1.0, 0.5), None));
+        assert!(!is_visible(&grid, (0.5, 0.5), (5.0, 0.5), None));
+        assert!(!is_visible(&grid, (f64::NAN, 0.5), (1.0, 0.5), None));
     }
 
     #[test]

@@ -12,7 +12,7 @@
 //! result is never longer than the input; start and goal are kept.
 //!
 //! ```
-//! use fusionnav::global::smoothing::line_of_sight;
+//! use fusionnav::global::smoothing::shortcut;
 //! use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 //! let c = |x, y| Cell::new(x, y);
 //! let mut grid = OccupancyGrid::new(5, 3, 1.0).unwrap();
@@ -20,9 +20,9 @@
 //! grid.set(c(2, 0), CellState::Occupied);
 //! // Around the wall (2, 0)-(2, 1) through (2, 2), without cutting its corners.
 //! let path = [c(0, 0), c(1, 1), c(1, 2), c(2, 2), c(3, 2), c(4, 1), c(4, 0)];
-//! assert_eq!(line_of_sight(&grid, &path), vec![c(0, 0), c(1, 2), c(3, 2), c(4, 0)]);
+//! assert_eq!(shortcut(&grid, &path), vec![c(0, 0), c(1, 2), c(3, 2), c(4, 0)]);
 //! let path = [c(0, 2), c(1, 2), c(2, 2), c(3, 2), c(4, 1)];
-//! assert_eq!(line_of_sight(&grid, &path), vec![c(0, 2), c(3, 2), c(4, 1)]);
+//! assert_eq!(shortcut(&grid, &path), vec![c(0, 2), c(3, 2), c(4, 1)]);
 //! ```
 
 use super::{dedup, segment_is_free};
@@ -32,15 +32,15 @@ use crate::grid::{Cell, OccupancyGrid};
 /// Shortcuts the cell path `cells` (start first) on `clear`, the grid new segments are checked
 /// on (usually a [`clearance_grid`](super::clearance_grid)); returns the polyline's vertices.
 /// See the [module docs](self).
-pub fn line_of_sight(clear: &OccupancyGrid, cells: &[Cell]) -> Vec<Cell> {
-    line_of_sight_with(clear, cells, None)
+pub fn shortcut(clear: &OccupancyGrid, cells: &[Cell]) -> Vec<Cell> {
+    shortcut_with(clear, cells, None)
 }
 
-/// [`line_of_sight`] with a segment cost (on a costmap,
+/// [`shortcut`] with a segment cost (on a costmap,
 /// [`Costmap::segment_cost`](crate::grid::Costmap::segment_cost)): a shortcut is then taken only
 /// when it costs no more than the part of the path it replaces (that part's steps summed), so the
 /// result costs no more than the input.
-pub fn line_of_sight_with(
+pub fn shortcut_with(
     clear: &OccupancyGrid,
     cells: &[Cell],
     cost: Option<&dyn Fn(Cell, Cell) -> f64>,
@@ -95,7 +95,7 @@ mod tests {
             .map(|x| c(x, 0))
             .chain((1..8).map(|y| c(7, y)))
             .collect();
-        assert_eq!(line_of_sight(&grid, &path), vec![c(0, 0), c(7, 7)]);
+        assert_eq!(shortcut(&grid, &path), vec![c(0, 0), c(7, 7)]);
     }
 
     #[test]
@@ -106,17 +106,14 @@ mod tests {
         grid.set(c(1, 0), CellState::Occupied);
         grid.set(c(0, 1), CellState::Occupied);
         let path = [c(0, 0), c(1, 1), c(2, 2)];
-        assert_eq!(line_of_sight(&grid, &path), vec![c(0, 0), c(2, 2)]);
+        assert_eq!(shortcut(&grid, &path), vec![c(0, 0), c(2, 2)]);
     }
 
     #[test]
     fn short_paths_pass_through() {
         let grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
-        assert_eq!(
-            line_of_sight(&grid, &[c(0, 0), c(1, 1)]),
-            vec![c(0, 0), c(1, 1)]
-        );
-        assert_eq!(line_of_sight(&grid, &[c(0, 0), c(0, 0)]), vec![c(0, 0)]);
-        assert!(line_of_sight(&grid, &[]).is_empty());
+        assert_eq!(shortcut(&grid, &[c(0, 0), c(1, 1)]), vec![c(0, 0), c(1, 1)]);
+        assert_eq!(shortcut(&grid, &[c(0, 0), c(0, 0)]), vec![c(0, 0)]);
+        assert!(shortcut(&grid, &[]).is_empty());
     }
 }

@@ -45,7 +45,7 @@ use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
 pub use fold::fold;
-pub use line_of_sight::line_of_sight;
+pub use line_of_sight::shortcut;
 pub use supercover::{segment_is_free, supercover};
 
 /// Which post-processing turns the searched cell path into the final polyline.
@@ -134,7 +134,7 @@ impl Smoothing {
     /// allowed), with the path's own cells passable again as in [`clearance_grid`], and a
     /// shortcut is accepted only when it also costs no more ([`Costmap::segment_cost`]) than
     /// what it replaces ([`fold_with`](fold::fold_with),
-    /// [`line_of_sight_with`](line_of_sight::line_of_sight_with)). So no new segment touches
+    /// [`shortcut_with`](line_of_sight::shortcut_with)). So no new segment touches
     /// an inscribed or lethal cell the search did not pass, and the smoothed path is neither
     /// longer nor costlier than the searched one.
     pub fn apply_on_costmap(
@@ -154,7 +154,7 @@ impl Smoothing {
         let cost = |a: Cell, b: Cell| costmap.segment_cost(a, b);
         let waypoints = match self {
             Smoothing::Fold => fold::fold_with(&clear, &turning_points(cells), Some(&cost)),
-            _ => line_of_sight::line_of_sight_with(&clear, cells, Some(&cost)),
+            _ => line_of_sight::shortcut_with(&clear, cells, Some(&cost)),
         };
         SmoothedPath {
             cells: polyline_cells(grid, &waypoints),
@@ -183,7 +183,7 @@ impl Smoothing {
             }
             Smoothing::LineOfSight => {
                 let clear = clearance_grid(grid, inflated, cells);
-                line_of_sight(&clear, cells)
+                shortcut(&clear, cells)
             }
         };
         SmoothedPath {
