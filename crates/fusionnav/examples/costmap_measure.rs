@@ -151,7 +151,7 @@ fn main() {
         ),
         (
             "clearance",
-            Box::new(fusionnav::nav::ClearanceAStar::new(1.0)),
+            Box::new(fusionnav::global::ClearanceAStar::new(1.0)),
         ),
     ];
     println!("clearance of path cells over {queries} queries (m): min of mins, mean of means; length ratio costmap/plain");

@@ -322,7 +322,7 @@ impl NodeConfig {
             spec.planner = Planner::Improved(ImprovedAStar::new(self.params.improved));
         }
         if let Planner::Clearance(c) = &mut spec.planner {
-            *c = crate::nav::ClearanceAStar::new(self.params.navigator.mastar_margin);
+            *c = crate::global::ClearanceAStar::new(self.params.navigator.mastar_margin);
         }
         Navigator::new(
             spec,

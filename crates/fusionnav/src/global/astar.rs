@@ -5,12 +5,15 @@
 //! octile heuristic and [`DiagonalRule::NoCornerCutting`] the path lengths are those of the Moving
 //! AI benchmarks (the integration tests check every query of the shipped scenario files).
 //!
-//! The search runs in a reused [`SearchWorkspace`]: flat per-cell arrays with generation stamps,
-//! no hashing and no allocation per node. The open list: with the octile heuristic and Dijkstra's
-//! zero, `f` is an exact integer in fixed point (below) that never decreases, so a
-//! [`RadixQueue`] serves (equal keys last-in first-out); the Euclidean estimate is not an integer,
-//! so it uses the workspace's heap (ties broken by larger `g`, then smaller cell index). Either
-//! way every result is deterministic.
+//! The search runs in the grid search core shared with the improved A* ([`search`](super::search):
+//! its loop, with this planner's successors and heuristic passed in) and a reused
+//! [`SearchWorkspace`](super::search::SearchWorkspace): flat per-cell arrays with generation
+//! stamps, no hashing and no allocation per node. The open list: with the octile heuristic and
+//! Dijkstra's zero, `f` is an exact integer in fixed point (below) that never decreases, so a
+//! [`RadixQueue`](super::search::RadixQueue) serves (equal keys last-in first-out); the Euclidean
+//! estimate is not an integer, so it uses the workspace's heap (ties broken by larger `g`, then
+//! smaller cell index); see [`OpenPolicy`](super::search::OpenPolicy). Either way every result is
+//! deterministic.
 //!
 //! **Costs in fixed point.** Inside the search a straight step costs [`UNIT`] = 2^26 and a
 //! diagonal step [`DIAG_UNITS`] = round(sqrt(2) * 2^26); these are integers, and sums of integers
@@ -28,7 +31,7 @@
 //! this one is deterministic and spares a heap push and pop for most expansions in open areas.
 
 use super::limits::{search_outcome, Budget};
-use super::search::{CostTerrain, RadixQueue, SearchWorkspace, Terrain, UniformTerrain, NO_PARENT};
+use super::search::{CostTerrain, OpenPolicy, Relax, SearchCore, Terrain, UniformTerrain};
 use super::{
     cells_of_indices, check_costmap, check_endpoints, check_terrain, exact_plan, GlobalPlanner,
     LimitHit, Plan, PlanError, SearchLimits, SearchStats,
@@ -178,19 +181,14 @@ pub struct AStarConfig {
 pub struct AStar {
     config: AStarConfig,
     limits: SearchLimits,
-    workspace: SearchWorkspace,
+    /// The shared search loop, its workspace and queues.
+    core: SearchCore,
     /// Cell indices in expansion order, last query.
     explored: Vec<u32>,
     /// Width of the last query's grid (to turn `explored` into cells).
     width: u32,
     /// Cost of the last plan found.
     cost: Option<f64>,
-    /// Scratch for the path's cell indices.
-    path: Vec<u32>,
-    /// Open cells whose `f` equals the `f` being expanded.
-    ties: Vec<u32>,
-    /// The open list for the integer-keyed searches (octile, Dijkstra).
-    radix: RadixQueue,
 }
 
 impl AStar {
@@ -233,8 +231,9 @@ impl AStar {
         &self.explored
     }
 
-    /// The search proper, on checked endpoints: `Ok(true)` when the goal was reached. Fills
-    /// `self.explored`, the workspace and `stats.expanded`, `stats.pushed`.
+    /// The search proper, on checked endpoints, in the shared [`SearchCore`]: `Ok(true)` when the
+    /// goal was reached. Fills `self.explored`, the core's path and `stats.expanded`,
+    /// `stats.pushed`.
     fn search<T: Terrain>(
         &mut self,
         grid: &OccupancyGrid,
@@ -245,123 +244,103 @@ impl AStar {
         stats: &mut SearchStats,
     ) -> Result<bool, LimitHit> {
         let width = grid.width();
-        let height = grid.height();
-        let w = width as usize;
-        let free = |i: usize| terrain.passable(i);
         let heuristic = self.config.heuristic;
-        let rule = self.config.diagonal;
         let (gx, gy) = (goal % width, goal / width);
-        let h = |x: u32, y: u32| heuristic.estimate_units(x.abs_diff(gx), y.abs_diff(gy));
-
-        let ws = &mut self.workspace;
-        let ties = &mut self.ties;
-        ties.clear();
-        ws.begin_query(grid.len());
-        ws.set(start, 0.0, NO_PARENT);
+        let h = |c: Cell| heuristic.estimate_units(c.x.abs_diff(gx), c.y.abs_diff(gy));
         // Octile and zero estimates are integers in fixed point, so `f` is an exact integer and
         // never decreases along the search: a radix queue serves. Euclidean ones are not.
-        let radix = &mut self.radix;
-        let use_radix = heuristic != Heuristic::Euclidean;
-        radix.clear();
-        let mut f = h(start % width, start / width);
-        if use_radix {
-            radix.push(f as u64, start);
+        let policy = if heuristic == Heuristic::Euclidean {
+            OpenPolicy::Heap
         } else {
-            ws.push(start, 0.0, f);
+            OpenPolicy::Radix
+        };
+        let explored = &mut self.explored;
+        let expanded = |i: u32| {
+            explored.push(i);
+            i == goal
+        };
+        let step = GridStep {
+            terrain,
+            width,
+            height: grid.height(),
+            rule: self.config.diagonal,
+        };
+        let root = Cell::new(start % width, start / width);
+        let found = self.core.search(
+            grid.len(),
+            start,
+            root,
+            policy,
+            h,
+            expanded,
+            |i, g, relax| step.successors(i, g, relax),
+            budget,
+            stats,
+        );
+        found.map(|goal| goal.is_some())
+    }
+}
+
+/// The conventional A*'s successor function ([`GridStep::successors`]): the 8-connected grid
+/// of a terrain under a diagonal rule; states are cell indices.
+struct GridStep<'a, T> {
+    terrain: &'a T,
+    width: u32,
+    height: u32,
+    rule: DiagonalRule,
+}
+
+impl<T: Terrain> GridStep<'_, T> {
+    /// Offers the successors of cell `i` (cost `g`) to the [`SearchCore`], in the order E, W, N,
+    /// S, NE, NW, SW, SE: the passable neighbours on the terrain, diagonals under the rule, each
+    /// at the terrain's step cost.
+    #[inline]
+    fn successors<H: Fn(Cell) -> f64>(&self, i: u32, g: f64, relax: &mut Relax<'_, H>) {
+        let (width, height, terrain) = (self.width, self.height, self.terrain);
+        let w = width as usize;
+        let free = |i: usize| terrain.passable(i);
+        let (x, y) = (i % width, i / width);
+        let iu = i as usize;
+        let has_e = x + 1 < width;
+        let has_w = x > 0;
+        let has_n = y + 1 < height;
+        let has_s = y > 0;
+        let e_free = has_e && free(iu + 1);
+        let w_free = has_w && free(iu - 1);
+        let n_free = has_n && free(iu + w);
+        let s_free = has_s && free(iu - w);
+        let mut straight = |j: usize, jx: u32, jy: u32| {
+            relax.offer(j as u32, Cell::new(jx, jy), g + terrain.straight(j));
+        };
+        if e_free {
+            straight(iu + 1, x + 1, y);
         }
-        let mut pushed = 0usize;
-        let mut found = Ok(false);
-        loop {
-            // Ties first. With a consistent heuristic nothing improves a node of least `f`, so
-            // they are never stale; the check guards against rounding in the Euclidean one.
-            let (i, g) = match ties.pop() {
-                Some(i) if ws.is_closed(i) => continue,
-                Some(i) => (i, ws.g(i)),
-                None if use_radix => match radix.pop() {
-                    Some((_, i)) if ws.is_closed(i) => continue,
-                    Some((key, i)) => {
-                        f = key as f64;
-                        (i, ws.g(i))
-                    }
-                    None => break,
-                },
-                None => match ws.pop() {
-                    Some(e) => {
-                        f = e.f;
-                        (e.state, e.g)
-                    }
-                    None => break,
-                },
-            };
-            ws.close(i);
-            self.explored.push(i);
-            if i == goal {
-                found = Ok(true);
-                break;
-            }
-            if let Some(hit) = budget.hit(self.explored.len()) {
-                found = Err(hit);
-                break;
-            }
-            let (x, y) = (i % width, i / width);
-            let iu = i as usize;
-            let has_e = x + 1 < width;
-            let has_w = x > 0;
-            let has_n = y + 1 < height;
-            let has_s = y > 0;
-            let e_free = has_e && free(iu + 1);
-            let w_free = has_w && free(iu - 1);
-            let n_free = has_n && free(iu + w);
-            let s_free = has_s && free(iu - w);
-            let gs = |j: usize| g + terrain.straight(j);
-            let gd = |j: usize| g + terrain.diagonal(j);
-            // A macro rather than a closure: it must be inlined eight times.
-            macro_rules! relax {
-                ($j:expr, $jx:expr, $jy:expr, $gj:expr) => {{
-                    let j = $j as u32;
-                    let gj = $gj;
-                    if ws.improve(j, gj, i) {
-                        pushed += 1;
-                        let fj = gj + h($jx, $jy);
-                        if fj <= f {
-                            ties.push(j);
-                        } else if use_radix {
-                            radix.push(fj as u64, j);
-                        } else {
-                            ws.push(j, gj, fj);
-                        }
-                    }
-                }};
-            }
-            if e_free {
-                relax!(iu + 1, x + 1, y, gs(iu + 1));
-            }
-            if w_free {
-                relax!(iu - 1, x - 1, y, gs(iu - 1));
-            }
-            if n_free {
-                relax!(iu + w, x, y + 1, gs(iu + w));
-            }
-            if s_free {
-                relax!(iu - w, x, y - 1, gs(iu - w));
-            }
-            // A diagonal is inside the grid iff both its side cells are; then the rule decides.
-            if has_n && has_e && rule.allows(e_free, n_free) && free(iu + w + 1) {
-                relax!(iu + w + 1, x + 1, y + 1, gd(iu + w + 1));
-            }
-            if has_n && has_w && rule.allows(w_free, n_free) && free(iu + w - 1) {
-                relax!(iu + w - 1, x - 1, y + 1, gd(iu + w - 1));
-            }
-            if has_s && has_w && rule.allows(w_free, s_free) && free(iu - w - 1) {
-                relax!(iu - w - 1, x - 1, y - 1, gd(iu - w - 1));
-            }
-            if has_s && has_e && rule.allows(e_free, s_free) && free(iu - w + 1) {
-                relax!(iu - w + 1, x + 1, y - 1, gd(iu - w + 1));
-            }
+        if w_free {
+            straight(iu - 1, x - 1, y);
         }
-        stats.expanded = self.explored.len();
-        stats.pushed = pushed;
-        found
+        if n_free {
+            straight(iu + w, x, y + 1);
+        }
+        if s_free {
+            straight(iu - w, x, y - 1);
+        }
+        let mut diagonal = |j: usize, jx: u32, jy: u32| {
+            relax.offer(j as u32, Cell::new(jx, jy), g + terrain.diagonal(j));
+        };
+        // A diagonal is inside the grid iff both its side cells are; then the rule decides.
+        let rule = self.rule;
+        if has_n && has_e && rule.allows(e_free, n_free) && free(iu + w + 1) {
+            diagonal(iu + w + 1, x + 1, y + 1);
+        }
+        if has_n && has_w && rule.allows(w_free, n_free) && free(iu + w - 1) {
+            diagonal(iu + w - 1, x - 1, y + 1);
+        }
+        if has_s && has_w && rule.allows(w_free, s_free) && free(iu - w - 1) {
+            diagonal(iu - w - 1, x - 1, y - 1);
+        }
+        if has_s && has_e && rule.allows(e_free, s_free) && free(iu - w + 1) {
+            diagonal(iu - w + 1, x + 1, y - 1);
+        }
     }
 }
 
@@ -389,15 +368,10 @@ impl AStar {
             stats,
             t0,
         )?;
-        self.workspace.path_to(g, &mut self.path);
-        let cells = self
-            .path
-            .iter()
-            .map(|&i| grid.cell_of(i as usize))
-            .collect();
+        let cells = self.core.path_cells(|i| grid.cell_of(i as usize));
         let (plan, length) = exact_plan(cells, stats, t0);
         self.cost = Some(if costed {
-            self.workspace.g(g) / UNIT
+            self.core.workspace().g(g) / UNIT
         } else {
             length
         });

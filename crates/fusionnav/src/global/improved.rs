@@ -3,9 +3,12 @@
 //! turning-point smoothing (eq. 18-22), each switchable.
 //!
 //! # The search
-//! - **Pruning** ([`pruning`](mod@super::pruning)): a node `n` is expanded only in the six
-//!   directions of Table 1's row for the sector of the angle from `n` to the goal; the two
-//!   pointing away from the goal are dropped. The search stops when the goal is taken off the
+//! The search is the grid search core shared with the conventional A*
+//! ([`search`](mod@super::search)), the paper's modules entering it as named functions:
+//!
+//! - **Pruning** ([`pruned_neighbours`], [`pruning`](mod@super::pruning)): a node `n` is
+//!   expanded only in the six directions of Table 1's row for the sector of the angle from `n` to
+//!   the goal; the two pointing away from the goal are dropped. The search stops when the goal is taken off the
 //!   open list (counted as expanded, as in the conventional A*), so the goal needs no sector.
 //! - **Adaptive heuristic** ([`adaptive_heuristic`], [`AdaptiveHeuristic`]): `h'(n) =
 //!   exp(-P(n)) * h(n)` (eq. 15 as printed, `exp-neg`) or `exp(+P(n)) * h(n)` (the inverted sign,
@@ -17,9 +20,9 @@
 //!   pruning, and if that is still too long take the shortest path (smoothed). The returned
 //!   path is then never longer than `detour_bound` times the shortest path of the 8-connected
 //!   grid under the diagonal rule.
-//! - **Turn cost**: `g'(n) = g(n) + w * M(n)` (eq. 16), `g` the length in cells (1 per straight
-//!   step, `sqrt(2)` per diagonal), `M(n)` the number of direction changes from the start and
-//!   `w` = [`ImprovedConfig::turn_weight`] (the paper: `w = 1`). `M` depends on how a cell was
+//! - **Turn cost** ([`turn_penalty`]): `g'(n) = g(n) + w * M(n)` (eq. 16), `g` the length in
+//!   cells (1 per straight step, `sqrt(2)` per diagonal), `M(n)` the number of direction changes
+//!   from the start and `w` = [`ImprovedConfig::turn_weight`] (the paper: `w = 1`). `M` depends on how a cell was
 //!   entered, so with the turn cost on, the search runs over *(cell, incoming direction)* states,
 //!   numbered `cell * 8 + direction`, plus one start state without a direction; a cell may then be
 //!   expanded once per heading. With the turn cost off the states are the cells; with
@@ -87,11 +90,11 @@
 
 use super::astar::{Heuristic, UNIT};
 use super::detour::ShorterPath;
-use super::limits::Budget;
+use super::limits::{timed, Budget};
 use super::metrics::polyline_length_cells;
 use super::search::{
-    move_masks, step_offsets, update_move_masks, CostTerrain, SearchWorkspace, Terrain,
-    UniformTerrain, NO_PARENT,
+    move_masks, step_offsets, update_move_masks, CostTerrain, OpenPolicy, Relax, SearchCore,
+    Terrain, UniformTerrain,
 };
 use super::smoothing::Smoothing;
 use super::{
@@ -533,13 +536,16 @@ struct Derived<'a> {
 }
 
 /// The paper's improved A* (see the [module docs](self)), a [`GlobalPlanner`] named
-/// `improved`. Holds a reusable [`SearchWorkspace`], and what it derives from the last grid
+/// `improved`. Holds the shared search loop with its reusable
+/// [`SearchWorkspace`](super::search::SearchWorkspace), and what it derives from the last grid
 /// (rebuilt only when the grid changes).
 #[derive(Clone, Debug, Default)]
 pub struct ImprovedAStar {
     config: ImprovedConfig,
     limits: SearchLimits,
-    workspace: SearchWorkspace,
+    /// The shared search loop, its workspace and the last path's states (boxed: the planner
+    /// sits in an enum beside smaller ones).
+    core: Box<SearchCore>,
     cache: Option<GridCache>,
     /// Distinct cell indices expanded by the last call, in order of first expansion.
     explored: Vec<u32>,
@@ -547,19 +553,12 @@ pub struct ImprovedAStar {
     seen: Vec<u32>,
     seen_stamp: u32,
     width: u32,
-    /// Scratch: the path's states.
-    path: Vec<u32>,
     /// With one state per cell: the direction (index) of the step by which each cell reached
     /// this pass got its current cost, 8 for the start. Written with the cost, so it is never
     /// read stale.
     entered: Vec<u8>,
     /// The detour guard's bounded shortest-path search.
     shorter: Box<ShorterPath>,
-}
-
-/// Outcome of one search pass.
-struct Found {
-    goal_state: u32,
 }
 
 /// The estimate `h'` of the remaining cost from `c`, in fixed-point units ([`UNIT`] per cell):
@@ -633,16 +632,6 @@ impl ImprovedAStar {
         cache
     }
 
-    /// Marks a cell expanded for [`explored`](GlobalPlanner::explored).
-    #[inline]
-    fn note_expanded(&mut self, cell: u32) {
-        let s = &mut self.seen[cell as usize];
-        if *s != self.seen_stamp {
-            *s = self.seen_stamp;
-            self.explored.push(cell);
-        }
-    }
-
     /// One search pass, [`search`](Self::search) on the costmap's terrain when `costed` is given,
     /// else on the grid's (uniform steps; nothing beyond the move masks is read).
     #[allow(clippy::too_many_arguments)]
@@ -657,7 +646,7 @@ impl ImprovedAStar {
         heading: bool,
         budget: Budget,
         stats: &mut SearchStats,
-    ) -> Result<Option<Found>, LimitHit> {
+    ) -> Result<Option<u32>, LimitHit> {
         match costed {
             Some(terrain) => self.search(
                 grid, terrain, derived, start, goal, prune, heading, budget, stats,
@@ -676,8 +665,11 @@ impl ImprovedAStar {
         }
     }
 
-    /// One search pass on `terrain` (over `grid`, whose move masks `derived` holds); `heading`
-    /// selects (cell, direction) states. Adds to `stats`.
+    /// One search pass on `terrain` (over `grid`, whose move masks `derived` holds) in the
+    /// shared [`SearchCore`]: the successors of [`ImprovedStep::successors`] (Table 1's pruning
+    /// when `prune`, eq. 16-17's turn penalty), the heuristic of [`heuristic_units`] (eq. 15),
+    /// closed states re-opened ([`OpenPolicy::Reopening`]); `heading` selects (cell, direction)
+    /// states. Returns the goal state reached; adds to `stats`.
     #[allow(clippy::too_many_arguments)]
     fn search<T: Terrain>(
         &mut self,
@@ -690,15 +682,9 @@ impl ImprovedAStar {
         heading: bool,
         budget: Budget,
         stats: &mut SearchStats,
-    ) -> Result<Option<Found>, LimitHit> {
+    ) -> Result<Option<u32>, LimitHit> {
         let cfg = self.config;
         let n = grid.len();
-        let width = grid.width();
-        let turn_units = if cfg.turn_cost && cfg.turn_weight.is_finite() && cfg.turn_weight > 0.0 {
-            cfg.turn_weight * UNIT
-        } else {
-            0.0
-        };
         let counts = if cfg.adaptive_heuristic != AdaptiveHeuristic::Off {
             derived.counts
         } else {
@@ -713,8 +699,11 @@ impl ImprovedAStar {
         };
         let start_index = grid.index(start) as u32;
         let goal_index = grid.index(goal) as u32;
-        let moves = derived.moves;
-        let offsets = step_offsets(width);
+        let turn_units = if cfg.turn_cost && cfg.turn_weight.is_finite() && cfg.turn_weight > 0.0 {
+            cfg.turn_weight * UNIT
+        } else {
+            0.0
+        };
         // With one state per cell the turn cost needs the direction each cell was entered by.
         let track_entry = !heading && turn_units > 0.0;
         if track_entry {
@@ -723,92 +712,184 @@ impl ImprovedAStar {
             }
             self.entered[start_index as usize] = 8;
         }
+        let states_of = StateCells {
+            heading,
+            root,
+            start_index,
+        };
+        let (seen, seen_stamp, explored) = (&mut self.seen, self.seen_stamp, &mut self.explored);
+        let expanded = |s: u32| {
+            let ci = states_of.cell_index(s);
+            // Distinct cells in order of first expansion, for `explored`.
+            let mark = &mut seen[ci as usize];
+            if *mark != seen_stamp {
+                *mark = seen_stamp;
+                explored.push(ci);
+            }
+            ci == goal_index
+        };
+        let mut step = ImprovedStep {
+            terrain,
+            width: grid.width(),
+            moves: derived.moves,
+            offsets: step_offsets(grid.width()),
+            diagonal: cfg.diagonal,
+            goal,
+            prune,
+            states: states_of,
+            turn_units,
+            entered: track_entry.then_some(&mut self.entered),
+        };
+        self.core.search(
+            states,
+            root,
+            start,
+            OpenPolicy::Reopening,
+            h,
+            expanded,
+            |s, g, relax| step.successors(s, g, relax),
+            budget,
+            stats,
+        )
+    }
+}
 
-        let mut ws = std::mem::take(&mut self.workspace);
-        ws.begin_query(states);
-        ws.set(root, 0.0, NO_PARENT);
-        ws.push(root, 0.0, h(start));
-        let mut found = Ok(None);
-        while let Some(e) = ws.pop() {
-            let (s, g_s) = (e.state, e.g);
-            ws.close(s);
-            stats.expanded += 1;
-            let ci = if !heading {
-                s
-            } else if s == root {
-                start_index
+/// How the states of one improved-A* pass map to cells: with `heading`, `cell * 8 + incoming
+/// direction` plus the start state `root`; else the cells.
+#[derive(Clone, Copy)]
+struct StateCells {
+    heading: bool,
+    root: u32,
+    start_index: u32,
+}
+
+impl StateCells {
+    /// The cell index of state `s`.
+    #[inline]
+    fn cell_index(self, s: u32) -> u32 {
+        if !self.heading {
+            s
+        } else if s == self.root {
+            self.start_index
+        } else {
+            s / 8
+        }
+    }
+}
+
+/// One improved-A* pass's successor function ([`ImprovedStep::successors`]): the terrain and
+/// move masks, and the pass's switches.
+struct ImprovedStep<'a, T> {
+    terrain: &'a T,
+    width: u32,
+    moves: &'a [u8],
+    offsets: [i64; 8],
+    diagonal: DiagonalRule,
+    goal: Cell,
+    prune: bool,
+    states: StateCells,
+    /// Eq. 16-17's `w` in fixed point; 0 with the turn cost off.
+    turn_units: f64,
+    /// With one state per cell and the turn cost on: the direction each cell was last reached by
+    /// (8 for the start).
+    entered: Option<&'a mut Vec<u8>>,
+}
+
+/// Table 1 of the paper: the six of the eight neighbour directions of `cell` kept for the
+/// sector of the goal's direction (eq. 12-13), as a bit mask over
+/// [`Direction::ALL`](crate::grid::Direction::ALL) (bit `i` for direction `i`): the two pointing
+/// away from the goal are dropped ([`pruning::kept_mask`] of [`pruning::sector`]).
+///
+/// ```
+/// use fusionnav::global::improved::pruned_neighbours;
+/// use fusionnav::grid::Cell;
+/// // Goal due east ([0, 45)): W (bit 4) and SW (bit 5) dropped.
+/// assert_eq!(pruned_neighbours(Cell::new(2, 2), Cell::new(9, 2)), 0b1100_1111);
+/// ```
+#[inline]
+pub fn pruned_neighbours(cell: Cell, goal: Cell) -> u8 {
+    pruning::kept_mask(pruning::sector(cell, goal))
+}
+
+/// Eq. 16-17's turn cost of one step: `w` (in the search's fixed-point units) when the step
+/// leaves in direction `outgoing` after entering in another direction `incoming` (both indices
+/// of [`Direction::ALL`](crate::grid::Direction::ALL)), 0 when it goes straight on or starts the
+/// path (`incoming` `None`). Summed along a path it is the `w * M(n)` of
+/// `g'(n) = g(n) + w * M(n)`.
+///
+/// ```
+/// use fusionnav::global::improved::turn_penalty;
+/// assert_eq!(turn_penalty(Some(0), 0, 5.0), 0.0); // straight on
+/// assert_eq!(turn_penalty(Some(0), 1, 5.0), 5.0); // one turn
+/// assert_eq!(turn_penalty(None, 3, 5.0), 0.0); // the start has no heading
+/// ```
+#[inline]
+pub fn turn_penalty(incoming: Option<usize>, outgoing: usize, w_units: f64) -> f64 {
+    match incoming {
+        Some(i) if i != outgoing => w_units,
+        _ => 0.0,
+    }
+}
+
+impl<T: Terrain> ImprovedStep<'_, T> {
+    /// Offers the successors of state `s` (cost `g_s`) to the [`SearchCore`]: the allowed steps
+    /// of its cell (its move mask on the terrain), restricted to [`pruned_neighbours`] when
+    /// pruning, in direction order, each at the terrain's step cost plus [`turn_penalty`]; a
+    /// successor taken records its entry direction in `entered`.
+    #[inline]
+    fn successors<H: Fn(Cell) -> f64>(&mut self, s: u32, g_s: f64, relax: &mut Relax<'_, H>) {
+        let ci = self.states.cell_index(s);
+        let cell = Cell::new(ci % self.width, ci / self.width);
+        // The direction this state was entered with (None at the start): part of the state,
+        // or, with one state per cell, the step from the cell's current parent.
+        let incoming: Option<usize> = if self.states.heading {
+            (s != self.states.root).then_some(s as usize % 8)
+        } else if let Some(entered) = self.entered.as_deref() {
+            let d = entered[ci as usize] as usize;
+            (d < 8).then_some(d)
+        } else {
+            None
+        };
+        let kept = if self.prune {
+            pruned_neighbours(cell, self.goal)
+        } else {
+            0xff
+        };
+        let moves = self.terrain.restrict_moves(
+            self.moves[ci as usize],
+            ci as usize,
+            &self.offsets,
+            self.diagonal,
+        );
+        let mut dirs = moves & kept;
+        while dirs != 0 {
+            let d = dirs.trailing_zeros() as usize;
+            dirs &= dirs - 1;
+            let next_index = (ci as i64 + self.offsets[d]) as u32;
+            // The terrain's step cost (a costmap's, search.rs CostTerrain), else its length.
+            let cost = if d % 2 == 1 {
+                self.terrain.diagonal(next_index as usize)
             } else {
-                s / 8
+                self.terrain.straight(next_index as usize)
             };
-            self.note_expanded(ci);
-            if ci == goal_index {
-                found = Ok(Some(Found { goal_state: s }));
-                break;
-            }
-            if let Some(hit) = budget.hit(stats.expanded) {
-                found = Err(hit);
-                break;
-            }
-            let cell = Cell::new(ci % width, ci / width);
-            // The direction this state was entered with (None at the start): part of the state,
-            // or, with one state per cell, the step from the cell's current parent.
-            let incoming: Option<usize> = if heading {
-                (s != root).then_some(s as usize % 8)
-            } else if track_entry {
-                let d = self.entered[ci as usize] as usize;
-                (d < 8).then_some(d)
+            let g = g_s + cost + turn_penalty(incoming, d, self.turn_units);
+            let ns = if self.states.heading {
+                next_index * 8 + d as u32
             } else {
-                None
+                next_index
             };
-            let kept = if prune {
-                pruning::kept_mask(pruning::sector(cell, goal))
-            } else {
-                0xff
-            };
-            let moves =
-                terrain.restrict_moves(moves[ci as usize], ci as usize, &offsets, cfg.diagonal);
-            let mut dirs = moves & kept;
-            while dirs != 0 {
-                let d = dirs.trailing_zeros() as usize;
-                dirs &= dirs - 1;
-                let next_index = (ci as i64 + offsets[d]) as u32;
-                // The terrain's step cost (a costmap's, search.rs CostTerrain), else its length.
-                let step = if d % 2 == 1 {
-                    terrain.diagonal(next_index as usize)
-                } else {
-                    terrain.straight(next_index as usize)
-                };
-                let turn = match incoming {
-                    Some(i) if i != d => turn_units,
-                    _ => 0.0,
-                };
-                let g = g_s + step + turn;
-                let ns = if heading {
-                    next_index * 8 + d as u32
-                } else {
-                    next_index
-                };
-                // Re-open closed states too: h' may be inconsistent (module docs).
-                if g < ws.g(ns) {
-                    ws.set(ns, g, s);
-                    if track_entry {
-                        self.entered[next_index as usize] = d as u8;
-                    }
-                    let (dx, dy) = STEPS[d];
-                    let next = Cell::new(
-                        cell.x.wrapping_add_signed(dx),
-                        cell.y.wrapping_add_signed(dy),
-                    );
-                    ws.push(ns, g, g + h(next));
-                    stats.pushed += 1;
+            let (dx, dy) = STEPS[d];
+            let next = Cell::new(
+                cell.x.wrapping_add_signed(dx),
+                cell.y.wrapping_add_signed(dy),
+            );
+            // Re-opens closed states too: h' may be inconsistent (module docs).
+            if relax.offer(ns, next, g) {
+                if let Some(entered) = self.entered.as_deref_mut() {
+                    entered[next_index as usize] = d as u8;
                 }
             }
         }
-        if let Ok(Some(f)) = &found {
-            ws.path_to(f.goal_state, &mut self.path);
-        }
-        self.workspace = ws;
-        found
     }
 }
 
@@ -872,22 +953,7 @@ impl ImprovedAStar {
         let budget = Budget::new(self.limits, t0);
         let result = self.plan_with(grid, costed, &mut cache, start, goal, budget);
         self.cache = Some(cache);
-        result
-            .map(|mut plan| {
-                plan.stats.planning_time = t0.elapsed();
-                plan
-            })
-            .map_err(|e| match e {
-                PlanError::NoPath(mut stats) => {
-                    stats.planning_time = t0.elapsed();
-                    PlanError::NoPath(stats)
-                }
-                PlanError::LimitReached(hit, mut stats) => {
-                    stats.planning_time = t0.elapsed();
-                    PlanError::LimitReached(hit, stats)
-                }
-                other => other,
-            })
+        timed(result, t0)
     }
 }
 
@@ -1019,7 +1085,7 @@ impl ImprovedAStar {
         Ok(self.smooth(grid, inflated, cells, stats))
     }
 
-    /// The plan of the last search's path (`self.path`), smoothed.
+    /// The plan of the last search's path, smoothed.
     fn finish(
         &mut self,
         grid: &OccupancyGrid,
@@ -1031,14 +1097,12 @@ impl ImprovedAStar {
         self.smooth(grid, inflated, cells, stats)
     }
 
-    /// The cells of the last search's path (`self.path`).
+    /// The cells of the last search's path (the core's).
     fn path_cells(&self, grid: &OccupancyGrid, start: Cell) -> Vec<Cell> {
         let heading =
             self.config.turn_cost && self.config.heading_states && grid.len() <= MAX_HEADING_CELLS;
-        self.path
-            .iter()
-            .map(|&s| cell_of_state(grid, heading, start, s))
-            .collect()
+        self.core
+            .path_cells(|s| cell_of_state(grid, heading, start, s))
     }
 
     /// `cells` smoothed as configured (on the inflated map when a radius is set).

@@ -2,7 +2,7 @@
 //! `max_planning_time` (the Smac planners' names), called `--max-expansions` and `--time-limit`
 //! on the command line.
 
-use super::{PlanError, SearchStats};
+use super::{Plan, PlanError, SearchStats};
 use std::time::{Duration, Instant};
 
 /// Bounds on one `plan` call; `None` is unbounded (the default).
@@ -94,4 +94,25 @@ pub(crate) fn search_outcome(
         Err(hit) => PlanError::LimitReached(hit, stats),
         _ => PlanError::NoPath(stats),
     })
+}
+
+/// `result` with the planning time since `t0` set: on the plan, and on the statistics of a
+/// [`PlanError::NoPath`] or [`PlanError::LimitReached`].
+pub(crate) fn timed(result: Result<Plan, PlanError>, t0: Instant) -> Result<Plan, PlanError> {
+    result
+        .map(|mut plan| {
+            plan.stats.planning_time = t0.elapsed();
+            plan
+        })
+        .map_err(|e| match e {
+            PlanError::NoPath(mut stats) => {
+                stats.planning_time = t0.elapsed();
+                PlanError::NoPath(stats)
+            }
+            PlanError::LimitReached(hit, mut stats) => {
+                stats.planning_time = t0.elapsed();
+                PlanError::LimitReached(hit, stats)
+            }
+            other => other,
+        })
 }

@@ -4,6 +4,7 @@
 //! the functions of [`metrics`], the same for every planner.
 
 pub mod astar;
+pub mod clearance;
 pub mod detour;
 pub mod improved;
 pub mod jps;
@@ -18,6 +19,7 @@ use search::Terrain;
 use std::time::{Duration, Instant};
 
 pub use astar::{AStar, AStarConfig, Heuristic};
+pub use clearance::ClearanceAStar;
 pub use improved::{AdaptiveHeuristic, ImprovedAStar, ImprovedConfig, ImprovedConfigError};
 pub use jps::JumpPointSearch;
 pub use limits::{LimitHit, SearchLimits};

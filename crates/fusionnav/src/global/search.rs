@@ -1,4 +1,6 @@
-//! The reusable search workspace and open list shared by the grid planners.
+//! The one grid search core shared by the grid planners: the reusable search workspace, its
+//! open lists, the terrain a search steps on, and the search loop (`SearchCore`, with the
+//! problem passed in as closures and the open list ordered by an [`OpenPolicy`]).
 //!
 //! A [`SearchWorkspace`] holds, for every search *state* (a cell for the conventional A*, a
 //! `(cell, incoming direction)` pair for a direction-aware search, or anything else numbered
@@ -48,6 +50,8 @@
 //! ```
 
 use super::astar::{DIAG_UNITS, UNIT};
+use super::limits::{Budget, LimitHit};
+use super::SearchStats;
 use crate::grid::costmap::{INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION};
 use crate::grid::{
     Cell, CellState, Costmap, DiagonalRule, Direction, OccupancyGrid, UnknownPolicy,
@@ -608,6 +612,193 @@ impl RadixQueue {
         let e = self.buckets[0].pop()?;
         self.len -= 1;
         Some(e)
+    }
+}
+
+/// How the [`SearchCore`] orders its open states, and whether a closed state may re-open.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OpenPolicy {
+    /// A consistent heuristic whose `f` is an exact integer in fixed point (octile, Dijkstra's
+    /// zero), so `f` never decreases: a [`RadixQueue`] (equal keys last-in first-out), with the
+    /// successors whose `f` equals the `f` being expanded on a LIFO stack drained first
+    /// ([`astar`](super::astar)'s module docs); closed states are final.
+    Radix,
+    /// A consistent heuristic whose `f` is not an integer (Euclidean): the workspace's heap with
+    /// the same tie stack; closed states are final.
+    Heap,
+    /// A heuristic that may be inconsistent (eq. 15): the workspace's heap alone, and a state
+    /// whose cost improves after it was expanded is re-opened.
+    Reopening,
+}
+
+/// The one grid search loop (best-first with fixed-point costs: A*, Dijkstra's algorithm),
+/// shared by the conventional and the improved A*. The problem enters as closures, as in the
+/// `pathfinding` crate: the heuristic of a cell, what an expansion records (and whether the
+/// expanded state is the goal), and the successors of a state, which the successor closure hands
+/// to [`Relax::offer`]. It keeps the [`SearchWorkspace`], the queues and the last path.
+#[derive(Clone, Debug, Default)]
+pub(crate) struct SearchCore {
+    workspace: SearchWorkspace,
+    /// Open states whose `f` equals the `f` being expanded ([`OpenPolicy::Radix`], `Heap`).
+    ties: Vec<u32>,
+    radix: RadixQueue,
+    /// The states from the root to the goal of the last search that reached one.
+    path: Vec<u32>,
+}
+
+/// What a successor closure offers successors to (see [`SearchCore::search`]).
+pub(crate) struct Relax<'a, H> {
+    ws: &'a mut SearchWorkspace,
+    ties: &'a mut Vec<u32>,
+    radix: &'a mut RadixQueue,
+    policy: OpenPolicy,
+    heuristic: &'a H,
+    /// The state being expanded and its `f`.
+    parent: u32,
+    f: f64,
+    pushed: &'a mut usize,
+}
+
+impl<H: Fn(Cell) -> f64> Relax<'_, H> {
+    /// Offers `state` (lying in `cell`, whose heuristic it has) at cost `g` through the state
+    /// being expanded: recorded and queued when `g` beats its best cost (under
+    /// [`OpenPolicy::Reopening`] also when it is closed). Returns whether it was. The heuristic
+    /// is only evaluated then.
+    #[inline]
+    pub(crate) fn offer(&mut self, state: u32, cell: Cell, g: f64) -> bool {
+        if self.policy == OpenPolicy::Reopening {
+            if g >= self.ws.g(state) {
+                return false;
+            }
+            self.ws.set(state, g, self.parent);
+            self.ws.push(state, g, g + (self.heuristic)(cell));
+            *self.pushed += 1;
+            return true;
+        }
+        if !self.ws.improve(state, g, self.parent) {
+            return false;
+        }
+        *self.pushed += 1;
+        let f = g + (self.heuristic)(cell);
+        if f <= self.f {
+            self.ties.push(state);
+        } else if self.policy == OpenPolicy::Radix {
+            self.radix.push(f as u64, state);
+        } else {
+            self.ws.push(state, g, f);
+        }
+        true
+    }
+}
+
+impl SearchCore {
+    /// The workspace of the last search (costs and parents of its states).
+    pub(crate) fn workspace(&self) -> &SearchWorkspace {
+        &self.workspace
+    }
+
+    /// The cells of the path of the last search that reached its goal (root first), each state
+    /// mapped to its cell by `cell_of`.
+    pub(crate) fn path_cells(&self, cell_of: impl Fn(u32) -> Cell) -> Vec<Cell> {
+        self.path.iter().map(|&s| cell_of(s)).collect()
+    }
+
+    /// Searches states `0..states` from `root` (lying in `root_cell`): pops the open state that
+    /// comes first under `policy`, closes it, counts it in `stats.expanded`, calls `expanded`
+    /// with it (true: it is a goal; stop), stops when `budget` is hit, else calls
+    /// `successors(state, g, relax)`, which offers each successor with [`Relax::offer`] (counted
+    /// in `stats.pushed`). Returns the goal state reached (its path is then
+    /// [`path_cells`](Self::path_cells)), `None` when the open list ran empty, or the limit hit.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn search<H, E, S>(
+        &mut self,
+        states: usize,
+        root: u32,
+        root_cell: Cell,
+        policy: OpenPolicy,
+        heuristic: H,
+        mut expanded: E,
+        mut successors: S,
+        budget: Budget,
+        stats: &mut SearchStats,
+    ) -> Result<Option<u32>, LimitHit>
+    where
+        H: Fn(Cell) -> f64,
+        E: FnMut(u32) -> bool,
+        S: FnMut(u32, f64, &mut Relax<'_, H>),
+    {
+        let Self {
+            workspace: ws,
+            ties,
+            radix,
+            path,
+        } = self;
+        ws.begin_query(states);
+        ties.clear();
+        radix.clear();
+        ws.set(root, 0.0, NO_PARENT);
+        let mut f = heuristic(root_cell);
+        if policy == OpenPolicy::Radix {
+            radix.push(f as u64, root);
+        } else {
+            ws.push(root, 0.0, f);
+        }
+        let mut found = Ok(None);
+        loop {
+            let (s, g) = if policy == OpenPolicy::Reopening {
+                match ws.pop() {
+                    Some(e) => (e.state, e.g),
+                    None => break,
+                }
+            } else {
+                // Ties first. With a consistent heuristic nothing improves a node of least `f`,
+                // so they are never stale; the check guards against rounding in the Euclidean one.
+                match ties.pop() {
+                    Some(s) if ws.is_closed(s) => continue,
+                    Some(s) => (s, ws.g(s)),
+                    None if policy == OpenPolicy::Radix => match radix.pop() {
+                        Some((_, s)) if ws.is_closed(s) => continue,
+                        Some((key, s)) => {
+                            f = key as f64;
+                            (s, ws.g(s))
+                        }
+                        None => break,
+                    },
+                    None => match ws.pop() {
+                        Some(e) => {
+                            f = e.f;
+                            (e.state, e.g)
+                        }
+                        None => break,
+                    },
+                }
+            };
+            ws.close(s);
+            stats.expanded += 1;
+            if expanded(s) {
+                found = Ok(Some(s));
+                break;
+            }
+            if let Some(hit) = budget.hit(stats.expanded) {
+                found = Err(hit);
+                break;
+            }
+            let mut relax = Relax {
+                ws: &mut *ws,
+                ties: &mut *ties,
+                radix: &mut *radix,
+                policy,
+                heuristic: &heuristic,
+                parent: s,
+                f,
+                pushed: &mut stats.pushed,
+            };
+            successors(s, g, &mut relax);
+        }
+        if let Ok(Some(goal)) = found {
+            ws.path_to(goal, path);
+        }
+        found
     }
 }
 

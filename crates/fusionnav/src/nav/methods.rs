@@ -34,10 +34,7 @@
 use super::navigator::{
     Guidance, HeadingSchedule, MethodSpec, Navigator, NavigatorConfig, Planner,
 };
-use crate::global::{
-    AStar, AStarConfig, GlobalPlanner, ImprovedAStar, ImprovedConfig, Plan, PlanError,
-};
-use crate::grid::{Cell, CellState, Costmap, OccupancyGrid};
+use crate::global::{AStar, AStarConfig, ClearanceAStar, ImprovedAStar, ImprovedConfig};
 use crate::local::{ConfigError, DwaConfig, DwaWeights};
 use serde::Deserialize;
 use std::path::{Path, PathBuf};
@@ -220,92 +217,6 @@ impl<'de> serde::Deserialize<'de> for Method {
     fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
         let name = String::deserialize(d)?;
         name.parse().map_err(serde::de::Error::custom)
-    }
-}
-
-/// The clearance-keeping A* of `m-astar-dwa`: the conventional A* on the map inflated by a
-/// margin (start and goal cells kept free), and on the plain map when that finds no path
-/// ([`SearchStats::fallback_used`](crate::global::SearchStats::fallback_used) is then set).
-///
-/// ```
-/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
-/// use fusionnav::global::GlobalPlanner;
-/// use fusionnav::nav::ClearanceAStar;
-/// let mut grid = OccupancyGrid::new(9, 5, 1.0).unwrap();
-/// grid.set(Cell::new(4, 1), CellState::Occupied);
-/// let mut planner = ClearanceAStar::new(1.0);
-/// let plan = planner.plan(&grid, Cell::new(0, 1), Cell::new(8, 1)).unwrap();
-/// // The plain A* would pass right beside the obstacle at (4, 0) or (4, 2); this one keeps a
-/// // cell away from it.
-/// assert!(!plan.cells.contains(&Cell::new(4, 2)) && !plan.cells.contains(&Cell::new(4, 0)));
-/// assert!(!plan.stats.fallback_used);
-/// ```
-#[derive(Clone, Debug)]
-pub struct ClearanceAStar {
-    inner: AStar,
-    margin_m: f64,
-}
-
-impl ClearanceAStar {
-    /// The planner with this inflation margin in metres.
-    pub fn new(margin_m: f64) -> Self {
-        Self {
-            inner: AStar::new(AStarConfig::default()),
-            margin_m,
-        }
-    }
-
-    /// The margin, m.
-    pub fn margin_m(&self) -> f64 {
-        self.margin_m
-    }
-}
-
-impl GlobalPlanner for ClearanceAStar {
-    fn name(&self) -> &'static str {
-        "clearance-astar"
-    }
-
-    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
-        crate::global::check_endpoints(grid, start, goal)?;
-        let t0 = std::time::Instant::now();
-        let mut inflated = grid.inflate(self.margin_m);
-        inflated.set(start, CellState::Free);
-        inflated.set(goal, CellState::Free);
-        match self.inner.plan(&inflated, start, goal) {
-            Ok(mut plan) => {
-                plan.stats.planning_time = t0.elapsed();
-                Ok(plan)
-            }
-            Err(e @ PlanError::LimitReached(..)) => Err(e),
-            Err(_) => {
-                let mut plan = self.inner.plan(grid, start, goal)?;
-                plan.stats.fallback_used = true;
-                plan.stats.planning_time = t0.elapsed();
-                Ok(plan)
-            }
-        }
-    }
-
-    /// On a costmap the costmap's inflation takes the margin's place: the conventional A* on
-    /// it, without the margin and without the fallback (the navigator decides what to do when
-    /// the costmap has no path).
-    fn plan_on_costmap(
-        &mut self,
-        grid: &OccupancyGrid,
-        costmap: &Costmap,
-        start: Cell,
-        goal: Cell,
-    ) -> Result<Plan, PlanError> {
-        self.inner.plan_on_costmap(grid, costmap, start, goal)
-    }
-
-    fn explored(&self) -> Vec<Cell> {
-        self.inner.explored()
-    }
-
-    fn set_limits(&mut self, limits: crate::global::SearchLimits) {
-        self.inner.set_limits(limits);
     }
 }
 

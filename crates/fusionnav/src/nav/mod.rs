@@ -59,8 +59,8 @@ pub mod tracker;
 
 pub use key_nodes::key_nodes;
 pub use methods::{
-    parse_weights, read_weights, ClearanceAStar, Method, WeightsError, CLASSIC_WEIGHTS,
-    GA_DEFAULT_WEIGHTS, MASTAR_HEADING, MASTAR_MARGIN_M, MASTAR_WEIGHTS,
+    parse_weights, read_weights, Method, WeightsError, CLASSIC_WEIGHTS, GA_DEFAULT_WEIGHTS,
+    MASTAR_HEADING, MASTAR_MARGIN_M, MASTAR_WEIGHTS,
 };
 pub use navigator::{
     Guidance, HeadingSchedule, MethodSpec, NavCommand, Navigator, NavigatorConfig, Perception,

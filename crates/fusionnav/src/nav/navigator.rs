@@ -45,7 +45,7 @@ pub struct NavigatorConfig {
     /// style carrot). Default 2.0 (two cells). Must be positive.
     pub lookahead: f64,
     /// Inflation margin (m) of `m-astar-dwa`'s clearance-keeping A*
-    /// ([`ClearanceAStar`](super::ClearanceAStar)). Default 1.0 ([`MASTAR_MARGIN_M`](super::MASTAR_MARGIN_M)).
+    /// ([`ClearanceAStar`](crate::global::ClearanceAStar)). Default 1.0 ([`MASTAR_MARGIN_M`](super::MASTAR_MARGIN_M)).
     pub mastar_margin: f64,
     /// Robust profile: the speed cap of the approach schedule never goes below this, m/s (Nav2
     /// Regulated Pure Pursuit's `min_approach_linear_velocity`). Default 0.1.
@@ -202,7 +202,7 @@ pub enum Planner {
     /// The paper's improved A*.
     Improved(crate::global::ImprovedAStar),
     /// The clearance-keeping A* of `m-astar-dwa`.
-    Clearance(super::methods::ClearanceAStar),
+    Clearance(crate::global::ClearanceAStar),
     /// Jump Point Search: the conventional A*'s paths, found faster.
     Jps(crate::global::JumpPointSearch),
 }

@@ -1,5 +1,6 @@
 //! The global planners on a Nav2-style costmap: clearance, narrow doors, JPS's refusal.
 
+use fusionnav::global::ClearanceAStar;
 use fusionnav::global::{
     AStar, AStarConfig, GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch, Plan,
     PlanError,
@@ -9,7 +10,6 @@ use fusionnav::grid::{
     Cell, CellState, Components, Costmap, CostmapConfig, DiagonalRule, DistanceField, OccupancyGrid,
 };
 use fusionnav::io::ros;
-use fusionnav::nav::ClearanceAStar;
 use std::path::Path;
 
 fn ros_map(name: &str) -> OccupancyGrid {

@@ -7,13 +7,13 @@
 //! no-corner-cutting rule.
 
 use super::astar::{arb_case, check_path, every_query_is_optimal};
+use fusionnav::global::ClearanceAStar;
 use fusionnav::global::{
     AStar, GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch, LimitHit, PlanError,
     SearchLimits,
 };
 use fusionnav::grid::stress::walled_off_goal;
 use fusionnav::grid::{Cell, CellState, DiagonalRule, OccupancyGrid};
-use fusionnav::nav::ClearanceAStar;
 use proptest::prelude::*;
 
 #[test]
