@@ -993,6 +993,75 @@ impl Terrain for CostTerrain<'_> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::global::SearchLimits;
+
+    /// The core on a small graph whose heuristic is admissible but inconsistent: S=0 -> A=1
+    /// (cost 1), S -> B=2 (4), A -> B (1), B -> G=3 (5); h(A) = 5, else 0. B is first expanded
+    /// through S at cost 4; A then finds it at 2. The heap policy keeps B closed (goal cost 9),
+    /// the re-opening one re-opens it (the optimum, 7).
+    fn inconsistent(policy: OpenPolicy) -> (f64, Vec<Cell>, SearchStats) {
+        let edges: [&[(u32, f64)]; 4] = [&[(1, 1.0), (2, 4.0)], &[(2, 1.0)], &[(3, 5.0)], &[]];
+        let mut core = SearchCore::default();
+        let mut stats = SearchStats::default();
+        let budget = Budget::new(SearchLimits::default(), std::time::Instant::now());
+        let h = |c: Cell| if c.x == 1 { 5.0 } else { 0.0 };
+        let found = core.search(
+            4,
+            0,
+            Cell::new(0, 0),
+            policy,
+            h,
+            |s| s == 3,
+            |s, g, relax| {
+                for &(t, w) in edges[s as usize] {
+                    relax.offer(t, Cell::new(t, 0), g + w);
+                }
+            },
+            budget,
+            &mut stats,
+        );
+        assert_eq!(found, Ok(Some(3)));
+        let cells = core.path_cells(|s| Cell::new(s, 0));
+        (core.workspace().g(3), cells, stats)
+    }
+
+    #[test]
+    fn the_core_reopens_only_under_the_reopening_policy() {
+        let c = |x| Cell::new(x, 0);
+        let (g, path, stats) = inconsistent(OpenPolicy::Reopening);
+        assert_eq!((g, path), (7.0, vec![c(0), c(1), c(2), c(3)]));
+        assert_eq!((stats.expanded, stats.pushed), (5, 5)); // B twice; G pushed twice
+        let (g, path, stats) = inconsistent(OpenPolicy::Heap);
+        assert_eq!((g, path), (9.0, vec![c(0), c(2), c(3)]));
+        assert_eq!((stats.expanded, stats.pushed), (4, 3));
+    }
+
+    #[test]
+    fn the_core_stops_at_the_expansion_limit() {
+        let mut core = SearchCore::default();
+        let mut stats = SearchStats::default();
+        let limits = SearchLimits {
+            max_expansions: Some(3),
+            ..SearchLimits::default()
+        };
+        let budget = Budget::new(limits, std::time::Instant::now());
+        // An endless line 0 -> 1 -> 2 ... with Dijkstra's order.
+        let found = core.search(
+            100,
+            0,
+            Cell::new(0, 0),
+            OpenPolicy::Radix,
+            |_| 0.0,
+            |_| false,
+            |s, g, relax| {
+                relax.offer(s + 1, Cell::new(s + 1, 0), g + 1.0);
+            },
+            budget,
+            &mut stats,
+        );
+        assert!(matches!(found, Err(LimitHit::Expansions(3))), "{found:?}");
+        assert_eq!(stats.expanded, 3);
+    }
 
     #[test]
     fn move_masks_are_the_grids_steps() {
