@@ -246,7 +246,7 @@ impl AStar {
         let width = grid.width();
         let heuristic = self.config.heuristic;
         let (gx, gy) = (goal % width, goal / width);
-        let h = |c: Cell| heuristic.estimate_units(c.x.abs_diff(gx), c.y.abs_diff(gy));
+        let h = move |c: Cell| heuristic.estimate_units(c.x.abs_diff(gx), c.y.abs_diff(gy));
         // Octile and zero estimates are integers in fixed point, so `f` is an exact integer and
         // never decreases along the search: a radix queue serves. Euclidean ones are not.
         let policy = if heuristic == Heuristic::Euclidean {
@@ -294,7 +294,7 @@ impl<T: Terrain> GridStep<'_, T> {
     /// Offers the successors of cell `i` (cost `g`) to the [`SearchCore`], in the order E, W, N,
     /// S, NE, NW, SW, SE: the passable neighbours on the terrain, diagonals under the rule, each
     /// at the terrain's step cost.
-    #[inline]
+    #[inline(always)]
     fn successors<H: Fn(Cell) -> f64>(&self, i: u32, g: f64, relax: &mut Relax<'_, H>) {
         let (width, height, terrain) = (self.width, self.height, self.terrain);
         let w = width as usize;

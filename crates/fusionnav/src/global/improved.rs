@@ -690,7 +690,8 @@ impl ImprovedAStar {
         } else {
             None
         };
-        let h = |c: Cell| heuristic_units(cfg.heuristic, cfg.adaptive_heuristic, counts, c, goal);
+        let h =
+            move |c: Cell| heuristic_units(cfg.heuristic, cfg.adaptive_heuristic, counts, c, goal);
         let states = if heading { n * 8 + 1 } else { n };
         let root = if heading {
             start_state(n)

@@ -664,7 +664,7 @@ impl<H: Fn(Cell) -> f64> Relax<'_, H> {
     /// being expanded: recorded and queued when `g` beats its best cost (under
     /// [`OpenPolicy::Reopening`] also when it is closed). Returns whether it was. The heuristic
     /// is only evaluated then.
-    #[inline]
+    #[inline(always)]
     pub(crate) fn offer(&mut self, state: u32, cell: Cell, g: f64) -> bool {
         if self.policy == OpenPolicy::Reopening {
             if g >= self.ws.g(state) {
@@ -743,6 +743,8 @@ impl SearchCore {
         } else {
             ws.push(root, 0.0, f);
         }
+        // Counted in locals (registers), added to `stats` at the end.
+        let (expanded_before, mut expanded_n, mut pushed) = (stats.expanded, 0usize, 0usize);
         let mut found = Ok(None);
         loop {
             let (s, g) = if policy == OpenPolicy::Reopening {
@@ -774,12 +776,12 @@ impl SearchCore {
                 }
             };
             ws.close(s);
-            stats.expanded += 1;
+            expanded_n += 1;
             if expanded(s) {
                 found = Ok(Some(s));
                 break;
             }
-            if let Some(hit) = budget.hit(stats.expanded) {
+            if let Some(hit) = budget.hit(expanded_before + expanded_n) {
                 found = Err(hit);
                 break;
             }
@@ -791,10 +793,12 @@ impl SearchCore {
                 heuristic: &heuristic,
                 parent: s,
                 f,
-                pushed: &mut stats.pushed,
+                pushed: &mut pushed,
             };
             successors(s, g, &mut relax);
         }
+        stats.expanded += expanded_n;
+        stats.pushed += pushed;
         if let Ok(Some(goal)) = found {
             ws.path_to(goal, path);
         }
