@@ -24,6 +24,7 @@
 //! ```
 
 pub mod config;
+pub mod geom;
 pub mod global;
 pub mod grid;
 pub mod io;
