@@ -1,6 +1,7 @@
 //! Global-path guidance (the M-A*-DWA term): how close the rollout ends to the remaining path.
 
 use super::{Critic, CriticKind, CycleContext, Trajectory};
+use crate::geom::{closest_on_segment, dist2};
 
 /// Scores a rollout by [`path_score`] of its end against the cycle's remaining global path.
 #[derive(Clone, Debug, Default)]
@@ -22,20 +23,11 @@ pub fn distance_to_polyline(x: f64, y: f64, path: &[(f64, f64)]) -> f64 {
         [] => f64::INFINITY,
         [p] => (x - p.0).hypot(y - p.1),
         _ => {
-            let mut best = f64::INFINITY;
-            for w in path.windows(2) {
-                let (ax, ay) = w[0];
-                let (bx, by) = w[1];
-                let (ex, ey) = (bx - ax, by - ay);
-                let len2 = ex * ex + ey * ey;
-                let t = if len2 > 0.0 {
-                    (((x - ax) * ex + (y - ay) * ey) / len2).clamp(0.0, 1.0)
-                } else {
-                    0.0
-                };
-                let (px, py) = (ax + t * ex - x, ay + t * ey - y);
-                best = best.min(px * px + py * py);
-            }
+            let p = (x, y);
+            let best = path
+                .windows(2)
+                .map(|w| dist2(p, closest_on_segment(p, w[0], w[1]).1))
+                .fold(f64::INFINITY, f64::min);
             best.sqrt()
         }
     }
