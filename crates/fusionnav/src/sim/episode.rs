@@ -29,16 +29,16 @@
 //! **What the robot knows** is a [`Knowledge`] with distance fields capped at [`distance_cap`]
 //! (the most any reader needs), so a newly seen obstacle updates them locally.
 
-use super::scenario::Scenario;
+use super::scenario::{Scenario, SimConfig};
 use super::sensor::{distance_cap, enclosed, line_of_sight, subdivision_for, Knowledge};
 use super::world::World;
-use crate::grid::Cell;
+use crate::grid::{Cell, OccupancyGrid};
 use crate::local::{
     integrate, Circle, ConfigError, CriticScores, Dwa, DwaWeights, LocalPlanner, Pose, RobotState,
     Twist,
 };
 use crate::nav::recovery::NavEvent;
-use crate::nav::{Method, NavCommand, Perception, PlanRecord, Profile, ReplanRecord};
+use crate::nav::{Method, NavCommand, Navigator, Perception, PlanRecord, Profile, ReplanRecord};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Deserializer, Serialize};
@@ -310,6 +310,10 @@ pub enum SimError {
 /// weights; otherwise `astar-ga-dwa` takes the scenario's `[dwa.weights]` if it has them, and
 /// every method its own (see [`nav::methods`](crate::nav::methods)).
 ///
+/// The loop runs the cycle's steps in the order of the [module docs](self): sense, judge (the
+/// ends before a command), decide, and advance (motion and the collision check); the
+/// [`Episode`] is then built once, however it ended.
+///
 /// ```
 /// use fusionnav::grid::OccupancyGrid;
 /// use fusionnav::local::Pose;
@@ -348,7 +352,6 @@ pub fn run_episode(
         )?
         .with_profile(scenario.profile)
         .with_costmap(resolved.costmap);
-    let used_weights = nav.spec().weights;
     let sim = scenario.sim.with(resolved.sim);
     let map_res = scenario.map.resolution();
     let fine_res = map_res / subdivision_for(&scenario.map, sim.local_resolution) as f64;
@@ -359,259 +362,371 @@ pub fn run_episode(
         // The border as far as a wall of map cells (the same as today unless obstacles are inset).
         knowledge = knowledge.border_as_cells();
     }
-    let mut rng = ChaCha8Rng::seed_from_u64(scenario.seed);
-    let robot = &scenario.robot;
-    let dt = resolved.dwa.control_period;
-    let goal = scenario.goal;
+    let mut sensor = Sensor::new(&world, scenario);
+    let mut run = Run::new(scenario, sim, resolved.dwa.control_period, &world);
 
-    let mut state = RobotState::new(scenario.start, Twist::ZERO);
-    let mut metrics = Metrics {
-        outcome: Outcome::Timeout,
-        path_length: 0.0,
-        nav_time_s: 0.0,
-        planning_ms_total: 0.0,
-        cycle_ms_mean: 0.0,
-        cycle_ms_max: 0.0,
-        min_clearance: world.clearance(state.pose.x, state.pose.y, 0.0) - robot.radius,
-        replans: 0,
-        collisions: 0,
-        cycles: 0,
-        braking_cycles: 0,
-        replan_failures: 0,
-        recoveries: 0,
-        moving_collisions: 0,
-    };
-    let mut trace = Vec::new();
-    let mut discoveries = Vec::new();
-
-    let mut timing = Timing::default();
     let wall0 = Instant::now();
     let t0 = Instant::now();
-    let started = nav.start(knowledge.grid(), state.pose, goal);
-    metrics.planning_ms_total = t0.elapsed().as_secs_f64() * 1e3;
-    if let Err(e) = started {
-        metrics.outcome = Outcome::NoPath;
-        return Ok(Episode {
-            method,
-            weights: used_weights,
-            metrics,
-            trace,
-            final_pose: state.pose,
-            plans: nav.plans().to_vec(),
-            discoveries,
-            events: Vec::new(),
-            reason: format!("no path: {e}"),
-            rollouts: Vec::new(),
-            replan_log: Vec::new(),
-            timing,
-        });
+    let started = nav.start(knowledge.grid(), run.state.pose, run.goal);
+    run.metrics.planning_ms_total = t0.elapsed().as_secs_f64() * 1e3;
+    let ending = match started {
+        Err(e) => Ending::at(Outcome::NoPath, 0.0, format!("no path: {e}")),
+        Ok(()) => loop {
+            let t = run.k as f64 * run.dt;
+            let step0 = Instant::now();
+            sensor.sense(&world, &mut knowledge, run.state.pose, t, &mut run);
+            let perception = Perception {
+                known: knowledge.grid(),
+                fine: knowledge.fine(),
+                field: knowledge.field(),
+                known_field: knowledge.grid_field(),
+                dynamic: &sensor.circles,
+                generation: knowledge.generation(),
+            };
+            if let Some(end) = run.judge(&nav, t, &perception) {
+                break end;
+            }
+            let cmd = run.decide(&mut nav, t, &perception);
+            let end = run.advance(&world, &cmd, t);
+            run.timing.step_ms.push(step0.elapsed().as_secs_f64() * 1e3);
+            if let Some(end) = end {
+                break end;
+            }
+        },
+    };
+    Ok(run.record(method, &nav, ending, wall0))
+}
+
+/// How and when an episode ended, and why in words ([`Episode::reason`]).
+struct Ending {
+    outcome: Outcome,
+    time: f64,
+    reason: String,
+}
+
+impl Ending {
+    fn at(outcome: Outcome, time: f64, reason: String) -> Self {
+        Self {
+            outcome,
+            time,
+            reason,
+        }
     }
-    let reason: String;
-    let mut rollouts: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut recoveries_seen = 0;
-    let mut replanned_last = false;
+}
 
-    // Each unknown obstacle cell with whether it is enclosed in the true world: most cells
-    // inside a large unknown box are, and their rays need not be cast (see `enclosed`).
-    let mut pending: Vec<(Cell, bool)> = scenario
-        .unknown_obstacles
-        .iter()
-        .map(|&c| (c, enclosed(world.truth(), c)))
-        .collect();
-    let mut seen_now: Vec<Cell> = Vec::new();
-    let mut circles: Vec<Circle> = Vec::new();
-    let mut best_dist = f64::INFINITY;
-    let mut best_time = 0.0;
-    let mut in_contact = false;
-    let mut cycle_ms_sum = 0.0;
-    // Saturating: a time limit of 1e20 s must not wrap to 0 steps (Budget::check_scenario
-    // refuses such settings before a run).
-    let max_steps = ((sim.time_limit / dt).ceil() as u64).saturating_add(1);
-    let mut k: u64 = 0;
-    loop {
-        let t = k as f64 * dt;
-        let pos = (state.pose.x, state.pose.y);
-        let step0 = Instant::now();
+/// The simulated sensor (step 1 of the [module docs](self)): the unknown obstacle cells not
+/// seen yet, and the moving obstacles seen in the current cycle.
+struct Sensor {
+    /// Each unknown obstacle cell not seen yet, with whether it is enclosed in the true world:
+    /// most cells inside a large unknown box are, and their rays need not be cast (see
+    /// [`enclosed`]).
+    pending: Vec<(Cell, bool)>,
+    /// The cells seen for the first time in this cycle.
+    seen_now: Vec<Cell>,
+    /// The moving obstacles seen in this cycle (with the noise).
+    circles: Vec<Circle>,
+    /// Range, m.
+    range: f64,
+    /// Half-width of the uniform noise on a seen moving obstacle's centre, m (0: none).
+    noise: f64,
+    /// The noise's generator, seeded by the scenario.
+    rng: ChaCha8Rng,
+}
 
-        // 1. Sense.
-        seen_now.clear();
-        let robot_cell = world.truth().world_to_grid(pos.0, pos.1);
+impl Sensor {
+    fn new(world: &World, scenario: &Scenario) -> Self {
+        Self {
+            pending: scenario
+                .unknown_obstacles
+                .iter()
+                .map(|&c| (c, enclosed(world.truth(), c)))
+                .collect(),
+            seen_now: Vec::new(),
+            circles: Vec::new(),
+            range: scenario.robot.sensor_range,
+            noise: scenario.robot.sensor_noise,
+            rng: ChaCha8Rng::seed_from_u64(scenario.seed),
+        }
+    }
+
+    /// Sense from `pose` at `t`: the newly seen unknown obstacle cells join `knowledge` (timed,
+    /// and recorded as discoveries in `run`), and [`circles`](Self::circles) holds the moving
+    /// obstacles seen.
+    fn sense(
+        &mut self,
+        world: &World,
+        knowledge: &mut Knowledge,
+        pose: Pose,
+        t: f64,
+        run: &mut Run,
+    ) {
+        let pos = (pose.x, pose.y);
+        self.see_cells(world.truth(), pos);
+        let u0 = Instant::now();
+        if knowledge.add_obstacles(&self.seen_now) {
+            run.timing.update_ms.push(u0.elapsed().as_secs_f64() * 1e3);
+            let seen = self
+                .seen_now
+                .iter()
+                .map(|&cell| Discovery { cell, time: t });
+            run.discoveries.extend(seen);
+        }
+        self.see_moving(world, pos, t);
+    }
+
+    /// The pending cells seen from `pos` move to [`seen_now`](Self::seen_now): within range
+    /// of their centre, in line of sight on the true map, and (when enclosed) from the cell
+    /// itself or a neighbour.
+    fn see_cells(&mut self, truth: &OccupancyGrid, pos: (f64, f64)) {
+        self.seen_now.clear();
+        let robot_cell = truth.world_to_grid(pos.0, pos.1);
         let (rx, ry) = (robot_cell.0.floor(), robot_cell.1.floor());
-        pending.retain(|&(c, enclosed)| {
-            let centre = knowledge.grid().cell_center(c);
+        let (range, seen_now) = (self.range, &mut self.seen_now);
+        self.pending.retain(|&(c, enclosed)| {
+            let centre = truth.cell_center(c);
             let d = (centre.0 - pos.0).hypot(centre.1 - pos.1);
             // An enclosed cell can only be seen from itself or a neighbour.
             let near = (c.x as f64 - rx).abs() <= 1.0 && (c.y as f64 - ry).abs() <= 1.0;
-            let seen = d <= robot.sensor_range
-                && (!enclosed || near)
-                && line_of_sight(world.truth(), pos, centre, Some(c));
+            let seen =
+                d <= range && (!enclosed || near) && line_of_sight(truth, pos, centre, Some(c));
             if seen {
                 seen_now.push(c);
             }
             !seen
         });
-        let u0 = Instant::now();
-        if knowledge.add_obstacles(&seen_now) {
-            timing.update_ms.push(u0.elapsed().as_secs_f64() * 1e3);
-            discoveries.extend(seen_now.iter().map(|&cell| Discovery { cell, time: t }));
-        }
-        circles.clear();
+    }
+
+    /// The moving obstacles at `t` whose disc comes within range of `pos` and whose centre is
+    /// in line of sight, each centre shifted by uniform noise in `[-noise, noise]` per axis.
+    fn see_moving(&mut self, world: &World, pos: (f64, f64), t: f64) {
+        self.circles.clear();
         for o in world.moving() {
             let c = o.circle_at(t);
             let d = (c.x - pos.0).hypot(c.y - pos.1) - c.radius;
-            if d <= robot.sensor_range && line_of_sight(world.truth(), pos, (c.x, c.y), None) {
+            if d <= self.range && line_of_sight(world.truth(), pos, (c.x, c.y), None) {
                 let mut seen = c;
-                if robot.sensor_noise > 0.0 {
-                    seen.x += rng.random_range(-robot.sensor_noise..=robot.sensor_noise);
-                    seen.y += rng.random_range(-robot.sensor_noise..=robot.sensor_noise);
+                if self.noise > 0.0 {
+                    seen.x += self.rng.random_range(-self.noise..=self.noise);
+                    seen.y += self.rng.random_range(-self.noise..=self.noise);
                 }
-                circles.push(seen);
+                self.circles.push(seen);
             }
         }
+    }
+}
 
-        let perception = Perception {
-            known: knowledge.grid(),
-            fine: knowledge.fine(),
-            field: knowledge.field(),
-            known_field: knowledge.grid_field(),
-            dynamic: &circles,
-            generation: knowledge.generation(),
-        };
+/// A running episode: the robot, the clocks and everything recorded so far.
+struct Run {
+    sim: SimConfig,
+    radius: f64,
+    goal: (f64, f64),
+    /// Control period, s.
+    dt: f64,
+    /// The cycle count after which the episode times out.
+    max_steps: u64,
+    /// Control cycles run (the simulated time is `k * dt`).
+    k: u64,
+    state: RobotState,
+    metrics: Metrics,
+    trace: Vec<TraceRow>,
+    rollouts: Vec<Vec<(f64, f64)>>,
+    discoveries: Vec<Discovery>,
+    timing: Timing,
+    cycle_ms_sum: f64,
+    /// The stuck rule's clock: the least distance to the goal and when it was reached.
+    best_dist: f64,
+    best_time: f64,
+    /// Recoveries started when the stuck clock last looked.
+    recoveries_seen: usize,
+    /// The last command came with a new global path.
+    replanned_last: bool,
+    /// The robot touched an obstacle at the end of the last step.
+    in_contact: bool,
+}
 
-        // 2. End?
-        let dist = state.pose.distance_to(goal.0, goal.1);
-        if dist <= sim.goal_tolerance {
-            metrics.outcome = Outcome::Reached;
-            metrics.nav_time_s = t;
-            reason = format!("reached the goal at {t:.1} s");
-            break;
+impl Run {
+    fn new(scenario: &Scenario, sim: SimConfig, dt: f64, world: &World) -> Self {
+        let state = RobotState::new(scenario.start, Twist::ZERO);
+        let radius = scenario.robot.radius;
+        Self {
+            sim,
+            radius,
+            goal: scenario.goal,
+            dt,
+            // Saturating: a time limit of 1e20 s must not wrap to 0 steps (Budget::check_scenario
+            // refuses such settings before a run).
+            max_steps: ((sim.time_limit / dt).ceil() as u64).saturating_add(1),
+            k: 0,
+            state,
+            metrics: Metrics {
+                outcome: Outcome::Timeout,
+                path_length: 0.0,
+                nav_time_s: 0.0,
+                planning_ms_total: 0.0,
+                cycle_ms_mean: 0.0,
+                cycle_ms_max: 0.0,
+                min_clearance: world.clearance(state.pose.x, state.pose.y, 0.0) - radius,
+                replans: 0,
+                collisions: 0,
+                cycles: 0,
+                braking_cycles: 0,
+                replan_failures: 0,
+                recoveries: 0,
+                moving_collisions: 0,
+            },
+            trace: Vec::new(),
+            rollouts: Vec::new(),
+            discoveries: Vec::new(),
+            timing: Timing::default(),
+            cycle_ms_sum: 0.0,
+            best_dist: f64::INFINITY,
+            best_time: 0.0,
+            recoveries_seen: 0,
+            replanned_last: false,
+            in_contact: false,
         }
-        if k >= max_steps || t >= sim.time_limit {
-            metrics.outcome = Outcome::Timeout;
-            metrics.nav_time_s = t;
-            reason = format!("timeout: the time limit of {} s passed", sim.time_limit);
-            break;
+    }
+
+    /// Step 2 of the [module docs](self): the end at `t` before a command, if any (the goal,
+    /// the time limit, the navigator giving up, no progress for `stuck_time`).
+    fn judge(&mut self, nav: &Navigator, t: f64, perception: &Perception) -> Option<Ending> {
+        let sim = &self.sim;
+        let dist = self.state.pose.distance_to(self.goal.0, self.goal.1);
+        if dist <= sim.goal_tolerance {
+            return Some(Ending::at(
+                Outcome::Reached,
+                t,
+                format!("reached the goal at {t:.1} s"),
+            ));
+        }
+        if self.k >= self.max_steps || t >= sim.time_limit {
+            let why = format!("timeout: the time limit of {} s passed", sim.time_limit);
+            return Some(Ending::at(Outcome::Timeout, t, why));
         }
         if let Some(why) = nav.gave_up() {
-            metrics.outcome = Outcome::Stuck;
-            metrics.nav_time_s = t;
-            reason = why.to_string();
-            break;
+            return Some(Ending::at(Outcome::Stuck, t, why.to_string()));
         }
         // A recovery that starts is the robot trying something, and a new global path may lead
         // away from the goal before it comes back: either restarts the stuck clock, from here.
-        if nav.recoveries() > recoveries_seen || replanned_last {
-            recoveries_seen = nav.recoveries();
-            best_time = t;
-            best_dist = dist;
+        if nav.recoveries() > self.recoveries_seen || self.replanned_last {
+            self.recoveries_seen = nav.recoveries();
+            self.best_time = t;
+            self.best_dist = dist;
         }
-        if dist < best_dist - sim.stuck_distance || best_dist == f64::INFINITY {
-            best_dist = dist;
-            best_time = t;
-        } else if t - best_time >= sim.stuck_time {
-            metrics.outcome = Outcome::Stuck;
-            metrics.nav_time_s = t;
-            let subgoal = trace.last().map_or(goal, |r: &TraceRow| r.subgoal);
-            reason = format!(
+        if dist < self.best_dist - sim.stuck_distance || self.best_dist == f64::INFINITY {
+            self.best_dist = dist;
+            self.best_time = t;
+            None
+        } else if t - self.best_time >= sim.stuck_time {
+            let subgoal = self.trace.last().map_or(self.goal, |r| r.subgoal);
+            let why = format!(
                 "stuck: not {} m closer to the goal for {} s; {}",
                 sim.stuck_distance,
                 sim.stuck_time,
-                nav.diagnose(t, state.pose, &perception, subgoal)
+                nav.diagnose(t, self.state.pose, perception, subgoal)
             );
-            break;
+            Some(Ending::at(Outcome::Stuck, t, why))
+        } else {
+            None
         }
+    }
 
-        // 3. Plan.
+    /// Step 3: the navigator's command at `t` (its CPU time measured without the waits for the
+    /// planner thread), traced with the chosen sample's critics and rollout.
+    fn decide(&mut self, nav: &mut Navigator, t: f64, perception: &Perception) -> NavCommand {
         let waited0 = nav.replanner().waited();
         let c0 = Instant::now();
-        let cmd: NavCommand = nav.step(t, &state, &perception);
+        let cmd = nav.step(t, &self.state, perception);
         let waited = (nav.replanner().waited() - waited0).as_secs_f64() * 1e3;
         let ms = c0.elapsed().as_secs_f64() * 1e3 - waited;
-        timing.cycle_ms.push(ms);
-        cycle_ms_sum += ms;
-        metrics.cycle_ms_max = metrics.cycle_ms_max.max(ms);
-        metrics.cycles += 1;
-        metrics.braking_cycles += cmd.braking as usize;
-        replanned_last = cmd.replanned;
-        trace.push(TraceRow {
+        self.timing.cycle_ms.push(ms);
+        self.cycle_ms_sum += ms;
+        let m = &mut self.metrics;
+        m.cycle_ms_max = m.cycle_ms_max.max(ms);
+        m.cycles += 1;
+        m.braking_cycles += cmd.braking as usize;
+        self.replanned_last = cmd.replanned;
+        self.trace.push(TraceRow {
             time: t,
-            pose: state.pose,
+            pose: self.state.pose,
             twist: cmd.twist,
             subgoal: cmd.subgoal,
             braking: cmd.braking,
             critics: chosen_critics(nav.dwa(), cmd.twist, cmd.braking),
         });
-        rollouts.push(if cmd.braking || cmd.recovery.is_some() {
-            Vec::new()
+        self.rollouts
+            .push(if cmd.braking || cmd.recovery.is_some() {
+                Vec::new()
+            } else {
+                let best = nav.dwa().last_best_rollout();
+                best.iter().map(|p| (p.x, p.y)).collect()
+            });
+        cmd
+    }
+
+    /// Steps 4 and 5: the robot follows `cmd` for one period from `t`, checked against the
+    /// truth along the step; the collision that ends the episode, if any.
+    fn advance(&mut self, world: &World, cmd: &NavCommand, t: f64) -> Option<Ending> {
+        let (pose, dt) = (self.state.pose, self.dt);
+        let next = integrate(pose, cmd.twist, dt);
+        self.metrics.path_length += (next.x - pose.x).hypot(next.y - pose.y);
+        // At sub-steps along the (straight) step.
+        let (gap, contact) = world.sweep((pose.x, pose.y), (next.x, next.y), self.radius, t, dt);
+        self.metrics.min_clearance = self.metrics.min_clearance.min(gap);
+        self.state = RobotState::new(next, cmd.twist);
+        self.k += 1;
+        let moving = cmd.twist.v.abs() > 1e-9;
+        if contact && !self.in_contact {
+            self.metrics.collisions += 1;
+            self.metrics.moving_collisions += moving as usize;
+        }
+        self.in_contact = contact;
+        if !(contact && self.sim.stop_on_collision) {
+            return None;
+        }
+        let at = self.k as f64 * dt;
+        let doing = if moving {
+            format!("moving at {:.2} m/s", cmd.twist.v)
         } else {
-            nav.dwa()
-                .last_best_rollout()
-                .iter()
-                .map(|p| (p.x, p.y))
-                .collect()
-        });
-
-        // 4. Move.
-        let next = integrate(state.pose, cmd.twist, dt);
-        let step_len = (next.x - state.pose.x).hypot(next.y - state.pose.y);
-        metrics.path_length += step_len;
-
-        // 5. Check, at sub-steps along the (straight) step.
-        let (gap, contact) = world.sweep(
-            (state.pose.x, state.pose.y),
-            (next.x, next.y),
-            robot.radius,
-            t,
-            dt,
+            "standing still".to_string()
+        };
+        let why = format!(
+            "collision at {at:.1} s at ({:.2}, {:.2}) while {doing}",
+            next.x, next.y
         );
-        metrics.min_clearance = metrics.min_clearance.min(gap);
-        state = RobotState::new(next, cmd.twist);
-        k += 1;
-        if contact && !in_contact {
-            metrics.collisions += 1;
-            metrics.moving_collisions += (cmd.twist.v.abs() > 1e-9) as usize;
+        Some(Ending::at(Outcome::Collision, at, why))
+    }
+
+    /// The episode's record: the metrics completed from the navigator's counters, and
+    /// everything traced.
+    fn record(mut self, method: Method, nav: &Navigator, end: Ending, wall0: Instant) -> Episode {
+        let m = &mut self.metrics;
+        m.outcome = end.outcome;
+        m.nav_time_s = end.time;
+        m.planning_ms_total += self.cycle_ms_sum;
+        if m.cycles > 0 {
+            m.cycle_ms_mean = self.cycle_ms_sum / m.cycles as f64;
         }
-        in_contact = contact;
-        timing.step_ms.push(step0.elapsed().as_secs_f64() * 1e3);
-        if contact && sim.stop_on_collision {
-            metrics.outcome = Outcome::Collision;
-            metrics.nav_time_s = k as f64 * dt;
-            reason = format!(
-                "collision at {:.1} s at ({:.2}, {:.2}) while {}",
-                metrics.nav_time_s,
-                next.x,
-                next.y,
-                if cmd.twist.v.abs() > 1e-9 {
-                    format!("moving at {:.2} m/s", cmd.twist.v)
-                } else {
-                    "standing still".to_string()
-                }
-            );
-            break;
+        m.replans = nav.replans();
+        m.replan_failures = nav.replan_failures();
+        m.recoveries = nav.recoveries();
+        let timing = &mut self.timing;
+        timing.replan_ms = nav.replanner().wall_ms().to_vec();
+        timing.planner_wait_ms = nav.replanner().waited().as_secs_f64() * 1e3;
+        timing.wall_s = wall0.elapsed().as_secs_f64();
+        Episode {
+            method,
+            weights: nav.spec().weights,
+            metrics: self.metrics,
+            trace: self.trace,
+            final_pose: self.state.pose,
+            plans: nav.plans().to_vec(),
+            discoveries: self.discoveries,
+            events: nav.events().to_vec(),
+            reason: end.reason,
+            rollouts: self.rollouts,
+            replan_log: nav.replan_records().to_vec(),
+            timing: self.timing,
         }
     }
-    metrics.planning_ms_total += cycle_ms_sum;
-    if metrics.cycles > 0 {
-        metrics.cycle_ms_mean = cycle_ms_sum / metrics.cycles as f64;
-    }
-    metrics.replans = nav.replans();
-    metrics.replan_failures = nav.replan_failures();
-    metrics.recoveries = nav.recoveries();
-    timing.replan_ms = nav.replanner().wall_ms().to_vec();
-    timing.planner_wait_ms = nav.replanner().waited().as_secs_f64() * 1e3;
-    timing.wall_s = wall0.elapsed().as_secs_f64();
-    Ok(Episode {
-        method,
-        weights: used_weights,
-        metrics,
-        trace,
-        final_pose: state.pose,
-        plans: nav.plans().to_vec(),
-        discoveries,
-        events: nav.events().to_vec(),
-        reason,
-        rollouts,
-        replan_log: nav.replan_records().to_vec(),
-        timing,
-    })
 }
