@@ -2,19 +2,17 @@
 
 /// A cell of an [`OccupancyGrid`](super::OccupancyGrid): column `x`, row `y`, with row 0 at the
 /// bottom (y grows upwards, as in ROS and in world coordinates).
-#[derive(
-    Clone,
-    Copy,
-    Debug,
-    PartialEq,
-    Eq,
-    PartialOrd,
-    Ord,
-    Hash,
-    Default,
-    serde::Serialize,
-    serde::Deserialize,
-)]
+///
+/// Serialised as an `[x, y]` pair, as traces and plans write it:
+/// ```
+/// use fusionnav::grid::Cell;
+/// #[derive(serde::Serialize, serde::Deserialize)]
+/// struct Row { cell: Cell }
+/// let text = toml::to_string(&Row { cell: Cell::new(3, 4) }).unwrap();
+/// assert_eq!(text.trim(), "cell = [3, 4]");
+/// assert_eq!(toml::from_str::<Row>(&text).unwrap().cell, Cell::new(3, 4));
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Default)]
 pub struct Cell {
     /// Column, 0 at the left edge.
     pub x: u32,
@@ -26,6 +24,19 @@ impl Cell {
     /// The cell at column `x`, row `y`.
     pub const fn new(x: u32, y: u32) -> Self {
         Self { x, y }
+    }
+}
+
+impl serde::Serialize for Cell {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        [self.x, self.y].serialize(s)
+    }
+}
+
+impl<'de> serde::Deserialize<'de> for Cell {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        let [x, y] = <[u32; 2]>::deserialize(d)?;
+        Ok(Self::new(x, y))
     }
 }
 
@@ -151,5 +162,29 @@ impl Direction {
     /// Angle in degrees counter-clockwise from +x (0, 45, ..., 315).
     pub const fn angle_deg(self) -> f64 {
         45.0 * self.index() as f64
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[derive(serde::Serialize, serde::Deserialize, PartialEq, Debug)]
+    struct Record {
+        one: Cell,
+        many: Vec<Cell>,
+    }
+
+    #[test]
+    fn cells_serialise_as_pairs_and_read_back() {
+        let r = Record {
+            one: Cell::new(0, u32::MAX),
+            many: vec![Cell::new(1, 2), Cell::new(3, 4)],
+        };
+        let text = toml::to_string(&r).unwrap();
+        assert_eq!(text, "one = [0, 4294967295]\nmany = [[1, 2], [3, 4]]\n");
+        assert_eq!(toml::from_str::<Record>(&text).unwrap(), r);
+        assert!(toml::from_str::<Record>("one = [1]\nmany = []").is_err());
+        assert!(toml::from_str::<Record>("one = [1, -2]\nmany = []").is_err());
     }
 }

@@ -301,7 +301,6 @@ pub struct PlanRecord {
     /// The path polyline in world metres: start cell centre, vertices, the goal.
     pub waypoints: Vec<(f64, f64)>,
     /// Every cell of the path (serialised as `[x, y]` pairs).
-    #[serde(serialize_with = "serialize_cells")]
     pub cells: Vec<Cell>,
     /// Its key nodes (eq. 30), world metres; the last is the goal.
     pub key_nodes: Vec<(f64, f64)>,
@@ -1452,19 +1451,6 @@ impl Navigator {
     pub fn spec(&self) -> &MethodSpec {
         &self.spec
     }
-}
-
-/// Serialises cells as `[x, y]` pairs (the grid's `Cell` has no serde form of its own).
-pub(crate) fn serialize_cells<S: serde::Serializer>(
-    cells: &[Cell],
-    s: S,
-) -> Result<S::Ok, S::Error> {
-    s.collect_seq(cells.iter().map(|c| [c.x, c.y]))
-}
-
-/// Serialises a cell as an `[x, y]` pair.
-pub(crate) fn serialize_cell<S: serde::Serializer>(cell: &Cell, s: S) -> Result<S::Ok, S::Error> {
-    serde::Serialize::serialize(&[cell.x, cell.y], s)
 }
 
 /// The cell of a world point, or the (clamped) cell it would be for the error.

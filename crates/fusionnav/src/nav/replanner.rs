@@ -85,8 +85,20 @@ pub struct ReplanRecord {
     /// Whether it ran on the planner thread (false: inside the control cycle).
     pub asynchronous: bool,
     /// The nearest safe cell the search started from, when the robot's cell was not safe
-    /// ([`Plan::start_substitute`]).
+    /// ([`Plan::start_substitute`]). Written `{"x": .., "y": ..}`, as the replan log has always
+    /// written it (other records write a cell `[x, y]`).
+    #[serde(serialize_with = "cell_as_xy_object")]
     pub start_substitute: Option<Cell>,
+}
+
+/// An optional cell as `{"x": .., "y": ..}` (or `null`): the replan log's own form.
+fn cell_as_xy_object<S: serde::Serializer>(cell: &Option<Cell>, s: S) -> Result<S::Ok, S::Error> {
+    #[derive(Serialize)]
+    struct Xy {
+        x: u32,
+        y: u32,
+    }
+    cell.map(|c| Xy { x: c.x, y: c.y }).serialize(s)
 }
 
 /// What a search returns from the planner thread.

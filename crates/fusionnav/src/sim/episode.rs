@@ -154,7 +154,6 @@ pub struct TraceRow {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Discovery {
     /// The cell (serialised as `[x, y]`).
-    #[serde(serialize_with = "crate::nav::navigator::serialize_cell")]
     pub cell: Cell,
     /// Simulated time, s.
     pub time: f64,
