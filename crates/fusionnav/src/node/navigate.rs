@@ -366,89 +366,24 @@ impl NavNode {
 
     /// One control cycle on what arrived so far. `sim_now` is the node's simulated clock (s,
     /// `use_sim_time`), the navigator's time then; without it, the wall clock since the plan.
+    ///
+    /// The steps of the [module docs](self): [`ready`](Self::ready) (a goal, a map and fresh
+    /// odometry), the first plan started and taken in, [`arrived`](Self::arrived),
+    /// [`scans_fresh`](Self::scans_fresh), then [`drive`](Self::drive).
     pub fn cycle(
         &mut self,
         sim_now: Option<f64>,
         out: &mut dyn NodeOutput,
     ) -> Result<(), NodeError> {
-        // 2. Is there anything to do?
-        let Some(goal) = self.goal else {
+        let Some((goal, pose, twist)) = self.ready(out) else {
             return Ok(());
         };
-        let Some(known) = self.known.as_ref() else {
-            self.stop("no map received yet".into(), Level::Warn, out);
-            return Ok(());
-        };
-        let Some(&(_, pose, twist, at)) = self.odom.back() else {
-            self.stop("no odometry received yet".into(), Level::Warn, out);
-            return Ok(());
-        };
-        let p = &self.active.params;
-        if at.elapsed().as_secs_f64() > p.odom_timeout {
-            let why = format!(
-                "odometry is stale (none for more than {} s)",
-                p.odom_timeout
-            );
-            self.stop(why, Level::Error, out);
-            return Ok(());
-        }
-        let resolution = known.scans.marks().map().resolution();
-        let frame = known.frame.clone();
-
-        // 3. Plan when asked, on a planner thread: the control timer never waits for it. A
-        // previous goal's first plan still running is abandoned (its thread finishes alone).
+        // A previous goal's first plan still running is abandoned (its thread finishes alone).
         if self.need_plan {
-            self.need_plan = false;
-            self.nav = None;
-            let mut nav = self.active.navigator()?;
-            let grid = known.scans.knowledge().grid().clone();
-            self.starting = Some(std::thread::spawn(move || {
-                let result = nav.start(&grid, pose, goal);
-                (nav, result)
-            }));
+            self.start_plan(pose, goal)?;
         }
-        if let Some(handle) = self.starting.take_if(|h| h.is_finished()) {
-            let (nav, result) = handle.join().map_err(|_| NodeError::PlannerPanicked)?;
-            match result {
-                Ok(()) => {
-                    if let Some(plan) = nav.plans().first() {
-                        out.log(
-                            Level::Info,
-                            &format!(
-                                "planned: {} waypoints, {} key nodes, {:.2} m",
-                                plan.waypoints.len(),
-                                plan.key_nodes.len(),
-                                crate::nav::Polyline::new(plan.waypoints.clone()).length()
-                            ),
-                        );
-                    }
-                    Self::publish_plan(&nav, &frame, resolution, out);
-                    Self::publish_costmap(
-                        &mut self.costmap_sent,
-                        &nav,
-                        known.scans.knowledge().grid(),
-                        &frame,
-                        out,
-                    );
-                    self.nav = Some(nav);
-                    self.started = Instant::now();
-                    self.started_sim = sim_now.unwrap_or(0.0);
-                    self.stop_reason = None;
-                }
-                Err(e) => {
-                    out.log(
-                        Level::Error,
-                        &format!(
-                            "no path to the goal ({:.3}, {:.3}): {e}; goal aborted",
-                            goal.0, goal.1
-                        ),
-                    );
-                    out.twist(Twist::ZERO);
-                    self.goal = None;
-                    self.nav = None;
-                    return Ok(());
-                }
-            }
+        if !self.take_first_plan(sim_now, goal, out)? {
+            return Ok(());
         }
         if self.starting.is_some() {
             out.twist(Twist::ZERO);
@@ -458,40 +393,147 @@ impl NavNode {
             Some(t) => t - self.started_sim,
             None => self.started.elapsed().as_secs_f64(),
         };
+        if self.arrived(pose, goal, elapsed, out) || !self.scans_fresh(out) {
+            return Ok(());
+        }
+        self.drive(elapsed, pose, twist, out);
+        Ok(())
+    }
 
-        // 4. Arrived?
-        let p = &self.active.params;
-        let dist = pose.distance_to(goal.0, goal.1);
-        if dist <= p.goal_tolerance {
+    /// Step 2 (is there anything to do?): the goal and the latest odometry pose and twist, or
+    /// `None` (stopping, with the cause logged, when the map or fresh odometry is missing).
+    fn ready(&mut self, out: &mut dyn NodeOutput) -> Option<((f64, f64), Pose, Twist)> {
+        let goal = self.goal?;
+        if self.known.is_none() {
+            self.stop("no map received yet".into(), Level::Warn, out);
+            return None;
+        }
+        let Some(&(_, pose, twist, at)) = self.odom.back() else {
+            self.stop("no odometry received yet".into(), Level::Warn, out);
+            return None;
+        };
+        let timeout = self.active.params.odom_timeout;
+        if at.elapsed().as_secs_f64() > timeout {
+            let why = format!("odometry is stale (none for more than {timeout} s)");
+            self.stop(why, Level::Error, out);
+            return None;
+        }
+        Some((goal, pose, twist))
+    }
+
+    /// Step 3, asked for a plan: a fresh navigator makes the first plan from `pose` on a
+    /// planner thread, so that the control timer never waits for it.
+    fn start_plan(&mut self, pose: Pose, goal: (f64, f64)) -> Result<(), NodeError> {
+        self.need_plan = false;
+        self.nav = None;
+        let mut nav = self.active.navigator()?;
+        let Some(known) = self.known.as_ref() else {
+            return Ok(());
+        };
+        let grid = known.scans.knowledge().grid().clone();
+        self.starting = Some(std::thread::spawn(move || {
+            let result = nav.start(&grid, pose, goal);
+            (nav, result)
+        }));
+        Ok(())
+    }
+
+    /// Step 3, when the planner thread has finished: its navigator drives from now on, its plan
+    /// and costmap are published; or, with no path, the goal is aborted. False when aborted.
+    fn take_first_plan(
+        &mut self,
+        sim_now: Option<f64>,
+        goal: (f64, f64),
+        out: &mut dyn NodeOutput,
+    ) -> Result<bool, NodeError> {
+        let (Some(known), Some(handle)) = (
+            self.known.as_ref(),
+            self.starting.take_if(|h| h.is_finished()),
+        ) else {
+            return Ok(true);
+        };
+        let (nav, result) = handle.join().map_err(|_| NodeError::PlannerPanicked)?;
+        if let Err(e) = result {
             out.log(
-                Level::Info,
+                Level::Error,
                 &format!(
-                    "goal reached: ({:.3}, {:.3}) is {:.3} m from the goal, after {:.1} s",
-                    pose.x, pose.y, dist, elapsed
+                    "no path to the goal ({:.3}, {:.3}): {e}; goal aborted",
+                    goal.0, goal.1
                 ),
             );
             out.twist(Twist::ZERO);
             self.goal = None;
             self.nav = None;
-            return Ok(());
+            return Ok(false);
         }
+        if let Some(plan) = nav.plans().first() {
+            out.log(
+                Level::Info,
+                &format!(
+                    "planned: {} waypoints, {} key nodes, {:.2} m",
+                    plan.waypoints.len(),
+                    plan.key_nodes.len(),
+                    crate::nav::Polyline::new(plan.waypoints.clone()).length()
+                ),
+            );
+        }
+        let grid = known.scans.knowledge().grid();
+        let resolution = known.scans.marks().map().resolution();
+        Self::publish_plan(&nav, &known.frame, resolution, out);
+        Self::publish_costmap(&mut self.costmap_sent, &nav, grid, &known.frame, out);
+        self.nav = Some(nav);
+        self.started = Instant::now();
+        self.started_sim = sim_now.unwrap_or(0.0);
+        self.stop_reason = None;
+        Ok(true)
+    }
 
-        // 5. Scans fresh?
+    /// Step 4: true (the goal done, zero twist, logged) when `pose` is within `goal_tolerance`
+    /// of the goal.
+    fn arrived(
+        &mut self,
+        pose: Pose,
+        goal: (f64, f64),
+        elapsed: f64,
+        out: &mut dyn NodeOutput,
+    ) -> bool {
+        let dist = pose.distance_to(goal.0, goal.1);
+        if dist > self.active.params.goal_tolerance {
+            return false;
+        }
+        out.log(
+            Level::Info,
+            &format!(
+                "goal reached: ({:.3}, {:.3}) is {:.3} m from the goal, after {:.1} s",
+                pose.x, pose.y, dist, elapsed
+            ),
+        );
+        out.twist(Twist::ZERO);
+        self.goal = None;
+        self.nav = None;
+        true
+    }
+
+    /// Step 5: whether a scan came within `scan_timeout` (or the check is off); stopping when
+    /// not.
+    fn scans_fresh(&mut self, out: &mut dyn NodeOutput) -> bool {
+        let timeout = self.active.params.scan_timeout;
         let scan_age = self
             .last_scan
             .map_or(f64::INFINITY, |at| at.elapsed().as_secs_f64());
-        if !(p.scan_timeout <= 0.0 || scan_age <= p.scan_timeout) {
-            let why = format!(
-                "laser scans are stale (none for more than {} s)",
-                p.scan_timeout
-            );
-            self.stop(why, Level::Error, out);
-            return Ok(());
+        if timeout <= 0.0 || scan_age <= timeout {
+            return true;
         }
+        let why = format!("laser scans are stale (none for more than {timeout} s)");
+        self.stop(why, Level::Error, out);
+        false
+    }
 
-        // 6. One navigator cycle.
+    /// Step 6: one navigator cycle at `elapsed` from `pose` moving at `twist`; its twist, a
+    /// changed costmap and a new plan published.
+    fn drive(&mut self, elapsed: f64, pose: Pose, twist: Twist, out: &mut dyn NodeOutput) {
         let (Some(nav), Some(known)) = (self.nav.as_mut(), self.known.as_ref()) else {
-            return Ok(());
+            return;
         };
         let k = known.scans.knowledge();
         let perception = Perception {
@@ -504,7 +546,7 @@ impl NavNode {
         };
         let cmd = nav.step(elapsed, &RobotState::new(pose, twist), &perception);
         out.twist(cmd.twist);
-        Self::publish_costmap(&mut self.costmap_sent, nav, k.grid(), &frame, out);
+        Self::publish_costmap(&mut self.costmap_sent, nav, k.grid(), &known.frame, out);
         if cmd.replanned {
             out.log(
                 Level::Info,
@@ -513,12 +555,12 @@ impl NavNode {
                     pose.x, pose.y
                 ),
             );
-            Self::publish_plan(nav, &frame, resolution, out);
+            let resolution = known.scans.marks().map().resolution();
+            Self::publish_plan(nav, &known.frame, resolution, out);
         }
         if self.stop_reason.take().is_some() {
             out.log(Level::Info, "moving again");
         }
-        Ok(())
     }
 
     /// Ends a cycle that woke at `woke`: its time is kept while a goal is active, and when the
