@@ -62,72 +62,8 @@ pub fn run(file_params: toml::Value) -> Result<()> {
     let mut core = NavNode::new(resolved)?; // fails early on bad settings
 
     let inbox = Arc::new(Mutex::new(Inbox::default()));
-    let sub_err =
-        |topic: &str, e: rosrust::error::Error| anyhow!("cannot subscribe to {topic}: {e}");
-    let _map_sub = {
-        let inbox = Arc::clone(&inbox);
-        rosrust::subscribe("map", 1, move |m: nav_msgs::OccupancyGrid| {
-            if let Ok(mut i) = inbox.lock() {
-                i.map = Some(m);
-            }
-        })
-        .map_err(|e| sub_err("map", e))?
-    };
-    let _odom_sub = {
-        let inbox = Arc::clone(&inbox);
-        rosrust::subscribe("odom", 50, move |m: nav_msgs::Odometry| {
-            if let Ok(mut i) = inbox.lock() {
-                let pose = pose_from_msg(&m.pose.pose);
-                let twist = twist_from_msg(&m.twist.twist);
-                i.odom
-                    .push_back((seconds(m.header.stamp), pose, twist, Instant::now()));
-                while i.odom.len() > 100 {
-                    i.odom.pop_front();
-                }
-            }
-        })
-        .map_err(|e| sub_err("odom", e))?
-    };
-    let _scan_sub = {
-        let inbox = Arc::clone(&inbox);
-        rosrust::subscribe("scan", 2, move |m: sensor_msgs::LaserScan| {
-            if let Ok(mut i) = inbox.lock() {
-                i.scan = Some((m, Instant::now()));
-            }
-        })
-        .map_err(|e| sub_err("scan", e))?
-    };
-    let _goal_sub = {
-        let inbox = Arc::clone(&inbox);
-        rosrust::subscribe(
-            "move_base_simple/goal",
-            1,
-            move |m: geometry_msgs::PoseStamped| {
-                if let Ok(mut i) = inbox.lock() {
-                    i.goal = Some(m);
-                }
-            },
-        )
-        .map_err(|e| sub_err("move_base_simple/goal", e))?
-    };
-    let pub_err = |topic: &str, e: rosrust::error::Error| anyhow!("cannot advertise {topic}: {e}");
-    let cmd = rosrust::publish::<geometry_msgs::Twist>("cmd_vel", 10)
-        .map_err(|e| pub_err("cmd_vel", e))?;
-    let mut plan = rosrust::publish::<nav_msgs::Path>("plan", 1).map_err(|e| pub_err("plan", e))?;
-    plan.set_latching(true);
-    let mut nodes = rosrust::publish::<nav_msgs::Path>("~key_nodes", 1)
-        .map_err(|e| pub_err("~key_nodes", e))?;
-    nodes.set_latching(true);
-    // The global plan's costmap, as Nav2's global costmap publishes it; sent when it changes.
-    let mut costmap = rosrust::publish::<nav_msgs::OccupancyGrid>("global_costmap/costmap", 1)
-        .map_err(|e| pub_err("global_costmap/costmap", e))?;
-    costmap.set_latching(true);
-    let mut out = Ros1Output {
-        cmd,
-        plan,
-        nodes,
-        costmap,
-    };
+    let _subscribers = subscribe(&inbox)?;
+    let mut out = Ros1Output::advertise()?;
 
     let p = core.params();
     rosrust::ros_info!(
@@ -142,26 +78,77 @@ pub fn run(file_params: toml::Value) -> Result<()> {
     while rosrust::is_ok() {
         let woke = Instant::now();
         // Take what arrived.
-        let (map_msg, scan, goal_msg, odom) = {
-            let mut i = inbox.lock().map_err(|_| anyhow!("a callback panicked"))?;
-            (
-                i.map.take(),
-                i.scan.take(),
-                i.goal.take(),
-                std::mem::take(&mut i.odom),
-            )
-        };
-        for (stamp, pose, twist, at) in odom {
+        let arrived =
+            std::mem::take(&mut *inbox.lock().map_err(|_| anyhow!("a callback panicked"))?);
+        arrived.deliver(&mut core, &mut out);
+        core.cycle(None, &mut out)?;
+        core.end_cycle(woke, &mut out);
+        rate.sleep();
+    }
+    out.twist(Twist::ZERO);
+    Ok(())
+}
+
+/// The subscribers of `map`, `odom`, `scan` and `move_base_simple/goal`, whose callbacks put
+/// what arrives into `inbox` (the newest map, scan and goal; the last 100 odometry messages).
+fn subscribe(inbox: &Arc<Mutex<Inbox>>) -> Result<[rosrust::Subscriber; 4]> {
+    /// A subscriber of `topic` whose callback hands each message and the inbox to `put`.
+    fn on<M: rosrust::Message>(
+        inbox: &Arc<Mutex<Inbox>>,
+        topic: &str,
+        queue: usize,
+        put: fn(&mut Inbox, M),
+    ) -> Result<rosrust::Subscriber> {
+        let inbox = Arc::clone(inbox);
+        rosrust::subscribe(topic, queue, move |m: M| {
+            if let Ok(mut i) = inbox.lock() {
+                put(&mut i, m);
+            }
+        })
+        .map_err(|e| anyhow!("cannot subscribe to {topic}: {e}"))
+    }
+    Ok([
+        on(inbox, "map", 1, |i, m: nav_msgs::OccupancyGrid| {
+            i.map = Some(m)
+        })?,
+        on(inbox, "odom", 50, Inbox::on_odom)?,
+        on(inbox, "scan", 2, |i, m: sensor_msgs::LaserScan| {
+            i.scan = Some((m, Instant::now()))
+        })?,
+        on(
+            inbox,
+            "move_base_simple/goal",
+            1,
+            |i, m: geometry_msgs::PoseStamped| i.goal = Some(m),
+        )?,
+    ])
+}
+
+impl Inbox {
+    /// An odometry message, kept with its arrival (the last 100).
+    fn on_odom(&mut self, m: nav_msgs::Odometry) {
+        let pose = pose_from_msg(&m.pose.pose);
+        let twist = twist_from_msg(&m.twist.twist);
+        self.odom
+            .push_back((seconds(m.header.stamp), pose, twist, Instant::now()));
+        while self.odom.len() > 100 {
+            self.odom.pop_front();
+        }
+    }
+
+    /// Hands what arrived to `core`: odometry, then the map, the goal and the scan.
+    fn deliver(self, core: &mut NavNode, out: &mut Ros1Output) {
+        for (stamp, pose, twist, at) in self.odom {
             core.odom(stamp, pose, twist, at);
         }
-        if let Some(m) = map_msg {
-            core.map(msg_to_grid(&m), &m.header.frame_id, &mut out);
+        if let Some(m) = self.map {
+            core.map(msg_to_grid(&m), &m.header.frame_id, out);
         }
-        if let Some(g) = goal_msg {
+        if let Some(g) = self.goal {
             let pose = pose_from_msg(&g.pose);
-            core.goal(pose.x, pose.y, &g.header.frame_id, &mut out);
+            core.goal(pose.x, pose.y, &g.header.frame_id, out);
         }
-        if let Some((msg, at)) = scan {
+        if let Some((msg, at)) = self.scan {
             let geometry = ScanGeometry {
                 angle_min: msg.angle_min as f64,
                 angle_increment: msg.angle_increment as f64,
@@ -171,12 +158,7 @@ pub fn run(file_params: toml::Value) -> Result<()> {
             };
             core.scan(&geometry, &msg.ranges, seconds(msg.header.stamp), at);
         }
-        core.cycle(None, &mut out)?;
-        core.end_cycle(woke, &mut out);
-        rate.sleep();
     }
-    out.twist(Twist::ZERO);
-    Ok(())
 }
 
 /// The node's publishers, and rosout as its log.
@@ -185,6 +167,31 @@ struct Ros1Output {
     plan: rosrust::Publisher<nav_msgs::Path>,
     nodes: rosrust::Publisher<nav_msgs::Path>,
     costmap: rosrust::Publisher<nav_msgs::OccupancyGrid>,
+}
+
+impl Ros1Output {
+    /// Advertises `cmd_vel`, and latched `plan`, `~key_nodes` and `global_costmap/costmap`.
+    fn advertise() -> Result<Self> {
+        fn latched<M: rosrust::Message>(
+            topic: &str,
+            queue: usize,
+        ) -> Result<rosrust::Publisher<M>> {
+            let mut p = rosrust::publish::<M>(topic, queue)
+                .map_err(|e| anyhow!("cannot advertise {topic}: {e}"))?;
+            p.set_latching(true);
+            Ok(p)
+        }
+        let cmd = rosrust::publish::<geometry_msgs::Twist>("cmd_vel", 10)
+            .map_err(|e| anyhow!("cannot advertise cmd_vel: {e}"))?;
+        Ok(Self {
+            cmd,
+            plan: latched("plan", 1)?,
+            nodes: latched("~key_nodes", 1)?,
+            // The global plan's costmap, as Nav2's global costmap publishes it; sent when it
+            // changes.
+            costmap: latched("global_costmap/costmap", 1)?,
+        })
+    }
 }
 
 impl NodeOutput for Ros1Output {

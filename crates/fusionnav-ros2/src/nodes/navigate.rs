@@ -99,10 +99,7 @@ fn control(
     ended: &AtomicBool,
 ) -> Result<()> {
     let mut clock = Clock::new(node, use_sim_time)?;
-    let map_sub = node.subscription::<nav_msgs::OccupancyGrid>(Topic::Map)?;
-    let odom_sub = node.subscription::<nav_msgs::Odometry>(Topic::Odom)?;
-    let scan_sub = node.subscription::<sensor_msgs::LaserScan>(Topic::ScanIn)?;
-    let goal_sub = node.subscription::<geometry_msgs::PoseStamped>(Topic::GoalPose)?;
+    let inputs = Inputs::subscribe(node)?;
     let p = core.params();
     io.log(
         Level::Info,
@@ -123,20 +120,59 @@ fn control(
         let woke = Instant::now();
         let now = clock.now();
         io.now = now;
+        inputs.deliver(&mut core, io);
+        let sim_now = clock.simulated().then(|| now.secs_f64());
+        core.cycle(sim_now, io)?;
+        core.end_cycle(woke, io);
+    }
+    Ok(())
+}
 
-        // Take what arrived (all of it recorded; the newest map, goal and scan used).
-        for m in take_all(&odom_sub) {
+/// The node's subscriptions.
+struct Inputs {
+    map: Subscription<nav_msgs::OccupancyGrid>,
+    odom: Subscription<nav_msgs::Odometry>,
+    scan: Subscription<sensor_msgs::LaserScan>,
+    goal: Subscription<geometry_msgs::PoseStamped>,
+}
+
+impl Inputs {
+    /// Subscribes `/map`, `/odom`, `/scan` and `/goal_pose`.
+    fn subscribe(node: &mut RosNode) -> Result<Self> {
+        Ok(Self {
+            map: node.subscription(Topic::Map)?,
+            odom: node.subscription(Topic::Odom)?,
+            scan: node.subscription(Topic::ScanIn)?,
+            goal: node.subscription(Topic::GoalPose)?,
+        })
+    }
+
+    /// Takes what arrived (all of it recorded; the newest map, goal and scan used) and hands it
+    /// to `core`: odometry, then (once a map is there) `/tf`, the map, the goal and the scan.
+    fn deliver(&self, core: &mut NavNode, io: &mut Io) {
+        self.on_odom(core, io);
+        if let Some(frame) = core.frame() {
+            // map -> odom: the identity (odometry is taken as the map pose).
+            let tf = tf_msg(frame, "odom", Pose::new(0.0, 0.0, 0.0), io.now);
+            io.publish_tf(tf);
+        }
+        self.on_map(core, io);
+        self.on_goal(core, io);
+        self.on_scan(core, io);
+    }
+
+    fn on_odom(&self, core: &mut NavNode, io: &mut Io) {
+        for m in take_all(&self.odom) {
             io.record(Topic::Odom, &m);
             let pose = pose_from_msg(&m.pose.pose);
             let twist = twist_from_msg(&m.twist.twist);
             core.odom(m.header.stamp.secs_f64(), pose, twist, Instant::now());
         }
-        if let Some(frame) = core.frame() {
-            // map -> odom: the identity (odometry is taken as the map pose).
-            let tf = tf_msg(frame, "odom", Pose::new(0.0, 0.0, 0.0), now);
-            io.publish_tf(tf);
-        }
-        if let Some(m) = io.take(&map_sub, Topic::Map) {
+    }
+
+    /// The newest map, in its frame (`map` when it names none).
+    fn on_map(&self, core: &mut NavNode, io: &mut Io) {
+        if let Some(m) = io.take(&self.map, Topic::Map) {
             let frame = if m.header.frame_id.is_empty() {
                 "map"
             } else {
@@ -144,19 +180,21 @@ fn control(
             };
             core.map(msg_to_grid(&m), frame, io);
         }
-        if let Some(g) = io.take(&goal_sub, Topic::GoalPose) {
+    }
+
+    fn on_goal(&self, core: &mut NavNode, io: &mut Io) {
+        if let Some(g) = io.take(&self.goal, Topic::GoalPose) {
             let pose = pose_from_msg(&g.pose);
             core.goal(pose.x, pose.y, &g.header.frame_id, io);
         }
-        if let Some(m) = io.take(&scan_sub, Topic::ScanOut) {
+    }
+
+    fn on_scan(&self, core: &mut NavNode, io: &mut Io) {
+        if let Some(m) = io.take(&self.scan, Topic::ScanOut) {
             let stamp = m.header.stamp.secs_f64();
             core.scan(&scan_geometry(&m), &m.ranges, stamp, Instant::now());
         }
-        let sim_now = clock.simulated().then(|| now.secs_f64());
-        core.cycle(sim_now, io)?;
-        core.end_cycle(woke, io);
     }
-    Ok(())
 }
 
 /// The node's outputs (publishers), and its recording when `--record` is given: every message
