@@ -6,7 +6,7 @@
 //! [`DistanceField`] computes) and `cap` a distance in metres given at construction. Whoever reads
 //! it must only need distances up to the cap (the DWA needs its collision radius plus its
 //! clearance cap and its stopping distance, see
-//! [`Knowledge::with_distance_cap`](crate::sim::sensor::Knowledge::with_distance_cap)); a value of
+//! [`Knowledge::with_distance_cap`](crate::nav::Knowledge::with_distance_cap)); a value of
 //! `cap` means "at least `cap`". Capping is what makes an update local: a cell whose blocked state
 //! changes can only change the value of cells within `cap` of it.
 //!

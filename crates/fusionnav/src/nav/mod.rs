@@ -48,6 +48,7 @@
 
 pub mod following;
 pub mod key_nodes;
+pub mod knowledge;
 pub mod methods;
 pub mod navigator;
 pub mod polyline;
@@ -58,6 +59,7 @@ pub mod robot;
 pub mod tracker;
 
 pub use key_nodes::key_nodes;
+pub use knowledge::Knowledge;
 pub use methods::{
     parse_weights, read_weights, Method, WeightsError, CLASSIC_WEIGHTS, GA_DEFAULT_WEIGHTS,
     MASTAR_HEADING, MASTAR_MARGIN_M, MASTAR_WEIGHTS,

@@ -318,7 +318,7 @@ pub struct Perception<'a> {
     /// Moving obstacles in sight.
     pub dynamic: &'a [Circle],
     /// Changes whenever the known map changes (see
-    /// [`Knowledge::generation`](crate::sim::sensor::Knowledge::generation)).
+    /// [`Knowledge::generation`](super::Knowledge::generation)).
     pub generation: u64,
 }
 
@@ -1529,7 +1529,7 @@ mod tests {
 
     #[test]
     fn passage_clearance_reads_across_the_passage_not_the_cell() {
-        use crate::sim::sensor::Knowledge;
+        use crate::nav::Knowledge;
         // 0.05 m cells, walls along rows 0 and `top`: a path 4 cells above the lower wall
         // (0.2 m centre to centre) is off the middle of the passage.
         let clearance = |top: u32| {
@@ -1539,14 +1539,7 @@ mod tests {
                 map.set(Cell::new(x, top), CellState::Occupied);
             }
             let k = Knowledge::new(&map, 0.05, 0.0);
-            let p = Perception {
-                known: k.grid(),
-                fine: k.fine(),
-                field: k.field(),
-                known_field: k.grid_field(),
-                dynamic: &[],
-                generation: 0,
-            };
+            let p = k.perception(&[]);
             let cells: Vec<Cell> = (5..55).map(|x| Cell::new(x, 4)).collect();
             let own = cell_clearance(p.field, p.fine, p.known, cells[20]);
             (own, passage_clearance(&p, &cells, 20, 0.28))

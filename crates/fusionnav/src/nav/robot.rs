@@ -21,7 +21,7 @@
 //! # Derived defaults (robust profile)
 //! `r` robot radius, `res` map resolution, `v`, `v_min`, `a`, `w`, `alpha` the limits above,
 //! `dt` the control period, `l` the local map's cell (`res / k`, `k = max(1, round(res /
-//! local_resolution))`, as [`Knowledge`](crate::sim::Knowledge) splits cells), `R` the collision
+//! local_resolution))`, as [`Knowledge`](super::Knowledge) splits cells), `R` the collision
 //! radius. Each formula is also the text of its [`Source::Derived`].
 //!
 //! | value | formula | why |
@@ -474,7 +474,7 @@ impl Resolved {
 }
 
 /// The local map's actual cell size for a requested one, as
-/// [`Knowledge::new`](crate::sim::Knowledge::new) splits map cells: `res / max(1, round(res / l))`.
+/// [`Knowledge::new`](super::Knowledge::new) splits map cells: `res / max(1, round(res / l))`.
 pub fn local_cell(resolution: f64, local_resolution: f64) -> f64 {
     let k = if local_resolution.is_finite() && local_resolution > 0.0 {
         (resolution / local_resolution).round().clamp(1.0, 1000.0)

@@ -32,10 +32,9 @@ use super::{densify, NavParams, NodeConfig, ParamError};
 use crate::global::PlanError;
 use crate::grid::{Cell, CellState, Costmap, OccupancyGrid, UnknownPolicy};
 use crate::local::{Circle, Pose, RobotState, Twist};
+use crate::nav::knowledge::{distance_cap, subdivision_for, Knowledge};
 use crate::nav::{Navigator, Perception};
 use crate::sim::scan::{ScanGeometry, ScanMarks};
-use crate::sim::sensor::{distance_cap, subdivision_for};
-use crate::sim::Knowledge;
 use std::collections::VecDeque;
 use std::time::Instant;
 
@@ -537,12 +536,8 @@ impl NavNode {
         };
         let k = known.scans.knowledge();
         let perception = Perception {
-            known: k.grid(),
-            fine: k.fine(),
-            field: k.field(),
-            known_field: k.grid_field(),
-            dynamic: &self.circles,
             generation: self.generation,
+            ..k.perception(&self.circles)
         };
         let cmd = nav.step(elapsed, &RobotState::new(pose, twist), &perception);
         out.twist(cmd.twist);

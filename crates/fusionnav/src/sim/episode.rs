@@ -30,12 +30,13 @@
 //! (the most any reader needs), so a newly seen obstacle updates them locally.
 
 use super::scenario::{Scenario, SimConfig};
-use super::sensor::{distance_cap, enclosed, is_visible, subdivision_for, Knowledge};
+use super::sensor::{enclosed, is_visible};
 use super::world::World;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::local::{
     integrate, Circle, CriticScores, Dwa, DwaWeights, LocalPlanner, Pose, RobotState, Twist,
 };
+use crate::nav::knowledge::{distance_cap, subdivision_for, Knowledge};
 use crate::nav::recovery::NavEvent;
 use crate::nav::{Method, NavCommand, Navigator, Perception, PlanRecord, Profile, ReplanRecord};
 use rand::{Rng, SeedableRng};
@@ -373,14 +374,7 @@ pub fn run_episode(
             let t = run.k as f64 * run.dt;
             let step0 = Instant::now();
             sensor.sense(&world, &mut knowledge, run.state.pose, t, &mut run);
-            let perception = Perception {
-                known: knowledge.grid(),
-                fine: knowledge.fine(),
-                field: knowledge.field(),
-                known_field: knowledge.grid_field(),
-                dynamic: &sensor.circles,
-                generation: knowledge.generation(),
-            };
+            let perception = knowledge.perception(&sensor.circles);
             if let Some(end) = run.judge(&nav, t, &perception) {
                 break end;
             }

@@ -3,8 +3,9 @@
 //!
 //! - [`world`]: the truth — the map, the unknown static obstacles, the moving obstacles
 //!   ([`MovingObstacle`], [`PathEnd`]); exact clearance and collision of the robot's disc.
-//! - [`sensor`]: line of sight on the truth and the robot's [`Knowledge`] (the given map plus
-//!   what it has seen, at the map's resolution and at a finer local resolution for the DWA).
+//! - [`sensor`]: line of sight on the truth, which feeds the robot's
+//!   [`Knowledge`](crate::nav::Knowledge) (the given map plus what it has seen, at the map's
+//!   resolution and at a finer local resolution for the DWA).
 //! - [`scenario`]: the TOML scenario schema and its checks ([`Scenario`]).
 //! - [`episode`]: [`run_episode`], the one entry point, and what it returns ([`Episode`],
 //!   [`Metrics`], [`Outcome`], the trace).
@@ -37,5 +38,5 @@ pub use episode::{
     run_episode, summary, Discovery, Episode, Metrics, Outcome, SimError, Timing, TraceRow,
 };
 pub use scenario::{Coordinates, RobotConfig, Scenario, ScenarioError, SimConfig};
-pub use sensor::{is_visible, Knowledge};
+pub use sensor::is_visible;
 pub use world::{MovingObstacle, PathEnd, World};

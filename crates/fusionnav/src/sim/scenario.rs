@@ -159,11 +159,11 @@ pub struct SimConfig {
     pub stuck_time: f64,
     /// Progress toward the goal that resets the stuck clock, m. Default 0.1.
     pub stuck_distance: f64,
-    /// Cell size of the robot's local map, m (see [`Knowledge`](super::sensor::Knowledge)).
+    /// Cell size of the robot's local map, m (see [`Knowledge`](crate::nav::Knowledge)).
     /// Default 0.1: map cells of 1 m are split 10 x 10.
     pub local_resolution: f64,
     /// How far (m) known obstacle cells are shrunk on each side on the robot's local map, which
-    /// the DWA's collision radius is measured to (see [`Knowledge::new`](super::sensor::Knowledge::new)).
+    /// the DWA's collision radius is measured to (see [`Knowledge::new`](crate::nav::Knowledge::new)).
     /// Default 0: full squares, so the collision radius keeps the robot that far from the cells
     /// themselves. Only matters on maps whose cells are large next to the robot; at half the
     /// map resolution or more, obstacles are their cell centres, the paper's model.

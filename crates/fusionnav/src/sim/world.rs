@@ -1,7 +1,7 @@
 //! The true world: the map, the unknown static obstacles, and the moving obstacles.
 //!
 //! Everything here is *truth*: what the robot may collide with, whether it knows it or not. What
-//! the robot knows is [`Knowledge`](super::sensor::Knowledge).
+//! the robot knows is [`Knowledge`](crate::nav::Knowledge).
 //!
 //! Geometry: an occupied cell is the full square of its cell (under the grid's origin and
 //! resolution); a moving obstacle is a disc; the map's outer border is a wall (the world ends

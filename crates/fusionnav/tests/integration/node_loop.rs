@@ -54,12 +54,8 @@ fn drive(scenario: &Scenario, params: &str, limit_s: f64) -> Result<f64, (f64, S
         circles.extend(points.iter().map(|&(x, y)| Circle::new(x, y, 0.0)));
         let knowledge = scans.knowledge();
         let perception = Perception {
-            known: knowledge.grid(),
-            fine: knowledge.fine(),
-            field: knowledge.field(),
-            known_field: knowledge.grid_field(),
-            dynamic: &circles,
             generation,
+            ..knowledge.perception(&circles)
         };
         let cmd = nav.step(t, &RobotState::new(pose, robot.twist()), &perception);
         for _ in 0..5 {

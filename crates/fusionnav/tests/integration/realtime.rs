@@ -3,8 +3,9 @@
 
 use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 use fusionnav::local::{DwaConfig, Pose, RobotState, Twist};
-use fusionnav::nav::{Method, NavigatorConfig, Perception, Profile};
-use fusionnav::sim::{run_episode, Episode, Knowledge, MovingObstacle, PathEnd, Scenario};
+use fusionnav::nav::Knowledge;
+use fusionnav::nav::{Method, NavigatorConfig, Profile};
+use fusionnav::sim::{run_episode, Episode, MovingObstacle, PathEnd, Scenario};
 use rayon::prelude::*;
 
 /// A 30 m x 6 m hall at 0.1 m with an unknown wall across most of it on the straight route and
@@ -133,14 +134,7 @@ fn while_a_replan_is_pending_the_navigator_follows_the_old_path() {
     let old = nav.plans()[0].clone();
     let mut state = RobotState::new(start, Twist::ZERO);
     let step = |nav: &mut fusionnav::nav::Navigator, k: &Knowledge, t: f64, s: &RobotState| {
-        let p = Perception {
-            known: k.grid(),
-            fine: k.fine(),
-            field: k.field(),
-            known_field: k.grid_field(),
-            dynamic: &[],
-            generation: k.generation(),
-        };
+        let p = k.perception(&[]);
         nav.step(t, s, &p)
     };
     let first = step(&mut nav, &k, 0.0, &state);
