@@ -1,5 +1,5 @@
 //! Plane geometry: world points, angles, segments, and the one grid raycast
-//! ([`GridRay`](raycast::GridRay)).
+//! ([`GridRay`]).
 //!
 //! World points are [`Point`]s, `(x, y)` in metres in the world frame (a documented alias of a
 //! tuple, so every existing `(f64, f64)` is one). Angles are radians, counter-clockwise from the

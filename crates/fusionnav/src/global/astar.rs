@@ -12,7 +12,7 @@
 //! Dijkstra's zero, `f` is an exact integer in fixed point (below) that never decreases, so a
 //! [`RadixQueue`](super::search::RadixQueue) serves (equal keys last-in first-out); the Euclidean
 //! estimate is not an integer, so it uses the workspace's heap (ties broken by larger `g`, then
-//! smaller cell index); see [`OpenPolicy`](super::search::OpenPolicy). Either way every result is
+//! smaller cell index); see [`OpenPolicy`]. Either way every result is
 //! deterministic.
 //!
 //! **Costs in fixed point.** Inside the search a straight step costs [`UNIT`] = 2^26 and a

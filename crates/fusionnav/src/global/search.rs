@@ -615,7 +615,7 @@ impl RadixQueue {
     }
 }
 
-/// How the [`SearchCore`] orders its open states, and whether a closed state may re-open.
+/// How the search core orders its open states, and whether a closed state may re-open.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum OpenPolicy {
     /// A consistent heuristic whose `f` is an exact integer in fixed point (octile, Dijkstra's

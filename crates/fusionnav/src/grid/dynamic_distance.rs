@@ -68,7 +68,7 @@ pub struct UpdateStats {
     pub full: bool,
 }
 
-/// A capped Euclidean distance field updated locally (see the [module docs](self)).
+/// A capped Euclidean distance field updated locally (see the module docs).
 #[derive(Clone, Debug)]
 pub struct DynamicDistanceField {
     field: DistanceField,

@@ -86,7 +86,7 @@ pub struct OccupancyGrid {
     stamps: Vec<u64>,
 }
 
-/// `clone_from` into a grid of the same size copies only the blocks of [`STAMP_BLOCK`] cells
+/// `clone_from` into a grid of the same size copies only the blocks of `STAMP_BLOCK` (256) cells
 /// whose change stamps differ (equal stamps hold equal cells) and allocates nothing, so a
 /// snapshot kept beside a changing grid (the navigator's replan input) is brought up to date at
 /// a cost that follows the changed region, not the map.

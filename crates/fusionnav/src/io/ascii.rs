@@ -9,7 +9,7 @@
 //! File cells are (x, y) from the top-left, y down, like Moving AI: the first row of the file is
 //! the grid's top row (internal row `height - 1`). The grid has resolution 1.0 m per cell and
 //! origin 0; set others with [`OccupancyGrid::with_origin`] or build the grid yourself.
-//! [`write`] prints `.`, `#`, `?` and reads back to the same cells.
+//! [`write()`] prints `.`, `#`, `?` and reads back to the same cells.
 //!
 //! ```
 //! use fusionnav::grid::{Cell, CellState};

@@ -417,7 +417,7 @@ pub fn read_map_within(
     Ok(LoadedMap { grid, format })
 }
 
-/// Reads a whole file as UTF-8 text within the default [`Budget`]; see [`read_text_within`].
+/// Reads a whole file as UTF-8 text within the default [`Budget`]; see `read_text_within`.
 pub fn read_text(path: &Path) -> Result<String, FormatError> {
     read_text_within(path, &Budget::default())
 }

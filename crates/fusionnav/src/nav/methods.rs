@@ -20,7 +20,7 @@
 //!   avoided), start and goal cells kept free; where that finds no path, the plain map (the
 //!   plan's `fallback_used` says so). It reuses the conventional A* rather than adding a cost
 //!   term to a third search.
-//! - *A global-path guidance term*: the DWA's [`Critic::Path`](crate::local::Critic::Path) with
+//! - *A global-path guidance term*: the DWA's [`CriticKind::Path`](crate::local::critics::CriticKind::Path) with
 //!   weight `MASTAR_WEIGHTS.path` = 0.1, scoring how close each rollout ends to the remaining
 //!   global path.
 //! - *A distance-dependent heading weight*: the heading weight is scaled each cycle by

@@ -366,9 +366,9 @@ impl NavNode {
     /// One control cycle on what arrived so far. `sim_now` is the node's simulated clock (s,
     /// `use_sim_time`), the navigator's time then; without it, the wall clock since the plan.
     ///
-    /// The steps of the [module docs](self): [`ready`](Self::ready) (a goal, a map and fresh
-    /// odometry), the first plan started and taken in, [`arrived`](Self::arrived),
-    /// [`scans_fresh`](Self::scans_fresh), then [`drive`](Self::drive).
+    /// The steps of the [module docs](self): `ready` (a goal, a map and fresh
+    /// odometry), the first plan started and taken in, `arrived`,
+    /// `scans_fresh`, then `drive`.
     pub fn cycle(
         &mut self,
         sim_now: Option<f64>,

@@ -46,7 +46,7 @@
 //!    (the rollouts are checked again without it) and, with no admissible sample, the rollout
 //!    that meets a mover latest is taken instead of braking.
 //!
-//! The parts: [`window`](self::window) (V_s, V_d, samples, stopping distance), [`rollout`](self::rollout)
+//! The parts: [`window`] (V_s, V_d, samples, stopping distance), [`rollout`]
 //! (the trajectory generator's rollouts and their checks), [`evaluate`] (eq. 11) and the critics.
 //! No allocation per cycle once the buffers have grown (they are kept in the planner).
 
