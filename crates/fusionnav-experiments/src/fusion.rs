@@ -36,8 +36,9 @@
 //! let ga = report.method(Method::AStarGaDwa).unwrap();
 //! assert_eq!(ga.success_rate, 1.0);
 //! assert!(ga.path_length.unwrap().mean > 10.0);
-//! assert_eq!(report.reductions[0].baseline, Method::AStarDwa);
-//! assert_eq!(report.reductions[0].paper_quoted_path_length_pct, 14.07);
+//! let r = report.reduction(Method::AStarDwa).unwrap();
+//! assert_eq!(r.paper_quoted_path_length_pct, 14.07);
+//! assert!(report.reduction(Method::AStarGaDwa).is_none());
 //! assert_eq!(TABLE9[2].path_length, 34.76);
 //! ```
 
@@ -238,10 +239,24 @@ pub const BOOTSTRAP_SEED: u64 = 2026;
 /// One episode to run: (scenario index, seed, method).
 pub type Job = (usize, u64, Method);
 
+/// The baselines `astar-ga-dwa` is compared with, in the order the reports print them (the
+/// keys of [`CompareReport::reduction`] and [`CompareReport::paired_with`]).
+pub const BASELINES: [Method; 2] = [QUOTED_REDUCTIONS[0].0, QUOTED_REDUCTIONS[1].0];
+
 impl CompareReport {
     /// The summary of one method.
     pub fn method(&self, method: Method) -> Option<&MethodSummary> {
         self.methods.iter().find(|m| m.method == method)
+    }
+
+    /// The reductions against one baseline (`None` for a method that is not a baseline).
+    pub fn reduction(&self, baseline: Method) -> Option<&Reduction> {
+        self.reductions.iter().find(|r| r.baseline == baseline)
+    }
+
+    /// The paired comparison with one baseline.
+    pub fn paired_with(&self, baseline: Method) -> Option<&PairedComparison> {
+        self.paired.iter().find(|p| p.baseline == baseline)
     }
 }
 
@@ -598,7 +613,7 @@ mod tests {
         runs[5].success = false;
         let names = vec!["a".to_string(), "b".to_string(), "c".to_string()];
         let r = report_of_runs(names, None, 1, runs);
-        let p = &r.paired[0];
+        let p = r.paired_with(Method::AStarDwa).unwrap();
         assert_eq!(p.baseline, Method::AStarDwa);
         let ratios: Vec<_> = p
             .scenarios
@@ -620,7 +635,7 @@ mod tests {
         assert!(l.low >= 0.5 && l.high <= 2.0);
         assert_eq!((t.median, t.low, t.high), (0.5, 0.5, 0.5));
         // No m-astar-dwa runs: nothing paired.
-        assert!(r.paired[1].length.is_none());
+        assert!(r.paired_with(Method::MAStarDwa).unwrap().length.is_none());
     }
 
     #[test]

@@ -253,6 +253,189 @@ pub const IMPROVED_EXP_POS: &str = "improved A* (exp-pos)";
 /// Method name of the improved A* as this project configures it by default.
 pub const IMPROVED_DEFAULT: &str = "improved A* (default: exp-pos + detour guard)";
 
+/// The methods of Tables 3-6 ([`paper_methods`]), in their order: the typed key of a row of
+/// [`MapReport::methods`] and of a [`VerdictRow`]; [`GlobalMethod::name`] is its display name.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum GlobalMethod {
+    /// [`CONVENTIONAL_PAPER`].
+    ConventionalPaper,
+    /// [`IMPROVED_PAPER`].
+    ImprovedPaper,
+    /// [`CONVENTIONAL_SAME_RULE`].
+    ConventionalSameRule,
+    /// [`IMPROVED_ANY`].
+    ImprovedAny,
+    /// [`IMPROVED_EXP_POS`].
+    ImprovedExpPos,
+    /// [`IMPROVED_DEFAULT`].
+    ImprovedDefault,
+}
+
+impl GlobalMethod {
+    /// Every method, in the order of [`paper_methods`].
+    pub const ALL: [GlobalMethod; 6] = [
+        GlobalMethod::ConventionalPaper,
+        GlobalMethod::ImprovedPaper,
+        GlobalMethod::ConventionalSameRule,
+        GlobalMethod::ImprovedAny,
+        GlobalMethod::ImprovedExpPos,
+        GlobalMethod::ImprovedDefault,
+    ];
+
+    /// The display name the tables print.
+    pub fn name(self) -> &'static str {
+        match self {
+            GlobalMethod::ConventionalPaper => CONVENTIONAL_PAPER,
+            GlobalMethod::ImprovedPaper => IMPROVED_PAPER,
+            GlobalMethod::ConventionalSameRule => CONVENTIONAL_SAME_RULE,
+            GlobalMethod::ImprovedAny => IMPROVED_ANY,
+            GlobalMethod::ImprovedExpPos => IMPROVED_EXP_POS,
+            GlobalMethod::ImprovedDefault => IMPROVED_DEFAULT,
+        }
+    }
+
+    /// What the method runs.
+    ///
+    /// ```
+    /// use fusionnav_experiments::global::GlobalMethod;
+    /// use fusionnav_experiments::PlannerSpec;
+    /// use fusionnav::global::improved::ImprovedConfig;
+    /// assert_eq!(GlobalMethod::ImprovedPaper.spec(), PlannerSpec::Improved(ImprovedConfig::paper()));
+    /// ```
+    pub fn spec(self) -> PlannerSpec {
+        let conv = |diagonal| {
+            PlannerSpec::Astar(AStarConfig {
+                heuristic: Heuristic::Euclidean,
+                diagonal,
+            })
+        };
+        match self {
+            GlobalMethod::ConventionalPaper => conv(DiagonalRule::Any),
+            GlobalMethod::ImprovedPaper => PlannerSpec::Improved(ImprovedConfig::paper()),
+            GlobalMethod::ConventionalSameRule => conv(DiagonalRule::NoCornerCutting),
+            GlobalMethod::ImprovedAny => PlannerSpec::Improved(ImprovedConfig {
+                diagonal: DiagonalRule::Any,
+                ..ImprovedConfig::paper()
+            }),
+            GlobalMethod::ImprovedExpPos => PlannerSpec::Improved(exp_pos_paper()),
+            GlobalMethod::ImprovedDefault => PlannerSpec::Improved(ImprovedConfig::default()),
+        }
+    }
+}
+
+impl std::fmt::Display for GlobalMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// Serialised as its display name (the JSON reports keep their `method` strings).
+impl Serialize for GlobalMethod {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.serialize_str(self.name())
+    }
+}
+
+/// One of the improved A*'s four modules, in the order the ablation names them.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Module {
+    /// Table 1's neighbour pruning.
+    Prune,
+    /// Eq. 15's adaptive heuristic.
+    AdaptiveHeuristic,
+    /// Eq. 16-17's turn cost.
+    TurnCost,
+    /// The path smoothing.
+    Smoothing,
+}
+
+impl Module {
+    /// The four modules, in the ablation's order.
+    pub const ALL: [Module; 4] = [
+        Module::Prune,
+        Module::AdaptiveHeuristic,
+        Module::TurnCost,
+        Module::Smoothing,
+    ];
+
+    /// The name the ablation prints.
+    pub fn name(self) -> &'static str {
+        match self {
+            Module::Prune => "prune",
+            Module::AdaptiveHeuristic => "adaptive heuristic",
+            Module::TurnCost => "turn cost",
+            Module::Smoothing => "smoothing",
+        }
+    }
+}
+
+/// A configuration of the ablation ([`ablation_configs`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum Ablation {
+    /// No module: the conventional A* with the base's heuristic and diagonal rule.
+    None,
+    /// One module alone.
+    Only(Module),
+    /// Every module but one.
+    AllBut(Module),
+    /// Every module.
+    All,
+}
+
+impl std::fmt::Display for Ablation {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Ablation::None => f.write_str("none"),
+            Ablation::Only(m) => write!(f, "{} only", m.name()),
+            Ablation::AllBut(m) => write!(f, "all but {}", m.name()),
+            Ablation::All => f.write_str("all"),
+        }
+    }
+}
+
+/// The typed key of a row of the global experiment ([`MethodRow::method`]): rows are found by
+/// key, never by display name or position. Displayed (and serialised) as the tables name it.
+///
+/// ```
+/// use fusionnav_experiments::global::{Ablation, GlobalMethod, Module, RowKey};
+/// assert_eq!(RowKey::from(GlobalMethod::ImprovedPaper).to_string(), "improved A* (paper)");
+/// assert_eq!(RowKey::from(Ablation::AllBut(Module::TurnCost)).to_string(), "all but turn cost");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum RowKey {
+    /// A method of [`paper_methods`].
+    Method(GlobalMethod),
+    /// A configuration of the ablation.
+    Ablation(Ablation),
+}
+
+impl From<GlobalMethod> for RowKey {
+    fn from(m: GlobalMethod) -> Self {
+        RowKey::Method(m)
+    }
+}
+
+impl From<Ablation> for RowKey {
+    fn from(a: Ablation) -> Self {
+        RowKey::Ablation(a)
+    }
+}
+
+impl std::fmt::Display for RowKey {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            RowKey::Method(m) => m.fmt(f),
+            RowKey::Ablation(a) => a.fmt(f),
+        }
+    }
+}
+
+impl Serialize for RowKey {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 /// The methods of Tables 3-6, in this order:
 /// 1. [`CONVENTIONAL_PAPER`]: A* with the Euclidean heuristic (eq. 2) and [`DiagonalRule::Any`]
 ///    (the paper's Figure 7 path touches obstacle corners);
@@ -265,43 +448,12 @@ pub const IMPROVED_DEFAULT: &str = "improved A* (default: exp-pos + detour guard
 ///
 /// Rows 1-2 are the paper's comparison; 2 vs 3 and 1 vs 4 separate the modules' effect from
 /// the diagonal rule's; 5 and 6 against 1 show which sign gives the paper's figures.
-pub fn paper_methods() -> Vec<(String, PlannerSpec)> {
-    let conv = |diagonal| {
-        PlannerSpec::Astar(AStarConfig {
-            heuristic: Heuristic::Euclidean,
-            diagonal,
-        })
-    };
-    vec![
-        (CONVENTIONAL_PAPER.into(), conv(DiagonalRule::Any)),
-        (
-            IMPROVED_PAPER.into(),
-            PlannerSpec::Improved(ImprovedConfig::paper()),
-        ),
-        (
-            CONVENTIONAL_SAME_RULE.into(),
-            conv(DiagonalRule::NoCornerCutting),
-        ),
-        (
-            IMPROVED_ANY.into(),
-            PlannerSpec::Improved(ImprovedConfig {
-                diagonal: DiagonalRule::Any,
-                ..ImprovedConfig::paper()
-            }),
-        ),
-        (
-            IMPROVED_EXP_POS.into(),
-            PlannerSpec::Improved(exp_pos_paper()),
-        ),
-        (
-            IMPROVED_DEFAULT.into(),
-            PlannerSpec::Improved(ImprovedConfig::default()),
-        ),
-    ]
+pub fn paper_methods() -> Vec<(RowKey, PlannerSpec)> {
+    GlobalMethod::ALL
+        .iter()
+        .map(|&m| (m.into(), m.spec()))
+        .collect()
 }
-
-/// The improved A*'s four modules, in the order the ablation names them.
-pub const MODULES: [&str; 4] = ["prune", "adaptive heuristic", "turn cost", "smoothing"];
 
 /// The ablation of the improved A*: `base` with no module (the conventional A* with `base`'s
 /// heuristic and diagonal rule), each module alone, all but one, and all: 1 + 4 + 4 + 1 = 10
@@ -315,12 +467,12 @@ pub const MODULES: [&str; 4] = ["prune", "adaptive heuristic", "turn cost", "smo
 /// use fusionnav::global::improved::ImprovedConfig;
 /// let a = ablation_configs(&ImprovedConfig::paper());
 /// assert_eq!(a.len(), 10);
-/// assert_eq!(a[0].0, "none");
-/// assert_eq!(a[1].0, "prune only");
-/// assert_eq!(a[5].0, "all but prune");
-/// assert_eq!(a[9].0, "all");
+/// assert_eq!(a[0].0.to_string(), "none");
+/// assert_eq!(a[1].0.to_string(), "prune only");
+/// assert_eq!(a[5].0.to_string(), "all but prune");
+/// assert_eq!(a[9].0.to_string(), "all");
 /// ```
-pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(String, PlannerSpec)> {
+pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(RowKey, PlannerSpec)> {
     let smoothing = match base.smoothing {
         Smoothing::None => Smoothing::Fold,
         s => s,
@@ -342,26 +494,26 @@ pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(String, PlannerSpec)> {
             ..*base
         })
     };
-    let mut out = vec![("none".to_string(), with([false; 4]))];
-    for (i, m) in MODULES.iter().enumerate() {
+    let mut out = vec![(Ablation::None.into(), with([false; 4]))];
+    for (i, &m) in Module::ALL.iter().enumerate() {
         let mut on = [false; 4];
         on[i] = true;
-        out.push((format!("{m} only"), with(on)));
+        out.push((Ablation::Only(m).into(), with(on)));
     }
-    for (i, m) in MODULES.iter().enumerate() {
+    for (i, &m) in Module::ALL.iter().enumerate() {
         let mut on = [true; 4];
         on[i] = false;
-        out.push((format!("all but {m}"), with(on)));
+        out.push((Ablation::AllBut(m).into(), with(on)));
     }
-    out.push(("all".to_string(), with([true; 4])));
+    out.push((Ablation::All.into(), with([true; 4])));
     out
 }
 
 /// One method's row of Tables 3-6.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct MethodRow {
-    /// Method name.
-    pub method: String,
+    /// Which row this is (serialised as its display name).
+    pub method: RowKey,
     /// What was run.
     pub config: PlannerSpec,
     /// Whether a path was found (when false, the path columns are 0).
@@ -413,7 +565,7 @@ pub const RUN_BATCH: usize = 5;
 pub fn compare_global(
     map: &PaperMap,
     repeats: usize,
-    configs: &[(String, PlannerSpec)],
+    configs: &[(RowKey, PlannerSpec)],
 ) -> Vec<MethodRow> {
     compare_on(&map.grid, map.start, map.goal, repeats, configs)
 }
@@ -424,15 +576,15 @@ pub fn compare_on(
     start: Cell,
     goal: Cell,
     repeats: usize,
-    configs: &[(String, PlannerSpec)],
+    configs: &[(RowKey, PlannerSpec)],
 ) -> Vec<MethodRow> {
     let mut rows: Vec<MethodRow> = configs
         .iter()
-        .map(|(name, spec)| {
+        .map(|&(key, spec)| {
             let result = spec.build().plan(grid, start, goal);
             let mut row = MethodRow {
-                method: name.clone(),
-                config: *spec,
+                method: key,
+                config: spec,
                 found: false,
                 planning_ms_mean: 0.0,
                 planning_ms_sd: 0.0,
@@ -522,13 +674,19 @@ pub struct MapReport {
 /// timed runs each.
 pub fn global_report(map: &PaperMap, repeats: usize) -> MapReport {
     let methods = compare_global(map, repeats, &paper_methods());
-    let find = |name: &str| methods.iter().find(|r| r.method == name);
-    let pair = |a: &str, b: &str| find(a).zip(find(b)).and_then(|(a, b)| a.t_test(b));
-    let t_test = pair(CONVENTIONAL_PAPER, IMPROVED_PAPER);
-    let improved = find(IMPROVED_PAPER);
+    let find = |m: GlobalMethod| find_row(&methods, m.into());
+    let pair = |a, b| find(a).zip(find(b)).and_then(|(a, b)| a.t_test(b));
+    let t_test = pair(GlobalMethod::ConventionalPaper, GlobalMethod::ImprovedPaper);
+    // `vs_first` compares with the first row: the conventional A* (paper) must be it.
+    let improved = find(GlobalMethod::ImprovedPaper).filter(|_| {
+        methods.first().map(|r| r.method) == Some(GlobalMethod::ConventionalPaper.into())
+    });
     let wilcoxon = improved.and_then(|r| r.vs_first_wilcoxon);
     let time_ratio = improved.and_then(|r| r.time_ratio_vs_first);
-    let t_test_same_rule = pair(CONVENTIONAL_SAME_RULE, IMPROVED_PAPER);
+    let t_test_same_rule = pair(
+        GlobalMethod::ConventionalSameRule,
+        GlobalMethod::ImprovedPaper,
+    );
     let ablation = compare_global(map, repeats, &ablation_configs(&ImprovedConfig::paper()));
     let ablation_exp_pos = compare_global(map, repeats, &ablation_configs(&exp_pos_paper()));
     MapReport {
@@ -543,6 +701,22 @@ pub fn global_report(map: &PaperMap, repeats: usize) -> MapReport {
         t_test_same_rule,
         ablation,
         ablation_exp_pos,
+    }
+}
+
+fn find_row(rows: &[MethodRow], key: RowKey) -> Option<&MethodRow> {
+    rows.iter().find(|r| r.method == key)
+}
+
+impl MapReport {
+    /// The row of one of [`paper_methods`].
+    pub fn method(&self, method: GlobalMethod) -> Option<&MethodRow> {
+        find_row(&self.methods, method.into())
+    }
+
+    /// The row of one configuration of the ablation of [`ImprovedConfig::paper`].
+    pub fn ablation_row(&self, config: Ablation) -> Option<&MethodRow> {
+        find_row(&self.ablation, config.into())
     }
 }
 
@@ -561,7 +735,7 @@ pub struct VerdictRow {
     /// The map.
     pub map: String,
     /// The configuration ([`IMPROVED_PAPER`], [`IMPROVED_EXP_POS`] or [`IMPROVED_DEFAULT`]).
-    pub method: String,
+    pub method: GlobalMethod,
     /// Expanded nodes, % change against the conventional A* (negative: fewer).
     pub nodes_pct: f64,
     /// The paper's change of expanded nodes, % (Tables 3-6).
@@ -574,23 +748,29 @@ pub struct VerdictRow {
     pub reproduces_reduction: bool,
 }
 
+/// The configurations of the improved A* the verdict compares, in its order.
+pub const VERDICT_METHODS: [GlobalMethod; 3] = [
+    GlobalMethod::ImprovedPaper,
+    GlobalMethod::ImprovedExpPos,
+    GlobalMethod::ImprovedDefault,
+];
+
 /// The verdict table of the reports: for each map, the paper's improved A* (`exp-neg`), the
 /// inverted sign (`exp-pos`) and the default, against the paper's conventional A*.
 pub fn verdict(reports: &[MapReport]) -> Vec<VerdictRow> {
     let pct = |ours: f64, base: f64| 100.0 * (ours - base) / base;
     let mut out = Vec::new();
     for r in reports {
-        let find = |name: &str| r.methods.iter().find(|m| m.method == name);
-        let Some(conv) = find(CONVENTIONAL_PAPER) else {
+        let Some(conv) = r.method(GlobalMethod::ConventionalPaper) else {
             continue;
         };
         let (pc, pi) = (&r.map.paper.conventional, &r.map.paper.improved);
-        for name in [IMPROVED_PAPER, IMPROVED_EXP_POS, IMPROVED_DEFAULT] {
-            let Some(m) = find(name) else { continue };
+        for name in VERDICT_METHODS {
+            let Some(m) = r.method(name) else { continue };
             let nodes_pct = pct(m.expanded as f64, conv.expanded as f64);
             out.push(VerdictRow {
                 map: r.map.name.clone(),
-                method: name.to_string(),
+                method: name,
                 nodes_pct,
                 paper_nodes_pct: pct(pi.nodes as f64, pc.nodes as f64),
                 length_pct: pct(m.length, conv.length),
@@ -722,7 +902,7 @@ mod tests {
     #[test]
     fn ablation_rows_and_none_is_conventional() {
         let a = ablation_configs(&ImprovedConfig::paper());
-        let names: Vec<&str> = a.iter().map(|(n, _)| n.as_str()).collect();
+        let names: Vec<String> = a.iter().map(|(n, _)| n.to_string()).collect();
         assert_eq!(
             names,
             [
@@ -796,7 +976,13 @@ mod tests {
         assert_eq!(a.ablation_exp_pos.len(), 10);
         let v = verdict(std::slice::from_ref(&a));
         assert_eq!(v.len(), 3);
-        assert_eq!(v[0].method, IMPROVED_PAPER);
+        assert_eq!(v[0].method, GlobalMethod::ImprovedPaper);
+        let none = a.ablation_row(Ablation::None).unwrap();
+        assert_eq!(none.method, RowKey::Ablation(Ablation::None));
+        assert_eq!(
+            a.method(GlobalMethod::ImprovedDefault).unwrap().config,
+            GlobalMethod::ImprovedDefault.spec()
+        );
         // The paper's 30x30 figures: 278 -> 104 nodes, 38.69 -> 40.83 m.
         assert!((v[0].paper_nodes_pct - 100.0 * (104.0 - 278.0) / 278.0).abs() < 1e-9);
         // Eq. 15 as printed expands more than the conventional A*; the inverted sign fewer.

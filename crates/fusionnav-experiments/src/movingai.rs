@@ -106,7 +106,7 @@ pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
         ablation
             .into_iter()
             .take(n)
-            .map(|(name, spec)| (format!("improved: {name}"), spec)),
+            .map(|(key, spec)| (format!("improved: {key}"), spec)),
     );
     let pos_alone = ablation_configs(&exp_pos_paper()).swap_remove(2);
     out.push((format!("improved: {} (exp-pos)", pos_alone.0), pos_alone.1));

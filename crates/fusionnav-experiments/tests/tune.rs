@@ -248,8 +248,9 @@ fn compare_reports_every_method() {
             assert!((r.path_length_pct.unwrap() - want).abs() < 1e-9);
         }
     }
-    assert_eq!(report.reductions[1].paper_quoted_nav_time_pct, 21.23);
-    assert!((report.reductions[1].paper_table_nav_time_pct - 21.235).abs() < 1e-3);
+    let m = report.reduction(Method::MAStarDwa).unwrap();
+    assert_eq!(m.paper_quoted_nav_time_pct, 21.23);
+    assert!((m.paper_table_nav_time_pct - 21.235).abs() < 1e-3);
 }
 
 #[test]

@@ -1,24 +1,25 @@
 //! Charts of the experiments: the improved A*'s ablation and the paper's Table 9.
 
 use crate::chart::{BarChart, SERIES_COLORS};
-use fusionnav_experiments::fusion::CompareReport;
-use fusionnav_experiments::global::{MapReport, MethodRow};
+use fusionnav_experiments::fusion::{CompareReport, BASELINES};
+use fusionnav_experiments::global::{Ablation, MapReport, MethodRow, RowKey};
 use fusionnav_experiments::paper;
 
 /// The ablation of the improved A*: expanded nodes, turning angle and path length of each
 /// configuration as % of `none` (the conventional A* with the improved one's heuristic and
 /// diagonal rule), averaged over the maps of `reports`.
 pub fn ablation_chart(reports: &[&MapReport]) -> BarChart {
-    let configs: Vec<String> = reports
+    let configs: Vec<RowKey> = reports
         .first()
-        .map(|r| r.ablation.iter().map(|a| a.method.clone()).collect())
+        .map(|r| r.ablation.iter().map(|a| a.method).collect())
         .unwrap_or_default();
-    let rel = |i: usize, f: fn(&MethodRow) -> f64| -> Option<f64> {
+    let rel = |key: RowKey, f: fn(&MethodRow) -> f64| -> Option<f64> {
         let v: Vec<f64> = reports
             .iter()
             .filter_map(|r| {
-                let base = f(r.ablation.first()?);
-                let x = f(r.ablation.get(i)?);
+                let find = |k: RowKey| r.ablation.iter().find(|a| a.method == k);
+                let base = f(find(Ablation::None.into())?);
+                let x = f(find(key)?);
                 (base > 0.0).then(|| 100.0 * x / base)
             })
             .collect();
@@ -30,7 +31,7 @@ pub fn ablation_chart(reports: &[&MapReport]) -> BarChart {
             reports.len()
         ),
         "% of 'none' (conventional A*)",
-        configs.clone(),
+        configs.iter().map(RowKey::to_string).collect(),
     );
     type Metric = fn(&MethodRow) -> f64;
     let metrics: [(&str, Metric); 3] = [
@@ -39,7 +40,7 @@ pub fn ablation_chart(reports: &[&MapReport]) -> BarChart {
         ("path length", |r| r.length),
     ];
     for (k, (name, f)) in metrics.iter().enumerate() {
-        let values = (0..configs.len()).map(|i| rel(i, *f)).collect();
+        let values = configs.iter().map(|&c| rel(c, *f)).collect();
         chart.series(*name, SERIES_COLORS[k], values);
     }
     chart
@@ -92,7 +93,7 @@ pub fn paired_ratio_chart(report: &CompareReport) -> BarChart {
     );
     c.value_decimals(2);
     let mut k = 0;
-    for p in &report.paired {
+    for p in BASELINES.iter().filter_map(|&b| report.paired_with(b)) {
         type Pick = fn(&fusionnav_experiments::fusion::ScenarioRatio) -> Option<f64>;
         let picks: [(&str, Pick); 2] = [("length", |s| s.length_ratio), ("time", |s| s.time_ratio)];
         for (what, pick) in picks {

@@ -3,10 +3,12 @@
 use crate::args::BenchNavArgs;
 use crate::config::RunConfig;
 use crate::output::Table;
+use crate::usage;
 use anyhow::Result;
 use fusionnav::nav::read_weights;
 use fusionnav_experiments::barn;
 use fusionnav_experiments::nav_bench::{make_set, run_benchmark, Proportion, SetSpec};
+use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
 fn prop(p: &Proportion) -> String {
@@ -19,46 +21,103 @@ fn prop(p: &Proportion) -> String {
     )
 }
 
-pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
-    let worlds = args
-        .barn
-        .as_deref()
-        .map(|dir| barn::read_worlds(dir, args.split))
-        .transpose()?;
-    if let (true, Some(worlds), Some(dir)) = (args.make, &worlds, &args.dir) {
-        let files = barn::write_set(worlds, dir, args.force)?;
-        println!("{} scenario(s) written to {}", files.len(), dir.display());
-        return Ok(ExitCode::SUCCESS);
-    }
-    let Some(dir) = args.dir.as_ref().or(args.barn.as_ref()) else {
-        anyhow::bail!("give a folder of scenarios or --barn WORLDS");
-    };
-    if args.make {
-        let spec = SetSpec {
-            first_seed: args.first_seed,
-            per_cell: args.per_cell,
-            prefix: args.prefix.clone(),
+/// What `bench-nav` was asked to do, checked before any world or scenario is read.
+enum BenchNavConfig<'a> {
+    /// `--make --barn WORLDS DIR`: write the BARN worlds' scenario files into DIR.
+    WriteBarn { worlds: &'a Path, dir: &'a Path },
+    /// `--make DIR`: generate the set from the Moving AI maps into DIR.
+    Make { dir: &'a Path, spec: SetSpec },
+    /// Run the scenarios of DIR, or the BARN worlds (`barn`) in memory; `dir` is what the
+    /// report names.
+    Run {
+        dir: &'a Path,
+        barn: Option<&'a Path>,
+        reference: Option<PathBuf>,
+    },
+}
+
+impl<'a> BenchNavConfig<'a> {
+    fn new(args: &'a BenchNavArgs) -> Result<Self> {
+        if args.make {
+            for (flag, given) in [
+                ("--reference-paths", args.reference_paths.is_some()),
+                ("--weights", args.weights.is_some()),
+            ] {
+                if given {
+                    return Err(usage!(
+                        "{flag} is for running the set; --make only writes it"
+                    ));
+                }
+            }
+            if args.per_cell == 0 {
+                return Err(usage!("--per-cell 0: expected at least 1"));
+            }
+            let Some(dir) = args.dir.as_deref() else {
+                return Err(usage!(
+                    "--make needs the folder DIR to write the scenario files into"
+                ));
+            };
+            return Ok(match args.barn.as_deref() {
+                Some(worlds) => BenchNavConfig::WriteBarn { worlds, dir },
+                None => BenchNavConfig::Make {
+                    dir,
+                    spec: SetSpec {
+                        first_seed: args.first_seed,
+                        per_cell: args.per_cell,
+                        prefix: args.prefix.clone(),
+                    },
+                },
+            });
+        }
+        let Some(dir) = args.dir.as_deref().or(args.barn.as_deref()) else {
+            return Err(usage!("give a folder of scenarios or --barn WORLDS"));
         };
-        let pb = super::spinner("generating and checking the scenarios");
-        let files = make_set(&args.maps, dir, &spec, args.force)?;
-        pb.finish_and_clear();
-        println!("{} scenario(s) written to {}", files.len(), dir.display());
-        return Ok(ExitCode::SUCCESS);
+        let reference = args
+            .reference_paths
+            .clone()
+            .or_else(|| args.barn.as_ref().map(|d| d.join("reference_paths.csv")));
+        Ok(BenchNavConfig::Run {
+            dir,
+            barn: args.barn.as_deref(),
+            reference,
+        })
     }
+}
+
+pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
+    let (dir, barn_worlds, reference) = match BenchNavConfig::new(args)? {
+        BenchNavConfig::WriteBarn { worlds, dir } => {
+            let worlds = barn::read_worlds(worlds, args.split)?;
+            let files = barn::write_set(&worlds, dir, args.force)?;
+            println!("{} scenario(s) written to {}", files.len(), dir.display());
+            return Ok(ExitCode::SUCCESS);
+        }
+        BenchNavConfig::Make { dir, spec } => {
+            let pb = super::spinner("generating and checking the scenarios");
+            let files = make_set(&args.maps, dir, &spec, args.force)?;
+            pb.finish_and_clear();
+            println!("{} scenario(s) written to {}", files.len(), dir.display());
+            return Ok(ExitCode::SUCCESS);
+        }
+        BenchNavConfig::Run {
+            dir,
+            barn,
+            reference,
+        } => (dir, barn, reference),
+    };
+    let worlds = barn_worlds
+        .map(|worlds| barn::read_worlds(worlds, args.split))
+        .transpose()?;
     let scenarios = match &worlds {
         Some(worlds) => worlds
             .iter()
             .map(|w| w.scenario())
             .collect::<Result<Vec<_>, _>>()?,
-        None => cfg.load_scenarios(std::slice::from_ref(dir), None)?,
+        None => cfg.load_scenarios(&[dir.to_path_buf()], None)?,
     };
     if scenarios.is_empty() {
         anyhow::bail!("{}: no scenario files (*.toml) to run", dir.display());
     }
-    let reference = args
-        .reference_paths
-        .clone()
-        .or_else(|| args.barn.as_ref().map(|d| d.join("reference_paths.csv")));
     let lengths = reference
         .as_deref()
         .map(barn::read_reference_lengths)

@@ -5,12 +5,14 @@ use crate::args::CompareArgs;
 use crate::config::RunConfig;
 use crate::exit::Exit;
 use crate::output::Table;
-use crate::outputs::Outputs;
+use crate::outputs::{Output, Outputs};
+use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::local::DwaWeights;
 use fusionnav::nav::{read_weights, Method, Profile};
 use fusionnav_experiments::fusion::{
-    jobs, report_of_runs, run_jobs, CompareError, CompareReport, MeanSd, RunRecord, BOOTSTRAP_SEED,
+    jobs, report_of_runs, run_jobs, CompareError, CompareReport, MeanSd, RunRecord, BASELINES,
+    BOOTSTRAP_SEED,
 };
 use fusionnav_experiments::paper;
 use fusionnav_experiments::stats::MedianInterval;
@@ -43,9 +45,26 @@ pub struct CompareInputs {
     paper: bool,
 }
 
+/// `compare`'s flags, checked before any scenario is read: the number of seeds and every output
+/// file declared.
+struct CompareConfig {
+    outs: Outputs,
+    figures: Vec<Output>,
+}
+
+impl CompareConfig {
+    fn new(args: &CompareArgs) -> Result<Self> {
+        if args.seeds == 0 {
+            return Err(usage!("--seeds: {}", CompareError::NoSeeds));
+        }
+        let mut outs = Outputs::new(args.out.force);
+        let figures = figure_outputs(&mut outs, &args.out)?;
+        Ok(Self { outs, figures })
+    }
+}
+
 pub fn run(args: &CompareArgs, cfg: &RunConfig) -> Result<ExitCode> {
-    let mut outs = Outputs::new(args.out.force);
-    let figures = figure_outputs(&mut outs, &args.out)?;
+    let CompareConfig { mut outs, figures } = CompareConfig::new(args)?;
     // Whether these are the paper's scenarios is what their files say; `--profile` then only
     // chooses the navigator they are run with.
     let mut scenarios = cfg.load_scenarios(&args.scenarios, None)?;
@@ -58,9 +77,6 @@ pub fn run(args: &CompareArgs, cfg: &RunConfig) -> Result<ExitCode> {
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     if scenarios.is_empty() {
         return Err(CompareError::NoScenarios.into());
-    }
-    if args.seeds == 0 {
-        return Err(CompareError::NoSeeds.into());
     }
     let inputs = CompareInputs {
         scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
@@ -136,7 +152,7 @@ fn ratio_text(r: &Option<MedianInterval>) -> String {
 fn print_paired(report: &CompareReport) {
     println!("astar-ga-dwa / baseline, paired per scenario over the runs both completed (median over scenarios, bootstrap 95% interval, seed {BOOTSTRAP_SEED}):");
     let mut t = Table::new(&["against", "scenarios paired", "length ratio", "time ratio"]);
-    for p in &report.paired {
+    for p in BASELINES.iter().filter_map(|&b| report.paired_with(b)) {
         t.row(vec![
             p.baseline.name().into(),
             format!(
@@ -150,7 +166,7 @@ fn print_paired(report: &CompareReport) {
     }
     print!("{t}");
     let mut s = Table::new(&["scenario", "against", "runs", "length ratio", "time ratio"]);
-    for p in &report.paired {
+    for p in BASELINES.iter().filter_map(|&b| report.paired_with(b)) {
         for r in &p.scenarios {
             s.row(vec![
                 r.scenario.clone(),
@@ -230,7 +246,7 @@ fn print_report(inputs: &CompareInputs, report: &CompareReport, json: bool) -> R
         "paper length",
         "paper time",
     ]);
-    for x in &report.reductions {
+    for x in BASELINES.iter().filter_map(|&b| report.reduction(b)) {
         r.row(vec![
             x.baseline.name().into(),
             pct(x.path_length_pct),

@@ -20,10 +20,9 @@ use fusionnav::nav::Method;
 use fusionnav::sim::{run_episode, Episode, Metrics, Outcome, Scenario};
 use fusionnav::tune::{minimise, DwaObjective, GaConfig, GaResult};
 use fusionnav_experiments::assets::{PAPER_SCENARIOS, TRAIN_WEIGHTS};
-use fusionnav_experiments::fusion::{report_of_runs, RunRecord};
+use fusionnav_experiments::fusion::{report_of_runs, RunRecord, BASELINES};
 use fusionnav_experiments::global::{
-    global_report, paper_maps_embedded, paper_methods, MapReport, MethodRow, PaperMap,
-    CONVENTIONAL_PAPER, IMPROVED_PAPER,
+    global_report, paper_maps_embedded, GlobalMethod, MapReport, MethodRow, PaperMap,
 };
 use fusionnav_experiments::paper::{self, PlannerRow, Table9Row};
 use fusionnav_viz::animation::{save_episode_animation, AnimationOptions};
@@ -302,20 +301,15 @@ fn vs(ours: String, paper: String) -> String {
     format!("{ours} ({paper})")
 }
 
-fn row_named<'a>(r: &'a MapReport, name: &str) -> Result<&'a MethodRow> {
-    r.methods
-        .iter()
-        .find(|m| m.method == name)
-        .with_context(|| format!("no `{name}` row"))
+fn row_of(r: &MapReport, method: GlobalMethod) -> Result<&MethodRow> {
+    r.method(method)
+        .with_context(|| format!("no `{method}` row"))
 }
 
 /// The search figure of one planner: explored cells gray, path, start triangle, goal circle
 /// (Figures 7-10 (a)/(b)); returns it with the path's waypoints.
-fn search_figure(map: &PaperMap, method: &str, title: &str) -> Result<(Figure, Vec<Cell>)> {
-    let (_, spec) = paper_methods()
-        .into_iter()
-        .find(|(n, _)| n == method)
-        .with_context(|| format!("no method `{method}`"))?;
+fn search_figure(map: &PaperMap, method: GlobalMethod, title: &str) -> Result<(Figure, Vec<Cell>)> {
+    let spec = method.spec();
     let mut planner = spec.build();
     let plan = planner
         .plan(&map.grid, map.start, map.goal)
@@ -427,23 +421,30 @@ fn global_section(
         for (label, name, paper) in [
             (
                 "conventional A*",
-                CONVENTIONAL_PAPER,
+                GlobalMethod::ConventionalPaper,
                 &map.paper.conventional,
             ),
-            ("improved A*", IMPROVED_PAPER, &map.paper.improved),
+            (
+                "improved A*",
+                GlobalMethod::ImprovedPaper,
+                &map.paper.improved,
+            ),
         ] {
             let mut row = vec![map.name.clone(), label.to_string()];
-            row.extend(global_cells(row_named(&r, name)?, paper));
+            row.extend(global_cells(row_of(&r, name)?, paper));
             grid.rows.push(row);
         }
         let (stem, n) = (slug(&map.name), &map.name);
         let (conv_fig, conv_path) = search_figure(
             map,
-            CONVENTIONAL_PAPER,
+            GlobalMethod::ConventionalPaper,
             &format!("{n}: conventional A* search"),
         )?;
-        let (imp_fig, imp_path) =
-            search_figure(map, IMPROVED_PAPER, &format!("{n}: improved A* search"))?;
+        let (imp_fig, imp_path) = search_figure(
+            map,
+            GlobalMethod::ImprovedPaper,
+            &format!("{n}: improved A* search"),
+        )?;
         let mut both = Figure::map(&map.grid);
         both.title(format!("{n}: the two paths"));
         both.path(&conv_path, palette::PATH, "conventional A*");
@@ -489,7 +490,7 @@ fn global_cells(m: &MethodRow, p: &PlannerRow) -> Vec<String> {
 }
 
 /// Section 2: the ablation of the improved A*'s modules, from the maps' reports.
-fn ablation_section(out: &mut Out, reports: &[MapReport]) -> Result<Section> {
+fn ablation_section<'a>(out: &mut Out, reports: &'a [MapReport]) -> Result<Section> {
     let mut section = Section::new(
         "2. Ablation of the improved A*'s modules: expanded nodes and turning angle per map (extreme = 50x50 extreme)\n   ('none' = conventional A* with the improved one's heuristic and diagonal rule)".into(),
         "2. Ablation of the improved A*'s modules",
@@ -516,18 +517,19 @@ fn ablation_section(out: &mut Out, reports: &[MapReport]) -> Result<Section> {
         header,
         rows: Vec::new(),
     };
-    for (i, c) in first.ablation.iter().enumerate() {
-        let mut row = vec![c.method.clone()];
-        row.extend(reports.iter().map(|r| {
-            r.ablation
-                .get(i)
-                .map_or("-".into(), |a| a.expanded.to_string())
-        }));
-        row.extend(reports.iter().map(|r| {
-            r.ablation
-                .get(i)
-                .map_or("-".into(), |a| format!("{:.1}", a.turning_angle_deg))
-        }));
+    for c in &first.ablation {
+        let mut row = vec![c.method.to_string()];
+        let same = |r: &'a MapReport| r.ablation.iter().find(|a| a.method == c.method);
+        row.extend(
+            reports
+                .iter()
+                .map(|r| same(r).map_or("-".into(), |a| a.expanded.to_string())),
+        );
+        row.extend(
+            reports
+                .iter()
+                .map(|r| same(r).map_or("-".into(), |a| format!("{:.1}", a.turning_angle_deg))),
+        );
         grid.rows.push(row);
     }
     section.table = Some(grid);
@@ -670,7 +672,7 @@ fn reduction_notes(scenarios: &[Scenario], episodes: &[Run]) -> Vec<String> {
             })
             .collect();
         let report = report_of_runs(vec![s.name.clone()], None, 1, runs);
-        for r in &report.reductions {
+        for r in BASELINES.iter().filter_map(|&b| report.reduction(b)) {
             let (Some(length), Some(time)) = (r.path_length_pct, r.nav_time_pct) else {
                 continue;
             };

@@ -4,8 +4,8 @@ use crate::args::{ExperimentArgs, ExperimentKind, GlobalExperimentArgs};
 use crate::output::Table;
 use anyhow::Result;
 use fusionnav_experiments::global::{
-    global_report, paper_maps, paper_maps_embedded, verdict, MapReport, MethodRow, VerdictRow,
-    IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER, RUN_BATCH,
+    global_report, paper_maps, paper_maps_embedded, verdict, GlobalMethod, MapReport, MethodRow,
+    VerdictRow, RUN_BATCH, VERDICT_METHODS,
 };
 use fusionnav_experiments::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
 use fusionnav_experiments::paper::PlannerRow;
@@ -83,7 +83,7 @@ fn paper_row(t: &mut Table, name: &str, p: &PlannerRow) {
 
 fn method_row(t: &mut Table, r: &MethodRow) {
     t.row(vec![
-        r.method.clone(),
+        r.method.to_string(),
         format!("{:.4} ± {:.4}", r.planning_ms_mean, r.planning_ms_sd),
         format!("{:.2}", r.turning_angle_deg),
         r.turns.to_string(),
@@ -165,7 +165,7 @@ fn print_map_report(r: &MapReport) {
         wilcoxon_text(&r.wilcoxon, &r.time_ratio)
     );
     for row in r.methods.iter().skip(1) {
-        if row.method != IMPROVED_PAPER {
+        if row.method != GlobalMethod::ImprovedPaper.into() {
             println!(
                 "  {} vs conventional (paper): {}",
                 row.method,
@@ -220,7 +220,7 @@ fn print_verdict(rows: &[VerdictRow], aggregate: &[AggregateRow]) {
     for r in rows {
         t.row(vec![
             r.map.clone(),
-            r.method.clone(),
+            r.method.to_string(),
             format!("{:+.1}%", r.nodes_pct),
             format!("{:+.1}%", r.paper_nodes_pct),
             format!("{:+.1}%", r.length_pct),
@@ -229,7 +229,8 @@ fn print_verdict(rows: &[VerdictRow], aggregate: &[AggregateRow]) {
         ]);
     }
     print!("{t}");
-    let wanted = [IMPROVED_PAPER, IMPROVED_EXP_POS, IMPROVED_DEFAULT];
+    // The Moving AI aggregate names its rows; the verdict's methods keep their display names there.
+    let wanted = VERDICT_METHODS.map(GlobalMethod::name);
     let mine: Vec<&AggregateRow> = aggregate
         .iter()
         .filter(|r| wanted.contains(&r.method.as_str()))

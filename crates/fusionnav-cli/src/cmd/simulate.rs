@@ -4,7 +4,7 @@ use super::{figure_outputs, save_figure};
 use crate::args::SimulateArgs;
 use crate::config::RunConfig;
 use crate::exit::Exit;
-use crate::outputs::Outputs;
+use crate::outputs::{Output, Outputs};
 use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
@@ -16,36 +16,68 @@ pub fn parse_method(name: &str) -> Result<Method> {
     name.parse::<Method>().map_err(|e| usage!("--method: {e}"))
 }
 
-pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
-    let method = parse_method(&args.method)?;
-    let mut outs = Outputs::new(args.out.force);
-    let trace = outs.declare("--trace", args.trace.as_deref(), &["csv"])?;
-    let figures = figure_outputs(&mut outs, &args.out)?;
-    // --episode DIR: the folder is made now, its two files are declared like any output.
-    let (episode_json, episode_page) = match &args.episode {
-        Some(dir) => {
-            std::fs::create_dir_all(dir)
-                .with_context(|| format!("--episode: cannot create {}", dir.display()))?;
-            (
-                outs.declare(
-                    "--episode",
-                    Some(&dir.join(super::view::EPISODE_FILE)),
-                    &["json"],
-                )?,
-                outs.declare("--episode", Some(&dir.join("viewer.html")), &["html"])?,
-            )
+/// `simulate`'s flags, checked before any work: the method, `--rosbag` not there yet, and every
+/// output file declared (the `--episode` folder is made last, once every other flag passed).
+struct SimulateConfig {
+    method: Method,
+    outs: Outputs,
+    trace: Option<Output>,
+    figures: Vec<Output>,
+    episode_json: Option<Output>,
+    episode_page: Option<Output>,
+}
+
+impl SimulateConfig {
+    fn new(args: &SimulateArgs) -> Result<Self> {
+        let method = parse_method(&args.method)?;
+        // --rosbag DIR: never overwritten.
+        if let Some(dir) = &args.rosbag {
+            if dir.exists() {
+                return Err(usage!(
+                    "--rosbag: {} exists already: a bag is never overwritten (remove it or choose another directory)",
+                    dir.display()
+                ));
+            }
         }
-        None => (None, None),
-    };
-    // --rosbag DIR: never overwritten, checked before any work.
-    if let Some(dir) = &args.rosbag {
-        if dir.exists() {
-            return Err(usage!(
-                "--rosbag: {} exists already: a bag is never overwritten (remove it or choose another directory)",
-                dir.display()
-            ));
-        }
+        let mut outs = Outputs::new(args.out.force);
+        let trace = outs.declare("--trace", args.trace.as_deref(), &["csv"])?;
+        let figures = figure_outputs(&mut outs, &args.out)?;
+        // --episode DIR: the folder is made now, its two files are declared like any output.
+        let (episode_json, episode_page) = match &args.episode {
+            Some(dir) => {
+                std::fs::create_dir_all(dir)
+                    .with_context(|| format!("--episode: cannot create {}", dir.display()))?;
+                (
+                    outs.declare(
+                        "--episode",
+                        Some(&dir.join(super::view::EPISODE_FILE)),
+                        &["json"],
+                    )?,
+                    outs.declare("--episode", Some(&dir.join("viewer.html")), &["html"])?,
+                )
+            }
+            None => (None, None),
+        };
+        Ok(Self {
+            method,
+            outs,
+            trace,
+            figures,
+            episode_json,
+            episode_page,
+        })
     }
+}
+
+pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
+    let SimulateConfig {
+        method,
+        mut outs,
+        trace,
+        figures,
+        episode_json,
+        episode_page,
+    } = SimulateConfig::new(args)?;
     let scenario = cfg.load_scenario(&args.scenario, args.profile)?;
     if args.print_config {
         let resolved = scenario.resolve()?;

@@ -3,7 +3,7 @@
 use crate::args::{AggregateArg, ObjectiveArg, TuneArgs};
 use crate::config::RunConfig;
 use crate::exit::Exit;
-use crate::outputs::Outputs;
+use crate::outputs::{Output, Outputs};
 use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::local::DwaWeights;
@@ -47,25 +47,54 @@ fn history_csv(history: &[GenerationStats]) -> String {
     s
 }
 
-pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
-    let mut outs = Outputs::new(args.force);
-    let out = outs.declare("--out", args.out.as_deref(), &["toml"])?;
-    let csv = outs.declare("--csv", args.csv.as_deref(), &["csv"])?;
-    let plot = outs.declare("--plot", args.plot.as_deref(), &["svg", "png"])?;
-    let config = GaConfig {
-        population: args.population,
-        generations: args.generations,
-        elitism: args.elitism,
-        seed: args.seed,
-        ..GaConfig::default()
-    };
-    config.validate().map_err(|e| usage!("{e}"))?;
-    cfg.budget
-        .check_ga(config.population, config.generations)
-        .map_err(|e| usage!("{e}"))?;
-    if args.threads == Some(0) {
-        return Err(usage!("--threads 0: expected at least 1"));
+/// `tune`'s flags, checked before any scenario is read: the GA's sizes (against the run's
+/// budget), the thread count, then every output file declared.
+struct TuneConfig {
+    ga: GaConfig,
+    outs: Outputs,
+    out: Option<Output>,
+    csv: Option<Output>,
+    plot: Option<Output>,
+}
+
+impl TuneConfig {
+    fn new(args: &TuneArgs, cfg: &RunConfig) -> Result<Self> {
+        let ga = GaConfig {
+            population: args.population,
+            generations: args.generations,
+            elitism: args.elitism,
+            seed: args.seed,
+            ..GaConfig::default()
+        };
+        ga.validate().map_err(|e| usage!("{e}"))?;
+        cfg.budget
+            .check_ga(ga.population, ga.generations)
+            .map_err(|e| usage!("{e}"))?;
+        if args.threads == Some(0) {
+            return Err(usage!("--threads 0: expected at least 1"));
+        }
+        let mut outs = Outputs::new(args.force);
+        let out = outs.declare("--out", args.out.as_deref(), &["toml"])?;
+        let csv = outs.declare("--csv", args.csv.as_deref(), &["csv"])?;
+        let plot = outs.declare("--plot", args.plot.as_deref(), &["svg", "png"])?;
+        Ok(Self {
+            ga,
+            outs,
+            out,
+            csv,
+            plot,
+        })
     }
+}
+
+pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
+    let TuneConfig {
+        ga: config,
+        mut outs,
+        out,
+        csv,
+        plot,
+    } = TuneConfig::new(args, cfg)?;
     let scenarios = cfg.load_scenarios(&args.scenarios, args.profile)?;
     let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
     let objective = DwaObjective::new(scenarios)?

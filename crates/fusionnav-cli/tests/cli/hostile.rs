@@ -633,3 +633,75 @@ fn tune_whose_best_run_fails_says_so_writes_nothing_and_exits_4() {
     expect(&o, 0, &["do not reach the goal on 1 of 1 scenarios"]);
     assert_eq!(names(&d), ["short.toml", "w.toml"]);
 }
+
+/// A bad flag of `simulate`, `compare`, `tune` and `bench-nav` fails (exit 2, naming the flag)
+/// before any input is read or any output written: the inputs named do not exist (reading them
+/// would report that instead) and the output folder stays empty.
+#[test]
+fn bad_flags_fail_before_any_work() {
+    let d = folder("bad-flags-first");
+    let missing = d.join("missing.toml");
+    let out = d.join("out");
+    let bag = folder("bad-flags-first-bag");
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (
+            vec!["simulate", s(&missing), "--method", "nope"],
+            "--method",
+        ),
+        // --rosbag refused before the --episode folder is made.
+        (
+            vec![
+                "simulate",
+                s(&missing),
+                "--rosbag",
+                s(&bag),
+                "--episode",
+                s(&out),
+            ],
+            "--rosbag",
+        ),
+        (
+            vec!["compare", "--scenarios", s(&missing), "--seeds", "0"],
+            "--seeds",
+        ),
+        (
+            vec![
+                "tune",
+                "--scenarios",
+                s(&missing),
+                "--threads",
+                "0",
+                "--out",
+                "w.toml",
+            ],
+            "--threads 0",
+        ),
+        (
+            vec!["tune", "--scenarios", s(&missing), "--population", "1"],
+            "population",
+        ),
+        // Without DIR, `--make --barn` once wrote the generated set into the worlds' folder.
+        (
+            vec!["bench-nav", "--make", "--barn", s(&out)],
+            "--make needs the folder DIR",
+        ),
+        (
+            vec!["bench-nav", s(&out), "--make", "--per-cell", "0"],
+            "--per-cell 0",
+        ),
+        (
+            vec!["bench-nav", s(&out), "--make", "--weights", s(&missing)],
+            "--weights is for running the set",
+        ),
+    ];
+    for (args, needle) in cases {
+        let o = super::support::fusionnav(args[0])
+            .args(&args[1..])
+            .current_dir(&d)
+            .run();
+        expect(&o, 2, &[needle]);
+        assert!(!stderr(&o).contains("missing.toml"), "{}", stderr(&o));
+        assert!(names(&d).is_empty(), "{args:?} left {:?}", names(&d));
+        assert!(names(&bag).is_empty(), "{args:?}");
+    }
+}
