@@ -10,10 +10,9 @@ use crate::args::{
 };
 use crate::usage;
 use anyhow::{bail, Context, Result};
-use fusionnav::global::astar::{AStar, AStarConfig, Heuristic};
+use fusionnav::global::astar::{AStarConfig, Heuristic};
 use fusionnav::global::{
-    AdaptiveHeuristic, GlobalPlanner, ImprovedAStar, ImprovedConfig, JumpPointSearch, SearchLimits,
-    Smoothing,
+    AdaptiveHeuristic, GlobalPlanner, ImprovedConfig, PlannerConfig, SearchLimits, Smoothing,
 };
 use fusionnav::grid::{DiagonalRule, UnknownPolicy};
 use fusionnav::io::{self, LoadedMap, MapFormat};
@@ -134,24 +133,35 @@ pub fn heuristic(arg: Option<HeuristicArg>, default: Heuristic) -> Heuristic {
     }
 }
 
-/// Builds the planner the arguments ask for.
+/// Builds the planner the arguments ask for ([`planner_config`]), bounded by their search
+/// limits.
 pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
+    let mut planner = planner_config(args)?.build();
+    planner.set_limits(search_limits(args)?);
+    Ok(planner)
+}
+
+/// The planner the arguments ask for, with its configuration.
+pub fn planner_config(args: &PlannerArgs) -> Result<PlannerConfig> {
     let diagonal = diagonal_rule(args.diagonal);
     if args.planner != PlannerArg::Improved && has_improved_options(args) {
         return Err(usage!("--config, --no-prune, --no-adaptive-heuristic, --adaptive-heuristic, --no-detour-guard, --detour-bound, --no-turn-cost, --heading-states, --turn-weight, --no-fallback, --smooth and --inflate apply to --planner improved only"));
     }
-    let mut planner: Box<dyn GlobalPlanner> = match args.planner {
-        PlannerArg::Astar => Box::new(AStar::new(AStarConfig {
+    Ok(match args.planner {
+        PlannerArg::Astar => PlannerConfig::Astar(AStarConfig {
             heuristic: heuristic(args.heuristic, Heuristic::Octile),
             diagonal,
-        })),
+        }),
         PlannerArg::Dijkstra => {
             if args.heuristic.is_some() {
                 return Err(usage!("--heuristic does not apply to dijkstra"));
             }
-            Box::new(AStar::dijkstra(diagonal))
+            PlannerConfig::Astar(AStarConfig {
+                heuristic: Heuristic::Zero,
+                diagonal,
+            })
         }
-        PlannerArg::Improved => Box::new(ImprovedAStar::new(improved_config(args)?)),
+        PlannerArg::Improved => PlannerConfig::Improved(improved_config(args)?),
         PlannerArg::Jps => {
             if args.heuristic.is_some() {
                 bail!("--heuristic does not apply to jps (it uses the octile distance)");
@@ -159,11 +169,9 @@ pub fn build_planner(args: &PlannerArgs) -> Result<Box<dyn GlobalPlanner>> {
             if diagonal != DiagonalRule::NoCornerCutting {
                 bail!("--planner jps supports --diagonal no-corner-cutting only");
             }
-            Box::new(JumpPointSearch::default())
+            PlannerConfig::Jps
         }
-    };
-    planner.set_limits(search_limits(args)?);
-    Ok(planner)
+    })
 }
 
 /// The `--max-expansions` and `--time-limit` bounds.

@@ -23,14 +23,11 @@ pub mod scenario_gen;
 pub mod stats;
 
 use fusionnav::config::FileError;
-use fusionnav::global::astar::{AStar, AStarConfig};
-use fusionnav::global::improved::{ImprovedAStar, ImprovedConfig};
-use fusionnav::global::GlobalPlanner;
+use fusionnav::global::PlannerConfig;
 use fusionnav::io::FormatError;
-use serde::Serialize;
 use std::path::PathBuf;
 
-/// Which planner to run, with its configuration.
+/// Which planner to run, with its configuration: the core library's [`PlannerConfig`].
 ///
 /// ```
 /// use fusionnav_experiments::PlannerSpec;
@@ -38,28 +35,7 @@ use std::path::PathBuf;
 /// let spec = PlannerSpec::Improved(ImprovedConfig::default());
 /// assert_eq!(spec.build().name(), "improved");
 /// ```
-#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
-#[serde(tag = "planner", rename_all = "kebab-case")]
-pub enum PlannerSpec {
-    /// The conventional A* ([`AStar`]).
-    Astar(AStarConfig),
-    /// The paper's improved A* ([`ImprovedAStar`]).
-    Improved(ImprovedConfig),
-    /// Jump Point Search ([`JumpPointSearch`](fusionnav::global::JumpPointSearch)): the conventional
-    /// A*'s lengths under the Moving AI rule, found faster.
-    Jps,
-}
-
-impl PlannerSpec {
-    /// A fresh planner of this kind and configuration.
-    pub fn build(&self) -> Box<dyn GlobalPlanner> {
-        match *self {
-            PlannerSpec::Astar(c) => Box::new(AStar::new(c)),
-            PlannerSpec::Improved(c) => Box::new(ImprovedAStar::new(c)),
-            PlannerSpec::Jps => Box::new(fusionnav::global::JumpPointSearch::default()),
-        }
-    }
-}
+pub type PlannerSpec = PlannerConfig;
 
 /// Why an experiment's inputs could not be loaded.
 #[derive(Debug, thiserror::Error)]

@@ -47,11 +47,11 @@ pub mod navigate;
 
 use crate::config::InvalidField;
 use crate::global::improved::ImprovedConfigError;
-use crate::global::ImprovedAStar;
 use crate::global::ImprovedConfig;
+use crate::global::PlannerConfig;
 use crate::grid::CostmapConfig;
 use crate::local::{ConfigError, DwaConfig};
-use crate::nav::{Method, Navigator, NavigatorConfig, Planner, ReplanClock};
+use crate::nav::{Method, Navigator, NavigatorConfig, ReplanClock};
 use crate::sim::RobotConfig;
 use serde::Deserialize;
 use std::path::PathBuf;
@@ -304,10 +304,10 @@ impl NodeConfig {
     pub fn navigator(&self) -> Result<Navigator, ParamError> {
         let mut spec = self.method.spec(self.weights);
         if self.method == Method::AStarGaDwa {
-            spec.planner = Planner::Improved(ImprovedAStar::new(self.params.improved));
+            spec.planner = PlannerConfig::Improved(self.params.improved);
         }
-        if let Planner::Clearance(c) = &mut spec.planner {
-            *c = crate::global::ClearanceAStar::new(self.params.navigator.mastar_margin);
+        if let PlannerConfig::Clearance { margin } = &mut spec.planner {
+            *margin = self.params.navigator.mastar_margin;
         }
         Navigator::new(
             spec,

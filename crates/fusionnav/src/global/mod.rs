@@ -5,6 +5,7 @@
 
 pub mod astar;
 pub mod clearance;
+pub mod config;
 pub mod detour;
 pub mod improved;
 pub mod jps;
@@ -20,6 +21,7 @@ use std::time::{Duration, Instant};
 
 pub use astar::{AStar, AStarConfig, Heuristic};
 pub use clearance::ClearanceAStar;
+pub use config::{BoxedPlanner, PlannerConfig};
 pub use improved::{AdaptiveHeuristic, ImprovedAStar, ImprovedConfig, ImprovedConfigError};
 pub use jps::JumpPointSearch;
 pub use limits::{LimitHit, SearchLimits};
@@ -149,8 +151,9 @@ pub enum PlanError {
     },
 }
 
-/// A planner from one cell to another on an occupancy grid.
-pub trait GlobalPlanner {
+/// A planner from one cell to another on an occupancy grid. `Send`, so that a navigator can
+/// search on its planner thread.
+pub trait GlobalPlanner: Send + std::fmt::Debug {
     /// Short name as the CLI spells it (`astar`, `dijkstra`, `improved`).
     fn name(&self) -> &'static str;
 

@@ -31,10 +31,8 @@
 //! at `d_th` (eq. 31), and GA-tuned weights. Until a tuned weights file is given, it uses
 //! [`GA_DEFAULT_WEIGHTS`] (hand-picked, see there).
 
-use super::navigator::{
-    Guidance, HeadingSchedule, MethodSpec, Navigator, NavigatorConfig, Planner,
-};
-use crate::global::{AStar, AStarConfig, ClearanceAStar, ImprovedAStar, ImprovedConfig};
+use super::navigator::{Guidance, HeadingSchedule, MethodSpec, Navigator, NavigatorConfig};
+use crate::global::{AStarConfig, ImprovedConfig, PlannerConfig};
 use crate::local::{ConfigError, DwaConfig, DwaWeights};
 use serde::Deserialize;
 use std::path::Path;
@@ -147,13 +145,15 @@ impl Method {
         let weights = weights.unwrap_or(self.default_weights());
         match self {
             Method::AStarDwa => MethodSpec {
-                planner: Planner::AStar(AStar::new(AStarConfig::default())),
+                planner: PlannerConfig::Astar(AStarConfig::default()),
                 guidance: Guidance::Lookahead,
                 weights,
                 heading: None,
             },
             Method::MAStarDwa => MethodSpec {
-                planner: Planner::Clearance(ClearanceAStar::new(MASTAR_MARGIN_M)),
+                planner: PlannerConfig::Clearance {
+                    margin: MASTAR_MARGIN_M,
+                },
                 guidance: Guidance::Lookahead,
                 weights,
                 heading: Some(MASTAR_HEADING),
@@ -161,7 +161,7 @@ impl Method {
             Method::AStarGaDwa => MethodSpec {
                 // The paper's improved A* as printed (exp-neg, no detour guard): the tuned DWA
                 // weights and every navigation result were measured with it.
-                planner: Planner::Improved(ImprovedAStar::new(ImprovedConfig::paper())),
+                planner: PlannerConfig::Improved(ImprovedConfig::paper()),
                 guidance: Guidance::KeyNodes,
                 weights,
                 heading: None,
@@ -178,8 +178,8 @@ impl Method {
         robot_radius: f64,
     ) -> Result<Navigator, super::NavigatorError> {
         let mut spec = self.spec(weights);
-        if let Planner::Clearance(p) = &mut spec.planner {
-            *p = ClearanceAStar::new(config.mastar_margin);
+        if let PlannerConfig::Clearance { margin } = &mut spec.planner {
+            *margin = config.mastar_margin;
         }
         Navigator::new(spec, config, dwa, robot_radius)
     }

@@ -64,7 +64,7 @@ pub use methods::{
 };
 pub use navigator::{
     Guidance, HeadingSchedule, MethodSpec, NavCommand, Navigator, NavigatorConfig, NavigatorError,
-    Perception, PlanRecord, Planner,
+    Perception, PlanRecord,
 };
 pub use polyline::Polyline;
 pub use profile::Profile;

@@ -14,7 +14,7 @@ use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
 use super::replanner::{PlanInput, ReplanClock, ReplanRecord, Replanner};
 use super::tracker::{Tracker, TrackerConfig};
 use crate::config::InvalidField;
-use crate::global::{GlobalPlanner, Plan, PlanError};
+use crate::global::{AStar, BoxedPlanner, GlobalPlanner, Plan, PlanError, PlannerConfig};
 use crate::grid::{Cell, Costmap, CostmapConfig, DistanceField, OccupancyGrid};
 use crate::local::{
     normalize_angle, Circle, ConfigError, Dwa, DwaConfig, DwaWeights, IllegalReason, LocalPlanner,
@@ -200,22 +200,23 @@ impl HeadingSchedule {
     }
 }
 
-/// The global planners a navigator can use.
+/// The parts that make a navigation method: which global planner, how sub-goals are chosen, the
+/// DWA weights and an optional distance-dependent heading weight.
 ///
 /// Any method can be given another planner, e.g. Jump Point Search for fast replanning on large
 /// maps:
 ///
 /// ```
-/// use fusionnav::global::JumpPointSearch;
+/// use fusionnav::global::PlannerConfig;
 /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 /// use fusionnav::local::{DwaConfig, Pose};
-/// use fusionnav::nav::{Method, MethodSpec, Navigator, NavigatorConfig, Planner};
+/// use fusionnav::nav::{Method, MethodSpec, Navigator, NavigatorConfig};
 /// let mut map = OccupancyGrid::new(20, 10, 1.0).unwrap();
 /// for y in 0..8 {
 ///     map.set(Cell::new(10, y), CellState::Occupied);
 /// }
 /// let spec = MethodSpec {
-///     planner: Planner::Jps(JumpPointSearch::default()),
+///     planner: PlannerConfig::Jps,
 ///     ..Method::AStarDwa.spec(None)
 /// };
 /// let mut nav = Navigator::new(spec, NavigatorConfig::default(), DwaConfig::default(), 0.3).unwrap();
@@ -225,76 +226,10 @@ impl HeadingSchedule {
 /// assert_eq!(plan.cells.last(), Some(&Cell::new(18, 1)));
 /// ```
 #[derive(Clone, Debug)]
-pub enum Planner {
-    /// The conventional A*.
-    AStar(crate::global::AStar),
-    /// The paper's improved A*.
-    Improved(crate::global::ImprovedAStar),
-    /// The clearance-keeping A* of `m-astar-dwa`.
-    Clearance(crate::global::ClearanceAStar),
-    /// Jump Point Search: the conventional A*'s paths, found faster.
-    Jps(crate::global::JumpPointSearch),
-}
-
-impl GlobalPlanner for Planner {
-    fn name(&self) -> &'static str {
-        match self {
-            Planner::AStar(p) => p.name(),
-            Planner::Improved(p) => p.name(),
-            Planner::Clearance(p) => p.name(),
-            Planner::Jps(p) => p.name(),
-        }
-    }
-
-    fn plan(&mut self, grid: &OccupancyGrid, start: Cell, goal: Cell) -> Result<Plan, PlanError> {
-        match self {
-            Planner::AStar(p) => p.plan(grid, start, goal),
-            Planner::Improved(p) => p.plan(grid, start, goal),
-            Planner::Clearance(p) => p.plan(grid, start, goal),
-            Planner::Jps(p) => p.plan(grid, start, goal),
-        }
-    }
-
-    fn plan_on_costmap(
-        &mut self,
-        grid: &OccupancyGrid,
-        costmap: &Costmap,
-        start: Cell,
-        goal: Cell,
-    ) -> Result<Plan, PlanError> {
-        match self {
-            Planner::AStar(p) => p.plan_on_costmap(grid, costmap, start, goal),
-            Planner::Improved(p) => p.plan_on_costmap(grid, costmap, start, goal),
-            Planner::Clearance(p) => p.plan_on_costmap(grid, costmap, start, goal),
-            Planner::Jps(p) => p.plan_on_costmap(grid, costmap, start, goal),
-        }
-    }
-
-    fn explored(&self) -> Vec<Cell> {
-        match self {
-            Planner::AStar(p) => p.explored(),
-            Planner::Improved(p) => p.explored(),
-            Planner::Clearance(p) => p.explored(),
-            Planner::Jps(p) => p.explored(),
-        }
-    }
-
-    fn set_limits(&mut self, limits: crate::global::SearchLimits) {
-        match self {
-            Planner::AStar(p) => p.set_limits(limits),
-            Planner::Improved(p) => p.set_limits(limits),
-            Planner::Clearance(p) => p.set_limits(limits),
-            Planner::Jps(p) => p.set_limits(limits),
-        }
-    }
-}
-
-/// The parts that make a navigation method: which global planner, how sub-goals are chosen, the
-/// DWA weights and an optional distance-dependent heading weight.
-#[derive(Clone, Debug)]
 pub struct MethodSpec {
-    /// The global planner.
-    pub planner: Planner,
+    /// The global planner, built by [`Navigator::new`] (or replaced by any
+    /// [`GlobalPlanner`] through [`Navigator::with_planner`]).
+    pub planner: PlannerConfig,
     /// How the sub-goal is chosen.
     pub guidance: Guidance,
     /// The DWA weights (the heading weight before any schedule).
@@ -359,6 +294,8 @@ pub struct NavCommand {
 pub struct Navigator {
     config: NavigatorConfig,
     spec: MethodSpec,
+    /// The global planner (away on the planner thread while a replan is in flight).
+    planner: BoxedPlanner,
     dwa: Dwa,
     robot_radius: f64,
     goal: (f64, f64),
@@ -516,7 +453,7 @@ fn passage_clearance(p: &Perception, cells: &[Cell], i: usize, radius: f64) -> f
 /// A search limit is an answer, not a reason to try further. Used inside the cycle and on the
 /// planner thread.
 pub(crate) fn plan_with_costmap(
-    planner: &mut Planner,
+    planner: &mut dyn GlobalPlanner,
     grid: &OccupancyGrid,
     costmap: Option<&Costmap>,
     from: Cell,
@@ -574,6 +511,7 @@ impl Navigator {
         dwa.set_weights(spec.weights)?;
         Ok(Self {
             config,
+            planner: spec.planner.build(),
             spec,
             dwa,
             robot_radius: if robot_radius.is_finite() {
@@ -612,6 +550,25 @@ impl Navigator {
             ),
             request_generation: 0,
         })
+    }
+
+    /// The same navigator planning with `planner`, any [`GlobalPlanner`], in place of the one
+    /// its [`MethodSpec::planner`] names (call it before [`start`](Self::start)).
+    ///
+    /// ```
+    /// use fusionnav::global::JumpPointSearch;
+    /// use fusionnav::grid::OccupancyGrid;
+    /// use fusionnav::local::{DwaConfig, Pose};
+    /// use fusionnav::nav::{Method, NavigatorConfig};
+    /// let map = OccupancyGrid::new(10, 5, 1.0).unwrap();
+    /// let nav = Method::AStarDwa.navigator(None, NavigatorConfig::default(), DwaConfig::default(), 0.3);
+    /// let mut nav = nav.unwrap().with_planner(Box::new(JumpPointSearch::default()));
+    /// nav.start(&map, Pose::new(0.5, 0.5, 0.0), (8.5, 3.5)).unwrap();
+    /// assert_eq!(nav.plans().len(), 1);
+    /// ```
+    pub fn with_planner(mut self, planner: BoxedPlanner) -> Self {
+        self.planner = planner;
+        self
     }
 
     /// The same navigator with these costmap settings (inscribed radius: the robot radius unless
@@ -727,7 +684,7 @@ impl Navigator {
         };
         let uses = self.uses_costmap();
         let costmap = self.costmap.of_if(uses, grid, self.robot_radius);
-        plan_with_costmap(&mut self.spec.planner, grid, costmap, from, self.goal_cell)
+        plan_with_costmap(self.planner.as_mut(), grid, costmap, from, self.goal_cell)
     }
 
     /// A replan from `pose` at `time`, inside the cycle or on the planner thread
@@ -783,8 +740,8 @@ impl Navigator {
             (Some(current), None) => Some(current.clone()),
             (None, _) => None,
         };
-        let placeholder = Planner::AStar(crate::global::AStar::default());
-        let planner = std::mem::replace(&mut self.spec.planner, placeholder);
+        let placeholder: BoxedPlanner = Box::<AStar>::default();
+        let planner = std::mem::replace(&mut self.planner, placeholder);
         self.request_generation = self.generation;
         if let Err(planner) = self.replanner.request(
             time,
@@ -797,7 +754,7 @@ impl Navigator {
                 goal: self.goal_cell,
             },
         ) {
-            self.spec.planner = planner;
+            self.planner = planner;
         }
         false
     }
@@ -807,7 +764,7 @@ impl Navigator {
     fn collect_replan(&mut self, known: &OccupancyGrid, time: f64) -> bool {
         let polled = self.replanner.poll(time);
         if let Some(planner) = polled.planner {
-            self.spec.planner = planner;
+            self.planner = planner;
         }
         let Some(arrival) = polled.arrived else {
             return false;
@@ -1580,7 +1537,7 @@ mod tests {
 
     /// A 40 x 20 map of 0.05 m cells with the block `x0..=x1` x `y0..=y1` occupied, its costmap
     /// for a robot of 0.1 m, and the conventional A*.
-    fn blocked(x0: u32, x1: u32, y0: u32, y1: u32) -> (OccupancyGrid, Costmap, Planner) {
+    fn blocked(x0: u32, x1: u32, y0: u32, y1: u32) -> (OccupancyGrid, Costmap, AStar) {
         let mut grid = OccupancyGrid::new(40, 20, 0.05).unwrap();
         for y in y0..=y1 {
             for x in x0..=x1 {
@@ -1589,11 +1546,7 @@ mod tests {
         }
         let params = CostmapConfig::default().resolve(0.1, &grid).unwrap();
         let costmap = Costmap::new(&grid, params);
-        (
-            grid,
-            costmap,
-            Planner::AStar(crate::global::AStar::default()),
-        )
+        (grid, costmap, AStar::default())
     }
 
     #[test]

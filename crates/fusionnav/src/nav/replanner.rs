@@ -31,10 +31,10 @@
 //! ```
 //! use fusionnav::global::AStar;
 //! use fusionnav::grid::{Cell, OccupancyGrid};
-//! use fusionnav::nav::{PlanInput, Planner, ReplanClock, Replanner};
+//! use fusionnav::nav::{PlanInput, ReplanClock, Replanner};
 //! let grid = OccupancyGrid::new(30, 10, 1.0).unwrap();
 //! let mut r = Replanner::new(ReplanClock::Simulated, 1e-3, 0.1);
-//! let planner = Planner::AStar(AStar::default());
+//! let planner = Box::new(AStar::default());
 //! let input = PlanInput { grid, costmap: None, from: Cell::new(0, 0), goal: Cell::new(29, 0) };
 //! r.request(0.0, "blocked", planner, input).unwrap();
 //! assert!(r.is_pending());
@@ -48,8 +48,7 @@
 //! assert_eq!((rec.requested, rec.arrived, rec.expansions), (0.0, Some(0.1), 30));
 //! ```
 
-use super::navigator::Planner;
-use crate::global::{Plan, PlanError};
+use crate::global::{BoxedPlanner, Plan, PlanError};
 use crate::grid::{Cell, Costmap, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::thread::JoinHandle;
@@ -103,7 +102,7 @@ fn cell_as_xy_object<S: serde::Serializer>(cell: &Option<Cell>, s: S) -> Result<
 
 /// What a search returns from the planner thread.
 struct Output {
-    planner: Planner,
+    planner: BoxedPlanner,
     result: Result<Plan, PlanError>,
     wall: Duration,
     buffers: Buffers,
@@ -138,7 +137,7 @@ pub struct Arrival {
 #[derive(Debug, Default)]
 pub struct Polled {
     /// The planner, back from the planner thread (once per job).
-    pub planner: Option<Planner>,
+    pub planner: Option<BoxedPlanner>,
     /// The new plan, when it arrives in this cycle.
     pub arrived: Option<Arrival>,
 }
@@ -285,9 +284,9 @@ impl Replanner {
         &mut self,
         time: f64,
         reason: &'static str,
-        mut planner: Planner,
+        mut planner: BoxedPlanner,
         input: PlanInput,
-    ) -> Result<(), Planner> {
+    ) -> Result<(), BoxedPlanner> {
         let PlanInput {
             grid,
             costmap,
@@ -300,7 +299,7 @@ impl Replanner {
         let handle = std::thread::spawn(move || {
             let t0 = Instant::now();
             let result = super::navigator::plan_with_costmap(
-                &mut planner,
+                planner.as_mut(),
                 &grid,
                 costmap.as_ref(),
                 from,
@@ -407,7 +406,7 @@ mod tests {
         let grid = OccupancyGrid::new(100, 1, 1.0).unwrap();
         // 100 expansions at 3 ms: 0.3 s, three periods of 0.1 s.
         let mut r = Replanner::new(ReplanClock::Simulated, 3e-3, 0.1);
-        let p = Planner::AStar(AStar::default());
+        let p = Box::new(AStar::default());
         r.request(
             1.0,
             "blocked",
@@ -420,7 +419,7 @@ mod tests {
             },
         )
         .unwrap();
-        let p2 = Planner::AStar(AStar::default());
+        let p2 = Box::new(AStar::default());
         assert!(r
             .request(
                 1.0,
