@@ -35,12 +35,13 @@ use super::stats::{
     mean, paired_ratio, paired_t_test, sample_sd, wilcoxon_signed_rank, MedianInterval,
     PairedTTest, Wilcoxon,
 };
-use super::{ExperimentError, PlannerSpec};
+use super::ExperimentError;
 use fusionnav::config::FileError;
 use fusionnav::global::astar::{AStarConfig, Heuristic};
 use fusionnav::global::improved::{AdaptiveHeuristic, ImprovedConfig};
 use fusionnav::global::smoothing::Smoothing;
 use fusionnav::global::PlanError;
+use fusionnav::global::PlannerConfig;
 use fusionnav::grid::{Cell, DiagonalRule, OccupancyGrid};
 use fusionnav::io::ascii;
 use serde::{Deserialize, Serialize};
@@ -298,27 +299,27 @@ impl GlobalMethod {
     ///
     /// ```
     /// use fusionnav_experiments::global::GlobalMethod;
-    /// use fusionnav_experiments::PlannerSpec;
+    /// use fusionnav::global::PlannerConfig;
     /// use fusionnav::global::improved::ImprovedConfig;
-    /// assert_eq!(GlobalMethod::ImprovedPaper.spec(), PlannerSpec::Improved(ImprovedConfig::paper()));
+    /// assert_eq!(GlobalMethod::ImprovedPaper.spec(), PlannerConfig::Improved(ImprovedConfig::paper()));
     /// ```
-    pub fn spec(self) -> PlannerSpec {
+    pub fn spec(self) -> PlannerConfig {
         let conv = |diagonal| {
-            PlannerSpec::Astar(AStarConfig {
+            PlannerConfig::Astar(AStarConfig {
                 heuristic: Heuristic::Euclidean,
                 diagonal,
             })
         };
         match self {
             GlobalMethod::ConventionalPaper => conv(DiagonalRule::Any),
-            GlobalMethod::ImprovedPaper => PlannerSpec::Improved(ImprovedConfig::paper()),
+            GlobalMethod::ImprovedPaper => PlannerConfig::Improved(ImprovedConfig::paper()),
             GlobalMethod::ConventionalSameRule => conv(DiagonalRule::NoCornerCutting),
-            GlobalMethod::ImprovedAny => PlannerSpec::Improved(ImprovedConfig {
+            GlobalMethod::ImprovedAny => PlannerConfig::Improved(ImprovedConfig {
                 diagonal: DiagonalRule::Any,
                 ..ImprovedConfig::paper()
             }),
-            GlobalMethod::ImprovedExpPos => PlannerSpec::Improved(exp_pos_paper()),
-            GlobalMethod::ImprovedDefault => PlannerSpec::Improved(ImprovedConfig::default()),
+            GlobalMethod::ImprovedExpPos => PlannerConfig::Improved(exp_pos_paper()),
+            GlobalMethod::ImprovedDefault => PlannerConfig::Improved(ImprovedConfig::default()),
         }
     }
 }
@@ -448,7 +449,7 @@ impl Serialize for RowKey {
 ///
 /// Rows 1-2 are the paper's comparison; 2 vs 3 and 1 vs 4 separate the modules' effect from
 /// the diagonal rule's; 5 and 6 against 1 show which sign gives the paper's figures.
-pub fn paper_methods() -> Vec<(RowKey, PlannerSpec)> {
+pub fn paper_methods() -> Vec<(RowKey, PlannerConfig)> {
     GlobalMethod::ALL
         .iter()
         .map(|&m| (m.into(), m.spec()))
@@ -472,7 +473,7 @@ pub fn paper_methods() -> Vec<(RowKey, PlannerSpec)> {
 /// assert_eq!(a[5].0.to_string(), "all but prune");
 /// assert_eq!(a[9].0.to_string(), "all");
 /// ```
-pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(RowKey, PlannerSpec)> {
+pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(RowKey, PlannerConfig)> {
     let smoothing = match base.smoothing {
         Smoothing::None => Smoothing::Fold,
         s => s,
@@ -482,7 +483,7 @@ pub fn ablation_configs(base: &ImprovedConfig) -> Vec<(RowKey, PlannerSpec)> {
         a => a,
     };
     let with = |on: [bool; 4]| {
-        PlannerSpec::Improved(ImprovedConfig {
+        PlannerConfig::Improved(ImprovedConfig {
             prune: on[0],
             adaptive_heuristic: if on[1] {
                 adaptive
@@ -515,7 +516,7 @@ pub struct MethodRow {
     /// Which row this is (serialised as its display name).
     pub method: RowKey,
     /// What was run.
-    pub config: PlannerSpec,
+    pub config: PlannerConfig,
     /// Whether a path was found (when false, the path columns are 0).
     pub found: bool,
     /// Planning time of the `plan` call, mean over the timed runs, milliseconds.
@@ -565,7 +566,7 @@ pub const RUN_BATCH: usize = 5;
 pub fn compare_global(
     map: &PaperMap,
     repeats: usize,
-    configs: &[(RowKey, PlannerSpec)],
+    configs: &[(RowKey, PlannerConfig)],
 ) -> Vec<MethodRow> {
     compare_on(&map.grid, map.start, map.goal, repeats, configs)
 }
@@ -576,7 +577,7 @@ pub fn compare_on(
     start: Cell,
     goal: Cell,
     repeats: usize,
-    configs: &[(RowKey, PlannerSpec)],
+    configs: &[(RowKey, PlannerConfig)],
 ) -> Vec<MethodRow> {
     let mut rows: Vec<MethodRow> = configs
         .iter()
@@ -852,7 +853,7 @@ mod tests {
             assert!(!m.grid.is_blocked(c), "({x}, {y})");
         }
         // The unknown obstacle (21, 12) lies on the conventional (paper) path.
-        let mut a = PlannerSpec::Astar(AStarConfig {
+        let mut a = PlannerConfig::Astar(AStarConfig {
             heuristic: Heuristic::Euclidean,
             diagonal: DiagonalRule::Any,
         })
@@ -918,9 +919,9 @@ mod tests {
                 "all"
             ]
         );
-        assert_eq!(a[9].1, PlannerSpec::Improved(ImprovedConfig::paper()));
+        assert_eq!(a[9].1, PlannerConfig::Improved(ImprovedConfig::paper()));
         let b = ablation_configs(&exp_pos_paper());
-        assert_eq!(b[9].1, PlannerSpec::Improved(exp_pos_paper()));
+        assert_eq!(b[9].1, PlannerConfig::Improved(exp_pos_paper()));
         let maps = paper_maps_embedded().unwrap();
         let m = &maps[2];
         let rows = compare_global(m, 1, &a);

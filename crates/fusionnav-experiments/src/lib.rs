@@ -23,19 +23,8 @@ pub mod scenario_gen;
 pub mod stats;
 
 use fusionnav::config::FileError;
-use fusionnav::global::PlannerConfig;
 use fusionnav::io::FormatError;
 use std::path::PathBuf;
-
-/// Which planner to run, with its configuration: the core library's [`PlannerConfig`].
-///
-/// ```
-/// use fusionnav_experiments::PlannerSpec;
-/// use fusionnav::global::improved::ImprovedConfig;
-/// let spec = PlannerSpec::Improved(ImprovedConfig::default());
-/// assert_eq!(spec.build().name(), "improved");
-/// ```
-pub type PlannerSpec = PlannerConfig;
 
 /// Why an experiment's inputs could not be loaded.
 #[derive(Debug, thiserror::Error)]

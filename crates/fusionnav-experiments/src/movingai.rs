@@ -23,10 +23,11 @@ use super::global::{
     ablation_configs, exp_pos_paper, IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER,
 };
 use super::stats::{mean, median};
-use super::{ExperimentError, PlannerSpec};
+use super::ExperimentError;
 use fusionnav::global::astar::{AStarConfig, Heuristic};
 use fusionnav::global::improved::ImprovedConfig;
 use fusionnav::global::PlanError;
+use fusionnav::global::PlannerConfig;
 use fusionnav::grid::{DiagonalRule, OccupancyGrid};
 use fusionnav::io::movingai::{read_map, read_scen, Scenario};
 use serde::Serialize;
@@ -74,30 +75,30 @@ pub fn load_scen_set(scen: &Path) -> Result<ScenSet, ExperimentError> {
 /// [`ablation_configs`] of the paper's improved A* without its `all` row (that is the paper's
 /// improved A* again), each named `improved: <row>`, the `exp-pos` heuristic alone, and last
 /// Jump Point Search.
-pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
+pub fn movingai_methods() -> Vec<(String, PlannerConfig)> {
     let mut out = vec![
         (
             "conventional A* (Moving AI rule: octile, no corner cutting)".to_string(),
-            PlannerSpec::Astar(AStarConfig::default()),
+            PlannerConfig::Astar(AStarConfig::default()),
         ),
         (
             "conventional A* (paper: Euclidean, any diagonal)".to_string(),
-            PlannerSpec::Astar(AStarConfig {
+            PlannerConfig::Astar(AStarConfig {
                 heuristic: Heuristic::Euclidean,
                 diagonal: DiagonalRule::Any,
             }),
         ),
         (
             IMPROVED_PAPER.to_string(),
-            PlannerSpec::Improved(ImprovedConfig::paper()),
+            PlannerConfig::Improved(ImprovedConfig::paper()),
         ),
         (
             IMPROVED_EXP_POS.to_string(),
-            PlannerSpec::Improved(exp_pos_paper()),
+            PlannerConfig::Improved(exp_pos_paper()),
         ),
         (
             IMPROVED_DEFAULT.to_string(),
-            PlannerSpec::Improved(ImprovedConfig::default()),
+            PlannerConfig::Improved(ImprovedConfig::default()),
         ),
     ];
     let ablation = ablation_configs(&ImprovedConfig::paper());
@@ -112,7 +113,7 @@ pub fn movingai_methods() -> Vec<(String, PlannerSpec)> {
     out.push((format!("improved: {} (exp-pos)", pos_alone.0), pos_alone.1));
     out.push((
         "jump point search (Moving AI rule)".to_string(),
-        PlannerSpec::Jps,
+        PlannerConfig::Jps,
     ));
     out
 }
@@ -123,7 +124,7 @@ pub struct AggregateRow {
     /// Method name.
     pub method: String,
     /// What was run.
-    pub config: PlannerSpec,
+    pub config: PlannerConfig,
     /// Queries run (every line of every file).
     pub queries: usize,
     /// Queries with a path found.
@@ -156,7 +157,7 @@ pub struct AggregateRow {
 /// method, in order.
 pub fn movingai_aggregate(
     sets: &[ScenSet],
-    configs: &[(String, PlannerSpec)],
+    configs: &[(String, PlannerConfig)],
 ) -> Vec<AggregateRow> {
     struct Acc {
         found: usize,
@@ -255,7 +256,7 @@ pub fn movingai_aggregate(
 /// [`load_scen_set`] on each file, then [`movingai_aggregate`].
 pub fn movingai_aggregate_files(
     scen_files: &[PathBuf],
-    configs: &[(String, PlannerSpec)],
+    configs: &[(String, PlannerConfig)],
 ) -> Result<Vec<AggregateRow>, ExperimentError> {
     let sets = scen_files
         .iter()
@@ -305,7 +306,7 @@ mod tests {
         assert_eq!(b.fallback_used, 0);
         // Jump Point Search: the baseline's lengths with fewer expansions.
         let jps = rows.last().unwrap();
-        assert_eq!(jps.config, PlannerSpec::Jps);
+        assert_eq!(jps.config, PlannerConfig::Jps);
         assert!((jps.length_ratio_worst - 1.0).abs() < 1e-4);
         assert!(
             jps.expanded_ratio_median < 0.5,
@@ -316,7 +317,7 @@ mod tests {
         // any-angle) a no-corner-cutting planner never beats the optimal grid path.
         assert!(rows[1].length_ratio_worst <= 1.0 + 1e-4);
         for r in &rows[2..] {
-            if let PlannerSpec::Improved(c) = r.config {
+            if let PlannerConfig::Improved(c) = r.config {
                 if c.smoothing == fusionnav::global::smoothing::Smoothing::None {
                     assert!(r.length_ratio_median >= 1.0 - 1e-4, "{}", r.method);
                 }
