@@ -4,9 +4,9 @@
 //!
 //! | name | global planner | sub-goal | DWA weights |
 //! |---|---|---|---|
-//! | `astar-dwa` | conventional A* ([`AStar`], octile, no corner cutting) | look-ahead point | fixed hand weights, [`CLASSIC_WEIGHTS`] |
-//! | `m-astar-dwa` | [`ClearanceAStar`]: A* on the map inflated by [`MASTAR_MARGIN_M`], falling back to the plain map | look-ahead point | [`MASTAR_WEIGHTS`] (path term on) with a distance-dependent heading weight, [`MASTAR_HEADING`] |
-//! | `astar-ga-dwa` | the paper's improved A* ([`ImprovedAStar`], defaults) | key nodes (eq. 30-31) | from a weights file, else the scenario's `[dwa.weights]`, else [`GA_DEFAULT_WEIGHTS`] |
+//! | `astar-dwa` | conventional A* ([`AStar`](crate::global::AStar), octile, no corner cutting) | look-ahead point | fixed hand weights, [`CLASSIC_WEIGHTS`] |
+//! | `m-astar-dwa` | [`ClearanceAStar`](crate::global::ClearanceAStar): A* on the map inflated by [`MASTAR_MARGIN_M`], falling back to the plain map | look-ahead point | [`MASTAR_WEIGHTS`] (path term on) with a distance-dependent heading weight, [`MASTAR_HEADING`] |
+//! | `astar-ga-dwa` | the paper's improved A* ([`ImprovedAStar`](crate::global::ImprovedAStar), defaults) | key nodes (eq. 30-31) | from a weights file, else the scenario's `[dwa.weights]`, else [`GA_DEFAULT_WEIGHTS`] |
 //!
 //! **`astar-dwa`** is the conventional combination: A* and the classic DWA with the hand weights
 //! of the MATLAB DWA code this paper family builds on (Atsushi Sakai's `DynamicWindowApproach.m`,
