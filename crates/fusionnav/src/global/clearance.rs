@@ -6,6 +6,10 @@ use super::limits::timed;
 use super::{check_endpoints, AStar, AStarConfig, GlobalPlanner, Plan, PlanError, SearchLimits};
 use crate::grid::{Cell, CellState, Costmap, OccupancyGrid};
 
+/// The default inflation margin (m): 1 m, the margin of `m-astar-dwa` (see
+/// [`MASTAR_MARGIN_M`](crate::nav::MASTAR_MARGIN_M)).
+pub const DEFAULT_MARGIN_M: f64 = 1.0;
+
 /// The clearance-keeping A* of `m-astar-dwa`: the conventional A* on the map inflated by a
 /// margin (start and goal cells kept free), and on the plain map when that finds no path
 /// ([`SearchStats::fallback_used`](crate::global::SearchStats::fallback_used) is then set).

@@ -63,7 +63,7 @@ pub const MASTAR_HEADING: HeadingSchedule = HeadingSchedule {
 };
 
 /// Inflation margin (m) of `m-astar-dwa`'s clearance-keeping A*.
-pub const MASTAR_MARGIN_M: f64 = 1.0;
+pub const MASTAR_MARGIN_M: f64 = crate::global::clearance::DEFAULT_MARGIN_M;
 
 /// The weights `astar-ga-dwa` uses when no weights file and no scenario `[dwa.weights]` are
 /// given: heading 0.7, clearance 0.3, velocity 0.3 — a stand-in until the GA tuner's result is

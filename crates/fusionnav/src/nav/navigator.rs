@@ -82,7 +82,7 @@ impl Default for NavigatorConfig {
             d_th: 1.0,
             replan: true,
             lookahead: 2.0,
-            mastar_margin: super::methods::MASTAR_MARGIN_M,
+            mastar_margin: crate::global::clearance::DEFAULT_MARGIN_M,
             min_approach_linear_velocity: 0.1,
             regulated_linear_scaling_min_radius: 0.9,
             angular_dist_threshold_deg: 60.0,
