@@ -79,8 +79,7 @@ impl RunConfig {
         if let Some(p) = profile {
             s.profile = p;
         }
-        self.budget
-            .check_scenario(&s)
+        s.check_budget(&self.budget)
             .with_context(|| format!("{}", path.display()))?;
         Ok(s)
     }

@@ -173,14 +173,6 @@ impl Budget {
         Ok(())
     }
 
-    /// [`check_dwa`](Self::check_dwa) on a scenario's DWA settings and time limit.
-    pub fn check_scenario(&self, s: &crate::sim::Scenario) -> Result<(), LimitError> {
-        self.check_dwa(&s.dwa, s.sim.time_limit).map_err(|mut e| {
-            e.what = format!("scenario `{}`: {}", s.name, e.what);
-            e
-        })
-    }
-
     /// Reads a whole file, refusing one of more than [`max_input_bytes`](Self::max_input_bytes)
     /// bytes without reading past the limit (so `/dev/zero` or a FIFO cannot exhaust memory).
     pub fn read_file(&self, path: &Path) -> Result<Vec<u8>, ReadError> {

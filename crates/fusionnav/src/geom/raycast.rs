@@ -9,7 +9,7 @@
 //! ([`cast_static`](crate::sim::scan::cast_static), the marking and clearing of
 //! [`ScanMarks`](crate::sim::scan::ScanMarks)) always steps across an edge.
 //!
-//! The smoothing's [`supercover`](mod@crate::global::smoothing::supercover) walk is not this ray: it
+//! The smoothing's [`supercover`](mod@crate::grid::supercover) walk is not this ray: it
 //! runs between two cell *centres* in exact integer arithmetic, so it finds every corner a
 //! segment passes through without a tolerance; floating point would decide some corners of long
 //! segments the other way and change smoothed paths.

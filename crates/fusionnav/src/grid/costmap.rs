@@ -629,7 +629,7 @@ impl Costmap {
     /// compares a shortcut with the path it replaces.
     pub fn segment_cost(&self, a: Cell, b: Cell) -> f64 {
         let (mut sum, mut n) = (0.0, 0usize);
-        crate::global::smoothing::supercover::walk(a, b, |c, _| {
+        super::supercover::walk(a, b, |c, _| {
             sum += self.cost(c).min(MAX_NON_OBSTACLE) as f64;
             n += 1;
             true

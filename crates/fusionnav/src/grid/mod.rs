@@ -1,5 +1,5 @@
 //! The grid model: cells, directions, the occupancy grid, inflation, the Nav2-style costmap, the
-//! distance field and the summed-area table of obstacles.
+//! distance field, the summed-area table of obstacles and the supercover walk of a segment.
 
 mod cell;
 mod components;
@@ -11,6 +11,7 @@ mod inflation;
 mod occupancy;
 pub mod stress;
 mod summed_area;
+pub mod supercover;
 
 pub use cell::{Cell, CellState, Direction};
 pub use components::Components;

@@ -544,7 +544,7 @@ impl Run {
             radius,
             goal: scenario.goal,
             dt,
-            // Saturating: a time limit of 1e20 s must not wrap to 0 steps (Budget::check_scenario
+            // Saturating: a time limit of 1e20 s must not wrap to 0 steps (Scenario::check_budget
             // refuses such settings before a run).
             max_steps: ((sim.time_limit / dt).ceil() as u64).saturating_add(1),
             k: 0,

@@ -121,6 +121,7 @@ use super::world::{MovingObstacle, PathEnd, World};
 use crate::config::{FileError, InvalidField};
 use crate::grid::{Cell, CostmapConfig, OccupancyGrid};
 use crate::io::{read_map, FormatError};
+use crate::limits::{Budget, LimitError};
 use crate::local::{ConfigError, DwaConfig, DwaWeights, Pose};
 use crate::nav::robot::{Given, Resolved, SimSettings};
 use crate::nav::{NavigatorConfig, Profile};
@@ -521,6 +522,17 @@ pub struct Scenario {
 }
 
 impl Scenario {
+    /// [`Budget::check_dwa`] on the scenario's DWA settings and time limit, the error naming
+    /// the scenario.
+    pub fn check_budget(&self, budget: &Budget) -> Result<(), LimitError> {
+        budget
+            .check_dwa(&self.dwa, self.sim.time_limit)
+            .map_err(|mut e| {
+                e.what = format!("scenario `{}`: {}", self.name, e.what);
+                e
+            })
+    }
+
     /// A scenario on `map` from `start` to `goal` (world frame) with every default and no
     /// unknown or moving obstacles; check it with [`validate`](Self::validate) after editing.
     ///

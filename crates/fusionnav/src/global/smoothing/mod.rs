@@ -37,16 +37,15 @@
 
 pub mod fold;
 pub mod line_of_sight;
-pub mod supercover;
 
 use crate::global::metrics::turning_points;
 use crate::grid::{Cell, CellState, Costmap, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 
+pub use crate::grid::supercover::{self, segment_is_free, supercover};
 pub use fold::fold;
 pub use line_of_sight::shortcut;
-pub use supercover::{segment_is_free, supercover};
 
 /// Which post-processing turns the searched cell path into the final polyline.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]

@@ -11,7 +11,7 @@
 //! obstacle corner"), and touching an obstacle's corner counts as touching the obstacle.
 //!
 //! ```
-//! use fusionnav::global::smoothing::supercover::supercover;
+//! use fusionnav::grid::supercover::supercover;
 //! use fusionnav::grid::Cell;
 //! let c = |x, y| Cell::new(x, y);
 //! // Through the corner between (0, 0) and (1, 1): both side cells are touched.
@@ -86,7 +86,7 @@ pub(crate) fn walk(a: Cell, b: Cell, mut visit: impl FnMut(Cell, bool) -> bool) 
 /// [module docs](self)).
 ///
 /// ```
-/// use fusionnav::global::smoothing::supercover::supercover;
+/// use fusionnav::grid::supercover::supercover;
 /// use fusionnav::grid::Cell;
 /// let c = |x, y| Cell::new(x, y);
 /// assert_eq!(supercover(c(2, 2), c(2, 2)), vec![c(2, 2)]);
@@ -113,7 +113,7 @@ pub fn supercover(a: Cell, b: Cell) -> Vec<Cell> {
 /// Stops at the first blocked cell; allocates nothing.
 ///
 /// ```
-/// use fusionnav::global::smoothing::supercover::segment_is_free;
+/// use fusionnav::grid::supercover::segment_is_free;
 /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 /// let mut grid = OccupancyGrid::new(3, 3, 1.0).unwrap();
 /// grid.set(Cell::new(1, 0), CellState::Occupied);
