@@ -125,7 +125,7 @@ set +e; wait "$SIM_PID"; SIM_RC=$?; set -e
 log "simulated robot summary (exit $SIM_RC):"
 cat "$WORK/sim.json" 2>/dev/null || log "(no summary)"
 log "navigator log:"
-grep -E 'goal|plan|stopping|moving|map:|control cycles' "$WORK/navigate.log" | sed 's/^/    /' | tail -n 20 || true
+grep -E 'goal|plan|stopping|moving|map:|navigator:|control cycles' "$WORK/navigate.log" | sed 's/^/    /' | tail -n 20 || true
 if [[ $CHECK != 0 || $SIM_RC != 0 ]]; then
     log "FAILED (checks exit $CHECK, robot exit $SIM_RC)"
     exit 1

@@ -17,7 +17,9 @@
 //! 3. Stop (zero twist, logged once per cause) when the map, odometry or a fresh scan is
 //!    missing; finish (zero twist, logged) when the goal is within `goal_tolerance`, or abort
 //!    when no path exists.
-//! 4. Otherwise [`Navigator::step`] gives the twist, the same call the simulator makes.
+//! 4. Otherwise [`Navigator::step`] gives the twist, the same call the simulator makes; each
+//!    recovery the navigator starts is logged (`navigator: spin at (x, y) after t s: reason`),
+//!    and when it gives up the goal is aborted with its reason (`goal aborted: ...`).
 //!
 //! Planning never holds up the control timer: the first plan for a goal is made on a planner
 //! thread (zero twist until it is there), and replans run on the navigator's planner thread
@@ -172,6 +174,8 @@ pub struct NavNode {
     odom: VecDeque<OdomSample>,
     points: Vec<(f64, f64)>,
     costmap_sent: Option<u64>,
+    /// The navigator's events logged so far (recoveries, giving up).
+    events_logged: usize,
     cycles: CycleTimes,
 }
 
@@ -196,6 +200,7 @@ impl NavNode {
             odom: VecDeque::new(),
             points: Vec::new(),
             costmap_sent: None,
+            events_logged: 0,
             cycles: CycleTimes::default(),
         })
     }
@@ -481,6 +486,7 @@ impl NavNode {
         Self::publish_plan(&nav, &known.frame, resolution, out);
         Self::publish_costmap(&mut self.costmap_sent, &nav, grid, &known.frame, out);
         self.nav = Some(nav);
+        self.events_logged = 0;
         self.started = Instant::now();
         self.started_sim = sim_now.unwrap_or(0.0);
         self.stop_reason = None;
@@ -555,6 +561,21 @@ impl NavNode {
         }
         if self.stop_reason.take().is_some() {
             out.log(Level::Info, "moving again");
+        }
+        for e in &nav.events()[self.events_logged..] {
+            out.log(
+                Level::Warn,
+                &format!(
+                    "navigator: {} at ({:.2}, {:.2}) after {:.1} s: {}",
+                    e.kind, e.at.0, e.at.1, e.time, e.reason
+                ),
+            );
+        }
+        self.events_logged = nav.events().len();
+        if let Some(why) = nav.gave_up() {
+            out.log(Level::Error, &format!("goal aborted: {why}"));
+            self.goal = None;
+            self.nav = None;
         }
     }
 
@@ -726,5 +747,34 @@ mod tests {
             .windows(2)
             .all(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1) <= 0.5 + 1e-9));
         assert_eq!(out.count("control cycles:"), 1);
+    }
+
+    #[test]
+    fn a_robot_that_never_moves_gets_its_recoveries_logged_and_the_goal_aborted() {
+        let mut n = node(SETTINGS); // the robust profile, the default
+        let mut out = Recorded::default();
+        let geometry = ScanGeometry::full_circle(36, 5.0);
+        let ranges = vec![f32::INFINITY; 36];
+        n.map(Ok(OccupancyGrid::new(12, 6, 0.5).unwrap()), "map", &mut out);
+        // Odometry frozen at the start, whatever is commanded.
+        let pose = Pose::new(0.75, 1.5, 0.0);
+        n.goal(5.0, 1.5, "", &mut out);
+        let dt = n.params().dwa.control_period;
+        let mut t = 0.0;
+        while n.has_goal() && t < 600.0 {
+            n.odom(t, pose, Twist::ZERO, Instant::now());
+            n.scan(&geometry, &ranges, t, Instant::now());
+            n.cycle(Some(t), &mut out).unwrap();
+            if n.starting.is_some() {
+                std::thread::sleep(std::time::Duration::from_millis(2));
+                continue;
+            }
+            t += dt;
+        }
+        assert!(!n.has_goal(), "{:?}", out.logs);
+        assert!(out.count("navigator: clear-and-replan at (0.75, 1.50)") >= 1);
+        assert!(out.count("navigator: spin") >= 1, "{:?}", out.logs);
+        assert_eq!(out.count("goal aborted: "), 1);
+        assert_eq!(out.twists.last(), Some(&Twist::ZERO));
     }
 }
