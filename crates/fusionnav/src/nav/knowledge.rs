@@ -232,6 +232,7 @@ impl Knowledge {
             field: self.field.field(),
             known_field: self.grid_field.field(),
             dynamic,
+            seen_at: None,
             generation: self.generation,
         }
     }

@@ -38,7 +38,8 @@
 //! nav.start(&grid, Pose::new(1.5, 1.5, 0.0), (15.5, 8.5)).unwrap();
 //! assert_eq!(nav.key_nodes().last(), Some(&(15.5, 8.5)));
 //! let p = Perception {
-//!     known: &grid, fine: &grid, field: &field, known_field: &field, dynamic: &[], generation: 0,
+//!     known: &grid, fine: &grid, field: &field, known_field: &field, dynamic: &[], seen_at: None,
+//!     generation: 0,
 //! };
 //! let state = RobotState::new(Pose::new(1.5, 1.5, 0.0), Twist::ZERO);
 //! let cmd = nav.step(0.0, &state, &p);

@@ -252,6 +252,10 @@ pub struct Perception<'a> {
     pub known_field: &'a DistanceField,
     /// Moving obstacles in sight.
     pub dynamic: &'a [Circle],
+    /// When `dynamic` was seen (the navigator's clock, s); `None`: at the step's time. A node
+    /// whose scans and control cycles do not keep step gives the scan's time, so that the
+    /// tracker takes each scan once, at the time it was taken.
+    pub seen_at: Option<f64>,
     /// Changes whenever the known map changes (see
     /// [`Knowledge::generation`](super::Knowledge::generation)).
     pub generation: u64,
@@ -314,6 +318,8 @@ pub struct Navigator {
     path_buf: Vec<(f64, f64)>,
     profile: Profile,
     tracker: Tracker,
+    /// The time of the detections the tracker last took.
+    tracked_at: Option<f64>,
     recovery: Recovery,
     events: Vec<NavEvent>,
     rotating: bool,
@@ -535,6 +541,7 @@ impl Navigator {
             path_buf: Vec::new(),
             profile: Profile::default(),
             tracker: Tracker::new(config.tracker),
+            tracked_at: None,
             recovery: Recovery::default(),
             events: Vec::new(),
             rotating: false,
@@ -947,7 +954,11 @@ impl Navigator {
         // Robust: the tracker first, then the yield rule (`following::lane_exit`): standing in
         // a mover's lane, the robot drives out of it before anything else.
         let yield_to = if robust {
-            self.tracker.update(time, p.dynamic);
+            let seen = p.seen_at.unwrap_or(time).min(time);
+            if self.tracked_at.is_none_or(|t| seen > t) {
+                self.tracked_at = Some(seen);
+                self.tracker.update(seen, p.dynamic);
+            }
             self.lane_exit(state, p)
         } else {
             None

@@ -7,13 +7,15 @@
 //! 1. A new map ([`NavNode::map`]) replaces the known map (scan marks are dropped) and replans
 //!    an active goal; a new goal ([`NavNode::goal`]) starts a fresh [`Navigator`] and plans from
 //!    the robot's pose.
-//! 2. A new scan ([`NavNode::scan`]), placed at the odometry pose closest to its stamp, marks
+//! 2. A new scan ([`NavNode::scan`]), placed at the pose of its stamp (odometry interpolated,
+//!    as tf would give it), marks
 //!    and clears the cells of obstacles the map lacks ([`ScanMarks`]), and only those cells are
 //!    updated in what the robot knows, its distance fields locally ([`Knowledge::set_cells`],
 //!    capped at [`distance_cap`]); the known map at the map's resolution feeds the global
 //!    planner and the navigator's blocked-path check (so an obstacle seen on the path replans),
 //!    and its fine copy the DWA. The scan's unexplained points are also given to the DWA as
-//!    moving obstacles (points), exactly where they were seen.
+//!    moving obstacles (points), exactly where they were seen, and to its tracker once, at the
+//!    time the scan arrived (`Perception::seen_at`), however the scan and control timers fall.
 //! 3. Stop (zero twist, logged once per cause) when the map, odometry or a fresh scan is
 //!    missing; finish (zero twist, logged) when the goal is within `goal_tolerance`, or abort
 //!    when no path exists.
@@ -31,9 +33,10 @@
 
 use super::map_msg::MapMsgError;
 use super::{densify, NavParams, NodeConfig, ParamError};
+use crate::geom::normalize_angle;
 use crate::global::PlanError;
 use crate::grid::{Cell, CellState, Costmap, OccupancyGrid, UnknownPolicy};
-use crate::local::{Circle, Pose, RobotState, Twist};
+use crate::local::{integrate, Circle, Pose, RobotState, Twist};
 use crate::nav::knowledge::{distance_cap, subdivision_for, Knowledge};
 use crate::nav::{Navigator, Perception};
 use crate::sim::scan::{ScanGeometry, ScanMarks};
@@ -80,6 +83,10 @@ type OdomSample = (f64, Pose, Twist, Instant);
 
 /// The most odometry samples kept.
 const ODOM_HISTORY: usize = 100;
+
+/// The longest a scan's pose is carried on from the newest odometry, s (see
+/// [`NavNode::pose_at`]).
+const MAX_EXTRAPOLATION: f64 = 0.2;
 
 /// The map and what the robot has seen on it.
 struct Known {
@@ -171,6 +178,8 @@ pub struct NavNode {
     circles: Vec<Circle>,
     stop_reason: Option<String>,
     last_scan: Option<Instant>,
+    /// The last scan's stamp (s, the node's clock).
+    last_scan_stamp: f64,
     odom: VecDeque<OdomSample>,
     points: Vec<(f64, f64)>,
     costmap_sent: Option<u64>,
@@ -197,6 +206,7 @@ impl NavNode {
             circles: Vec::new(),
             stop_reason: None,
             last_scan: None,
+            last_scan_stamp: 0.0,
             odom: VecDeque::new(),
             points: Vec::new(),
             costmap_sent: None,
@@ -302,15 +312,11 @@ impl NavNode {
     /// A laser scan of `geometry` stamped `stamp` (s), arrived `at`.
     pub fn scan(&mut self, geometry: &ScanGeometry, ranges: &[f32], stamp: f64, at: Instant) {
         self.last_scan = Some(at);
-        let Some(k) = self.known.as_mut() else {
+        self.last_scan_stamp = stamp;
+        let Some(pose) = self.pose_at(stamp) else {
             return;
         };
-        let Some(pose) = self
-            .odom
-            .iter()
-            .min_by(|a, b| (a.0 - stamp).abs().total_cmp(&(b.0 - stamp).abs()))
-            .map(|&(_, pose, _, _)| pose)
-        else {
+        let Some(k) = self.known.as_mut() else {
             return;
         };
         let p = &self.active.params;
@@ -335,6 +341,36 @@ impl NavNode {
                 continue;
             }
             self.circles.push(Circle::new(x, y, 0.0));
+        }
+    }
+
+    /// The robot's pose at `stamp`, as tf gives a scan's pose: interpolated between the two
+    /// odometry samples around it, or, when the scan came before the odometry of its time,
+    /// carried on from the newest sample with its twist (at most [`MAX_EXTRAPOLATION`] s).
+    /// The sample nearest in time would place a scan up to half an odometry period off, which
+    /// at 0.5 m/s and 40 deg/s puts returns 4 m away several centimetres beside the walls that
+    /// made them: unexplained points, taken for people.
+    fn pose_at(&self, stamp: f64) -> Option<Pose> {
+        let after = self.odom.iter().position(|s| s.0 >= stamp);
+        match after {
+            Some(0) => Some(self.odom[0].1),
+            Some(i) => {
+                let ((ta, a, _, _), (tb, b, _, _)) = (self.odom[i - 1], self.odom[i]);
+                let f = if tb > ta {
+                    (stamp - ta) / (tb - ta)
+                } else {
+                    1.0
+                };
+                Some(Pose::new(
+                    a.x + f * (b.x - a.x),
+                    a.y + f * (b.y - a.y),
+                    normalize_angle(a.theta + f * normalize_angle(b.theta - a.theta)),
+                ))
+            }
+            None => {
+                let &(t, pose, twist, _) = self.odom.back()?;
+                Some(integrate(pose, twist, (stamp - t).min(MAX_EXTRAPOLATION)))
+            }
         }
     }
 
@@ -400,7 +436,14 @@ impl NavNode {
         if self.arrived(pose, goal, elapsed, out) || !self.scans_fresh(out) {
             return Ok(());
         }
-        self.drive(elapsed, pose, twist, out);
+        // When the scan's points were seen, on the navigator's clock: its stamp on the
+        // simulated clock, its arrival on the wall clock.
+        let seen_at = match (sim_now, self.last_scan) {
+            (Some(_), _) => Some(self.last_scan_stamp - self.started_sim),
+            (None, Some(at)) => Some(elapsed - at.elapsed().as_secs_f64()),
+            (None, None) => None,
+        };
+        self.drive(elapsed, seen_at, pose, twist, out);
         Ok(())
     }
 
@@ -534,15 +577,24 @@ impl NavNode {
         false
     }
 
-    /// Step 6: one navigator cycle at `elapsed` from `pose` moving at `twist`; its twist, a
+    /// Step 6: one navigator cycle at `elapsed` from `pose` moving at `twist`, the scan's
+    /// points seen at `seen_at`; its twist, a
     /// changed costmap and a new plan published.
-    fn drive(&mut self, elapsed: f64, pose: Pose, twist: Twist, out: &mut dyn NodeOutput) {
+    fn drive(
+        &mut self,
+        elapsed: f64,
+        seen_at: Option<f64>,
+        pose: Pose,
+        twist: Twist,
+        out: &mut dyn NodeOutput,
+    ) {
         let (Some(nav), Some(known)) = (self.nav.as_mut(), self.known.as_ref()) else {
             return;
         };
         let k = known.scans.knowledge();
         let perception = Perception {
             generation: self.generation,
+            seen_at,
             ..k.perception(&self.circles)
         };
         let cmd = nav.step(elapsed, &RobotState::new(pose, twist), &perception);
@@ -747,6 +799,31 @@ mod tests {
             .windows(2)
             .all(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1) <= 0.5 + 1e-9));
         assert_eq!(out.count("control cycles:"), 1);
+    }
+
+    #[test]
+    fn a_scan_is_placed_at_the_pose_of_its_stamp() {
+        let mut n = node(SETTINGS);
+        let at = Instant::now();
+        let turning = Twist { v: 0.5, omega: 1.0 };
+        n.odom(1.0, Pose::new(1.0, 2.0, 3.1), turning, at);
+        n.odom(1.02, Pose::new(1.01, 2.0, -3.1), turning, at);
+        let close = |a: Pose, b: Pose| {
+            a.distance_to(b.x, b.y) < 1e-9 && normalize_angle(a.theta - b.theta).abs() < 1e-9
+        };
+        // Between two samples (the heading across +-pi).
+        let mid = n.pose_at(1.015).unwrap();
+        let pi = std::f64::consts::PI;
+        assert!(
+            close(mid, Pose::new(1.0075, 2.0, 3.1 + 0.75 * (2.0 * pi - 6.2))),
+            "{mid:?}"
+        );
+        // Before the first, and after the newest (carried on with its twist, at most 0.2 s).
+        assert!(close(n.pose_at(0.5).unwrap(), Pose::new(1.0, 2.0, 3.1)));
+        let ahead = integrate(Pose::new(1.01, 2.0, -3.1), turning, 0.01);
+        assert!(close(n.pose_at(1.03).unwrap(), ahead));
+        let far = integrate(Pose::new(1.01, 2.0, -3.1), turning, MAX_EXTRAPOLATION);
+        assert!(close(n.pose_at(9.0).unwrap(), far));
     }
 
     #[test]

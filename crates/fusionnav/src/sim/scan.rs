@@ -12,8 +12,8 @@
 //! one). Returns on the map's own obstacles or off the map are explained and change nothing; the
 //! map's cells themselves are never changed (the given map is trusted, as in `fusionnav::sim`).
 //! A cell marked for [`STATIC_SCANS`] scans or more (no beam has passed through it since) holds
-//! something that stands still (a box the map lacks): its returns are no longer unexplained
-//! points, so a node does not hand a static obstacle to its local planner as moving ones (which
+//! something that stands still (a box the map lacks): its returns, and those in the cells next
+//! to it (a pose a little off puts them there), are no longer unexplained points, so a node does not hand a static obstacle to its local planner as moving ones (which
 //! the navigator waits for, as for people, forever); the mark keeps it in the known map. A
 //! mover's returns land in cells it has just entered, marked a scan or two ago, and stay points.
 //!
@@ -257,9 +257,25 @@ impl ScanMarks {
         false
     }
 
+    /// Whether `cell` or one of its 8 neighbours has been marked for [`STATIC_SCANS`] scans or
+    /// more: a return there is a static obstacle's, also when a pose a little off (odometry
+    /// taken a moment before the scan, localisation noise) puts it in the free cell before the
+    /// obstacle's face, whose mark the next scan clears and which would never age itself.
+    fn near_static(&self, cell: Cell) -> bool {
+        let (x, y) = (cell.x as i64, cell.y as i64);
+        (-1..=1).any(|dy| {
+            (-1..=1).any(|dx| {
+                self.map.cell(x + dx, y + dy).is_some_and(|c| {
+                    let at = self.marked_at[self.map.index(c)];
+                    at != 0 && self.scans - at >= STATIC_SCANS
+                })
+            })
+        })
+    }
+
     /// Takes one scan taken at `pose`: clears, then marks (returns within `max_range` only).
-    /// The unexplained return points (world metres) are appended to `points`, except those in a
-    /// cell marked for [`STATIC_SCANS`] scans or more (static). Returns whether
+    /// The unexplained return points (world metres) are appended to `points`, except those in or
+    /// next to a cell marked for [`STATIC_SCANS`] scans or more (static). Returns whether
     /// any mark changed. Non-finite or out-of-limits ranges never mark; `+inf` (no return)
     /// clears up to `range_max`.
     pub fn update(
@@ -343,7 +359,7 @@ impl ScanMarks {
                 self.changes.push((cell, true));
                 changed = true;
             }
-            if self.scans - self.marked_at[k] < STATIC_SCANS {
+            if !self.near_static(cell) {
                 points.push(hit);
             }
         }
@@ -477,6 +493,38 @@ mod tests {
                 "the box stays marked"
             );
         }
+    }
+
+    #[test]
+    fn a_box_scanned_from_poses_a_little_off_stops_being_points() {
+        // The box's face on a cell border (x = 8.0 m, 0.05 m cells); every other scan is placed
+        // at a pose 1.2 cm and 0.5 degrees off, as odometry taken a physics step before the scan
+        // would place it: the returns round into the free cell before the face on those scans.
+        // The map's border beyond the sensor's reach (it is not what this test is about).
+        let map = OccupancyGrid::new(400, 300, 0.05).unwrap();
+        let boxed: Vec<Cell> = (160..166)
+            .flat_map(|x| (140..160).map(move |y| Cell::new(x, y)))
+            .collect();
+        let world = World::new(&map, &boxed, Vec::new());
+        let g = ScanGeometry::full_circle(360, 6.0);
+        let truth = Pose::new(6.5, 7.5, 0.0);
+        let off = Pose::new(6.5 - 0.012, 7.5 + 0.004, 0.5f64.to_radians());
+        let mut marks = ScanMarks::new(map);
+        let mut points = Vec::new();
+        for k in 0..4 * STATIC_SCANS {
+            let ranges = cast_scan(&world, 0.0, truth, &g);
+            points.clear();
+            let placed = if k % 2 == 0 { truth } else { off };
+            marks.update(placed, &g, &ranges, 6.0, &mut points);
+            if k >= 2 * STATIC_SCANS {
+                assert!(
+                    points.is_empty(),
+                    "scan {k}: {:?}",
+                    &points[..3.min(points.len())]
+                );
+            }
+        }
+        assert!(marks.known().is_blocked(Cell::new(160, 150)));
     }
 
     #[test]
