@@ -108,6 +108,20 @@ pub struct BenchNavArgs {
     /// With `--make`: put this before every scenario name.
     #[arg(long, default_value = "")]
     pub prefix: String,
+    /// With `--make`: moving obstacles per scenario.
+    #[arg(long, default_value_t = 1)]
+    pub movers: usize,
+    /// With `--make`: their speeds, uniform in MIN,MAX m/s.
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "0.3,1.0",
+        value_name = "MIN,MAX"
+    )]
+    pub mover_speed: Vec<f64>,
+    /// With `--make`: movers cross the route next to a narrow place of the path.
+    #[arg(long)]
+    pub narrow_crossings: bool,
     /// With `--make`: the folder of the Moving AI maps the families are cut from.
     #[arg(long, default_value = "crates/fusionnav/tests/data/movingai")]
     pub maps: PathBuf,

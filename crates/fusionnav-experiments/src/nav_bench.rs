@@ -23,9 +23,9 @@
 //! the same recipe with disjoint seeds: no map window, start, goal or obstacle is shared.
 //!
 //! ```no_run
-//! use fusionnav_experiments::nav_bench::{make_set, SetSpec};
+//! use fusionnav_experiments::nav_bench::{make_set, Movers, SetSpec};
 //! use std::path::Path;
-//! let spec = SetSpec { first_seed: 1000, per_cell: 9, prefix: String::new() };
+//! let spec = SetSpec { first_seed: 1000, per_cell: 9, prefix: String::new(), movers: Movers::HELDOUT };
 //! let files = make_set(Path::new("crates/fusionnav/tests/data/movingai"), Path::new("bench"), &spec, false).unwrap();
 //! assert!(files.len() <= 6 * 2 * 9);
 //! ```
@@ -142,8 +142,32 @@ local_resolution = 0.05
 obstacle_inset = 0.0
 ";
 
+/// The moving obstacles of a set's draws.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Movers {
+    /// Moving obstacles per scenario.
+    pub count: usize,
+    /// Their speeds are uniform in `[speed_min, speed_max]`, m/s.
+    pub speed_min: f64,
+    /// See `speed_min`.
+    pub speed_max: f64,
+    /// Cross the route next to a narrow place of the path where it has one
+    /// ([`GenConfig::moving_near_narrow`]).
+    pub near_narrow: bool,
+}
+
+impl Movers {
+    /// The held-out recipe: one mover at 0.3-1.0 m/s crossing the middle of the path anywhere.
+    pub const HELDOUT: Movers = Movers {
+        count: 1,
+        speed_min: 0.3,
+        speed_max: 1.0,
+        near_narrow: false,
+    };
+}
+
 /// Which seeds and names a set uses.
-#[derive(Clone, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq)]
 pub struct SetSpec {
     /// Seed of the first scenario of each (family, scale) cell.
     pub first_seed: u64,
@@ -151,6 +175,8 @@ pub struct SetSpec {
     pub per_cell: usize,
     /// Put before every name (e.g. `train-`).
     pub prefix: String,
+    /// The moving obstacles (the held-out recipe: [`Movers::HELDOUT`]).
+    pub movers: Movers,
 }
 
 /// Why a benchmark set could not be made.
@@ -213,7 +239,13 @@ pub fn make_set(
         .par_iter()
         .map(|&(f, scale, seed)| {
             let prefix = format!("{}{}-{}", spec.prefix, f.name, scale.tag());
-            let config = family_config(movingai_dir, &f);
+            let config = GenConfig {
+                moving_obstacles: spec.movers.count,
+                moving_speed: spec.movers.speed_min,
+                moving_speed_max: spec.movers.speed_max,
+                moving_near_narrow: spec.movers.near_narrow,
+                ..family_config(movingai_dir, &f)
+            };
             let made = match scale {
                 Scale::Grid1m => generate(&config, seed, &prefix)
                     .and_then(|g| g.write(out, overwrite))

@@ -112,6 +112,11 @@ pub struct GenConfig {
     /// With a value above `moving_speed`, each moving obstacle's speed is uniform in
     /// `[moving_speed, moving_speed_max]`, m/s. Default 0 (all at `moving_speed`).
     pub moving_speed_max: f64,
+    /// Place each moving obstacle where the known path runs through a narrow passage (a path
+    /// cell with a known obstacle 8-adjacent, or within two path cells of one) when the path has
+    /// such a place, so that it crosses the route at a door or a gap. Default false (anywhere
+    /// on the middle of the path).
+    pub moving_near_narrow: bool,
 }
 
 impl Default for GenConfig {
@@ -134,6 +139,7 @@ impl Default for GenConfig {
             max_attempts: 200,
             base_map: None,
             moving_speed_max: 0.0,
+            moving_near_narrow: false,
         }
     }
 }
@@ -540,11 +546,35 @@ fn place_obstacles(
     let centre = |c: Cell| (c.x as f64 + 0.5, c.y as f64 + 0.5);
     // 4. Moving obstacles crossing the path.
     let mut moving: Vec<(Cell, Cell, f64)> = Vec::new();
+    let (lo, hi) = (
+        path.len() * 3 / 10,
+        (path.len() * 8 / 10).max(path.len() * 3 / 10 + 1),
+    );
+    let narrow: Vec<usize> = if config.moving_near_narrow {
+        let tight = |c: Cell| {
+            (-1i64..=1).any(|dy| {
+                (-1i64..=1).any(|dx| {
+                    map.cell(c.x as i64 + dx, c.y as i64 + dy)
+                        .is_none_or(|n| map.is_blocked(n))
+                })
+            })
+        };
+        let tight_at: Vec<bool> = path.iter().map(|&c| tight(c)).collect();
+        (lo..hi)
+            .filter(|&i| (i.saturating_sub(2)..=(i + 2).min(path.len() - 1)).any(|j| tight_at[j]))
+            .collect()
+    } else {
+        Vec::new()
+    };
     for _ in 0..config.moving_obstacles {
-        let found = (0..50).find_map(|_| {
-            let lo = path.len() * 3 / 10;
-            let hi = (path.len() * 8 / 10).max(lo + 1);
-            let i = rng.random_range(lo..hi).clamp(1, path.len() - 2);
+        let found = (0..50).find_map(|attempt| {
+            // Near a narrow place for the first 40 tries when there is one, then anywhere.
+            let i = if !narrow.is_empty() && attempt < 40 {
+                narrow[rng.random_range(0..narrow.len())]
+            } else {
+                rng.random_range(lo..hi)
+            }
+            .clamp(1, path.len() - 2);
             let (p0, p1) = (centre(path[i - 1]), centre(path[i + 1]));
             let along = (p1.1 - p0.1).atan2(p1.0 - p0.0);
             let angle = along

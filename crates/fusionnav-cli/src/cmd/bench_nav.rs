@@ -7,7 +7,7 @@ use crate::usage;
 use anyhow::Result;
 use fusionnav::nav::read_weights;
 use fusionnav_experiments::barn;
-use fusionnav_experiments::nav_bench::{make_set, run_benchmark, Proportion, SetSpec};
+use fusionnav_experiments::nav_bench::{make_set, run_benchmark, Movers, Proportion, SetSpec};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 
@@ -49,6 +49,12 @@ impl<'a> BenchNavConfig<'a> {
                     ));
                 }
             }
+            let [lo, hi] = args.mover_speed[..] else {
+                return Err(usage!("--mover-speed: expected MIN,MAX"));
+            };
+            if !(lo.is_finite() && lo > 0.0 && hi >= lo) {
+                return Err(usage!("--mover-speed {lo},{hi}: expected 0 < MIN <= MAX"));
+            }
             if args.per_cell == 0 {
                 return Err(usage!("--per-cell 0: expected at least 1"));
             }
@@ -65,6 +71,12 @@ impl<'a> BenchNavConfig<'a> {
                         first_seed: args.first_seed,
                         per_cell: args.per_cell,
                         prefix: args.prefix.clone(),
+                        movers: Movers {
+                            count: args.movers,
+                            speed_min: args.mover_speed[0],
+                            speed_max: args.mover_speed[1],
+                            near_narrow: args.narrow_crossings,
+                        },
                     },
                 },
             });
