@@ -1173,11 +1173,7 @@ impl Navigator {
             ),
         };
         let pos = (pose.x, pose.y);
-        let near_mover = self
-            .tracker
-            .circles()
-            .iter()
-            .any(|c| (c.x - pos.0).hypot(c.y - pos.1) - c.radius < 2.0 * self.config.lookahead);
+        let near_mover = self.mover_near(pos);
         if !segment_is_clear(p.field, p.fine, pos, subgoal, 0.5 * p.fine.resolution()) {
             s.push_str("; the sub-goal is behind an obstacle");
         } else if near_mover || self.last_illegal == Some(IllegalReason::DynamicObstacle) {
@@ -1186,6 +1182,14 @@ impl Navigator {
             s.push_str("; the way is narrower than the collision radius");
         }
         s
+    }
+
+    /// A tracked mover within two look-ahead distances of `pos` (its disc's edge).
+    fn mover_near(&self, pos: (f64, f64)) -> bool {
+        self.tracker
+            .circles()
+            .iter()
+            .any(|c| (c.x - pos.0).hypot(c.y - pos.1) - c.radius < 2.0 * self.config.lookahead)
     }
 
     /// The recovery hook (robust profile): runs the progress checker and the recovery in
@@ -1246,7 +1250,11 @@ impl Navigator {
         });
         self.recovery.checker.reset(time, pos, goal_dist);
         if behaviour == Behaviour::ClearAndReplan {
-            self.tracker = Tracker::new(self.config.tracker);
+            // Tracked movers are forgotten unless one is what stops the robot: its velocity
+            // and patrol box are then what the robot needs to wait for it and pass.
+            if !self.mover_near(pos) {
+                self.tracker = Tracker::new(self.config.tracker);
+            }
             self.mark_narrow_cells_ahead(p);
             self.replan(p.known, pose, time, "recovery");
             return None;
