@@ -9,7 +9,8 @@
 //! the map: first, every cell a beam passes through before its end is cleared of earlier marks;
 //! then every return that lands in a cell the map says is free marks that cell and is an
 //! *unexplained point* (the map lacks what reflected it: an unknown static obstacle or a moving
-//! one). Returns on the map's own obstacles or off the map are explained and change nothing; the
+//! one). Returns on the map's own obstacles (within [`POSE_TOLERANCE`] of them) or off the map are
+//! explained and change nothing; the
 //! map's cells themselves are never changed (the given map is trusted, as in `fusionnav::sim`).
 //! A cell marked for [`STATIC_SCANS`] scans or more (no beam has passed through it since) holds
 //! something that stands still (a box the map lacks): its returns, and those in the cells next
@@ -200,6 +201,11 @@ const BEHIND_SURFACE: f64 = 0.01;
 /// than across it.
 const EXPLAIN_TOL: f64 = 0.05;
 
+/// A return closer than this (m) to a cell that is not free is explained by the map too: a
+/// scan placed a little off (localisation noise, odometry a moment old) puts a wall's returns
+/// beside it. Below a map cell on SLAM maps; a small fraction of one on coarse maps.
+pub const POSE_TOLERANCE: f64 = 0.05;
+
 impl ScanMarks {
     /// No marks on `map`.
     pub fn new(map: OccupancyGrid) -> Self {
@@ -244,17 +250,17 @@ impl ScanMarks {
         if !(gx.is_finite() && gy.is_finite()) {
             return true;
         }
-        for (dx, dy) in [(-1.0, -1.0), (1.0, -1.0), (-1.0, 1.0), (1.0, 1.0)] {
-            let (x, y) = (
-                (gx + dx * EXPLAIN_TOL).floor() as i64,
-                (gy + dy * EXPLAIN_TOL).floor() as i64,
-            );
-            match self.map.cell(x, y) {
-                Some(c) if self.map.state(c) == CellState::Free => {}
-                _ => return true,
-            }
-        }
-        false
+        let tol = EXPLAIN_TOL.max(POSE_TOLERANCE / self.map.resolution());
+        let (x0, x1) = ((gx - tol).floor() as i64, (gx + tol).floor() as i64);
+        let (y0, y1) = ((gy - tol).floor() as i64, (gy + tol).floor() as i64);
+        (y0..=y1).any(|y| {
+            (x0..=x1).any(|x| {
+                !self
+                    .map
+                    .cell(x, y)
+                    .is_some_and(|c| self.map.state(c) == CellState::Free)
+            })
+        })
     }
 
     /// Whether `cell` or one of its 8 neighbours has been marked for [`STATIC_SCANS`] scans or

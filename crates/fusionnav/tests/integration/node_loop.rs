@@ -118,15 +118,18 @@ fn the_node_pipeline_drives_past_the_boxes_on_the_willow_corridor() {
 }
 
 /// The same with every other scan placed 20 ms off (what the ROS e2e did under load, when a
-/// scan came before the odometry of its stamp): the returns on the boxes' faces fall in the
-/// free cells before them on those scans. Taken for people, they held the robot before the
-/// second box until it gave up 7.5 m short (and the ROS e2e 30 s or more); now returns next to a
-/// static mark are static. (The walking person's velocity estimate is noisier from such poses:
-/// one clear-and-replan while following it, reached after 89 s.)
+/// scan came before the odometry of its stamp): those scans put the returns on the boxes' faces
+/// in the free cells before them, and the walls' returns beside the walls. Taken for people,
+/// they held the robot before the second box until it gave up 7.5 m short (and the ROS e2e
+/// 30 s or more); now returns next to a static mark are static, and returns within
+/// 5 cm of the map's walls are the walls'.
 #[test]
 fn scans_placed_a_little_off_are_not_taken_for_people_on_the_willow_corridor() {
     match drive(&willow_corridor(), WILLOW_PARAMS, 240.0, true) {
-        Ok((t, _)) => assert!(t < 120.0, "reached, but only after {t:.1} s"),
+        Ok((t, recoveries)) => {
+            assert!(t < 120.0, "reached, but only after {t:.1} s");
+            assert_eq!(recoveries, 0, "reached after {t:.1} s");
+        }
         Err((d, why)) => panic!("stopped {d:.1} m short of the goal: {why}"),
     }
 }
