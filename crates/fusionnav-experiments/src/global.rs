@@ -21,10 +21,12 @@
 //! The other columns are deterministic; they are taken from the first run.
 //!
 //! ```
-//! use fusionnav_experiments::global::{compare_global, paper_maps_embedded, paper_methods};
+//! use fusionnav_experiments::global::{
+//!     compare_global, paper_maps_embedded, paper_methods, PAPER_BASELINE,
+//! };
 //! let maps = paper_maps_embedded().unwrap();
 //! assert_eq!(maps.len(), 4);
-//! let rows = compare_global(&maps[0], 3, &paper_methods());
+//! let rows = compare_global(&maps[0], 3, &paper_methods(), PAPER_BASELINE);
 //! assert_eq!(rows.len(), paper_methods().len());
 //! assert!(rows.iter().all(|r| r.found));
 //! assert_eq!(rows[0].turns, 4); // the 10x10 map: 4 turns, like the paper's Table 3
@@ -533,15 +535,20 @@ pub struct MethodRow {
     pub expanded: usize,
     /// Whether the improved A*'s pruned search failed and the eight-neighbour fallback ran.
     pub fallback_used: bool,
-    /// Paired t-test of this method's run times against the first method's (`None` for the
-    /// first row and with fewer than two runs).
-    pub vs_first: Option<PairedTTest>,
-    /// Wilcoxon signed-rank test of the same pairs, with its effect size (`None` for the first
-    /// row or when every pair ties).
-    pub vs_first_wilcoxon: Option<Wilcoxon>,
-    /// Median over the runs of this method's time / the first method's, with its seeded
-    /// bootstrap 95% interval.
-    pub time_ratio_vs_first: Option<MedianInterval>,
+    /// Paired t-test of this method's run times against the baseline's (the row
+    /// [`compare_on`] is told to compare with; `None` for the baseline itself, without a
+    /// baseline and with fewer than two runs). JSON: `vs_first` (the baseline row comes first
+    /// in every report).
+    #[serde(rename = "vs_first")]
+    pub vs_baseline: Option<PairedTTest>,
+    /// Wilcoxon signed-rank test of the same pairs, with its effect size (`None` for the
+    /// baseline or when every pair ties). JSON: `vs_first_wilcoxon`.
+    #[serde(rename = "vs_first_wilcoxon")]
+    pub vs_baseline_wilcoxon: Option<Wilcoxon>,
+    /// Median over the runs of this method's time / the baseline's, with its seeded bootstrap
+    /// 95% interval. JSON: `time_ratio_vs_first`.
+    #[serde(rename = "time_ratio_vs_first")]
+    pub time_ratio_vs_baseline: Option<MedianInterval>,
     /// The planning time of every timed run, milliseconds, in run order (not serialised).
     #[serde(skip)]
     pub times_ms: Vec<f64>,
@@ -559,16 +566,23 @@ impl MethodRow {
 /// planner, so that one run is a batch and one preemption is diluted within it.
 pub const RUN_BATCH: usize = 5;
 
+/// The baseline of [`paper_methods`]: the paper's conventional A*, which Table 7 tests the
+/// improved A* against.
+pub const PAPER_BASELINE: RowKey = RowKey::Method(GlobalMethod::ConventionalPaper);
+/// The baseline of an ablation ([`ablation_configs`]): no module.
+pub const ABLATION_BASELINE: RowKey = RowKey::Ablation(Ablation::None);
+
 /// Runs every configuration on `map` from its start to its goal: one untimed warm-up each,
 /// then `repeats` (at least 1) interleaved timed runs of [`RUN_BATCH`] plans (see the
-/// [module docs](self)). One row per
-/// configuration, in order.
+/// [module docs](self)); every other row's times are tested against those of the row keyed
+/// `baseline` (no tests when no row is). One row per configuration, in order.
 pub fn compare_global(
     map: &PaperMap,
     repeats: usize,
     configs: &[(RowKey, PlannerConfig)],
+    baseline: RowKey,
 ) -> Vec<MethodRow> {
-    compare_on(&map.grid, map.start, map.goal, repeats, configs)
+    compare_on(&map.grid, map.start, map.goal, repeats, configs, baseline)
 }
 
 /// [`compare_global`] on any grid, start and goal (internal cells).
@@ -578,6 +592,7 @@ pub fn compare_on(
     goal: Cell,
     repeats: usize,
     configs: &[(RowKey, PlannerConfig)],
+    baseline: RowKey,
 ) -> Vec<MethodRow> {
     let mut rows: Vec<MethodRow> = configs
         .iter()
@@ -594,9 +609,9 @@ pub fn compare_on(
                 length: 0.0,
                 expanded: 0,
                 fallback_used: false,
-                vs_first: None,
-                vs_first_wilcoxon: None,
-                time_ratio_vs_first: None,
+                vs_baseline: None,
+                vs_baseline_wilcoxon: None,
+                time_ratio_vs_baseline: None,
                 times_ms: Vec::with_capacity(repeats.max(1)),
             };
             match result {
@@ -629,14 +644,15 @@ pub fn compare_on(
             row.times_ms.push(ms);
         }
     }
-    let first = rows.first().map(|r| r.times_ms.clone()).unwrap_or_default();
+    let base = find_row(&rows, baseline).map(|r| r.times_ms.clone());
     for (i, row) in rows.iter_mut().enumerate() {
         row.planning_ms_mean = mean(&row.times_ms).unwrap_or(0.0);
         row.planning_ms_sd = sample_sd(&row.times_ms).unwrap_or(0.0);
-        if i > 0 {
-            row.vs_first = paired_t_test(&first, &row.times_ms);
-            row.vs_first_wilcoxon = wilcoxon_signed_rank(&first, &row.times_ms);
-            row.time_ratio_vs_first = paired_ratio(&first, &row.times_ms, i as u64);
+        if let Some(base) = base.as_deref().filter(|_| row.method != baseline) {
+            row.vs_baseline = paired_t_test(base, &row.times_ms);
+            row.vs_baseline_wilcoxon = wilcoxon_signed_rank(base, &row.times_ms);
+            // Seeded by the row's position, as when the baseline was always the first row.
+            row.time_ratio_vs_baseline = paired_ratio(base, &row.times_ms, i as u64);
         }
     }
     rows
@@ -665,7 +681,7 @@ pub struct MapReport {
     /// The same with both planners under the improved one's diagonal rule.
     pub t_test_same_rule: Option<PairedTTest>,
     /// The rows of [`ablation_configs`] of [`ImprovedConfig::paper`] (`exp-neg`, no corner
-    /// cutting); each row's `vs_first` compares it with `none`.
+    /// cutting); each row's `vs_baseline` compares it with `none` ([`ABLATION_BASELINE`]).
     pub ablation: Vec<MethodRow>,
     /// The same ablation with the inverted sign (`exp-pos`).
     pub ablation_exp_pos: Vec<MethodRow>,
@@ -674,22 +690,30 @@ pub struct MapReport {
 /// Runs [`paper_methods`] and the ablation of [`ImprovedConfig::default`] on one map, `repeats`
 /// timed runs each.
 pub fn global_report(map: &PaperMap, repeats: usize) -> MapReport {
-    let methods = compare_global(map, repeats, &paper_methods());
+    let methods = compare_global(map, repeats, &paper_methods(), PAPER_BASELINE);
     let find = |m: GlobalMethod| find_row(&methods, m.into());
     let pair = |a, b| find(a).zip(find(b)).and_then(|(a, b)| a.t_test(b));
     let t_test = pair(GlobalMethod::ConventionalPaper, GlobalMethod::ImprovedPaper);
-    // `vs_first` compares with the first row: the conventional A* (paper) must be it.
-    let improved = find(GlobalMethod::ImprovedPaper).filter(|_| {
-        methods.first().map(|r| r.method) == Some(GlobalMethod::ConventionalPaper.into())
-    });
-    let wilcoxon = improved.and_then(|r| r.vs_first_wilcoxon);
-    let time_ratio = improved.and_then(|r| r.time_ratio_vs_first);
+    // Against PAPER_BASELINE, the conventional A* (paper).
+    let improved = find(GlobalMethod::ImprovedPaper);
+    let wilcoxon = improved.and_then(|r| r.vs_baseline_wilcoxon);
+    let time_ratio = improved.and_then(|r| r.time_ratio_vs_baseline);
     let t_test_same_rule = pair(
         GlobalMethod::ConventionalSameRule,
         GlobalMethod::ImprovedPaper,
     );
-    let ablation = compare_global(map, repeats, &ablation_configs(&ImprovedConfig::paper()));
-    let ablation_exp_pos = compare_global(map, repeats, &ablation_configs(&exp_pos_paper()));
+    let ablation = compare_global(
+        map,
+        repeats,
+        &ablation_configs(&ImprovedConfig::paper()),
+        ABLATION_BASELINE,
+    );
+    let ablation_exp_pos = compare_global(
+        map,
+        repeats,
+        &ablation_configs(&exp_pos_paper()),
+        ABLATION_BASELINE,
+    );
     MapReport {
         width: map.grid.width(),
         height: map.grid.height(),
@@ -865,7 +889,7 @@ mod tests {
     #[test]
     fn ten_by_ten_matches_table_3_conventional_shape() {
         let maps = paper_maps_embedded().unwrap();
-        let rows = compare_global(&maps[0], 1, &paper_methods()[..1]);
+        let rows = compare_global(&maps[0], 1, &paper_methods()[..1], PAPER_BASELINE);
         let r = &rows[0];
         // 4 straight + 7 diagonal steps, 4 turns of 45 degrees (paper: 13.89 m, 4, 180).
         assert!((r.length - (4.0 + 7.0 * 2f64.sqrt())).abs() < 1e-9);
@@ -878,7 +902,7 @@ mod tests {
         let maps = paper_maps_embedded().unwrap();
         for m in &maps {
             let methods = paper_methods();
-            let rows = compare_global(m, 2, &methods);
+            let rows = compare_global(m, 2, &methods, PAPER_BASELINE);
             assert_eq!(rows.len(), methods.len());
             for (r, (name, spec)) in rows.iter().zip(&methods) {
                 assert_eq!(&r.method, name);
@@ -887,7 +911,14 @@ mod tests {
                 assert_eq!(r.times_ms.len(), 2);
                 assert!(r.planning_ms_mean >= 0.0 && r.planning_ms_sd >= 0.0);
             }
-            assert!(rows[0].vs_first.is_none() && rows[1].vs_first.is_some());
+            assert!(rows[0].vs_baseline.is_none() && rows[1].vs_baseline.is_some());
+            // A named baseline anywhere in the list: its row has no test, the others do.
+            let improved = RowKey::from(GlobalMethod::ImprovedPaper);
+            let again = compare_global(m, 2, &methods[..3], improved);
+            assert!(again[1].vs_baseline.is_none());
+            assert!(again[0].vs_baseline.is_some() && again[2].vs_baseline.is_some());
+            let none = compare_global(m, 2, &methods[2..], PAPER_BASELINE);
+            assert!(none.iter().all(|r| r.vs_baseline.is_none()));
             for (i, rule) in [(0, DiagonalRule::Any), (2, DiagonalRule::NoCornerCutting)] {
                 let mut a = AStar::new(AStarConfig {
                     heuristic: Heuristic::Octile,
@@ -924,7 +955,7 @@ mod tests {
         assert_eq!(b[9].1, PlannerConfig::Improved(exp_pos_paper()));
         let maps = paper_maps_embedded().unwrap();
         let m = &maps[2];
-        let rows = compare_global(m, 1, &a);
+        let rows = compare_global(m, 1, &a, ABLATION_BASELINE);
         assert_eq!(rows.len(), 10);
         let mut conv = AStar::new(AStarConfig {
             heuristic: Heuristic::Euclidean,
@@ -957,9 +988,9 @@ mod tests {
             {
                 row.planning_ms_mean = 0.0;
                 row.planning_ms_sd = 0.0;
-                row.vs_first = None;
-                row.vs_first_wilcoxon = None;
-                row.time_ratio_vs_first = None;
+                row.vs_baseline = None;
+                row.vs_baseline_wilcoxon = None;
+                row.time_ratio_vs_baseline = None;
                 row.times_ms.clear();
             }
             r.t_test = None;

@@ -19,16 +19,14 @@
 //! assert_eq!(rows[0].expanded_ratio_median, 1.0);
 //! ```
 
-use super::global::{
-    ablation_configs, exp_pos_paper, IMPROVED_DEFAULT, IMPROVED_EXP_POS, IMPROVED_PAPER,
-};
+use super::global::{ablation_configs, exp_pos_paper, Ablation, GlobalMethod, Module, RowKey};
 use super::stats::{mean, median};
 use super::ExperimentError;
-use fusionnav::global::astar::{AStarConfig, Heuristic};
+use fusionnav::global::astar::AStarConfig;
 use fusionnav::global::improved::ImprovedConfig;
 use fusionnav::global::PlanError;
 use fusionnav::global::PlannerConfig;
-use fusionnav::grid::{DiagonalRule, OccupancyGrid};
+use fusionnav::grid::OccupancyGrid;
 use fusionnav::io::movingai::{read_map, read_scen, Scenario};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -68,61 +66,96 @@ pub fn load_scen_set(scen: &Path) -> Result<ScenSet, ExperimentError> {
     })
 }
 
+/// A method of the aggregate ([`movingai_methods`]): the typed key of an [`AggregateRow`].
+/// Displayed (and serialised) as the tables name it.
+///
+/// ```
+/// use fusionnav_experiments::global::{Ablation, GlobalMethod};
+/// use fusionnav_experiments::movingai::MovingAiMethod;
+/// assert_eq!(MovingAiMethod::Ablation(Ablation::None).to_string(), "improved: none");
+/// assert_eq!(MovingAiMethod::Global(GlobalMethod::ImprovedPaper).to_string(), "improved A* (paper)");
+/// ```
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MovingAiMethod {
+    /// The conventional A* under the Moving AI rule (octile, no corner cutting): optimal for
+    /// these files, the baseline of the expansion ratios.
+    OptimalAstar,
+    /// A method of Tables 3-6 ([`paper_methods`](super::global::paper_methods)).
+    Global(GlobalMethod),
+    /// A configuration of the ablation of the paper's improved A* (`exp-neg`).
+    Ablation(Ablation),
+    /// A configuration of the ablation with the inverted sign of eq. 15 (`exp-pos`).
+    AblationExpPos(Ablation),
+    /// Jump Point Search under the Moving AI rule.
+    Jps,
+}
+
+impl std::fmt::Display for MovingAiMethod {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            MovingAiMethod::OptimalAstar => {
+                f.write_str("conventional A* (Moving AI rule: octile, no corner cutting)")
+            }
+            MovingAiMethod::Global(m) => m.fmt(f),
+            MovingAiMethod::Ablation(a) => write!(f, "improved: {a}"),
+            MovingAiMethod::AblationExpPos(a) => write!(f, "improved: {a} (exp-pos)"),
+            MovingAiMethod::Jps => f.write_str("jump point search (Moving AI rule)"),
+        }
+    }
+}
+
+/// Serialised as its display name (the JSON reports keep their `method` strings).
+impl Serialize for MovingAiMethod {
+    fn serialize<S: serde::Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_str(self)
+    }
+}
+
 /// The methods of the aggregate, baseline first: the conventional A* under the Moving AI rule
 /// (octile, no corner cutting: optimal for these files), the paper's conventional A*
 /// (Euclidean, any diagonal), the paper's improved A* (`exp-neg`), the same with `exp-pos`, the
 /// default improved A* (`exp-pos` + detour guard), then the ablation of
 /// [`ablation_configs`] of the paper's improved A* without its `all` row (that is the paper's
-/// improved A* again), each named `improved: <row>`, the `exp-pos` heuristic alone, and last
-/// Jump Point Search.
-pub fn movingai_methods() -> Vec<(String, PlannerConfig)> {
-    let mut out = vec![
-        (
-            "conventional A* (Moving AI rule: octile, no corner cutting)".to_string(),
-            PlannerConfig::Astar(AStarConfig::default()),
-        ),
-        (
-            "conventional A* (paper: Euclidean, any diagonal)".to_string(),
-            PlannerConfig::Astar(AStarConfig {
-                heuristic: Heuristic::Euclidean,
-                diagonal: DiagonalRule::Any,
-            }),
-        ),
-        (
-            IMPROVED_PAPER.to_string(),
-            PlannerConfig::Improved(ImprovedConfig::paper()),
-        ),
-        (
-            IMPROVED_EXP_POS.to_string(),
-            PlannerConfig::Improved(exp_pos_paper()),
-        ),
-        (
-            IMPROVED_DEFAULT.to_string(),
-            PlannerConfig::Improved(ImprovedConfig::default()),
-        ),
-    ];
-    let ablation = ablation_configs(&ImprovedConfig::paper());
-    let n = ablation.len().saturating_sub(1);
+/// improved A* again), the `exp-pos` heuristic alone, and last Jump Point Search.
+pub fn movingai_methods() -> Vec<(MovingAiMethod, PlannerConfig)> {
+    let mut out = vec![(
+        MovingAiMethod::OptimalAstar,
+        PlannerConfig::Astar(AStarConfig::default()),
+    )];
     out.extend(
-        ablation
-            .into_iter()
-            .take(n)
-            .map(|(key, spec)| (format!("improved: {key}"), spec)),
+        [
+            GlobalMethod::ConventionalPaper,
+            GlobalMethod::ImprovedPaper,
+            GlobalMethod::ImprovedExpPos,
+            GlobalMethod::ImprovedDefault,
+        ]
+        .map(|m| (MovingAiMethod::Global(m), m.spec())),
     );
-    let pos_alone = ablation_configs(&exp_pos_paper()).swap_remove(2);
-    out.push((format!("improved: {} (exp-pos)", pos_alone.0), pos_alone.1));
-    out.push((
-        "jump point search (Moving AI rule)".to_string(),
-        PlannerConfig::Jps,
-    ));
+    let ablation = |base: &ImprovedConfig, key: fn(Ablation) -> MovingAiMethod| {
+        ablation_configs(base)
+            .into_iter()
+            .filter_map(move |(row, spec)| match row {
+                RowKey::Ablation(a) => Some((key(a), spec)),
+                RowKey::Method(_) => None,
+            })
+    };
+    out.extend(
+        ablation(&ImprovedConfig::paper(), MovingAiMethod::Ablation)
+            .filter(|(m, _)| *m != MovingAiMethod::Ablation(Ablation::All)),
+    );
+    let pos_alone = MovingAiMethod::AblationExpPos(Ablation::Only(Module::AdaptiveHeuristic));
+    out.extend(
+        ablation(&exp_pos_paper(), MovingAiMethod::AblationExpPos).filter(|(m, _)| *m == pos_alone),
+    );
+    out.push((MovingAiMethod::Jps, PlannerConfig::Jps));
     out
 }
 
 /// One method's aggregate over the queries.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct AggregateRow {
-    /// Method name.
-    pub method: String,
+    /// Which method (serialised as its display name).
+    pub method: MovingAiMethod,
     /// What was run.
     pub config: PlannerConfig,
     /// Queries run (every line of every file).
@@ -157,7 +190,7 @@ pub struct AggregateRow {
 /// method, in order.
 pub fn movingai_aggregate(
     sets: &[ScenSet],
-    configs: &[(String, PlannerConfig)],
+    configs: &[(MovingAiMethod, PlannerConfig)],
 ) -> Vec<AggregateRow> {
     struct Acc {
         found: usize,
@@ -234,9 +267,9 @@ pub fn movingai_aggregate(
     configs
         .iter()
         .zip(acc)
-        .map(|((name, spec), a)| AggregateRow {
-            method: name.clone(),
-            config: *spec,
+        .map(|(&(method, spec), a)| AggregateRow {
+            method,
+            config: spec,
             queries,
             found: a.found,
             no_path: a.no_path,
@@ -256,7 +289,7 @@ pub fn movingai_aggregate(
 /// [`load_scen_set`] on each file, then [`movingai_aggregate`].
 pub fn movingai_aggregate_files(
     scen_files: &[PathBuf],
-    configs: &[(String, PlannerConfig)],
+    configs: &[(MovingAiMethod, PlannerConfig)],
 ) -> Result<Vec<AggregateRow>, ExperimentError> {
     let sets = scen_files
         .iter()
@@ -268,6 +301,8 @@ pub fn movingai_aggregate_files(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use fusionnav::global::astar::Heuristic;
+    use fusionnav::grid::DiagonalRule;
 
     fn data(name: &str) -> PathBuf {
         Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -324,7 +359,10 @@ mod tests {
             }
         }
         // `improved: none` is a conventional A* (Euclidean): optimal lengths.
-        let none = rows.iter().find(|r| r.method == "improved: none").unwrap();
+        let none = rows
+            .iter()
+            .find(|r| r.method == MovingAiMethod::Ablation(Ablation::None))
+            .unwrap();
         assert!((none.length_ratio_worst - 1.0).abs() < 1e-4);
         // Deterministic apart from time.
         let again = movingai_aggregate_files(&files[..1], &methods[..3]).unwrap();
@@ -341,6 +379,40 @@ mod tests {
                 }
             );
         }
+    }
+
+    #[test]
+    fn methods_keep_the_tables_names_and_configs() {
+        let methods = movingai_methods();
+        let names: Vec<String> = methods.iter().map(|(m, _)| m.to_string()).collect();
+        // The ablation's names are pinned by the global experiment's tests.
+        let paper = ablation_configs(&ImprovedConfig::paper());
+        let ablation = paper[..9].iter().map(|(a, _)| format!("improved: {a}"));
+        let mut want: Vec<String> = [
+            "conventional A* (Moving AI rule: octile, no corner cutting)",
+            "conventional A* (paper: Euclidean, any diagonal)",
+            "improved A* (paper)",
+            "improved A* (exp-pos)",
+            "improved A* (default: exp-pos + detour guard)",
+        ]
+        .map(String::from)
+        .to_vec();
+        want.extend(ablation);
+        want.push("improved: adaptive heuristic only (exp-pos)".into());
+        want.push("jump point search (Moving AI rule)".into());
+        assert_eq!(names, want);
+        assert_eq!(
+            methods[1].1,
+            PlannerConfig::Astar(AStarConfig {
+                heuristic: Heuristic::Euclidean,
+                diagonal: DiagonalRule::Any,
+            })
+        );
+        assert_eq!(
+            methods[5..14].iter().map(|m| m.1).collect::<Vec<_>>(),
+            paper[..9].iter().map(|r| r.1).collect::<Vec<_>>()
+        );
+        assert_eq!(methods[14].1, ablation_configs(&exp_pos_paper())[2].1);
     }
 
     #[test]

@@ -120,14 +120,57 @@ pub fn episode_animation_svg(
     episode: &Episode,
     options: &AnimationOptions,
 ) -> String {
+    let fig = background(scenario, episode, options);
+    let (frames, end_time) = frames(scenario, episode, options);
+    let t_end = end_time.max(1e-9);
+    let dur = options
+        .duration_s
+        .filter(|d| d.is_finite() && *d > 0.0)
+        .unwrap_or_else(|| (t_end / 8.0).clamp(4.0, 30.0));
+    let key_times: Vec<String> = frames
+        .iter()
+        .map(|f| format!("{:.5}", (f.time / t_end).clamp(0.0, 1.0)))
+        .collect();
+    // keyTimes must start at 0, end at 1 and not decrease.
+    let mut kt = key_times;
+    if let Some(first) = kt.first_mut() {
+        *first = "0".into();
+    }
+    if let Some(last) = kt.last_mut() {
+        *last = "1".into();
+    }
+    let key_times = kt.join(";");
+    let overlay = Overlay {
+        fig: &fig,
+        scenario,
+        episode,
+        frames: &frames,
+        s: fig.cell_px() as f64,
+        width: (fig.cell_px() as f64 * 0.2).max(1.5),
+        t_end,
+        dur,
+        timing: format!(r#"dur="{dur:.2}s" repeatCount="indefinite" keyTimes="{key_times}""#),
+    };
+    let mut o = String::new();
+    overlay.unknown_obstacles(&mut o);
+    overlay.plans(&mut o);
+    overlay.trajectory(&mut o);
+    overlay.chosen_and_subgoal(&mut o);
+    overlay.moving_obstacles(&mut o);
+    overlay.robot(&mut o);
+    overlay.progress_and_clock(&mut o);
+    fig.to_svg_with(&o)
+}
+
+/// The static background: [`scenario_figure`](crate::episode::scenario_figure)'s, less the
+/// unknown and the moving obstacles, which the overlay animates; with the legend of the animated
+/// elements.
+fn background(scenario: &Scenario, episode: &Episode, options: &AnimationOptions) -> Figure {
     let map = &scenario.map;
-    let res = map.resolution();
     let mut fig = Figure::map(map);
     if let Some(px) = options.cell_px {
         fig.set_cell_px(px);
     }
-    // The static background is scenario_figure's, less the unknown and the moving obstacles,
-    // which are animated below.
     fig.title(format!(
         "{}: {} ({}, {:.1} s simulated)",
         scenario.name,
@@ -135,7 +178,6 @@ pub fn episode_animation_svg(
         episode.metrics.outcome,
         episode.metrics.nav_time_s
     ));
-    let to_px = |fig: &Figure, p: (f64, f64)| fig.grid_to_px(map.world_to_grid(p.0, p.1));
     let s = fig.cell_px() as f64;
     for m in &scenario.moving_obstacles {
         let path: Vec<(f64, f64)> = m
@@ -181,8 +223,12 @@ pub fn episode_animation_svg(
         fig.legend_entry("DWA chosen trajectory", CHOSEN);
         fig.legend_entry("sub-goal", palette::SUBGOAL);
     }
+    fig
+}
 
-    // Frames.
+/// The frames (at least 2: the trace's rows subsampled, then the final pose) and the episode's
+/// end time (s).
+fn frames(scenario: &Scenario, episode: &Episode, options: &AnimationOptions) -> (Vec<Frame>, f64) {
     let dwa = &scenario.dwa;
     let mut frames: Vec<Frame> = frame_indices(episode.trace.len(), options.max_frames)
         .into_iter()
@@ -218,260 +264,285 @@ pub fn episode_animation_svg(
         let last = frames[frames.len() - 1].clone();
         frames.push(last);
     }
-    let t_end = end_time.max(1e-9);
-    let dur = options
-        .duration_s
-        .filter(|d| d.is_finite() && *d > 0.0)
-        .unwrap_or_else(|| (t_end / 8.0).clamp(4.0, 30.0));
-    let key_times: Vec<String> = frames
-        .iter()
-        .map(|f| format!("{:.5}", (f.time / t_end).clamp(0.0, 1.0)))
-        .collect();
-    // keyTimes must start at 0, end at 1 and not decrease.
-    let mut kt = key_times;
-    if let Some(first) = kt.first_mut() {
-        *first = "0".into();
-    }
-    if let Some(last) = kt.last_mut() {
-        *last = "1".into();
-    }
-    let key_times = kt.join(";");
-    let timing = format!(r#"dur="{dur:.2}s" repeatCount="indefinite" keyTimes="{key_times}""#);
-    let mut o = String::new();
+    (frames, end_time)
+}
 
-    // Unknown obstacles: gray until first seen, then black.
-    for &c in &scenario.unknown_obstacles {
-        let (x, y) = fig.grid_to_px((c.x as f64, c.y as f64 + 1.0));
-        let seen = episode
-            .discoveries
-            .iter()
-            .find(|d| d.cell == c)
-            .map(|d| (d.time / t_end).clamp(0.0, 1.0));
-        let _ = write!(
-            o,
-            r#"<rect x="{x:.1}" y="{y:.1}" width="{s}" height="{s}" fill="{}">"#,
-            palette::UNKNOWN_OBSTACLE.hex()
-        );
-        if let Some(f) = seen {
-            let _ = write!(
-                o,
-                r#"<animate attributeName="fill" values="{};{}" keyTimes="0;{f:.5}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#,
-                palette::UNKNOWN_OBSTACLE.hex(),
-                palette::OBSTACLE.hex()
-            );
-        }
-        o.push_str("</rect>\n");
+/// What every animated layer is drawn with: the figure's pixel mapping, the frames and the
+/// loop's timing.
+struct Overlay<'a> {
+    fig: &'a Figure,
+    scenario: &'a Scenario,
+    episode: &'a Episode,
+    frames: &'a [Frame],
+    /// Pixels per cell.
+    s: f64,
+    /// Stroke width of the paths, px.
+    width: f64,
+    /// The end of the simulated time, s (> 0).
+    t_end: f64,
+    /// Playing time of one loop, s.
+    dur: f64,
+    /// The `dur`, `repeatCount` and `keyTimes` attributes of a per-frame animation.
+    timing: String,
+}
+
+impl Overlay<'_> {
+    /// A world point (m) in pixels.
+    fn to_px(&self, p: (f64, f64)) -> (f64, f64) {
+        self.fig
+            .grid_to_px(self.scenario.map.world_to_grid(p.0, p.1))
     }
 
-    // Global plans, each visible from its time until the next one's.
-    let width = (s * 0.2).max(1.5);
-    for (i, plan) in episode.plans.iter().enumerate() {
-        let pts: Vec<(f64, f64)> = plan.waypoints.iter().map(|&p| to_px(&fig, p)).collect();
-        let from = (plan.time / t_end).clamp(0.0, 1.0);
-        let until = episode
-            .plans
-            .get(i + 1)
-            .map(|p| (p.time / t_end).clamp(0.0, 1.0));
-        // The plan's elements are visible from `from` until `until` (nothing to animate when
-        // there is a single plan).
-        let shown = if episode.plans.len() > 1 {
-            let (values, times) = match (i, until) {
-                (0, Some(u)) => ("1;0".to_string(), format!("0;{u:.5}")),
-                (_, Some(u)) => ("0;1;0".to_string(), format!("0;{from:.5};{u:.5}")),
-                (_, None) => ("0;1".to_string(), format!("0;{from:.5}")),
-            };
-            format!(
-                r#"<animate attributeName="opacity" values="{values}" keyTimes="{times}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#
-            )
-        } else {
-            String::new()
-        };
-        let _ = write!(
-            o,
-            r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width:.2}" stroke-linejoin="round" opacity="{}">"#,
-            join_pts(&pts),
-            palette::PATH.hex(),
-            if i == 0 { 1 } else { 0 }
-        );
-        o.push_str(&shown);
-        o.push_str("</polyline>\n");
-        for &k in &plan.key_nodes {
-            let (x, y) = to_px(&fig, k);
-            let h = (s * 0.25).max(2.0);
+    /// The fraction of the loop at simulated time `t`.
+    fn at(&self, t: f64) -> f64 {
+        (t / self.t_end).clamp(0.0, 1.0)
+    }
+
+    /// Unknown obstacles: gray until first seen, then black.
+    fn unknown_obstacles(&self, o: &mut String) {
+        let (s, dur) = (self.s, self.dur);
+        for &c in &self.scenario.unknown_obstacles {
+            let (x, y) = self.fig.grid_to_px((c.x as f64, c.y as f64 + 1.0));
+            let seen = self
+                .episode
+                .discoveries
+                .iter()
+                .find(|d| d.cell == c)
+                .map(|d| self.at(d.time));
             let _ = write!(
                 o,
-                r#"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="{}" stroke-width="1" opacity="{}">"#,
-                x - h,
-                y - h,
-                2.0 * h,
-                2.0 * h,
-                palette::KEY_NODE.hex(),
-                if i == 0 { 1 } else { 0 }
+                r#"<rect x="{x:.1}" y="{y:.1}" width="{s}" height="{s}" fill="{}">"#,
+                palette::UNKNOWN_OBSTACLE.hex()
             );
-            o.push_str(&shown);
+            if let Some(f) = seen {
+                let _ = write!(
+                    o,
+                    r#"<animate attributeName="fill" values="{};{}" keyTimes="0;{f:.5}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#,
+                    palette::UNKNOWN_OBSTACLE.hex(),
+                    palette::OBSTACLE.hex()
+                );
+            }
             o.push_str("</rect>\n");
         }
     }
 
-    // The driven trajectory so far: the whole polyline, revealed by its dash offset.
-    let traj: Vec<(f64, f64)> = episode
-        .trajectory()
-        .into_iter()
-        .map(|p| to_px(&fig, p))
-        .collect();
-    let seg_len = |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
-    let total: f64 = traj.windows(2).map(|w| seg_len(w[0], w[1])).sum::<f64>() + 1.0;
-    // Distance driven (in pixels) at each frame, along the trace.
-    let mut cum = vec![0.0; episode.trace.len() + 1];
-    for i in 1..traj.len() {
-        cum[i] = cum[i - 1] + seg_len(traj[i - 1], traj[i]);
+    /// Global plans, each visible from its time until the next one's.
+    fn plans(&self, o: &mut String) {
+        let (s, dur, width) = (self.s, self.dur, self.width);
+        let plans = &self.episode.plans;
+        for (i, plan) in plans.iter().enumerate() {
+            let pts: Vec<(f64, f64)> = plan.waypoints.iter().map(|&p| self.to_px(p)).collect();
+            let from = self.at(plan.time);
+            let until = plans.get(i + 1).map(|p| self.at(p.time));
+            // The plan's elements are visible from `from` until `until` (nothing to animate when
+            // there is a single plan).
+            let shown = if plans.len() > 1 {
+                let (values, times) = match (i, until) {
+                    (0, Some(u)) => ("1;0".to_string(), format!("0;{u:.5}")),
+                    (_, Some(u)) => ("0;1;0".to_string(), format!("0;{from:.5};{u:.5}")),
+                    (_, None) => ("0;1".to_string(), format!("0;{from:.5}")),
+                };
+                format!(
+                    r#"<animate attributeName="opacity" values="{values}" keyTimes="{times}" calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/>"#
+                )
+            } else {
+                String::new()
+            };
+            let _ = write!(
+                o,
+                r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width:.2}" stroke-linejoin="round" opacity="{}">"#,
+                join_pts(&pts),
+                palette::PATH.hex(),
+                if i == 0 { 1 } else { 0 }
+            );
+            o.push_str(&shown);
+            o.push_str("</polyline>\n");
+            for &k in &plan.key_nodes {
+                let (x, y) = self.to_px(k);
+                let h = (s * 0.25).max(2.0);
+                let _ = write!(
+                    o,
+                    r#"<rect x="{:.1}" y="{:.1}" width="{:.1}" height="{:.1}" fill="none" stroke="{}" stroke-width="1" opacity="{}">"#,
+                    x - h,
+                    y - h,
+                    2.0 * h,
+                    2.0 * h,
+                    palette::KEY_NODE.hex(),
+                    if i == 0 { 1 } else { 0 }
+                );
+                o.push_str(&shown);
+                o.push_str("</rect>\n");
+            }
+        }
     }
-    let offsets: Vec<String> = frames
-        .iter()
-        .map(|f| format!("{:.1}", total - cum.get(f.row).copied().unwrap_or(total)))
-        .collect();
-    let _ = writeln!(
-        o,
-        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width:.2}" stroke-linejoin="round" stroke-dasharray="{total:.1} {total:.1}" stroke-dashoffset="{total:.1}"><animate attributeName="stroke-dashoffset" values="{}" {timing}/></polyline>"#,
-        join_pts(&traj),
-        palette::TRAJECTORY.hex(),
-        offsets.join(";")
-    );
 
-    // The DWA's chosen trajectory per frame.
-    let chosen: Vec<String> = frames
-        .iter()
-        .map(|f| {
-            let pts: Vec<(f64, f64)> = f.chosen.iter().map(|&p| to_px(&fig, p)).collect();
-            join_pts(&pts)
-        })
-        .collect();
-    let _ = writeln!(
-        o,
-        r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{:.2}"><animate attributeName="points" values="{}" calcMode="discrete" {timing}/></polyline>"#,
-        chosen[0],
-        CHOSEN.hex(),
-        (s * 0.12).max(1.5),
-        chosen.join(";")
-    );
+    /// The driven trajectory so far: the whole polyline, revealed by its dash offset.
+    fn trajectory(&self, o: &mut String) {
+        let (width, timing) = (self.width, &self.timing);
+        let traj: Vec<(f64, f64)> = self
+            .episode
+            .trajectory()
+            .into_iter()
+            .map(|p| self.to_px(p))
+            .collect();
+        let seg_len =
+            |a: (f64, f64), b: (f64, f64)| ((a.0 - b.0).powi(2) + (a.1 - b.1).powi(2)).sqrt();
+        let total: f64 = traj.windows(2).map(|w| seg_len(w[0], w[1])).sum::<f64>() + 1.0;
+        // Distance driven (in pixels) at each frame, along the trace.
+        let mut cum = vec![0.0; self.episode.trace.len() + 1];
+        for i in 1..traj.len() {
+            cum[i] = cum[i - 1] + seg_len(traj[i - 1], traj[i]);
+        }
+        let offsets: Vec<String> = self
+            .frames
+            .iter()
+            .map(|f| format!("{:.1}", total - cum.get(f.row).copied().unwrap_or(total)))
+            .collect();
+        let _ = writeln!(
+            o,
+            r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{width:.2}" stroke-linejoin="round" stroke-dasharray="{total:.1} {total:.1}" stroke-dashoffset="{total:.1}"><animate attributeName="stroke-dashoffset" values="{}" {timing}/></polyline>"#,
+            join_pts(&traj),
+            palette::TRAJECTORY.hex(),
+            offsets.join(";")
+        );
+    }
 
-    // The sub-goal.
-    let sub: Vec<String> = frames
-        .iter()
-        .map(|f| {
-            let (x, y) = to_px(&fig, f.subgoal);
-            format!("{x:.1},{y:.1}")
-        })
-        .collect();
-    let h = (s * 0.35).clamp(4.0, 7.0);
-    let _ = writeln!(
-        o,
-        r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="discrete" {timing}/><polygon points="0,{:.1} {h:.1},0 0,{h:.1} {:.1},0" fill="{}" stroke="white"/></g>"#,
-        sub[0],
-        sub.join(";"),
-        -h,
-        -h,
-        palette::SUBGOAL.hex(),
-    );
-
-    // Moving obstacles at their true positions.
-    for m in &scenario.moving_obstacles {
-        let pos: Vec<String> = frames
+    /// The DWA's chosen trajectory per frame, and the sub-goal.
+    fn chosen_and_subgoal(&self, o: &mut String) {
+        let (s, timing) = (self.s, &self.timing);
+        let chosen: Vec<String> = self
+            .frames
             .iter()
             .map(|f| {
-                let (x, y) = to_px(&fig, m.position_at(f.time));
-                format!("{x:.1},{y:.1}")
+                let pts: Vec<(f64, f64)> = f.chosen.iter().map(|&p| self.to_px(p)).collect();
+                join_pts(&pts)
             })
             .collect();
         let _ = writeln!(
             o,
-            r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="linear" {timing}/><circle r="{:.1}" fill="{}" fill-opacity="0.85" stroke="{}"/></g>"#,
-            pos[0],
-            pos.join(";"),
-            (m.radius / res * s).max(2.0),
-            palette::MOVING.hex(),
-            palette::OBSTACLE.hex(),
+            r#"<polyline points="{}" fill="none" stroke="{}" stroke-width="{:.2}"><animate attributeName="points" values="{}" calcMode="discrete" {timing}/></polyline>"#,
+            chosen[0],
+            CHOSEN.hex(),
+            (s * 0.12).max(1.5),
+            chosen.join(";")
         );
-    }
-
-    // The robot: position, and heading unwrapped so that the rotation never spins round.
-    let pos: Vec<String> = frames
-        .iter()
-        .map(|f| {
-            let (x, y) = to_px(&fig, (f.pose.x, f.pose.y));
-            format!("{x:.1},{y:.1}")
-        })
-        .collect();
-    let mut angles = Vec::with_capacity(frames.len());
-    let mut prev: Option<f64> = None;
-    for f in &frames {
-        // SVG rotates clockwise on a y-down canvas: minus the counter-clockwise yaw.
-        let mut a = -f.pose.theta.to_degrees();
-        if let Some(p) = prev {
-            a += ((p - a) / 360.0).round() * 360.0;
-        }
-        prev = Some(a);
-        angles.push(format!("{a:.1}"));
-    }
-    let r_robot = (scenario.robot.radius / res * s).max(3.0);
-    let r_coll = dwa.collision_radius / res * s;
-    let _ = writeln!(
-        o,
-        r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="linear" {timing}/><g transform="rotate({})"><animateTransform attributeName="transform" type="rotate" values="{}" calcMode="linear" {timing}/><circle r="{r_coll:.1}" fill="none" stroke="{c}" stroke-dasharray="3 2" stroke-width="1"/><circle r="{r_robot:.1}" fill="{c}"/><line x1="0" y1="0" x2="{:.1}" y2="0" stroke="{c}" stroke-width="2"/></g></g>"#,
-        pos[0],
-        pos.join(";"),
-        angles[0],
-        angles.join(";"),
-        s.max(r_robot * 2.0),
-        c = palette::TRAJECTORY.hex()
-    );
-
-    // Progress bar along the bottom edge of the map.
-    let mb = fig.map_bounds();
-    let _ = writeln!(
-        o,
-        r#"<rect x="{:.1}" y="{:.1}" width="0" height="4" fill="{}"><animate attributeName="width" values="0;{:.1}" dur="{dur:.2}s" repeatCount="indefinite"/></rect>"#,
-        mb.x0,
-        mb.y1 - 4.0,
-        palette::TRAJECTORY.hex(),
-        mb.x1 - mb.x0
-    );
-
-    // The clock: simulated time in tenths of a second, one text per frame, each shown from
-    // its frame until the next.
-    let clock_w = crate::svg::text_width("t = 000.0 s", 12.0) + 8.0;
-    let _ = writeln!(
-        o,
-        r#"<rect x="{:.1}" y="{:.1}" width="{clock_w:.1}" height="18" fill="white" fill-opacity="0.85"/>"#,
-        mb.x1 - clock_w - 2.0,
-        mb.y0 + 2.0
-    );
-    let clock_frames = frame_indices(frames.len(), 150);
-    for (k, &fi) in clock_frames.iter().enumerate() {
-        let from = if k == 0 {
-            0.0
-        } else {
-            (frames[fi].time / t_end).clamp(0.0, 1.0)
-        };
-        let until = clock_frames
-            .get(k + 1)
-            .map(|&n| (frames[n].time / t_end).clamp(0.0, 1.0));
-        let anim = match (k, until) {
-            (0, Some(u)) => format!(r#"values="1;0" keyTimes="0;{u:.5}""#),
-            (_, Some(u)) => format!(r#"values="0;1;0" keyTimes="0;{from:.5};{u:.5}""#),
-            (0, None) => r#"values="1" keyTimes="0""#.to_string(),
-            (_, None) => format!(r#"values="0;1" keyTimes="0;{from:.5}""#),
-        };
+        let sub = self.positions(|f| f.subgoal);
+        let h = (s * 0.35).clamp(4.0, 7.0);
         let _ = writeln!(
             o,
-            r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end" opacity="{}">t = {:.1} s<animate attributeName="opacity" {anim} calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/></text>"#,
-            mb.x1 - 6.0,
-            mb.y0 + 15.0,
-            if k == 0 { 1 } else { 0 },
-            frames[fi].time
+            r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="discrete" {timing}/><polygon points="0,{:.1} {h:.1},0 0,{h:.1} {:.1},0" fill="{}" stroke="white"/></g>"#,
+            sub[0],
+            sub.join(";"),
+            -h,
+            -h,
+            palette::SUBGOAL.hex(),
         );
     }
-    fig.to_svg_with(&o)
+
+    /// `at(frame)` of every frame in pixels, as `x,y` texts.
+    fn positions(&self, at: impl Fn(&Frame) -> (f64, f64)) -> Vec<String> {
+        self.frames
+            .iter()
+            .map(|f| {
+                let (x, y) = self.to_px(at(f));
+                format!("{x:.1},{y:.1}")
+            })
+            .collect()
+    }
+
+    /// Moving obstacles at their true positions.
+    fn moving_obstacles(&self, o: &mut String) {
+        let (s, timing) = (self.s, &self.timing);
+        let res = self.scenario.map.resolution();
+        for m in &self.scenario.moving_obstacles {
+            let pos = self.positions(|f| m.position_at(f.time));
+            let _ = writeln!(
+                o,
+                r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="linear" {timing}/><circle r="{:.1}" fill="{}" fill-opacity="0.85" stroke="{}"/></g>"#,
+                pos[0],
+                pos.join(";"),
+                (m.radius / res * s).max(2.0),
+                palette::MOVING.hex(),
+                palette::OBSTACLE.hex(),
+            );
+        }
+    }
+
+    /// The robot: position, and heading unwrapped so that the rotation never spins round.
+    fn robot(&self, o: &mut String) {
+        let (s, timing) = (self.s, &self.timing);
+        let res = self.scenario.map.resolution();
+        let pos = self.positions(|f| (f.pose.x, f.pose.y));
+        let mut angles = Vec::with_capacity(self.frames.len());
+        let mut prev: Option<f64> = None;
+        for f in self.frames {
+            // SVG rotates clockwise on a y-down canvas: minus the counter-clockwise yaw.
+            let mut a = -f.pose.theta.to_degrees();
+            if let Some(p) = prev {
+                a += ((p - a) / 360.0).round() * 360.0;
+            }
+            prev = Some(a);
+            angles.push(format!("{a:.1}"));
+        }
+        let r_robot = (self.scenario.robot.radius / res * s).max(3.0);
+        let r_coll = self.scenario.dwa.collision_radius / res * s;
+        let _ = writeln!(
+            o,
+            r#"<g transform="translate({})"><animateTransform attributeName="transform" type="translate" values="{}" calcMode="linear" {timing}/><g transform="rotate({})"><animateTransform attributeName="transform" type="rotate" values="{}" calcMode="linear" {timing}/><circle r="{r_coll:.1}" fill="none" stroke="{c}" stroke-dasharray="3 2" stroke-width="1"/><circle r="{r_robot:.1}" fill="{c}"/><line x1="0" y1="0" x2="{:.1}" y2="0" stroke="{c}" stroke-width="2"/></g></g>"#,
+            pos[0],
+            pos.join(";"),
+            angles[0],
+            angles.join(";"),
+            s.max(r_robot * 2.0),
+            c = palette::TRAJECTORY.hex()
+        );
+    }
+
+    /// The progress bar along the bottom edge of the map, and the clock: simulated time in
+    /// tenths of a second, one text per frame, each shown from its frame until the next.
+    fn progress_and_clock(&self, o: &mut String) {
+        let dur = self.dur;
+        let mb = self.fig.map_bounds();
+        let _ = writeln!(
+            o,
+            r#"<rect x="{:.1}" y="{:.1}" width="0" height="4" fill="{}"><animate attributeName="width" values="0;{:.1}" dur="{dur:.2}s" repeatCount="indefinite"/></rect>"#,
+            mb.x0,
+            mb.y1 - 4.0,
+            palette::TRAJECTORY.hex(),
+            mb.x1 - mb.x0
+        );
+        let clock_w = crate::svg::text_width("t = 000.0 s", 12.0) + 8.0;
+        let _ = writeln!(
+            o,
+            r#"<rect x="{:.1}" y="{:.1}" width="{clock_w:.1}" height="18" fill="white" fill-opacity="0.85"/>"#,
+            mb.x1 - clock_w - 2.0,
+            mb.y0 + 2.0
+        );
+        let frames = self.frames;
+        let clock_frames = frame_indices(frames.len(), 150);
+        for (k, &fi) in clock_frames.iter().enumerate() {
+            let from = if k == 0 {
+                0.0
+            } else {
+                self.at(frames[fi].time)
+            };
+            let until = clock_frames.get(k + 1).map(|&n| self.at(frames[n].time));
+            let anim = match (k, until) {
+                (0, Some(u)) => format!(r#"values="1;0" keyTimes="0;{u:.5}""#),
+                (_, Some(u)) => format!(r#"values="0;1;0" keyTimes="0;{from:.5};{u:.5}""#),
+                (0, None) => r#"values="1" keyTimes="0""#.to_string(),
+                (_, None) => format!(r#"values="0;1" keyTimes="0;{from:.5}""#),
+            };
+            let _ = writeln!(
+                o,
+                r#"<text x="{:.1}" y="{:.1}" font-size="12" text-anchor="end" opacity="{}">t = {:.1} s<animate attributeName="opacity" {anim} calcMode="discrete" dur="{dur:.2}s" repeatCount="indefinite"/></text>"#,
+                mb.x1 - 6.0,
+                mb.y0 + 15.0,
+                if k == 0 { 1 } else { 0 },
+                frames[fi].time
+            );
+        }
+    }
 }
 
 /// Writes [`episode_animation_svg`] to `path` (which must end in `.svg`).

@@ -7,7 +7,9 @@ use fusionnav_experiments::global::{
     global_report, paper_maps, paper_maps_embedded, verdict, GlobalMethod, MapReport, MethodRow,
     VerdictRow, RUN_BATCH, VERDICT_METHODS,
 };
-use fusionnav_experiments::movingai::{movingai_aggregate_files, movingai_methods, AggregateRow};
+use fusionnav_experiments::movingai::{
+    movingai_aggregate_files, movingai_methods, AggregateRow, MovingAiMethod,
+};
 use fusionnav_experiments::paper::PlannerRow;
 use fusionnav_experiments::stats::{MedianInterval, PairedTTest, Wilcoxon};
 use std::path::PathBuf;
@@ -169,7 +171,7 @@ fn print_map_report(r: &MapReport) {
             println!(
                 "  {} vs conventional (paper): {}",
                 row.method,
-                wilcoxon_text(&row.vs_first_wilcoxon, &row.time_ratio_vs_first)
+                wilcoxon_text(&row.vs_baseline_wilcoxon, &row.time_ratio_vs_baseline)
             );
         }
     }
@@ -229,11 +231,9 @@ fn print_verdict(rows: &[VerdictRow], aggregate: &[AggregateRow]) {
         ]);
     }
     print!("{t}");
-    // The Moving AI aggregate names its rows; the verdict's methods keep their display names there.
-    let wanted = VERDICT_METHODS.map(GlobalMethod::name);
     let mine: Vec<&AggregateRow> = aggregate
         .iter()
-        .filter(|r| wanted.contains(&r.method.as_str()))
+        .filter(|r| matches!(r.method, MovingAiMethod::Global(m) if VERDICT_METHODS.contains(&m)))
         .collect();
     if mine.is_empty() {
         return;
@@ -248,7 +248,7 @@ fn print_verdict(rows: &[VerdictRow], aggregate: &[AggregateRow]) {
     ]);
     for r in mine {
         m.row(vec![
-            r.method.clone(),
+            r.method.to_string(),
             format!("{:.4}", r.length_ratio_median),
             format!("{:.4}", r.length_ratio_worst),
             format!("{:.3}", r.expanded_ratio_median),
@@ -279,7 +279,7 @@ fn print_aggregate(files: &[PathBuf], rows: &[AggregateRow]) {
     ]);
     for r in rows {
         t.row(vec![
-            r.method.clone(),
+            r.method.to_string(),
             r.queries.to_string(),
             format!("{:.4}", r.length_ratio_median),
             format!("{:.4}", r.length_ratio_worst),

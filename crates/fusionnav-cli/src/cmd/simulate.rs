@@ -8,7 +8,7 @@ use crate::outputs::{Output, Outputs};
 use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::nav::{read_weights, Method};
-use fusionnav::sim::{run_episode, summary, Episode, Outcome};
+use fusionnav::sim::{run_episode, summary, Episode, Outcome, Scenario};
 use std::process::ExitCode;
 
 /// The method named on the command line.
@@ -80,110 +80,22 @@ pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
     } = SimulateConfig::new(args)?;
     let scenario = cfg.load_scenario(&args.scenario, args.profile)?;
     if args.print_config {
-        let resolved = scenario.resolve()?;
-        if args.json {
-            let rows: Vec<_> = resolved
-                .entries
-                .iter()
-                .map(|e| serde_json::json!({"key": e.key, "value": e.value, "source": e.source.to_string()}))
-                .collect();
-            println!(
-                "{}",
-                serde_json::json!({"scenario": args.scenario.display().to_string(), "profile": scenario.profile.name(), "settings": rows})
-            );
-        } else {
-            println!(
-                "# {} (profile {})",
-                args.scenario.display(),
-                scenario.profile
-            );
-            print!("{}", resolved.table());
-        }
+        print_config(args, &scenario)?;
         return Ok(Exit::Success.into());
     }
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let episode = run_episode(&scenario, method, weights)
         .with_context(|| format!("{}", args.scenario.display()))?;
-    let m = &episode.metrics;
     if args.json {
-        let mut v = serde_json::to_value(m)?;
-        v["method"] = serde_json::json!(method.name());
-        v["scenario"] = serde_json::json!(args.scenario.display().to_string());
-        v["weights"] = serde_json::to_value(episode.weights)?;
-        v["profile"] = serde_json::json!(scenario.profile.name());
-        v["reason"] = serde_json::json!(episode.reason);
-        v["events"] = serde_json::to_value(&episode.events)?;
-        v["replan_log"] = serde_json::to_value(&episode.replan_log)?;
-        v["final_pose"] = serde_json::json!([
-            episode.final_pose.x,
-            episode.final_pose.y,
-            episode.final_pose.theta
-        ]);
-        v["plans"] = serde_json::json!(episode.plans.len());
-        if args.timing {
-            v["timing"] = timing_json(&episode);
-        }
-        println!("{v}");
+        println!(
+            "{}",
+            episode_report_json(args, method, &scenario, &episode)?
+        );
     } else {
-        println!("scenario           {}", args.scenario.display());
-        println!("method             {}", method.name());
-        println!(
-            "outcome            {}",
-            serde_json::to_value(m.outcome)?.as_str().unwrap_or("?")
-        );
-        println!("path length        {:.2} m", m.path_length);
-        println!("navigation time    {:.1} s (simulated)", m.nav_time_s);
-        println!(
-            "planning CPU       {:.2} ms in all; per cycle {:.4} ms mean, {:.4} ms max",
-            m.planning_ms_total, m.cycle_ms_mean, m.cycle_ms_max
-        );
-        println!("min clearance      {:.3} m", m.min_clearance);
-        println!("global replans     {}", m.replans);
-        println!("collisions         {}", m.collisions);
-        println!("braking cycles     {} of {}", m.braking_cycles, m.cycles);
-        println!("profile            {}", scenario.profile);
-        println!("recoveries         {}", m.recoveries);
-        for e in &episode.events {
-            println!(
-                "  {:>7.1} s  {:<16} at ({:.2}, {:.2}): {}",
-                e.time, e.kind, e.at.0, e.at.1, e.reason
-            );
-        }
-        for r in &episode.replan_log {
-            let arrived = r
-                .arrived
-                .map_or("not arrived".to_string(), |a| format!("arrived {a:.1} s"));
-            println!(
-                "  replan ({}) requested {:.1} s, {arrived}: {} expansions, modelled {:.1} ms, {}{}{}",
-                r.reason,
-                r.requested,
-                r.expansions,
-                r.modelled_s * 1e3,
-                if r.found { "found" } else { "no path" },
-                r.start_substitute
-                    .map_or(String::new(), |c| format!(" from the nearest safe cell {c}")),
-                if r.asynchronous { "" } else { " (in the cycle)" }
-            );
-        }
-        println!("why it ended       {}", episode.reason);
-        if args.timing {
-            print_timing(&episode, scenario.dwa.control_period);
-        }
+        print_episode(args, method, &scenario, &episode)?;
     }
     if let Some(dir) = &args.rosbag {
-        let bag = fusionnav_ros2::record::record_episode(&scenario, &episode, dir)
-            .with_context(|| format!("--rosbag {}", dir.display()))?;
-        let counts: Vec<String> = bag
-            .topics
-            .iter()
-            .map(|t| format!("{} {}", t.name, t.count))
-            .collect();
-        eprintln!(
-            "rosbag {}: {} messages ({})",
-            dir.display(),
-            bag.message_count,
-            counts.join(", ")
-        );
+        write_rosbag(dir, &scenario, &episode)?;
     }
     if trace.is_some() {
         outs.put(trace.as_ref(), episode.trace_csv())?;
@@ -201,12 +113,141 @@ pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
         fig
     })?;
     outs.commit()?;
-    Ok(if m.outcome == Outcome::Reached {
+    Ok(if episode.metrics.outcome == Outcome::Reached {
         Exit::Success
     } else {
         Exit::NotReached
     }
     .into())
+}
+
+/// `--print-config`: every resolved value with where it came from.
+fn print_config(args: &SimulateArgs, scenario: &Scenario) -> Result<()> {
+    let resolved = scenario.resolve()?;
+    if args.json {
+        let rows: Vec<_> = resolved
+            .entries
+            .iter()
+            .map(|e| serde_json::json!({"key": e.key, "value": e.value, "source": e.source.to_string()}))
+            .collect();
+        println!(
+            "{}",
+            serde_json::json!({"scenario": args.scenario.display().to_string(), "profile": scenario.profile.name(), "settings": rows})
+        );
+    } else {
+        println!(
+            "# {} (profile {})",
+            args.scenario.display(),
+            scenario.profile
+        );
+        print!("{}", resolved.table());
+    }
+    Ok(())
+}
+
+/// The `--json` object of an episode.
+fn episode_report_json(
+    args: &SimulateArgs,
+    method: Method,
+    scenario: &Scenario,
+    episode: &Episode,
+) -> Result<serde_json::Value> {
+    let mut v = serde_json::to_value(episode.metrics)?;
+    v["method"] = serde_json::json!(method.name());
+    v["scenario"] = serde_json::json!(args.scenario.display().to_string());
+    v["weights"] = serde_json::to_value(episode.weights)?;
+    v["profile"] = serde_json::json!(scenario.profile.name());
+    v["reason"] = serde_json::json!(episode.reason);
+    v["events"] = serde_json::to_value(&episode.events)?;
+    v["replan_log"] = serde_json::to_value(&episode.replan_log)?;
+    v["final_pose"] = serde_json::json!([
+        episode.final_pose.x,
+        episode.final_pose.y,
+        episode.final_pose.theta
+    ]);
+    v["plans"] = serde_json::json!(episode.plans.len());
+    if args.timing {
+        v["timing"] = timing_json(episode);
+    }
+    Ok(v)
+}
+
+/// The readable report of an episode: metrics, events, replans, why it ended.
+fn print_episode(
+    args: &SimulateArgs,
+    method: Method,
+    scenario: &Scenario,
+    episode: &Episode,
+) -> Result<()> {
+    let m = &episode.metrics;
+    println!("scenario           {}", args.scenario.display());
+    println!("method             {}", method.name());
+    println!(
+        "outcome            {}",
+        serde_json::to_value(m.outcome)?.as_str().unwrap_or("?")
+    );
+    println!("path length        {:.2} m", m.path_length);
+    println!("navigation time    {:.1} s (simulated)", m.nav_time_s);
+    println!(
+        "planning CPU       {:.2} ms in all; per cycle {:.4} ms mean, {:.4} ms max",
+        m.planning_ms_total, m.cycle_ms_mean, m.cycle_ms_max
+    );
+    println!("min clearance      {:.3} m", m.min_clearance);
+    println!("global replans     {}", m.replans);
+    println!("collisions         {}", m.collisions);
+    println!("braking cycles     {} of {}", m.braking_cycles, m.cycles);
+    println!("profile            {}", scenario.profile);
+    println!("recoveries         {}", m.recoveries);
+    for e in &episode.events {
+        println!(
+            "  {:>7.1} s  {:<16} at ({:.2}, {:.2}): {}",
+            e.time, e.kind, e.at.0, e.at.1, e.reason
+        );
+    }
+    for r in &episode.replan_log {
+        let arrived = r
+            .arrived
+            .map_or("not arrived".to_string(), |a| format!("arrived {a:.1} s"));
+        println!(
+            "  replan ({}) requested {:.1} s, {arrived}: {} expansions, modelled {:.1} ms, {}{}{}",
+            r.reason,
+            r.requested,
+            r.expansions,
+            r.modelled_s * 1e3,
+            if r.found { "found" } else { "no path" },
+            r.start_substitute.map_or(String::new(), |c| format!(
+                " from the nearest safe cell {c}"
+            )),
+            if r.asynchronous {
+                ""
+            } else {
+                " (in the cycle)"
+            }
+        );
+    }
+    println!("why it ended       {}", episode.reason);
+    if args.timing {
+        print_timing(episode, scenario.dwa.control_period);
+    }
+    Ok(())
+}
+
+/// `--rosbag DIR`: the episode recorded as a ROS 2 bag; its topics' counts on stderr.
+fn write_rosbag(dir: &std::path::Path, scenario: &Scenario, episode: &Episode) -> Result<()> {
+    let bag = fusionnav_ros2::record::record_episode(scenario, episode, dir)
+        .with_context(|| format!("--rosbag {}", dir.display()))?;
+    let counts: Vec<String> = bag
+        .topics
+        .iter()
+        .map(|t| format!("{} {}", t.name, t.count))
+        .collect();
+    eprintln!(
+        "rosbag {}: {} messages ({})",
+        dir.display(),
+        bag.message_count,
+        counts.join(", ")
+    );
+    Ok(())
 }
 
 /// The wall-clock statistics of an episode as JSON (mean, p99, max in ms).

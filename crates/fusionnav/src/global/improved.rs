@@ -524,6 +524,21 @@ struct Derived<'a> {
     counts: Option<&'a ObstacleCounts>,
 }
 
+/// What one search pass runs on: the grid with what is derived from it, the endpoints, the
+/// pass's switches and its budget.
+#[derive(Clone, Copy)]
+struct Pass<'a> {
+    grid: &'a OccupancyGrid,
+    derived: Derived<'a>,
+    start: Cell,
+    goal: Cell,
+    /// Table 1's pruning (off for the fallback and the detour guard's retry).
+    prune: bool,
+    /// (cell, incoming direction) states instead of cells.
+    heading: bool,
+    budget: Budget,
+}
+
 /// The paper's improved A* (see the [module docs](self)), a [`GlobalPlanner`] named
 /// `improved`. Holds the shared search loop with its reusable
 /// [`SearchWorkspace`](super::search::SearchWorkspace), and what it derives from the last grid
@@ -623,55 +638,39 @@ impl ImprovedAStar {
 
     /// One search pass, [`search`](Self::search) on the costmap's terrain when `costed` is given,
     /// else on the grid's (uniform steps; nothing beyond the move masks is read).
-    #[allow(clippy::too_many_arguments)]
     fn search_on(
         &mut self,
-        grid: &OccupancyGrid,
+        pass: Pass,
         costed: Option<&CostTerrain>,
-        derived: Derived,
-        start: Cell,
-        goal: Cell,
-        prune: bool,
-        heading: bool,
-        budget: Budget,
         stats: &mut SearchStats,
     ) -> Result<Option<u32>, LimitHit> {
         match costed {
-            Some(terrain) => self.search(
-                grid, terrain, derived, start, goal, prune, heading, budget, stats,
-            ),
-            None => self.search(
-                grid,
-                &UniformTerrain::new(grid),
-                derived,
-                start,
-                goal,
-                prune,
-                heading,
-                budget,
-                stats,
-            ),
+            Some(terrain) => self.search(pass, terrain, stats),
+            None => self.search(pass, &UniformTerrain::new(pass.grid), stats),
         }
     }
 
-    /// One search pass on `terrain` (over `grid`, whose move masks `derived` holds) in the
-    /// shared [`SearchCore`]: the successors of [`ImprovedStep::successors`] (Table 1's pruning
-    /// when `prune`, eq. 16-17's turn penalty), the heuristic of [`heuristic_units`] (eq. 15),
-    /// closed states re-opened ([`OpenPolicy::Reopening`]); `heading` selects (cell, direction)
-    /// states. Returns the goal state reached; adds to `stats`.
-    #[allow(clippy::too_many_arguments)]
+    /// One search pass on `terrain` (over `pass.grid`, whose move masks `pass.derived` holds)
+    /// in the shared [`SearchCore`]: the successors of [`ImprovedStep::successors`] (Table 1's
+    /// pruning when `pass.prune`, eq. 16-17's turn penalty), the heuristic of
+    /// [`heuristic_units`] (eq. 15), closed states re-opened ([`OpenPolicy::Reopening`]);
+    /// `pass.heading` selects (cell, direction) states. Returns the goal state reached; adds to
+    /// `stats`.
     fn search<T: Terrain>(
         &mut self,
-        grid: &OccupancyGrid,
+        pass: Pass,
         terrain: &T,
-        derived: Derived,
-        start: Cell,
-        goal: Cell,
-        prune: bool,
-        heading: bool,
-        budget: Budget,
         stats: &mut SearchStats,
     ) -> Result<Option<u32>, LimitHit> {
+        let Pass {
+            grid,
+            derived,
+            start,
+            goal,
+            prune,
+            heading,
+            budget,
+        } = pass;
         let cfg = self.config;
         let n = grid.len();
         let counts = if cfg.adaptive_heuristic != AdaptiveHeuristic::Off {
@@ -988,17 +987,26 @@ impl ImprovedAStar {
             moves: &cache.moves,
             counts: cache.counts.as_ref(),
         };
+        let pass = Pass {
+            grid,
+            derived,
+            start,
+            goal,
+            prune: cfg.prune,
+            heading,
+            budget,
+        };
         let mut found = self
-            .search_on(
-                grid, costed, derived, start, goal, cfg.prune, heading, budget, &mut stats,
-            )
+            .search_on(pass, costed, &mut stats)
             .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         if found.is_none() && cfg.prune && cfg.fallback {
             stats.fallback_used = true;
+            let unpruned = Pass {
+                prune: false,
+                ..pass
+            };
             found = self
-                .search_on(
-                    grid, costed, derived, start, goal, false, heading, budget, &mut stats,
-                )
+                .search_on(unpruned, costed, &mut stats)
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
         }
         if found.is_none() {
@@ -1021,7 +1029,7 @@ impl ImprovedAStar {
         if !cfg.detour_guard {
             return Ok(plan);
         }
-        self.guard_detour(grid, derived, inflated, start, goal, heading, budget, plan)
+        self.guard_detour(pass, inflated, plan)
     }
 
     /// The detour guard (see the [module docs](self)): `plan` unless it is longer than
@@ -1029,18 +1037,13 @@ impl ImprovedAStar {
     /// [`ShorterPath`] search bounded by `length / detour_bound`); then the unpruned search's
     /// path if that is short enough, else the shortest path, smoothed. Every search's
     /// expansions are counted.
-    #[allow(clippy::too_many_arguments)]
     fn guard_detour(
         &mut self,
-        grid: &OccupancyGrid,
-        derived: Derived,
+        pass: Pass,
         inflated: &mut Option<(f64, OccupancyGrid)>,
-        start: Cell,
-        goal: Cell,
-        heading: bool,
-        budget: Budget,
         plan: Plan,
     ) -> Result<Plan, PlanError> {
+        let (grid, start, goal) = (pass.grid, pass.start, pass.goal);
         let bound = self.config.detour_bound.max(1.0);
         let length = polyline_length_cells(&plan.waypoints);
         let slack = 1e-9 * length.max(1.0);
@@ -1059,10 +1062,12 @@ impl ImprovedAStar {
         };
         stats.detour_guard_used = true;
         if self.config.prune {
+            let unpruned = Pass {
+                prune: false,
+                ..pass
+            };
             let found = self
-                .search_on(
-                    grid, None, derived, start, goal, false, heading, budget, &mut stats,
-                )
+                .search_on(unpruned, None, &mut stats)
                 .map_err(|hit| PlanError::LimitReached(hit, stats))?;
             if found.is_some() {
                 let retry = self.finish(grid, inflated, start, stats);

@@ -702,17 +702,7 @@ impl Navigator {
             let result = self.plan_now(known, pose);
             self.replanner
                 .record_synchronous(time, reason, &result, t0.elapsed());
-            return match result {
-                Ok(plan) => {
-                    self.adopt(known, plan, time);
-                    self.replans += 1;
-                    true
-                }
-                Err(_) => {
-                    self.replan_failures += 1;
-                    false
-                }
-            };
+            return self.take_replan(known, result, time);
         }
         if self.replanner.is_pending() {
             return false;
@@ -771,17 +761,7 @@ impl Navigator {
         };
         // The plan was made on the map of the request: check it again if the map has changed.
         self.generation = self.request_generation;
-        match arrival.result {
-            Ok(plan) => {
-                self.adopt(known, plan, time);
-                self.replans += 1;
-                true
-            }
-            Err(_) => {
-                self.replan_failures += 1;
-                false
-            }
-        }
+        self.take_replan(known, arrival.result, time)
     }
 
     /// `known` with the impassable cells marked occupied (except `from` and the goal).
@@ -796,6 +776,26 @@ impl Navigator {
         for &c in &self.impassable {
             if c != from && c != self.goal_cell {
                 g.set(c, crate::grid::CellState::Occupied);
+            }
+        }
+    }
+
+    /// A replan's result, counted: a path is adopted (true), a failure is counted (false).
+    fn take_replan(
+        &mut self,
+        known: &OccupancyGrid,
+        result: Result<Plan, PlanError>,
+        time: f64,
+    ) -> bool {
+        match result {
+            Ok(plan) => {
+                self.adopt(known, plan, time);
+                self.replans += 1;
+                true
+            }
+            Err(_) => {
+                self.replan_failures += 1;
+                false
             }
         }
     }

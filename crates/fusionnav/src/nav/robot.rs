@@ -635,9 +635,6 @@ pub fn inflation_radius(inscribed: f64, radius: f64, resolution: f64, k: f64) ->
 /// Fails when two names of a limit disagree, or a resolved setting is out of range.
 pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
     inp.robot.validate()?;
-    let dd = DwaConfig::default();
-    let nd = NavigatorConfig::default();
-    let sd = SimSettings::default();
     let mut book = Book {
         given: inp.given,
         derive: inp.profile == Profile::Robust,
@@ -647,8 +644,64 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
     let mut dwa = inp.dwa.clone();
     let mut nav = *inp.navigator;
     let res = inp.resolution;
+    // The robot, its limits written into the DWA and the navigator.
+    let (r, inscribed) = robot_radius(&mut book, &robot);
+    let (v, v_min) = speed_limits(&mut book, &robot, &dwa)?;
+    let (w, a, alpha) = turn_and_acceleration_limits(&mut book, &robot, &dwa)?;
+    let rip = rotate_in_place(&mut book, &robot, &nav)?;
+    let body = Body {
+        r,
+        res,
+        v,
+        v_min,
+        w,
+        a,
+        alpha,
+    };
+    apply_limits(&mut book, &mut robot, &mut dwa, &mut nav, body, rip);
+    let local = local_map_and_dwa(&mut book, inp, &mut dwa, body);
+    let allowance = navigator_distances(&mut book, &mut nav, &mut dwa, body);
+    let sim = judge(&mut book, inp, body, local, allowance);
+    let (costmap, inflation_radius) = global_costmap(&mut book, inp, body);
+    dwa.validate()?;
+    nav.validate().map_err(RobotError::Navigator)?;
+    Ok(Resolved {
+        robot,
+        dwa,
+        navigator: nav,
+        sim,
+        inflation_radius,
+        inscribed_radius: inscribed,
+        costmap,
+        entries: book.entries,
+    })
+}
 
-    // The robot.
+/// The robot's resolved size and limits (SI) and the map's resolution: what the distances of
+/// [`resolve`] derive from.
+#[derive(Clone, Copy)]
+struct Body {
+    /// `robot.radius`, m.
+    r: f64,
+    /// The map's resolution, m per cell.
+    res: f64,
+    /// `robot.max_vel_x`, m/s.
+    v: f64,
+    /// `robot.min_vel_x`, m/s.
+    v_min: f64,
+    /// `robot.max_vel_theta`, rad/s.
+    w: f64,
+    /// `robot.acc_lim_x`, m/s².
+    a: f64,
+    /// `robot.acc_lim_theta`, rad/s².
+    alpha: f64,
+}
+
+/// Degrees to radians.
+const DEG: f64 = std::f64::consts::PI / 180.0;
+
+/// `robot.radius` (and the footprint's inscribed radius): (radius, inscribed radius).
+fn robot_radius(book: &mut Book, robot: &RobotConfig) -> (f64, f64) {
     let r = robot.radius;
     let radius_source = if book.given.contains("robot.radius") {
         Source::File("robot.radius")
@@ -666,8 +719,19 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
             Source::Derived("inscribed radius of footprint"),
         );
     }
+    (r, inscribed)
+}
+
+/// `robot.max_vel_x` and `robot.min_vel_x` (negative by the formula when the robot can reverse
+/// and no minimum is given).
+fn speed_limits(
+    book: &mut Book,
+    robot: &RobotConfig,
+    dwa: &DwaConfig,
+) -> Result<(f64, f64), RobotError> {
+    let dd = DwaConfig::default();
     let (v, s) = limit(
-        &book,
+        book,
         "robot.max_vel_x",
         robot.max_vel_x,
         "dwa.max_speed",
@@ -677,7 +741,7 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
     )?;
     book.push("robot.max_vel_x", fmt_num(v), s);
     let (mut v_min, mut s_min) = limit(
-        &book,
+        book,
         "robot.min_vel_x",
         robot.min_vel_x,
         "dwa.min_speed",
@@ -697,19 +761,28 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         )));
     }
     book.push("robot.min_vel_x", fmt_num(v_min), s_min);
-    let deg = std::f64::consts::PI / 180.0;
+    Ok((v, v_min))
+}
+
+/// `robot.max_vel_theta`, `robot.acc_lim_x` and `robot.acc_lim_theta` (angles in radians).
+fn turn_and_acceleration_limits(
+    book: &mut Book,
+    robot: &RobotConfig,
+    dwa: &DwaConfig,
+) -> Result<(f64, f64, f64), RobotError> {
+    let dd = DwaConfig::default();
     let (w, s) = limit(
-        &book,
+        book,
         "robot.max_vel_theta",
         robot.max_vel_theta,
         "dwa.max_yaw_rate_deg",
         dwa.max_yaw_rate_deg,
         dd.max_yaw_rate_deg,
-        deg,
+        DEG,
     )?;
     book.push("robot.max_vel_theta", fmt_num(w), s);
     let (a, s) = limit(
-        &book,
+        book,
         "robot.acc_lim_x",
         robot.acc_lim_x,
         "dwa.max_accel",
@@ -719,15 +792,26 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
     )?;
     book.push("robot.acc_lim_x", fmt_num(a), s);
     let (alpha, s) = limit(
-        &book,
+        book,
         "robot.acc_lim_theta",
         robot.acc_lim_theta,
         "dwa.max_yaw_accel_deg",
         dwa.max_yaw_accel_deg,
         dd.max_yaw_accel_deg,
-        deg,
+        DEG,
     )?;
     book.push("robot.acc_lim_theta", fmt_num(alpha), s);
+    Ok((w, a, alpha))
+}
+
+/// `robot.rotate_in_place`, which must agree with `navigator.rotate_in_place` when both are
+/// given.
+fn rotate_in_place(
+    book: &mut Book,
+    robot: &RobotConfig,
+    nav: &NavigatorConfig,
+) -> Result<bool, RobotError> {
+    let nd = NavigatorConfig::default();
     let nav_rip_given = book.given.contains("navigator.rotate_in_place")
         || nav.rotate_in_place != nd.rotate_in_place;
     let (rip, s) = match (robot.rotate_in_place, nav_rip_given) {
@@ -747,6 +831,27 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         (None, false) => (nav.rotate_in_place, Source::Default),
     };
     book.push("robot.rotate_in_place", rip.to_string(), s);
+    Ok(rip)
+}
+
+/// `robot.can_reverse`, then the resolved limits written into the robot, the DWA (its older
+/// names) and the navigator.
+fn apply_limits(
+    book: &mut Book,
+    robot: &mut RobotConfig,
+    dwa: &mut DwaConfig,
+    nav: &mut NavigatorConfig,
+    body: Body,
+    rip: bool,
+) {
+    let Body {
+        v,
+        v_min,
+        w,
+        a,
+        alpha,
+        ..
+    } = body;
     book.push(
         "robot.can_reverse",
         (v_min < 0.0).to_string(),
@@ -764,12 +869,25 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
     robot.can_reverse = Some(v_min < 0.0);
     dwa.max_speed = v;
     dwa.min_speed = v_min;
-    dwa.max_yaw_rate_deg = w / deg;
+    dwa.max_yaw_rate_deg = w / DEG;
     dwa.max_accel = a;
-    dwa.max_yaw_accel_deg = alpha / deg;
+    dwa.max_yaw_accel_deg = alpha / DEG;
     nav.rotate_in_place = rip;
+}
 
-    // The local map and the DWA.
+/// The local map (`sim.local_resolution`, `sim.obstacle_inset`) and the DWA's distances and
+/// resolutions; returns the local map's resolution.
+fn local_map_and_dwa(book: &mut Book, inp: &Inputs, dwa: &mut DwaConfig, body: Body) -> f64 {
+    let (dd, sd) = (DwaConfig::default(), SimSettings::default());
+    let Body {
+        r,
+        res,
+        v,
+        v_min,
+        w,
+        a,
+        alpha,
+    } = body;
     let local = book.num(
         "sim.local_resolution",
         inp.sim.local_resolution,
@@ -812,10 +930,21 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         dwa.yaw_rate_resolution_deg,
         dd.yaw_rate_resolution_deg,
         formula::YAW_RATE_RESOLUTION,
-        || (2.0 * alpha * dt).min(2.0 * w) / 20.0 / deg,
+        || (2.0 * alpha * dt).min(2.0 * w) / 20.0 / DEG,
     );
+    local
+}
 
-    // The navigator.
+/// The navigator's distances (and the DWA's `predict_time`, which follows its lookahead);
+/// returns `navigator.recovery.movement_time_allowance`.
+fn navigator_distances(
+    book: &mut Book,
+    nav: &mut NavigatorConfig,
+    dwa: &mut DwaConfig,
+    body: Body,
+) -> f64 {
+    let (dd, nd) = (DwaConfig::default(), NavigatorConfig::default());
+    let Body { r, res, v, a, .. } = body;
     nav.d_th = book.num("navigator.d_th", nav.d_th, nd.d_th, formula::D_TH, || {
         (2.0 * r).max(res)
     });
@@ -873,9 +1002,14 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
             nd.recovery.movement_time_allowance,
         ),
     );
+    allowance
+}
 
-    // The episode's judge.
-    let sim = SimSettings {
+/// The episode's judge (`[sim]`'s goal tolerance and stuck rule), with the local map's settings.
+fn judge(book: &mut Book, inp: &Inputs, body: Body, local: f64, allowance: f64) -> SimSettings {
+    let sd = SimSettings::default();
+    let Body { r, res, .. } = body;
+    SimSettings {
         goal_tolerance: book.num(
             "sim.goal_tolerance",
             inp.sim.goal_tolerance,
@@ -898,10 +1032,14 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
             || (r / 4.0).max(res / 10.0),
         ),
         local_resolution: local,
-        obstacle_inset: inset,
-    };
+        obstacle_inset: inp.sim.obstacle_inset,
+    }
+}
 
-    // The global plan's costmap (the navigator's rule for `enabled`: robust yes, paper no).
+/// The global plan's costmap (the navigator's rule for `enabled`: robust yes, paper no), every
+/// value filled in; with its inflation radius.
+fn global_costmap(book: &mut Book, inp: &Inputs, body: Body) -> (CostmapConfig, f64) {
+    let Body { r, res, .. } = body;
     let cm = inp.costmap;
     book.push(
         "costmap.enabled",
@@ -958,19 +1096,7 @@ pub fn resolve(inp: &Inputs) -> Result<Resolved, RobotError> {
         inflation_radius: Some(inflation_radius),
         ..*cm
     };
-
-    dwa.validate()?;
-    nav.validate().map_err(RobotError::Navigator)?;
-    Ok(Resolved {
-        robot,
-        dwa,
-        navigator: nav,
-        sim,
-        inflation_radius,
-        inscribed_radius: inscribed,
-        costmap,
-        entries: book.entries,
-    })
+    (costmap, inflation_radius)
 }
 
 #[cfg(test)]

@@ -51,6 +51,7 @@
 //! No allocation per cycle once the buffers have grown (they are kept in the planner).
 
 mod config;
+mod cycle;
 mod evaluate;
 pub mod rollout;
 pub mod window;
@@ -325,16 +326,7 @@ impl LocalPlanner for Dwa {
     fn compute(&mut self, state: &RobotState, goal: (f64, f64), view: &LocalView) -> DwaOutput {
         self.evals.clear();
         self.best.clear();
-        let mut out = DwaOutput {
-            twist: Twist::ZERO,
-            braking: true,
-            admissible: 0,
-            sampled: 0,
-            illegal: IllegalCounts::default(),
-            score: 0.0,
-            clearance: 0.0,
-            start_clearance: 0.0,
-        };
+        let mut out = cycle::nothing_chosen();
         if !(state.pose.is_finite()
             && state.twist.is_finite()
             && goal.0.is_finite()
@@ -344,23 +336,7 @@ impl LocalPlanner for Dwa {
         }
         let l = self.limits;
         // 1. The window and its samples.
-        let ((vlo, vhi), (wlo, whi)) = self.window(state.twist);
-        axis_samples(
-            vlo,
-            vhi,
-            state.twist.v,
-            l.v_res,
-            l.max_v_n,
-            &mut self.v_samples,
-        );
-        axis_samples(
-            wlo,
-            whi,
-            state.twist.omega,
-            l.w_res,
-            l.max_w_n,
-            &mut self.w_samples,
-        );
+        self.sample_window(state.twist);
         // 2. The rollouts' per-cycle context (escape rule thresholds) and the critics' prepare.
         let start = state.pose;
         let (mut ctx, start_clearance) = RolloutCtx::new(
@@ -393,94 +369,22 @@ impl LocalPlanner for Dwa {
             clearance_cap: l.cap,
             horizon,
         };
-        for (critic, &w) in self.critics.iter_mut().zip(&self.weights) {
-            if w != 0.0 {
-                critic.prepare(&cycle);
-            }
+        cycle::prepare_critics(&mut self.critics, &self.weights, &cycle);
+        // 3. Roll out, check, score, choose by eq. 11.
+        let (chosen, escape) = cycle::Samples {
+            limits: l,
+            start,
+            horizon,
+            v_samples: &self.v_samples,
+            w_samples: &self.w_samples,
+            unit: &mut self.unit,
+            circle_min2: &mut self.circle_min2,
+            evals: &mut self.evals,
+            critics: &self.critics,
+            weights: &self.weights,
         }
-        // 3. Roll out, check, score; a second time without the stopping check when it left
-        // nothing admissible (no rollout can stop safely: the robot is committed after all).
-        let nw = self.w_samples.len();
-        let mut escape: Option<(f64, Twist)> = None;
-        let mut chosen = None;
-        for _pass in 0..2 {
-            out.admissible = 0;
-            out.illegal = IllegalCounts::default();
-            self.evals.clear();
-            self.evals
-                .resize(self.v_samples.len() * nw, Evaluation::UNSCORED);
-            for (iw, &omega) in self.w_samples.iter().enumerate() {
-                unit_offsets(
-                    start.theta,
-                    omega,
-                    l.step_dt,
-                    l.steps,
-                    &ctx.lookup,
-                    &mut self.unit,
-                );
-                for (iv, &v) in self.v_samples.iter().enumerate() {
-                    let stop = stopping_distance(v, l.accel, l.dt);
-                    let ro = ctx.run(v, omega, &self.unit, &mut self.circle_min2);
-                    if ctx.committed
-                        && ro.hit_time.is_finite()
-                        && escape.is_none_or(|(t, _)| ro.hit_time > t)
-                    {
-                        escape = Some((ro.hit_time, Twist::new(v, omega)));
-                    }
-                    let free_distance = if ro.illegal.is_none() {
-                        v.abs() * horizon + ro.end_margin
-                    } else {
-                        0.0
-                    };
-                    let mut illegal = ro.illegal;
-                    if illegal.is_none()
-                        && !(stop <= free_distance
-                            && omega.abs() <= (2.0 * free_distance * l.yaw_accel).sqrt())
-                    {
-                        illegal = Some(IllegalReason::CannotStop);
-                    }
-                    let twist = Twist::new(v, omega);
-                    let mut raw = CriticScores::default();
-                    match illegal {
-                        Some(reason) => out.illegal.count(reason),
-                        None => {
-                            out.admissible += 1;
-                            let t = Trajectory {
-                                twist,
-                                end: ro.end,
-                                clearance: ro.clearance,
-                                time_to_collision: ro.time_to_collision,
-                            };
-                            for ((r, critic), &w) in
-                                raw.0.iter_mut().zip(&self.critics).zip(&self.weights)
-                            {
-                                if w != 0.0 {
-                                    *r = critic.score(&t);
-                                }
-                            }
-                        }
-                    }
-                    self.evals[iv * nw + iw] = Evaluation {
-                        twist,
-                        illegal,
-                        end: ro.end,
-                        clearance: ro.clearance,
-                        free_distance,
-                        raw,
-                        score: 0.0,
-                    };
-                }
-            }
-            out.sampled = self.evals.len();
-            chosen = evaluate(&mut self.evals, &CriticScores(self.weights));
-            if chosen.is_some() || ctx.brake.is_none() {
-                break;
-            }
-            ctx.brake = None;
-            ctx.committed = true;
-        }
-
-        // 4. Eq. 11 (above), then the command.
+        .choose(&mut ctx, &mut out);
+        // 4. The command.
         match chosen {
             // Committed (a predicted mover reaches the robot wherever it stops) and nothing is
             // admissible: braking waits for the hit; the rollout that meets the mover latest
@@ -500,23 +404,8 @@ impl LocalPlanner for Dwa {
                 out.score = best_score;
                 out.clearance = e.clearance;
                 // Re-roll the winner into the pose buffer.
-                let (v, omega) = (e.twist.v, e.twist.omega);
-                unit_offsets(
-                    start.theta,
-                    omega,
-                    l.step_dt,
-                    l.steps,
-                    &ctx.lookup,
-                    &mut self.unit,
-                );
-                self.best.push(start);
-                for (k, &[ux, uy, _, _]) in self.unit.iter().enumerate() {
-                    self.best.push(Pose::new(
-                        start.x + v * ux,
-                        start.y + v * uy,
-                        normalize_angle(start.theta + omega * l.step_dt * (k + 1) as f64),
-                    ));
-                }
+                let (unit, best) = (&mut self.unit, &mut self.best);
+                cycle::trace_best(&l, start, e.twist, &ctx.lookup, unit, best);
             }
         }
         out
