@@ -24,10 +24,10 @@ use super::stats::{mean, median};
 use super::ExperimentError;
 use fusionnav::global::astar::AStarConfig;
 use fusionnav::global::improved::ImprovedConfig;
-use fusionnav::global::PlanError;
 use fusionnav::global::PlannerConfig;
+use fusionnav::global::{Plan, PlanError};
 use fusionnav::grid::OccupancyGrid;
-use fusionnav::io::movingai::{read_map, read_scen, Scenario};
+use fusionnav::io::movingai::{read_map, read_scen, ScenQuery, Scenario};
 use serde::Serialize;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -192,29 +192,7 @@ pub fn movingai_aggregate(
     sets: &[ScenSet],
     configs: &[(MovingAiMethod, PlannerConfig)],
 ) -> Vec<AggregateRow> {
-    struct Acc {
-        found: usize,
-        no_path: usize,
-        fallback: usize,
-        guard: usize,
-        length_ratios: Vec<f64>,
-        expanded_ratios: Vec<f64>,
-        expanded_total: usize,
-        ms: f64,
-    }
-    let mut acc: Vec<Acc> = configs
-        .iter()
-        .map(|_| Acc {
-            found: 0,
-            no_path: 0,
-            fallback: 0,
-            guard: 0,
-            length_ratios: Vec::new(),
-            expanded_ratios: Vec::new(),
-            expanded_total: 0,
-            ms: 0.0,
-        })
-        .collect();
+    let mut acc: Vec<Acc> = configs.iter().map(|_| Acc::default()).collect();
     let mut queries = 0;
     for set in sets {
         let mut planners: Vec<_> = configs.iter().map(|(_, s)| s.build()).collect();
@@ -227,36 +205,11 @@ pub fn movingai_aggregate(
                 continue;
             };
             let mut base_expanded = None;
-            for (i, planner) in planners.iter_mut().enumerate() {
+            for (planner, a) in planners.iter_mut().zip(&mut acc) {
                 let t0 = Instant::now();
                 let result = planner.plan(&set.grid, start, goal);
-                let a = &mut acc[i];
                 a.ms += t0.elapsed().as_secs_f64() * 1e3;
-                let expanded = match &result {
-                    Ok(plan) => {
-                        a.found += 1;
-                        a.fallback += usize::from(plan.stats.fallback_used);
-                        a.guard += usize::from(plan.stats.detour_guard_used);
-                        if q.optimal > 0.0 {
-                            let len = plan.metrics(1.0).length;
-                            a.length_ratios.push(len / q.optimal);
-                        }
-                        plan.stats.expanded
-                    }
-                    Err(e) => {
-                        if !q.unreachable() {
-                            a.no_path += 1;
-                        }
-                        match e {
-                            PlanError::NoPath(stats) => {
-                                a.fallback += usize::from(stats.fallback_used);
-                                stats.expanded
-                            }
-                            _ => 0,
-                        }
-                    }
-                };
-                a.expanded_total += expanded;
+                let expanded = a.add(q, &result);
                 let base = *base_expanded.get_or_insert(expanded);
                 if base > 0 {
                     a.expanded_ratios.push(expanded as f64 / base as f64);
@@ -267,23 +220,74 @@ pub fn movingai_aggregate(
     configs
         .iter()
         .zip(acc)
-        .map(|(&(method, spec), a)| AggregateRow {
-            method,
-            config: spec,
-            queries,
-            found: a.found,
-            no_path: a.no_path,
-            fallback_used: a.fallback,
-            detour_guard_used: a.guard,
-            length_ratio_median: median(&a.length_ratios).unwrap_or(0.0),
-            length_ratio_mean: mean(&a.length_ratios).unwrap_or(0.0),
-            length_ratio_worst: a.length_ratios.iter().copied().fold(0.0, f64::max),
-            expanded_ratio_median: median(&a.expanded_ratios).unwrap_or(0.0),
-            expanded_ratio_mean: mean(&a.expanded_ratios).unwrap_or(0.0),
-            expanded_total: a.expanded_total,
-            total_ms: a.ms,
-        })
+        .map(|(&(method, spec), a)| a.row(method, spec, queries))
         .collect()
+}
+
+/// One method's sums over the queries of [`movingai_aggregate`].
+#[derive(Default)]
+struct Acc {
+    found: usize,
+    no_path: usize,
+    fallback: usize,
+    guard: usize,
+    length_ratios: Vec<f64>,
+    expanded_ratios: Vec<f64>,
+    expanded_total: usize,
+    ms: f64,
+}
+
+impl Acc {
+    /// Adds the result of query `q` (but its time and expansion ratio); returns its expanded
+    /// nodes.
+    fn add(&mut self, q: &ScenQuery, result: &Result<Plan, PlanError>) -> usize {
+        let expanded = match result {
+            Ok(plan) => {
+                self.found += 1;
+                self.fallback += usize::from(plan.stats.fallback_used);
+                self.guard += usize::from(plan.stats.detour_guard_used);
+                if q.optimal > 0.0 {
+                    let len = plan.metrics(1.0).length;
+                    self.length_ratios.push(len / q.optimal);
+                }
+                plan.stats.expanded
+            }
+            Err(e) => {
+                if !q.unreachable() {
+                    self.no_path += 1;
+                }
+                match e {
+                    PlanError::NoPath(stats) => {
+                        self.fallback += usize::from(stats.fallback_used);
+                        stats.expanded
+                    }
+                    _ => 0,
+                }
+            }
+        };
+        self.expanded_total += expanded;
+        expanded
+    }
+
+    /// The row of `method` over `queries` queries.
+    fn row(self, method: MovingAiMethod, config: PlannerConfig, queries: usize) -> AggregateRow {
+        AggregateRow {
+            method,
+            config,
+            queries,
+            found: self.found,
+            no_path: self.no_path,
+            fallback_used: self.fallback,
+            detour_guard_used: self.guard,
+            length_ratio_median: median(&self.length_ratios).unwrap_or(0.0),
+            length_ratio_mean: mean(&self.length_ratios).unwrap_or(0.0),
+            length_ratio_worst: self.length_ratios.iter().copied().fold(0.0, f64::max),
+            expanded_ratio_median: median(&self.expanded_ratios).unwrap_or(0.0),
+            expanded_ratio_mean: mean(&self.expanded_ratios).unwrap_or(0.0),
+            expanded_total: self.expanded_total,
+            total_ms: self.ms,
+        }
+    }
 }
 
 /// [`load_scen_set`] on each file, then [`movingai_aggregate`].
