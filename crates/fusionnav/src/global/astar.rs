@@ -41,10 +41,7 @@ use serde::{Deserialize, Serialize};
 use std::f64::consts::SQRT_2;
 use std::time::Instant;
 
-/// Cost of a straight step inside the search (fixed point, see the [module docs](self)).
-pub const UNIT: f64 = 67_108_864.0;
-/// Cost of a diagonal step inside the search: `round(sqrt(2) * UNIT)`.
-pub const DIAG_UNITS: f64 = 94_906_266.0;
+pub use super::search::{DIAG_UNITS, UNIT};
 
 /// The heuristic of an [`AStar`] search: an estimate of the remaining cost in cells.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]

@@ -49,13 +49,18 @@
 //! assert!(!ws.is_closed(2));
 //! ```
 
-use super::astar::{DIAG_UNITS, UNIT};
 use super::limits::{Budget, LimitHit};
 use super::SearchStats;
 use crate::grid::costmap::{INSCRIBED_INFLATED_OBSTACLE, MAX_NON_OBSTACLE, NO_INFORMATION};
 use crate::grid::{
     Cell, CellState, Costmap, DiagonalRule, Direction, OccupancyGrid, UnknownPolicy,
 };
+
+/// Cost of a straight step inside the search (fixed point, see
+/// [`astar`](super::astar)'s module docs).
+pub const UNIT: f64 = 67_108_864.0;
+/// Cost of a diagonal step inside the search: `round(sqrt(2) * UNIT)`.
+pub const DIAG_UNITS: f64 = 94_906_266.0;
 
 /// The parent of a root state (the start).
 pub const NO_PARENT: u32 = u32::MAX;

@@ -11,10 +11,11 @@ use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
 use super::profile::Profile;
 use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
-use super::replanner::{PlanInput, ReplanClock, ReplanRecord, Replanner};
+use super::replanner::{plan_with_costmap, PlanInput, ReplanClock, ReplanRecord, Replanner};
+pub use super::replanner::{safe_start_search_radius, SAFE_START_SEARCH_RADII};
 use super::tracker::{Tracker, TrackerConfig};
 use crate::config::InvalidField;
-use crate::global::{AStar, BoxedPlanner, GlobalPlanner, Plan, PlanError, PlannerConfig};
+use crate::global::{AStar, BoxedPlanner, Plan, PlanError, PlannerConfig};
 use crate::grid::{Cell, Costmap, CostmapConfig, DistanceField, OccupancyGrid};
 use crate::local::{
     normalize_angle, Circle, ConfigError, Dwa, DwaConfig, DwaWeights, IllegalReason, LocalPlanner,
@@ -228,7 +229,7 @@ impl HeadingSchedule {
 #[derive(Clone, Debug)]
 pub struct MethodSpec {
     /// The global planner, built by [`Navigator::new`] (or replaced by any
-    /// [`GlobalPlanner`] through [`Navigator::with_planner`]).
+    /// [`GlobalPlanner`](crate::global::GlobalPlanner) through [`Navigator::with_planner`]).
     pub planner: PlannerConfig,
     /// How the sub-goal is chosen.
     pub guidance: Guidance,
@@ -391,17 +392,6 @@ impl PlanCostmap {
     }
 }
 
-/// How far the nearest safe cell may lie from a start that is not safe, in inscribed radii
-/// (at least two cells): a robot whose centre has come within its radius of an obstacle, or onto
-/// one, is at most about this far from a cell it may plan from.
-pub const SAFE_START_SEARCH_RADII: f64 = 2.0;
-
-/// The search radius of the nearest-safe-cell start on `costmap`, m:
-/// `max(SAFE_START_SEARCH_RADII * inscribed_radius, 2 * resolution)`.
-pub fn safe_start_search_radius(costmap: &Costmap) -> f64 {
-    (SAFE_START_SEARCH_RADII * costmap.params().inscribed_radius).max(2.0 * costmap.resolution())
-}
-
 /// The largest clearance (m, on the local map's distance field) across the passage that path
 /// cell `cells[i]` lies in, capped at `radius`: read at points half a local cell apart along the
 /// normal to the path's direction there (from the path cells `ceil(radius / res)` before and
@@ -443,63 +433,6 @@ fn passage_clearance(p: &Perception, cells: &[Cell], i: usize, radius: f64) -> f
         }
     }
     best
-}
-
-/// Plans on `costmap` when one is given, else on `grid` itself. On the costmap:
-/// 1. from `from` (an inscribed start may leave through the inscribed cells within the
-///    inscribed radius of it, the costmap search's own rule);
-/// 2. when that fails and `from` is not [safe](Costmap::is_safe) (lethal or inscribed): from the
-///    nearest safe cell within [`safe_start_search_radius`], the way out to it prefixed to the
-///    path and named by [`Plan::start_substitute`] ([`Costmap::way_to_safe_cell`]; Nav2's
-///    NavFn and Smac planners instead clear the start cell and plan from it);
-/// 3. when that fails too (or the planner cannot search a costmap): on `grid` with
-///    `fallback_used` set; if that fails and no safe cell was within the radius, the error is
-///    [`PlanError::NoSafeStart`].
-///
-/// A search limit is an answer, not a reason to try further. Used inside the cycle and on the
-/// planner thread.
-pub(crate) fn plan_with_costmap(
-    planner: &mut dyn GlobalPlanner,
-    grid: &OccupancyGrid,
-    costmap: Option<&Costmap>,
-    from: Cell,
-    goal: Cell,
-) -> Result<Plan, PlanError> {
-    let Some(costmap) = costmap else {
-        return planner.plan(grid, from, goal);
-    };
-    match planner.plan_on_costmap(grid, costmap, from, goal) {
-        Err(e @ PlanError::LimitReached(..)) => return Err(e),
-        Err(_) => {}
-        ok => return ok,
-    }
-    let radius = safe_start_search_radius(costmap);
-    let mut no_safe_cell = false;
-    if !costmap.is_safe(costmap.cost(from)) {
-        match costmap.way_to_safe_cell(from, radius) {
-            Some(way) => {
-                let safe = way[way.len() - 1];
-                match planner.plan_on_costmap(grid, costmap, safe, goal) {
-                    Err(e @ PlanError::LimitReached(..)) => return Err(e),
-                    Err(_) => {}
-                    Ok(plan) => return Ok(plan.after_way_out(&way)),
-                }
-            }
-            None => no_safe_cell = true,
-        }
-    }
-    match planner.plan(grid, from, goal) {
-        Ok(mut plan) => {
-            plan.stats.fallback_used = true;
-            Ok(plan)
-        }
-        Err(e @ PlanError::LimitReached(..)) => Err(e),
-        Err(_) if no_safe_cell => Err(PlanError::NoSafeStart {
-            start: from,
-            radius_m: radius,
-        }),
-        Err(e) => Err(e),
-    }
 }
 
 impl Navigator {
@@ -559,7 +492,7 @@ impl Navigator {
         })
     }
 
-    /// The same navigator planning with `planner`, any [`GlobalPlanner`], in place of the one
+    /// The same navigator planning with `planner`, any [`GlobalPlanner`](crate::global::GlobalPlanner), in place of the one
     /// its [`MethodSpec::planner`] names (call it before [`start`](Self::start)).
     ///
     /// ```
@@ -1501,6 +1434,7 @@ fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::global::GlobalPlanner;
     use crate::grid::CellState;
 
     #[test]

@@ -48,7 +48,7 @@
 //! assert_eq!((rec.requested, rec.arrived, rec.expansions), (0.0, Some(0.1), 30));
 //! ```
 
-use crate::global::{BoxedPlanner, Plan, PlanError};
+use crate::global::{BoxedPlanner, GlobalPlanner, Plan, PlanError};
 use crate::grid::{Cell, Costmap, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 use std::thread::JoinHandle;
@@ -298,13 +298,7 @@ impl Replanner {
         }
         let handle = std::thread::spawn(move || {
             let t0 = Instant::now();
-            let result = super::navigator::plan_with_costmap(
-                planner.as_mut(),
-                &grid,
-                costmap.as_ref(),
-                from,
-                goal,
-            );
+            let result = plan_with_costmap(planner.as_mut(), &grid, costmap.as_ref(), from, goal);
             Output {
                 planner,
                 result,
@@ -393,6 +387,74 @@ impl Replanner {
             }
         }
         out
+    }
+}
+
+/// How far the nearest safe cell may lie from a start that is not safe, in inscribed radii
+/// (at least two cells): a robot whose centre has come within its radius of an obstacle, or onto
+/// one, is at most about this far from a cell it may plan from.
+pub const SAFE_START_SEARCH_RADII: f64 = 2.0;
+
+/// The search radius of the nearest-safe-cell start on `costmap`, m:
+/// `max(SAFE_START_SEARCH_RADII * inscribed_radius, 2 * resolution)`.
+pub fn safe_start_search_radius(costmap: &Costmap) -> f64 {
+    (SAFE_START_SEARCH_RADII * costmap.params().inscribed_radius).max(2.0 * costmap.resolution())
+}
+
+/// Plans on `costmap` when one is given, else on `grid` itself. On the costmap:
+/// 1. from `from` (an inscribed start may leave through the inscribed cells within the
+///    inscribed radius of it, the costmap search's own rule);
+/// 2. when that fails and `from` is not [safe](Costmap::is_safe) (lethal or inscribed): from the
+///    nearest safe cell within [`safe_start_search_radius`], the way out to it prefixed to the
+///    path and named by [`Plan::start_substitute`] ([`Costmap::way_to_safe_cell`]; Nav2's
+///    NavFn and Smac planners instead clear the start cell and plan from it);
+/// 3. when that fails too (or the planner cannot search a costmap): on `grid` with
+///    `fallback_used` set; if that fails and no safe cell was within the radius, the error is
+///    [`PlanError::NoSafeStart`].
+///
+/// A search limit is an answer, not a reason to try further. Used inside the cycle and on the
+/// planner thread.
+pub(crate) fn plan_with_costmap(
+    planner: &mut dyn GlobalPlanner,
+    grid: &OccupancyGrid,
+    costmap: Option<&Costmap>,
+    from: Cell,
+    goal: Cell,
+) -> Result<Plan, PlanError> {
+    let Some(costmap) = costmap else {
+        return planner.plan(grid, from, goal);
+    };
+    match planner.plan_on_costmap(grid, costmap, from, goal) {
+        Err(e @ PlanError::LimitReached(..)) => return Err(e),
+        Err(_) => {}
+        ok => return ok,
+    }
+    let radius = safe_start_search_radius(costmap);
+    let mut no_safe_cell = false;
+    if !costmap.is_safe(costmap.cost(from)) {
+        match costmap.way_to_safe_cell(from, radius) {
+            Some(way) => {
+                let safe = way[way.len() - 1];
+                match planner.plan_on_costmap(grid, costmap, safe, goal) {
+                    Err(e @ PlanError::LimitReached(..)) => return Err(e),
+                    Err(_) => {}
+                    Ok(plan) => return Ok(plan.after_way_out(&way)),
+                }
+            }
+            None => no_safe_cell = true,
+        }
+    }
+    match planner.plan(grid, from, goal) {
+        Ok(mut plan) => {
+            plan.stats.fallback_used = true;
+            Ok(plan)
+        }
+        Err(e @ PlanError::LimitReached(..)) => Err(e),
+        Err(_) if no_safe_cell => Err(PlanError::NoSafeStart {
+            start: from,
+            radius_m: radius,
+        }),
+        Err(e) => Err(e),
     }
 }
 
