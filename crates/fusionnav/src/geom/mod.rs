@@ -1,5 +1,5 @@
-//! Plane geometry: world points, angles, segments, and the one grid raycast
-//! ([`GridRay`]).
+//! Plane geometry: world points, angles, segments, polylines with arc lengths ([`Polyline`]),
+//! and the one grid raycast ([`GridRay`]).
 //!
 //! World points are [`Point`]s, `(x, y)` in metres in the world frame (a documented alias of a
 //! tuple, so every existing `(f64, f64)` is one). Angles are radians, counter-clockwise from the
@@ -17,8 +17,10 @@
 //! assert!((normalize_angle(3.0 * PI) - PI).abs() < 1e-12);
 //! ```
 
+pub mod polyline;
 pub mod raycast;
 
+pub use polyline::Polyline;
 pub use raycast::GridRay;
 
 use std::f64::consts::{PI, TAU};
