@@ -9,13 +9,14 @@
 //! the map: first, every cell a beam passes through before its end is cleared of earlier marks;
 //! then every return that lands in a cell the map says is free marks that cell and is an
 //! *unexplained point* (the map lacks what reflected it: an unknown static obstacle or a moving
-//! one). Returns on the map's own obstacles (within [`POSE_TOLERANCE`] of them) or off the map are
-//! explained and change nothing; the
-//! map's cells themselves are never changed (the given map is trusted, as in `fusionnav::sim`).
-//! A cell marked for [`STATIC_SCANS`] scans or more (no beam has passed through it since) holds
-//! something that stands still (a box the map lacks): its returns, and those in the cells next
-//! to it (a pose a little off puts them there), are no longer unexplained points, so a node does not hand a static obstacle to its local planner as moving ones (which
-//! the navigator waits for, as for people, forever); the mark keeps it in the known map. A
+//! one). Returns on the map's own obstacles (within [`POSE_TOLERANCE`] of them) or off the map
+//! are explained and change nothing; the map's cells themselves are never changed (the given map
+//! is trusted, as in `fusionnav::sim`). A cell marked for [`STATIC_SCANS`] scans or more (no beam
+//! has passed through it since) holds something that stands still (a box the map lacks): its
+//! returns, and those in the cells next to it (a pose a little off puts them there), are no
+//! longer unexplained points, so a node does not hand a static obstacle to its local planner as
+//! moving ones (which the navigator waits for, as for people, forever); the mark keeps it in the
+//! known map. A
 //! mover's returns land in cells it has just entered, marked a scan or two ago, and stay points.
 //!
 //! ```
