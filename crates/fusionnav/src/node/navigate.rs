@@ -177,9 +177,8 @@ pub struct NavNode {
     generation: u64,
     circles: Vec<Circle>,
     stop_reason: Option<String>,
-    last_scan: Option<Instant>,
-    /// The last scan's stamp (s, the node's clock).
-    last_scan_stamp: f64,
+    /// The last scan's arrival and stamp (s, the node's clock).
+    last_scan: Option<(Instant, f64)>,
     odom: VecDeque<OdomSample>,
     points: Vec<(f64, f64)>,
     costmap_sent: Option<u64>,
@@ -206,7 +205,6 @@ impl NavNode {
             circles: Vec::new(),
             stop_reason: None,
             last_scan: None,
-            last_scan_stamp: 0.0,
             odom: VecDeque::new(),
             points: Vec::new(),
             costmap_sent: None,
@@ -311,8 +309,7 @@ impl NavNode {
 
     /// A laser scan of `geometry` stamped `stamp` (s), arrived `at`.
     pub fn scan(&mut self, geometry: &ScanGeometry, ranges: &[f32], stamp: f64, at: Instant) {
-        self.last_scan = Some(at);
-        self.last_scan_stamp = stamp;
+        self.last_scan = Some((at, stamp));
         let Some(pose) = self.pose_at(stamp) else {
             return;
         };
@@ -438,11 +435,10 @@ impl NavNode {
         }
         // When the scan's points were seen, on the navigator's clock: its stamp on the
         // simulated clock, its arrival on the wall clock.
-        let seen_at = match (sim_now, self.last_scan) {
-            (Some(_), _) => Some(self.last_scan_stamp - self.started_sim),
-            (None, Some(at)) => Some(elapsed - at.elapsed().as_secs_f64()),
-            (None, None) => None,
-        };
+        let seen_at = self.last_scan.map(|(at, stamp)| match sim_now {
+            Some(_) => stamp - self.started_sim,
+            None => elapsed - at.elapsed().as_secs_f64(),
+        });
         self.drive(elapsed, seen_at, pose, twist, out);
         Ok(())
     }
@@ -568,7 +564,7 @@ impl NavNode {
         let timeout = self.active.params.scan_timeout;
         let scan_age = self
             .last_scan
-            .map_or(f64::INFINITY, |at| at.elapsed().as_secs_f64());
+            .map_or(f64::INFINITY, |(at, _)| at.elapsed().as_secs_f64());
         if timeout <= 0.0 || scan_age <= timeout {
             return true;
         }
