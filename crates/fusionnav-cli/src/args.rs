@@ -137,6 +137,15 @@ pub struct BenchNavArgs {
     /// Print the failed episodes with why they ended.
     #[arg(long)]
     pub failures: bool,
+    /// Turn on the robust profile's crossing gate in every scenario (`[navigator]
+    /// crossing_gate = true`: wait outside a mover's lane until it can be crossed).
+    #[arg(long)]
+    pub crossing_gate: bool,
+    /// Give the robot a perfect tracker in every scenario (`[sim] exact_movers = true`: each
+    /// mover seen with its true velocity and turning point), to measure what better prediction
+    /// could give.
+    #[arg(long)]
+    pub exact_movers: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

@@ -42,6 +42,8 @@ impl<'a> BenchNavConfig<'a> {
             for (flag, given) in [
                 ("--reference-paths", args.reference_paths.is_some()),
                 ("--weights", args.weights.is_some()),
+                ("--crossing-gate", args.crossing_gate),
+                ("--exact-movers", args.exact_movers),
             ] {
                 if given {
                     return Err(usage!(
@@ -129,6 +131,11 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
     };
     if scenarios.is_empty() {
         anyhow::bail!("{}: no scenario files (*.toml) to run", dir.display());
+    }
+    let mut scenarios = scenarios;
+    for s in &mut scenarios {
+        s.navigator.crossing_gate |= args.crossing_gate;
+        s.sim.exact_movers |= args.exact_movers;
     }
     let lengths = reference
         .as_deref()

@@ -47,6 +47,7 @@
 //! assert!(cmd.twist.v <= 0.03 + 1e-9); // one control period of acceleration
 //! ```
 
+pub mod crossing;
 pub mod following;
 pub mod key_nodes;
 pub mod knowledge;

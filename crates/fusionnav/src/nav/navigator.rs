@@ -15,6 +15,7 @@ use super::replanner::{plan_with_costmap, PlanInput, ReplanClock, ReplanRecord, 
 pub use super::replanner::{safe_start_search_radius, SAFE_START_SEARCH_RADII};
 use super::tracker::{Tracker, TrackerConfig};
 use crate::config::InvalidField;
+use crate::geom::point_segment_distance;
 use crate::global::{AStar, BoxedPlanner, Plan, PlanError, PlannerConfig};
 use crate::grid::{Cell, Costmap, CostmapConfig, DistanceField, OccupancyGrid};
 use crate::local::{
@@ -75,6 +76,11 @@ pub struct NavigatorConfig {
     /// expansion on one core of the 2-core reference machine, measured by
     /// `cargo bench -p fusionnav --bench navigation`). Must be finite and `>= 0`.
     pub planner_seconds_per_expansion: f64,
+    /// Robust profile: wait outside a tracked mover's lane until the robot can cross it before
+    /// the mover comes ([`crossing`](super::crossing)). Default false: on the development and
+    /// held-out sets it cut the collisions while moving but reached no more goals (README,
+    /// "the crossing gate").
+    pub crossing_gate: bool,
 }
 
 impl Default for NavigatorConfig {
@@ -92,6 +98,7 @@ impl Default for NavigatorConfig {
             tracker: TrackerConfig::default(),
             replan_asynchronous: true,
             planner_seconds_per_expansion: 1e-6,
+            crossing_gate: false,
         }
     }
 }
@@ -325,8 +332,16 @@ pub struct Navigator {
     events: Vec<NavEvent>,
     rotating: bool,
     braking_since: Option<f64>,
+    /// The crossing gate ([`crossing`](super::crossing)): since when the robot holds before a
+    /// mover's lane, and until when the gate is off after a hold that lasted too long.
+    holding_since: Option<f64>,
+    gate_off_until: f64,
     last_illegal: Option<IllegalReason>,
     impassable: Vec<Cell>,
+    /// Path cells in the lane of a mover that kept the robot from passing, planned round until
+    /// `avoid_until` (then forgotten: the mover may be gone).
+    avoid: Vec<Cell>,
+    avoid_until: f64,
     /// The (plan count, known-map generation) at which the path was last checked for cells too
     /// narrow for the DWA ([`mark_too_narrow_cells`](Self::mark_too_narrow_cells)).
     narrow_checked: Option<(usize, u64)>,
@@ -479,8 +494,12 @@ impl Navigator {
             events: Vec::new(),
             rotating: false,
             braking_since: None,
+            holding_since: None,
+            gate_off_until: f64::NEG_INFINITY,
             last_illegal: None,
             impassable: Vec::new(),
+            avoid: Vec::new(),
+            avoid_until: 0.0,
             narrow_checked: None,
             costmap: PlanCostmap::default(),
             replanner: Replanner::new(
@@ -593,6 +612,11 @@ impl Navigator {
         let goal_cell = cell_at(known, goal.0, goal.1).map_err(PlanError::GoalOutside)?;
         self.goal_cell = goal_cell;
         self.recovery = Recovery::default();
+        self.holding_since = None;
+        self.gate_off_until = f64::NEG_INFINITY;
+        // A mover's lane marked for the last goal says nothing about this one.
+        self.avoid.clear();
+        self.avoid_until = 0.0;
         self.recovery
             .checker
             .reset(0.0, (start.x, start.y), start.distance_to(goal.0, goal.1));
@@ -616,7 +640,7 @@ impl Navigator {
     fn plan_now(&mut self, known: &OccupancyGrid, pose: Pose) -> Result<Plan, PlanError> {
         let from = cell_at(known, pose.x, pose.y).map_err(PlanError::StartOutside)?;
         let marked;
-        let grid = if self.impassable.is_empty() {
+        let grid = if self.impassable.is_empty() && self.avoid.is_empty() {
             known
         } else {
             marked = self.marked_grid(known, from);
@@ -713,7 +737,7 @@ impl Navigator {
 
     /// Marks the impassable cells occupied on `g` (except `from` and the goal).
     fn mark_impassable(&self, g: &mut OccupancyGrid, from: Cell) {
-        for &c in &self.impassable {
+        for &c in self.impassable.iter().chain(&self.avoid) {
             if c != from && c != self.goal_cell {
                 g.set(c, crate::grid::CellState::Occupied);
             }
@@ -837,6 +861,9 @@ impl Navigator {
     /// the DWA.
     pub fn step(&mut self, time: f64, state: &RobotState, p: &Perception) -> NavCommand {
         let pose = state.pose;
+        if time > self.avoid_until {
+            self.avoid.clear();
+        }
         let mut replanned = self.replanner.is_pending() && self.collect_replan(p.known, time);
         if p.generation != self.generation && !self.replanner.is_pending() {
             self.generation = p.generation;
@@ -897,6 +924,11 @@ impl Navigator {
             None
         };
         let subgoal = yield_to.unwrap_or(subgoal);
+        let hold = if robust && yield_to.is_none() {
+            self.crossing_hold(time, state)
+        } else {
+            None
+        };
         if robust && yield_to.is_none() {
             let plans_before = self.plans.len();
             let commanded = self.recover(time, state, p, chosen);
@@ -926,6 +958,8 @@ impl Navigator {
             let cap = self.speed_limit(pose, subgoal);
             Some(if yield_to.is_some() {
                 self.dwa.config().max_speed
+            } else if let Some(h) = hold {
+                cap.min(approach_speed(h, 0.0, self.dwa.config().max_accel))
             } else {
                 cap
             })
@@ -960,6 +994,62 @@ impl Navigator {
             replanned,
             recovery: None,
         }
+    }
+
+    /// The crossing gate ([`crossing::hold_distance`](super::crossing::hold_distance)), when
+    /// [`NavigatorConfig::crossing_gate`] is on: how far the robot may drive before a mover's lane
+    /// it cannot cross yet. While it holds, the progress checker waits with it; a hold longer
+    /// than `movement_time_allowance` turns the gate off for as long.
+    fn crossing_hold(&mut self, time: f64, state: &RobotState) -> Option<f64> {
+        let pose = state.pose;
+        if !self.config.crossing_gate || time < self.gate_off_until {
+            self.holding_since = None;
+            return None;
+        }
+        let movers = self.tracker.movers();
+        if movers.is_empty() {
+            self.holding_since = None;
+            return None;
+        }
+        let c = self.dwa.config();
+        let v0 = state.twist.v.max(0.0);
+        let fast = c.max_speed;
+        // The speed the robot crosses at, at worst: what covers a look-ahead in the horizon.
+        let typical = fast
+            .min(self.config.lookahead / c.predict_time.max(1e-9))
+            .max(v0);
+        let rule = super::crossing::CrossingRule {
+            collision_radius: c.collision_radius,
+            margin: c.collision_radius.max(0.05) * 0.25,
+            max_speed: fast,
+            min_crossing_speed: typical,
+            max_accel: c.max_accel,
+            horizon: 2.0 * self.config.lookahead + v0 * v0 / (2.0 * c.max_accel.max(1e-9)),
+            reach_time: c.predict_time,
+        };
+        let mut path = std::mem::take(&mut self.path_buf);
+        self.polyline
+            .remaining_from(self.segment, self.arc, &mut path);
+        path.insert(0, (pose.x, pose.y));
+        let hold = super::crossing::hold_distance(&path, v0, &movers, &rule);
+        self.path_buf = path;
+        match hold {
+            Some(_) => {
+                let since = *self.holding_since.get_or_insert(time);
+                let max_hold = self.config.recovery.movement_time_allowance;
+                if time - since > max_hold {
+                    self.holding_since = None;
+                    self.gate_off_until = time + max_hold;
+                    return None;
+                }
+                let goal_dist = pose.distance_to(self.goal.0, self.goal.1);
+                self.recovery
+                    .checker
+                    .reset(time, (pose.x, pose.y), goal_dist);
+            }
+            None => self.holding_since = None,
+        }
+        hold
     }
 
     /// The yield rule's way out of a tracked mover's lane
@@ -1198,6 +1288,8 @@ impl Navigator {
             // and patrol box are then what the robot needs to wait for it and pass.
             if !self.mover_near(pos) {
                 self.tracker = Tracker::new(self.config.tracker);
+            } else {
+                self.avoid_mover_lanes(time, pose, p);
             }
             self.mark_narrow_cells_ahead(p);
             self.replan(p.known, pose, time, "recovery");
@@ -1278,6 +1370,49 @@ impl Navigator {
             }
         }
         marked
+    }
+
+    /// Marks the path cells ahead (up to two look-ahead distances) that lie in the lane of a
+    /// moving obstacle near the robot (within its radius plus the collision radius of the line
+    /// it walks on, `movement_time_allowance` of walking either way) as cells to plan round for
+    /// the next two `movement_time_allowance`s, so the recovery's plan goes round them; the
+    /// cells next to the robot stay free, so a plan may still cross the lane from where the
+    /// robot stands (what it does in `a_mover_that_keeps_closing_the_way_is_planned_round`).
+    fn avoid_mover_lanes(&mut self, time: f64, pose: Pose, p: &Perception) {
+        let r = self.dwa.config().collision_radius;
+        let keep = r + p.known.resolution();
+        let reach = 2.0 * self.config.lookahead;
+        let allowance = self.config.recovery.movement_time_allowance;
+        // Each mover's lane: its walk's two ends and the half width.
+        type Lane = ((f64, f64), (f64, f64), f64);
+        let lanes: Vec<Lane> = self
+            .tracker
+            .circles()
+            .iter()
+            .filter(|c| (c.x - pose.x).hypot(c.y - pose.y) - c.radius < reach)
+            .map(|c| (c.at(-allowance), c.at(allowance), c.radius + r))
+            .collect();
+        if lanes.is_empty() {
+            return;
+        }
+        let first = self.cell_index.min(self.cells.len());
+        for &c in &self.cells[first..] {
+            let centre = p.known.cell_center(c);
+            if (centre.0 - pose.x).hypot(centre.1 - pose.y) > reach {
+                break;
+            }
+            let near = |q: (f64, f64)| (centre.0 - q.0).hypot(centre.1 - q.1) <= keep;
+            if c == self.goal_cell || near((pose.x, pose.y)) || near(self.goal) {
+                continue;
+            }
+            let in_lane = lanes
+                .iter()
+                .any(|&(a, b, w)| point_segment_distance(centre, a, b) <= w);
+            if in_lane && !self.avoid.contains(&c) {
+                self.avoid.push(c);
+            }
+        }
+        self.avoid_until = time + 2.0 * allowance;
     }
 
     /// Counter-clockwise (+1) when the remaining path lies to the left of the heading, else -1.

@@ -29,6 +29,7 @@
 //! assert!((c.vx - 0.8).abs() < 0.02 && c.vy.abs() < 1e-9);
 //! ```
 
+use super::crossing::{Mover, Patrol};
 use crate::local::Circle;
 use serde::{Deserialize, Serialize};
 
@@ -49,6 +50,10 @@ pub struct TrackerConfig {
     pub turn_speed: f64,
     /// How long (s) a lost patrol's box is kept for a new track born inside it. Default 30.
     pub patrol_memory: f64,
+    /// The detections come with their velocities and turn-back distances already (an external
+    /// tracker, or the simulator's ground truth with `[sim] exact_movers`): they are passed on
+    /// as they are, without association, filtering or patrol boxes. Default false.
+    pub external: bool,
 }
 
 impl Default for TrackerConfig {
@@ -60,6 +65,7 @@ impl Default for TrackerConfig {
             max_age: 1.0,
             turn_speed: 0.1,
             patrol_memory: 30.0,
+            external: false,
         }
     }
 }
@@ -78,6 +84,8 @@ struct Track {
     heading: Option<(f64, f64)>,
     /// The heading has turned back at least once: a patrol.
     patrol: bool,
+    /// Its walking speed: the speed estimate outside its turns (m/s).
+    cruise: f64,
 }
 
 impl Track {
@@ -91,7 +99,35 @@ impl Track {
             hi: (d.x, d.y),
             heading: None,
             patrol: false,
+            cruise: 0.0,
         }
+    }
+
+    /// The patrol this track is, walking along the diagonal of its box that its heading runs
+    /// along; `None` unless it is a patrol.
+    fn as_patrol(&self) -> Option<Patrol> {
+        let h = self.heading.filter(|_| self.patrol && self.cruise > 0.0)?;
+        let (a, b) = if h.0 * h.1 >= 0.0 {
+            (self.lo, self.hi)
+        } else {
+            ((self.lo.0, self.hi.1), (self.hi.0, self.lo.1))
+        };
+        let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+        let len = dx.hypot(dy);
+        let c = self.circle;
+        let at = if len > 1e-9 {
+            (((c.x - a.0) * dx + (c.y - a.1) * dy) / len).clamp(0.0, len)
+        } else {
+            0.0
+        };
+        Some(Patrol {
+            a,
+            b,
+            at,
+            toward_b: h.0 * dx + h.1 * dy >= 0.0,
+            speed: self.cruise,
+            radius: c.radius,
+        })
     }
 
     /// The circle as the DWA gets it: with the distance to the far side of the box along its
@@ -143,6 +179,11 @@ impl Tracker {
     /// tracks seen now, with their velocities.
     pub fn update(&mut self, t: f64, detections: &[Circle]) {
         let c = self.config;
+        if c.external {
+            self.out.clear();
+            self.out.extend_from_slice(detections);
+            return;
+        }
         self.pairs.clear();
         for (ti, tr) in self.tracks.iter().enumerate() {
             let dt = (t - tr.last_seen).max(0.0);
@@ -184,6 +225,9 @@ impl Tracker {
                         tr.patrol |= u.0 * h.0 + u.1 * h.1 < -0.5;
                     }
                     tr.heading = Some(u);
+                    if speed > 0.8 * tr.cruise {
+                        tr.cruise = speed;
+                    }
                 }
             }
             tr.circle.x = d.x;
@@ -237,6 +281,35 @@ impl Tracker {
     pub fn circles(&self) -> &[Circle] {
         &self.out
     }
+
+    /// The moving tracks seen in the last update as the crossing gate predicts them: patrols
+    /// (seen turning back) and walkers faster than `turn_speed`.
+    pub fn movers(&self) -> Vec<Mover> {
+        let turn_speed = self.config.turn_speed;
+        let walking = |c: &Circle| {
+            (c.vx.hypot(c.vy) > turn_speed).then_some(Mover::Walking {
+                at: (c.x, c.y),
+                velocity: (c.vx, c.vy),
+                radius: c.radius,
+            })
+        };
+        if self.config.external {
+            return self.out.iter().filter_map(walking).collect();
+        }
+        self.tracks
+            .iter()
+            .filter(|tr| tr.seen_in_cycle && tr.updates >= 2)
+            .filter_map(|tr| {
+                tr.as_patrol().map(Mover::Patrol).or_else(|| {
+                    if tr.patrol {
+                        None
+                    } else {
+                        walking(&tr.circle)
+                    }
+                })
+            })
+            .collect()
+    }
 }
 
 #[cfg(test)]
@@ -258,6 +331,62 @@ mod tests {
         let slow = cs.iter().find(|c| c.vy > 0.3).unwrap();
         assert!((fast.vx - 1.0).abs() < 1e-6 && fast.vy.abs() < 1e-6);
         assert!((slow.vy - 0.5).abs() < 1e-6 && slow.vx.abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_crossing_gate_gets_walkers_then_patrols_along_their_box() {
+        let mut tracker = Tracker::new(TrackerConfig::default());
+        // Back and forth along the diagonal from (2, 6) to (6, 2) at 1.41 m/s, first south-east.
+        let at = |t: f64| {
+            let s = t % 8.0;
+            let u = if s < 4.0 { s } else { 8.0 - s } / 4.0;
+            Circle::new(2.0 + 4.0 * u, 6.0 - 4.0 * u, 0.3)
+        };
+        for k in 0..=20 {
+            let t = k as f64 * 0.1;
+            tracker.update(t, &[at(t)]);
+        }
+        let [Mover::Walking { velocity, .. }] = tracker.movers()[..] else {
+            panic!("{:?}", tracker.movers());
+        };
+        assert!(velocity.0 > 0.5 && velocity.1 < -0.5, "{velocity:?}");
+        for k in 21..=60 {
+            let t = k as f64 * 0.1;
+            tracker.update(t, &[at(t)]);
+        }
+        // At t = 6 it is back at (4, 4), walking north-west along the other diagonal of its box.
+        let [Mover::Patrol(p)] = tracker.movers()[..] else {
+            panic!("{:?}", tracker.movers());
+        };
+        assert_eq!((p.a, p.b), ((2.0, 6.0), (6.0, 2.0)));
+        assert!(!p.toward_b && (p.speed - 2f64.sqrt()).abs() < 0.05, "{p:?}");
+        let (x, y) = p.position_at(2.0);
+        assert!((x - 2.0).abs() < 0.1 && (y - 6.0).abs() < 0.1, "{x}, {y}");
+    }
+
+    #[test]
+    fn an_external_tracker_s_obstacles_are_passed_on_as_they_are() {
+        let config = TrackerConfig {
+            external: true,
+            ..TrackerConfig::default()
+        };
+        let mut tracker = Tracker::new(config);
+        let walker = Circle::new(2.0, 3.0, 0.4).with_velocity(0.0, -0.6);
+        let patrol = walker.with_turn_back(1.5);
+        let standing = Circle::new(5.0, 5.0, 0.3);
+        for k in 0..5 {
+            tracker.update(k as f64 * 0.1, &[walker, patrol, standing]);
+            assert_eq!(tracker.circles(), &[walker, patrol, standing]);
+        }
+        tracker.update(0.6, &[]);
+        assert!(tracker.circles().is_empty());
+        tracker.update(0.7, &[walker, standing]);
+        let walking = Mover::Walking {
+            at: (2.0, 3.0),
+            velocity: (0.0, -0.6),
+            radius: 0.4,
+        };
+        assert_eq!(tracker.movers(), vec![walking]);
     }
 
     #[test]

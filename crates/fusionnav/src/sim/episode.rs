@@ -8,7 +8,9 @@
 //! 2. **End?** At the goal (centre within `goal_tolerance`) the episode is
 //!    [`Outcome::Reached`] at `t`; at `t >= time_limit` it is [`Outcome::Timeout`]; when the
 //!    robot has not come `stuck_distance` closer to the goal than ever before during the last
-//!    `stuck_time` seconds it is [`Outcome::Stuck`].
+//!    `stuck_time` seconds it is [`Outcome::Stuck`]: closer through the free space of the true
+//!    world ([`GoalDistance`]; a route that leads away from the goal round a maze's walls is
+//!    progress), in a straight line where that does not reach the goal.
 //! 3. **Plan**: the navigator picks a twist (timed with `Instant`: the planning CPU time).
 //! 4. **Move**: the robot follows the twist for one period by [`integrate`] (the DWA's own
 //!    model, so it drives the predicted trajectory exactly); the moving obstacles move on.
@@ -29,6 +31,7 @@
 //! **What the robot knows** is a [`Knowledge`] with distance fields capped at [`distance_cap`]
 //! (the most any reader needs), so a newly seen obstacle updates them locally.
 
+use super::goal_distance::GoalDistance;
 use super::scenario::{Scenario, SimConfig};
 use super::sensor::{enclosed, is_visible};
 use super::world::World;
@@ -341,7 +344,8 @@ pub fn run_episode(
         _ => None,
     });
     // The values the run uses: the scenario's, and in the robust profile the derived defaults.
-    let resolved = scenario.resolve()?;
+    let mut resolved = scenario.resolve()?;
+    resolved.navigator.tracker.external |= scenario.sim.exact_movers;
     let mut nav = method
         .navigator(
             weights,
@@ -423,6 +427,8 @@ struct Sensor {
     noise: f64,
     /// The noise's generator, seeded by the scenario.
     rng: ChaCha8Rng,
+    /// Report the true velocities and turning points (`[sim] exact_movers`).
+    exact: bool,
 }
 
 impl Sensor {
@@ -436,6 +442,7 @@ impl Sensor {
             seen_now: Vec::new(),
             circles: Vec::new(),
             range: scenario.robot.sensor_range,
+            exact: scenario.sim.exact_movers,
             noise: scenario.robot.sensor_noise,
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
         }
@@ -492,7 +499,11 @@ impl Sensor {
     fn see_moving(&mut self, world: &World, pos: (f64, f64), t: f64) {
         self.circles.clear();
         for o in world.moving() {
-            let c = o.circle_at(t);
+            let c = if self.exact {
+                o.exact_circle_at(t)
+            } else {
+                o.circle_at(t)
+            };
             let d = (c.x - pos.0).hypot(c.y - pos.1) - c.radius;
             if d <= self.range && is_visible(world.truth(), pos, (c.x, c.y), None) {
                 let mut seen = c;
@@ -524,6 +535,8 @@ struct Run {
     discoveries: Vec<Discovery>,
     timing: Timing,
     cycle_ms_sum: f64,
+    /// The stuck rule's measure of distance to the goal.
+    goal_distance: GoalDistance,
     /// The stuck rule's clock: the least distance to the goal and when it was reached.
     best_dist: f64,
     best_time: f64,
@@ -570,6 +583,7 @@ impl Run {
             discoveries: Vec::new(),
             timing: Timing::default(),
             cycle_ms_sum: 0.0,
+            goal_distance: GoalDistance::new(world.truth(), scenario.goal),
             best_dist: f64::INFINITY,
             best_time: 0.0,
             recoveries_seen: 0,
@@ -597,6 +611,8 @@ impl Run {
         if let Some(why) = nav.gave_up() {
             return Some(Ending::at(Outcome::Stuck, t, why.to_string()));
         }
+        let pose = self.state.pose;
+        let dist = self.goal_distance.at(pose.x, pose.y).unwrap_or(dist);
         // A recovery that starts is the robot trying something, and a new global path may lead
         // away from the goal before it comes back: either restarts the stuck clock, from here.
         if nav.recoveries() > self.recoveries_seen || self.replanned_last {

@@ -9,6 +9,8 @@
 //! - [`scenario`]: the TOML scenario schema and its checks ([`Scenario`]).
 //! - [`episode`]: [`run_episode`], the one entry point, and what it returns ([`Episode`],
 //!   [`Metrics`], [`Outcome`], the trace).
+//! - [`goal_distance`]: the judge's distance to the goal through the true free space, by which
+//!   the episode tells a robot that makes no progress ([`GoalDistance`]).
 //!
 //! ```
 //! use fusionnav::grid::{Cell, CellState, OccupancyGrid};
@@ -28,6 +30,7 @@
 //! ```
 
 pub mod episode;
+pub mod goal_distance;
 pub mod robot;
 pub mod scan;
 pub mod scenario;
@@ -37,6 +40,7 @@ pub mod world;
 pub use episode::{
     run_episode, summary, Discovery, Episode, Metrics, Outcome, SimError, Timing, TraceRow,
 };
+pub use goal_distance::GoalDistance;
 pub use scenario::{Coordinates, RobotConfig, Scenario, ScenarioError, SimConfig};
 pub use sensor::is_visible;
 pub use world::{MovingObstacle, PathEnd, World};

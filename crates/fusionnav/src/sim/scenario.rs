@@ -24,7 +24,7 @@
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
 //! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead`, `mastar_margin`, ... |
 //! | `[costmap]` | table | [`CostmapConfig`] (Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius`, `cost_scaling_factor`, `inscribed_radius` (default the robot's radius), `allow_unknown` (`true`: the map's unknown cells are free space, so a goal beyond the known map is accepted and reached through them), `cost_travel_multiplier` |
-//! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision` |
+//! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision`, `exact_movers` |
 //!
 //! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
 //! position is a cell centre (fractions allowed: `x = 1.25` is a quarter cell right of the
@@ -172,6 +172,12 @@ pub struct SimConfig {
     /// End the episode at the first collision. Default true; when false the robot carries on
     /// and `collisions` counts the contacts.
     pub stop_on_collision: bool,
+    /// The sensor reports each moving obstacle with its true velocity and, for a straight walk
+    /// to and fro, where it turns back ([`MovingObstacle::exact_circle_at`](super::world::MovingObstacle::exact_circle_at)),
+    /// and the navigator takes them as they are (`tracker.external`): a perfect tracker, to
+    /// measure what better prediction could give. Default false.
+    #[serde(skip_serializing_if = "std::ops::Not::not")]
+    pub exact_movers: bool,
 }
 
 impl SimConfig {
@@ -207,6 +213,7 @@ impl Default for SimConfig {
             local_resolution: 0.1,
             obstacle_inset: 0.0,
             stop_on_collision: true,
+            exact_movers: false,
         }
     }
 }

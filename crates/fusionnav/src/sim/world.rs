@@ -82,46 +82,83 @@ impl MovingObstacle {
 
     /// Centre at time `t` seconds (world metres). An empty path gives (0, 0).
     pub fn position_at(&self, t: f64) -> (f64, f64) {
+        self.motion_at(t).0
+    }
+
+    /// The centre at time `t`, the unit direction it walks in then ((0, 0) standing or at a
+    /// [`PathEnd::Stop`] end), and for a straight walk to and fro (two waypoints,
+    /// [`PathEnd::Reverse`]) the distance (m) ahead at which it turns back.
+    fn motion_at(&self, t: f64) -> ((f64, f64), (f64, f64), Option<f64>) {
         let Some(&first) = self.path.first() else {
-            return (0.0, 0.0);
+            return ((0.0, 0.0), (0.0, 0.0), None);
         };
         let len = self.cycle_length();
         let travelled = self.speed * t.max(0.0);
         if !(len > 0.0 && travelled.is_finite() && travelled > 0.0) {
-            return first;
+            return (first, (0.0, 0.0), None);
         }
-        let s = match self.end {
-            PathEnd::Stop => travelled.min(len),
-            PathEnd::Loop => travelled % len,
+        let (s, sign) = match self.end {
+            PathEnd::Stop if travelled >= len => (len, 0.0),
+            PathEnd::Stop => (travelled, 1.0),
+            PathEnd::Loop => (travelled % len, 1.0),
             PathEnd::Reverse => {
                 let s = travelled % (2.0 * len);
                 if s > len {
-                    2.0 * len - s
+                    (2.0 * len - s, -1.0)
                 } else {
-                    s
+                    (s, 1.0)
                 }
             }
         };
+        let turn_back = (self.end == PathEnd::Reverse && self.path.len() == 2)
+            .then_some(if sign > 0.0 { len - s } else { s });
         let closing = (self.end == PathEnd::Loop).then_some(first);
         let mut left = s;
         let points = self.path.iter().copied().chain(closing);
         let mut prev = first;
+        let mut dir = (0.0, 0.0);
         for p in points.skip(1) {
             let seg = (p.0 - prev.0).hypot(p.1 - prev.1);
-            if left <= seg && seg > 0.0 {
-                let f = left / seg;
-                return (prev.0 + f * (p.0 - prev.0), prev.1 + f * (p.1 - prev.1));
+            if seg > 0.0 {
+                dir = (sign * (p.0 - prev.0) / seg, sign * (p.1 - prev.1) / seg);
+                if left <= seg {
+                    let f = left / seg;
+                    let at = (prev.0 + f * (p.0 - prev.0), prev.1 + f * (p.1 - prev.1));
+                    return (at, dir, turn_back);
+                }
             }
             left -= seg;
             prev = p;
         }
-        prev
+        (prev, dir, turn_back)
     }
 
     /// The disc at time `t`.
     pub fn circle_at(&self, t: f64) -> Circle {
         let (x, y) = self.position_at(t);
         Circle::new(x, y, self.radius)
+    }
+
+    /// The disc at time `t` with its true velocity, and for a straight walk to and fro the
+    /// distance ahead at which it turns back ([`Circle::turn_back`]): what a perfect tracker
+    /// would report (`[sim] exact_movers`).
+    ///
+    /// ```
+    /// use fusionnav::sim::world::{MovingObstacle, PathEnd};
+    /// let o = MovingObstacle::new(vec![(0.0, 0.0), (4.0, 0.0)], 0.5, 0.3, PathEnd::Reverse);
+    /// let c = o.exact_circle_at(2.0); // 1 m along, walking on toward x = 4
+    /// assert_eq!((c.x, c.vx, c.vy, c.turn_back), (1.0, 0.5, 0.0, Some(3.0)));
+    /// let back = o.exact_circle_at(10.0); // turned at x = 4 at 8 s, walking back
+    /// assert_eq!((back.x, back.vx, back.turn_back), (3.0, -0.5, Some(3.0)));
+    /// ```
+    pub fn exact_circle_at(&self, t: f64) -> Circle {
+        let ((x, y), dir, turn_back) = self.motion_at(t);
+        let c =
+            Circle::new(x, y, self.radius).with_velocity(self.speed * dir.0, self.speed * dir.1);
+        match turn_back {
+            Some(d) => c.with_turn_back(d),
+            None => c,
+        }
     }
 }
 
@@ -367,5 +404,47 @@ mod tests {
         assert_eq!(z.position_at(10.0), (1.0, 2.0));
         let e = MovingObstacle::new(Vec::new(), 1.0, 0.5, PathEnd::Loop);
         assert_eq!(e.position_at(1.0), (0.0, 0.0));
+    }
+
+    #[test]
+    fn the_exact_velocity_is_the_motion_and_the_turning_point_the_walks_end() {
+        let walks = [
+            MovingObstacle::new(vec![(1.0, 2.0), (4.0, 6.0)], 0.7, 0.3, PathEnd::Reverse),
+            MovingObstacle::new(
+                vec![(0.0, 0.0), (3.0, 0.0), (3.0, 2.0)],
+                0.5,
+                0.3,
+                PathEnd::Loop,
+            ),
+            MovingObstacle::new(vec![(0.0, 0.0), (2.0, 0.0)], 0.5, 0.3, PathEnd::Stop),
+        ];
+        let h = 1e-4;
+        for o in &walks {
+            for k in 0..200 {
+                let t = 0.137 * k as f64 + 0.01;
+                let c = o.exact_circle_at(t);
+                assert_eq!((c.x, c.y), o.position_at(t));
+                // The motion by finite differences on each side of t: where they differ, t is
+                // at a corner or an end.
+                let (a, m, b) = (o.position_at(t - h), o.position_at(t), o.position_at(t + h));
+                let left = ((m.0 - a.0) / h, (m.1 - a.1) / h);
+                let right = ((b.0 - m.0) / h, (b.1 - m.1) / h);
+                if (left.0 - right.0).hypot(left.1 - right.1) < 1e-6 {
+                    let err = (right.0 - c.vx).hypot(right.1 - c.vy);
+                    assert!(err < 1e-6, "t {t}: {right:?} vs ({}, {})", c.vx, c.vy);
+                }
+                if let Some(d) = c.turn_back {
+                    assert_eq!(o.end, PathEnd::Reverse);
+                    let speed = c.vx.hypot(c.vy);
+                    let end = (c.x + c.vx / speed * d, c.y + c.vy / speed * d);
+                    let at_end = [o.path[0], o.path[1]]
+                        .iter()
+                        .any(|p| (p.0 - end.0).hypot(p.1 - end.1) < 1e-9);
+                    assert!(at_end, "t {t}: turns at {end:?}");
+                }
+            }
+        }
+        assert_eq!(walks[2].exact_circle_at(10.0).vx, 0.0); // stopped at its end
+        assert!(walks[1].exact_circle_at(1.0).turn_back.is_none());
     }
 }

@@ -179,3 +179,98 @@ fn a_robot_in_a_patrols_lane_drives_out_of_it_instead_of_standing_there() {
         .unwrap();
     assert!(out < 34.5, "{out}");
 }
+
+#[test]
+fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_walk() {
+    // An open 20 x 20 m floor; the route runs north along x = 10 and an obstacle patrols 5 m
+    // across it along y = 10 at 0.6 m/s, met at ten phases of its walk. With the gate on, the
+    // robot waits outside the lane only as long as the crossing is not clear: it reaches the
+    // goal every time, hits nothing and comes no closer to the patrol than without the gate
+    // (less 5 cm), in at most 1.5 times the time.
+    let map = OccupancyGrid::new(20, 20, 1.0).unwrap();
+    let mut s = Scenario::new(map, Pose::new(10.0, 1.5, 90f64.to_radians()), (10.0, 18.5));
+    s.robot.sensor_range = 10.0;
+    s.sim.obstacle_inset = 0.5;
+    for phase in 0..10 {
+        let x0 = 7.5 + 0.5 * phase as f64;
+        let mut s = s.clone();
+        s.moving_obstacles = vec![MovingObstacle::new(
+            vec![(x0, 10.0), (12.5, 10.0), (7.5, 10.0), (x0, 10.0)],
+            0.6,
+            0.5,
+            PathEnd::Loop,
+        )];
+        let [(on, gap_on), (off, gap_off)] = [true, false].map(|gate| {
+            let mut s = s.clone();
+            s.navigator.crossing_gate = gate;
+            let e = run(&s, Profile::Robust);
+            let m = &s.moving_obstacles[0];
+            let gap = e
+                .trace
+                .iter()
+                .map(|r| {
+                    let (x, y) = m.position_at(r.time);
+                    (r.pose.x - x).hypot(r.pose.y - y)
+                })
+                .fold(f64::INFINITY, f64::min);
+            (e, gap)
+        });
+        assert_eq!(
+            on.metrics.outcome,
+            Outcome::Reached,
+            "phase {phase}: {}",
+            on.reason
+        );
+        assert_eq!(on.metrics.collisions, 0, "phase {phase}");
+        assert!(
+            gap_on > gap_off - 0.05,
+            "phase {phase}: {gap_on} vs {gap_off}"
+        );
+        assert!(
+            on.metrics.nav_time_s <= 1.5 * off.metrics.nav_time_s,
+            "phase {phase}: {} s vs {} s",
+            on.metrics.nav_time_s,
+            off.metrics.nav_time_s
+        );
+    }
+}
+
+#[test]
+fn a_mover_that_keeps_closing_the_way_is_planned_round() {
+    // A development scenario (experiments/nav-dev3, made by `bench-nav --make`; nothing was
+    // tuned on it): open ground at 0.05 m cells, a mover walking 4 m to and fro across the
+    // route. astar-dwa waits at the edge of its lane until the progress checker fires; the
+    // clear-and-replan recovery then plans round the lane's cells ahead (all but those next to
+    // the robot), so the new path crosses the lane straight from where the robot stands rather
+    // than along it, and the robot crosses between two passes. Before the lane was planned
+    // round, the robot kept waiting and gave up after 6 recoveries.
+    let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../experiments/nav-dev3/dev3-city-5cm-7001.toml");
+    let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    assert_eq!(s.profile, Profile::Robust);
+    let e = run_episode(&s, Method::AStarDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    let recovery = e
+        .events
+        .iter()
+        .find(|ev| ev.kind == "clear-and-replan")
+        .expect("a clear-and-replan recovery");
+    assert!(
+        recovery.reason.contains("a moving obstacle is in the way"),
+        "{}",
+        recovery.reason
+    );
+    // The plan made by that recovery leads away from where the robot waited.
+    let replan = e
+        .plans
+        .iter()
+        .find(|p| p.time >= recovery.time)
+        .expect("the recovery's plan");
+    let before = e
+        .plans
+        .iter()
+        .rev()
+        .find(|p| p.time < recovery.time)
+        .unwrap();
+    assert_ne!(replan.waypoints, before.waypoints);
+}

@@ -294,6 +294,28 @@ fn a_robot_that_cannot_get_closer_is_stuck() {
 }
 
 #[test]
+fn a_route_that_leads_away_from_the_goal_is_progress_not_stuck() {
+    // A hairpin: the goal 4 m north of the start behind a wall with its only gap at the east
+    // end, so the robot drives 16 m away from the goal first, far longer than `stuck_time`.
+    let mut map = OccupancyGrid::new(20, 9, 1.0).unwrap();
+    for x in 0..18 {
+        map.set(Cell::new(x, 4), CellState::Occupied);
+    }
+    let mut s = Scenario::new(map, Pose::new(1.5, 2.5, 0.0), (1.5, 6.5));
+    s.sim.stuck_time = 8.0;
+    s.dwa.max_speed = 1.0;
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    // The straight line to the goal grew for longer than `stuck_time`: a straight-line rule
+    // would have called the run stuck.
+    let d0 = 4.0f64;
+    let closer =
+        |r: &fusionnav::sim::TraceRow| r.pose.distance_to(1.5, 6.5) < d0 - s.sim.stuck_distance;
+    let first_closer = e.trace.iter().find(|r| closer(r)).unwrap().time;
+    assert!(first_closer > 2.0 * s.sim.stuck_time, "{first_closer}");
+}
+
+#[test]
 fn given_weights_replace_the_methods_own() {
     let s = load("paper-static");
     let w = DwaWeights::from_slice(&[0.3, 1.0, 0.3]).unwrap();
