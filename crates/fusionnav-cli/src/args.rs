@@ -146,6 +146,10 @@ pub struct BenchNavArgs {
     /// could give.
     #[arg(long)]
     pub exact_movers: bool,
+    /// Let the tracker's lost tracks coast in every scenario (`[navigator.tracker] coast =
+    /// true`: a walker back in sight keeps its heading, a lost patrol is predicted on).
+    #[arg(long)]
+    pub coast: bool,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,

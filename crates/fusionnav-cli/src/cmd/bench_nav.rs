@@ -44,6 +44,7 @@ impl<'a> BenchNavConfig<'a> {
                 ("--weights", args.weights.is_some()),
                 ("--crossing-gate", args.crossing_gate),
                 ("--exact-movers", args.exact_movers),
+                ("--coast", args.coast),
             ] {
                 if given {
                     return Err(usage!(
@@ -136,6 +137,7 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
     for s in &mut scenarios {
         s.navigator.crossing_gate |= args.crossing_gate;
         s.sim.exact_movers |= args.exact_movers;
+        s.navigator.tracker.coast |= args.coast;
     }
     let lengths = reference
         .as_deref()

@@ -30,6 +30,7 @@
 //! ```
 
 use crate::geom::point_segment_distance;
+use crate::local::Circle;
 
 /// A patrol as the tracker sees it: walking to and fro between `a` and `b`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -54,24 +55,52 @@ impl Patrol {
         (self.b.0 - self.a.0).hypot(self.b.1 - self.a.1)
     }
 
-    /// Its centre `t` seconds ahead, bouncing between the ends.
-    pub fn position_at(&self, t: f64) -> (f64, f64) {
+    /// How far along its walk it is `t` seconds ahead, the to-and-fro walk unfolded onto a
+    /// loop of twice the segment's length (walking toward `b` on the first half), or `None` for
+    /// a segment of no length.
+    fn unfolded(&self, t: f64) -> Option<f64> {
         let len = self.length();
         if len <= 1e-9 {
-            return self.a;
+            return None;
         }
-        // Unfold the to-and-fro walk onto a circle of length 2 len.
         let start = if self.toward_b {
             self.at
         } else {
             2.0 * len - self.at
         };
-        let s = (start + self.speed * t.max(0.0)).rem_euclid(2.0 * len);
+        Some((start + self.speed * t.max(0.0)).rem_euclid(2.0 * len))
+    }
+
+    /// Its centre `t` seconds ahead, bouncing between the ends.
+    pub fn position_at(&self, t: f64) -> (f64, f64) {
+        let Some(s) = self.unfolded(t) else {
+            return self.a;
+        };
+        let len = self.length();
         let u = if s <= len { s } else { 2.0 * len - s } / len;
         (
             self.a.0 + u * (self.b.0 - self.a.0),
             self.a.1 + u * (self.b.1 - self.a.1),
         )
+    }
+
+    /// Where it is `t` seconds ahead, as the DWA predicts a disc: its circle there with its
+    /// velocity then, expected to turn back at the end it walks toward.
+    pub fn circle_at(&self, t: f64) -> Circle {
+        let (x, y) = self.position_at(t);
+        let c = Circle::new(x, y, self.radius);
+        let Some(s) = self.unfolded(t) else {
+            return c;
+        };
+        let len = self.length();
+        let (ux, uy) = ((self.b.0 - self.a.0) / len, (self.b.1 - self.a.1) / len);
+        let (sign, ahead) = if s <= len {
+            (1.0, len - s)
+        } else {
+            (-1.0, 2.0 * len - s)
+        };
+        c.with_velocity(sign * self.speed * ux, sign * self.speed * uy)
+            .with_turn_back(ahead)
     }
 
     /// Distance (m) from `p` to the segment.
@@ -261,6 +290,13 @@ mod tests {
         assert_eq!(p.position_at(2.0), (3.0, 0.0));
         assert_eq!(p.position_at(6.0), (1.0, 0.0));
         assert_eq!(p.position_at(8.0), (3.0, 0.0)); // one period: 2 x 4 m at 1 m/s
+                                                    // As a disc: at 2 s it walks back toward `a` and turns there, 3 m ahead.
+        let c = p.circle_at(2.0);
+        assert_eq!(
+            (c.x, c.y, c.vx, c.vy, c.turn_back),
+            (3.0, 0.0, -1.0, 0.0, Some(3.0))
+        );
+        assert_eq!(p.circle_at(0.5).turn_back, Some(0.5));
         let back = Patrol {
             toward_b: false,
             ..p

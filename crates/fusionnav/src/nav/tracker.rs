@@ -54,6 +54,13 @@ pub struct TrackerConfig {
     /// tracker, or the simulator's ground truth with `[sim] exact_movers`): they are passed on
     /// as they are, without association, filtering or patrol boxes. Default false.
     pub external: bool,
+    /// Lost moving tracks coast: a walker that comes back into sight on its line keeps its
+    /// heading, box and walking speed (so one that comes back the other way is a patrol), and a
+    /// patrol lost from sight is still predicted walking its box for one walk there and back
+    /// ([`Patrol::circle_at`]). Default false: on the development sets it cut astar-ga-dwa's
+    /// collisions while moving (14 -> 9 of 248) but reached no more goals (220 -> 217; README,
+    /// "coasting tracks").
+    pub coast: bool,
 }
 
 impl Default for TrackerConfig {
@@ -66,6 +73,7 @@ impl Default for TrackerConfig {
             turn_speed: 0.1,
             patrol_memory: 30.0,
             external: false,
+            coast: false,
         }
     }
 }
@@ -147,12 +155,44 @@ impl Track {
     }
 }
 
-/// A lost patrol's box, kept for a track born inside it.
+/// A lost moving track, kept for `patrol_memory` seconds for a new track born where it may have
+/// walked to since: the same obstacle back in sight, which keeps its box, heading and walking
+/// speed (so a patrol stays one, and a walker that comes back the other way becomes one).
 #[derive(Clone, Copy, Debug, PartialEq)]
-struct PatrolMemory {
+struct LostTrack {
     lo: (f64, f64),
     hi: (f64, f64),
+    /// Where it was last seen, and when.
+    at: (f64, f64),
+    lost_at: f64,
+    heading: Option<(f64, f64)>,
+    patrol: bool,
+    cruise: f64,
     until: f64,
+    /// A patrol's walk as it was when lost: predicted on, out of sight, for one walk there and
+    /// back (a coasting track).
+    walk: Option<Patrol>,
+}
+
+impl LostTrack {
+    /// Whether detection `d` at time `t` may be this obstacle: inside a patrol's box, or on a
+    /// walker's line within the distance it can have walked either way since (both with
+    /// `margin`).
+    fn may_be(&self, d: &Circle, t: f64, margin: f64) -> bool {
+        if self.patrol {
+            return d.x >= self.lo.0 - margin
+                && d.x <= self.hi.0 + margin
+                && d.y >= self.lo.1 - margin
+                && d.y <= self.hi.1 + margin;
+        }
+        let Some((hx, hy)) = self.heading else {
+            return false;
+        };
+        let (qx, qy) = (d.x - self.at.0, d.y - self.at.1);
+        let along = qx * hx + qy * hy;
+        let across = qx * hy - qy * hx;
+        across.abs() <= margin && along.abs() <= self.cruise * (t - self.lost_at) + margin
+    }
 }
 
 /// The tracker (see the [module docs](self)).
@@ -163,7 +203,7 @@ pub struct Tracker {
     out: Vec<Circle>,
     pairs: Vec<(f64, usize, usize)>,
     taken: Vec<bool>,
-    memories: Vec<PatrolMemory>,
+    memories: Vec<LostTrack>,
 }
 
 impl Tracker {
@@ -243,27 +283,32 @@ impl Tracker {
             if !self.taken[di] {
                 let mut tr = Track::born(d, t);
                 let margin = c.gate_margin + d.radius;
-                let inside = |m: &PatrolMemory| {
-                    d.x >= m.lo.0 - margin
-                        && d.x <= m.hi.0 + margin
-                        && d.y >= m.lo.1 - margin
-                        && d.y <= m.hi.1 + margin
-                };
-                if let Some(i) = self.memories.iter().position(inside) {
+                if let Some(i) = self.memories.iter().position(|m| m.may_be(d, t, margin)) {
                     let m = self.memories.remove(i);
                     tr.lo = (m.lo.0.min(d.x), m.lo.1.min(d.y));
                     tr.hi = (m.hi.0.max(d.x), m.hi.1.max(d.y));
-                    tr.patrol = true;
+                    tr.patrol = m.patrol;
+                    if c.coast {
+                        tr.heading = m.heading;
+                        tr.cruise = m.cruise;
+                    }
                 }
                 self.tracks.push(tr);
             }
         }
         for tr in &self.tracks {
-            if tr.patrol && t - tr.last_seen > c.max_age {
-                self.memories.push(PatrolMemory {
+            let remembered = tr.patrol || (c.coast && tr.heading.is_some());
+            if remembered && t - tr.last_seen > c.max_age {
+                self.memories.push(LostTrack {
                     lo: tr.lo,
                     hi: tr.hi,
+                    at: (tr.circle.x, tr.circle.y),
+                    lost_at: tr.last_seen,
+                    heading: tr.heading,
+                    patrol: tr.patrol,
+                    cruise: tr.cruise,
                     until: tr.last_seen + c.patrol_memory,
+                    walk: tr.as_patrol(),
                 });
             }
         }
@@ -275,6 +320,11 @@ impl Tracker {
                 .filter(|tr| tr.seen_in_cycle)
                 .map(|tr| tr.output(c.turn_speed)),
         );
+        self.out.extend(self.memories.iter().filter_map(|m| {
+            let walk = m.walk.filter(|_| c.coast)?;
+            let since = t - m.lost_at;
+            (since <= 2.0 * walk.length() / walk.speed).then(|| walk.circle_at(since))
+        }));
     }
 
     /// The obstacles seen in the last update, with their estimated velocities.
@@ -417,6 +467,60 @@ mod tests {
         tracker.update(9.1, &[Circle::new(at(9.1), 3.0, 0.3)]);
         tracker.update(9.2, &[Circle::new(at(9.2), 3.0, 0.3)]);
         assert!(tracker.circles()[0].turn_back.is_some());
+    }
+
+    /// Back and forth along y = 3 between x = 2 and x = 6 at 1 m/s, seen while `seen(t)`.
+    fn patrol_seen_while(tracker: &mut Tracker, until: f64, seen: impl Fn(f64) -> bool) {
+        let at = |t: f64| {
+            let s = t % 8.0;
+            2.0 + if s < 4.0 { s } else { 8.0 - s }
+        };
+        for k in 0..=(until * 10.0).round() as usize {
+            let t = k as f64 * 0.1;
+            let d = [Circle::new(at(t), 3.0, 0.3)];
+            tracker.update(t, if seen(t) { &d[..] } else { &[] });
+        }
+    }
+
+    #[test]
+    fn a_walker_back_in_sight_the_other_way_is_a_patrol_when_tracks_coast() {
+        // Seen walking east from x = 2 to 4, out of sight while it turns at x = 6, seen again
+        // walking west at x = 4.5.
+        let hidden = |t: f64| t > 2.0 && t < 5.5;
+        for coast in [false, true] {
+            let mut tracker = Tracker::new(TrackerConfig {
+                coast,
+                ..TrackerConfig::default()
+            });
+            patrol_seen_while(&mut tracker, 6.0, |t| !hidden(t));
+            let c = tracker.circles()[0];
+            assert!(c.vx < -0.9, "{c:?}");
+            // Without coasting it is a new walker; with it, the same obstacle turned back.
+            assert_eq!(c.turn_back.is_some(), coast, "coast = {coast}: {c:?}");
+        }
+    }
+
+    #[test]
+    fn a_lost_patrol_coasts_along_its_box_for_one_walk_there_and_back() {
+        // Seen from t = 0 to 7 (turned at x = 6, now at x = 3 heading west), then out of sight.
+        let mut tracker = Tracker::new(TrackerConfig {
+            coast: true,
+            ..TrackerConfig::default()
+        });
+        patrol_seen_while(&mut tracker, 9.0, |t| t <= 7.0);
+        // Lost at 7.0 and forgotten as a track after `max_age`: predicted at x = 2 + 1 (it
+        // turned back at x = 2 at 8.0 s), walking east.
+        let c = tracker.circles()[0];
+        assert!((c.x - 3.0).abs() < 0.05 && c.vx > 0.9, "{c:?}");
+        // The box seen is x = 2..6 (4 m at 1 m/s): coasting ends 8 s after it was lost.
+        tracker.update(14.9, &[]);
+        assert_eq!(tracker.circles().len(), 1);
+        tracker.update(15.1, &[]);
+        assert!(tracker.circles().is_empty());
+        // Without coasting, a lost patrol is not predicted.
+        let mut plain = Tracker::new(TrackerConfig::default());
+        patrol_seen_while(&mut plain, 9.0, |t| t <= 7.0);
+        assert!(plain.circles().is_empty());
     }
 
     #[test]
