@@ -160,7 +160,8 @@ impl Mover {
 /// Settings of [`hold_distance`], from the robot's.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CrossingRule {
-    /// The DWA's collision radius (m).
+    /// The DWA's collision radius against movers (m,
+    /// [`DwaConfig::mover_radius`](crate::local::DwaConfig::mover_radius)).
     pub collision_radius: f64,
     /// Extra half width of a lane (m).
     pub margin: f64,

@@ -229,9 +229,12 @@ pub fn heading_error(pose: Pose, target: (f64, f64)) -> f64 {
 /// Settings of [`lane_exit`], from the DWA's values.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LaneRule {
-    /// The DWA's collision radius (m): the lane's half width is the mover's radius plus this
-    /// plus `margin`, and the way out keeps it from the known obstacles.
+    /// The DWA's collision radius (m): the way out keeps it from the known obstacles.
     pub collision_radius: f64,
+    /// The DWA's collision radius against movers (m,
+    /// [`DwaConfig::mover_radius`](crate::local::DwaConfig::mover_radius)): the lane's half
+    /// width is the mover's radius plus this plus `margin`.
+    pub mover_radius: f64,
     /// Extra half width of the lane (m).
     pub margin: f64,
     /// A mover that is not a patrol counts when it reaches the robot within this time (s).
@@ -258,7 +261,9 @@ pub struct LaneRule {
 /// use fusionnav::nav::following::{lane_exit, LaneRule};
 /// let grid = OccupancyGrid::new(100, 100, 0.1).unwrap();
 /// let field = DistanceField::new(&grid);
-/// let rule = LaneRule { collision_radius: 0.2, margin: 0.1, warn_time: 6.0, min_speed: 0.05 };
+/// let rule = LaneRule {
+///     collision_radius: 0.2, mover_radius: 0.2, margin: 0.1, warn_time: 6.0, min_speed: 0.05,
+/// };
 /// // A mover 3 m west walking east at 1 m/s; the robot stands 0.1 m north of its line.
 /// let mover = [Circle::new(2.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
 /// let exit = lane_exit(&field, &grid, (5.0, 5.1), &mover, &rule).unwrap();
@@ -283,7 +288,7 @@ pub fn lane_exit(
         let (qx, qy) = (p.0 - o.x, p.1 - o.y);
         let a = qx * ux + qy * uy;
         let l = qx * (-uy) + qy * ux;
-        let w = o.radius.max(0.0) + rule.collision_radius + rule.margin;
+        let w = o.radius.max(0.0) + rule.mover_radius + rule.margin;
         if l.abs() >= w {
             return None;
         }

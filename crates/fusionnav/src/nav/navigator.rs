@@ -1019,8 +1019,8 @@ impl Navigator {
             .min(self.config.lookahead / c.predict_time.max(1e-9))
             .max(v0);
         let rule = super::crossing::CrossingRule {
-            collision_radius: c.collision_radius,
-            margin: c.collision_radius.max(0.05) * 0.25,
+            collision_radius: c.mover_radius(),
+            margin: c.mover_radius().max(0.05) * 0.25,
             max_speed: fast,
             min_crossing_speed: typical,
             max_accel: c.max_accel,
@@ -1062,6 +1062,7 @@ impl Navigator {
         }
         let rule = super::following::LaneRule {
             collision_radius: c.collision_radius,
+            mover_radius: c.mover_radius(),
             margin: p.fine.resolution().max(0.05),
             warn_time: c.predict_time,
             min_speed: 0.05,
@@ -1373,13 +1374,14 @@ impl Navigator {
     }
 
     /// Marks the path cells ahead (up to two look-ahead distances) that lie in the lane of a
-    /// moving obstacle near the robot (within its radius plus the collision radius of the line
+    /// moving obstacle near the robot (within its radius plus the collision radius against movers of the line
     /// it walks on, `movement_time_allowance` of walking either way) as cells to plan round for
     /// the next two `movement_time_allowance`s, so the recovery's plan goes round them; the
     /// cells next to the robot stay free, so a plan may still cross the lane from where the
     /// robot stands (what it does in `a_mover_that_keeps_closing_the_way_is_planned_round`).
     fn avoid_mover_lanes(&mut self, time: f64, pose: Pose, p: &Perception) {
-        let r = self.dwa.config().collision_radius;
+        let c = self.dwa.config();
+        let (r, r_mover) = (c.collision_radius, c.mover_radius());
         let keep = r + p.known.resolution();
         let reach = 2.0 * self.config.lookahead;
         let allowance = self.config.recovery.movement_time_allowance;
@@ -1390,7 +1392,7 @@ impl Navigator {
             .circles()
             .iter()
             .filter(|c| (c.x - pose.x).hypot(c.y - pose.y) - c.radius < reach)
-            .map(|c| (c.at(-allowance), c.at(allowance), c.radius + r))
+            .map(|c| (c.at(-allowance), c.at(allowance), c.radius + r_mover))
             .collect();
         if lanes.is_empty() {
             return;

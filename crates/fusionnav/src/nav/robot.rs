@@ -28,6 +28,7 @@
 //! |---|---|---|
 //! | `sim.local_resolution` | `min(res, max(r / 4, res / 10))` | four local cells across the robot's radius, never coarser than the map nor finer than a tenth of its cell (the cost of the local map) |
 //! | `dwa.collision_radius` | `r + obstacle_inset + sqrt(2) l` | the distance field reads cell centres: up to a cell diagonal of error |
+//! | `dwa.moving_collision_radius` | `max(r, R - obstacle_inset)` | a mover is a true disc: the inset added back for the shrunk cells is not kept from it (on 1 m cells with the paper's inset, 0.24 m instead of 0.74 m for the 0.1 m robot) |
 //! | `dwa.clearance_cap` | `2 R` | Table 8's ratio (1.3 = 2 x 0.65), the MATLAB code's cap |
 //! | `dwa.speed_resolution` | `min(2 a dt, v - v_min) / 10` | ten steps across the dynamic window |
 //! | `dwa.yaw_rate_resolution_deg` | `min(2 alpha dt, 2 w) / 20` | twenty steps across it (Table 8's 1 deg/s for Table 8's robot) |
@@ -490,6 +491,8 @@ pub mod formula {
     pub const LOCAL_RESOLUTION: &str = "min(res, max(r / 4, res / 10))";
     /// `dwa.collision_radius`.
     pub const COLLISION_RADIUS: &str = "r + obstacle_inset + sqrt(2) l";
+    /// `dwa.moving_collision_radius`.
+    pub const MOVING_COLLISION_RADIUS: &str = "max(r, R - obstacle_inset)";
     /// `dwa.clearance_cap`.
     pub const CLEARANCE_CAP: &str = "2 R";
     /// `dwa.speed_resolution`.
@@ -910,6 +913,18 @@ fn local_map_and_dwa(book: &mut Book, inp: &Inputs, dwa: &mut DwaConfig, body: B
         || r + inset + std::f64::consts::SQRT_2 * l,
     );
     dwa.collision_radius = big_r;
+    let key = "dwa.moving_collision_radius";
+    let (mover, source) = match dwa.moving_collision_radius {
+        Some(m) if book.given.contains(key) => (Some(m), Source::File(key)),
+        Some(m) => (Some(m), Source::Set),
+        None if book.derive => (
+            Some(r.max(big_r - inset)),
+            Source::Derived(formula::MOVING_COLLISION_RADIUS),
+        ),
+        None => (None, Source::Default),
+    };
+    dwa.moving_collision_radius = mover;
+    book.push(key, fmt_num(dwa.mover_radius()), source);
     dwa.clearance_cap = book.num(
         "dwa.clearance_cap",
         dwa.clearance_cap,
@@ -1155,6 +1170,13 @@ mod tests {
         let big_r = r + 0.0 + 2f64.sqrt() * l;
         assert!(close(x.dwa.collision_radius, big_r));
         derived(&x, "dwa.collision_radius", formula::COLLISION_RADIUS);
+        // No inset: movers are kept the same collision radius.
+        assert_eq!(x.dwa.moving_collision_radius, Some(x.dwa.collision_radius));
+        derived(
+            &x,
+            "dwa.moving_collision_radius",
+            formula::MOVING_COLLISION_RADIUS,
+        );
         assert!(close(x.dwa.clearance_cap, 2.0 * big_r));
         derived(&x, "dwa.clearance_cap", formula::CLEARANCE_CAP);
         // The window (2 a dt = 0.5) is wider than the speed range: ten steps over 0.22.
@@ -1324,6 +1346,49 @@ mod tests {
         assert!(close(x.navigator.lookahead, 1.0));
         assert!(close(x.dwa.predict_time, 1.0 / 0.22));
         assert!(close(x.dwa.clearance_cap, 0.6));
+    }
+
+    #[test]
+    fn movers_are_kept_the_robot_s_distance_not_the_inset_cells() {
+        // The paper's robot on 1 m cells shrunk by half a cell (the generated 1 m scenarios).
+        let text = "[robot]\nradius = 0.1\n";
+        let table: toml::Table = text.parse().unwrap();
+        let given = Given::from_table(&table);
+        let robot: RobotConfig = toml::from_str("radius = 0.1").unwrap();
+        let resolved = |dwa: &DwaConfig, profile| {
+            resolve(&Inputs {
+                robot: &robot,
+                dwa,
+                navigator: &NavigatorConfig::default(),
+                sim: SimSettings {
+                    obstacle_inset: 0.5,
+                    ..SimSettings::default()
+                },
+                costmap: &CostmapConfig::default(),
+                resolution: 1.0,
+                profile,
+                given: &given,
+            })
+            .unwrap()
+        };
+        let x = resolved(&DwaConfig::default(), Profile::Robust);
+        let l = 0.1; // r / 4 = 0.025 asked, a tenth of the cell at least
+        assert!(close(x.dwa.collision_radius, 0.1 + 0.5 + 2f64.sqrt() * l));
+        assert!(close(x.dwa.mover_radius(), 0.1 + 2f64.sqrt() * l));
+        // Set in code, it is kept; the paper profile keeps one radius for both.
+        let set = DwaConfig {
+            moving_collision_radius: Some(0.3),
+            ..DwaConfig::default()
+        };
+        let x = resolved(&set, Profile::Robust);
+        assert_eq!(x.dwa.mover_radius(), 0.3);
+        assert_eq!(
+            x.entry("dwa.moving_collision_radius").unwrap().source,
+            Source::Set
+        );
+        let x = resolved(&DwaConfig::default(), Profile::Paper);
+        assert_eq!(x.dwa.moving_collision_radius, None);
+        assert_eq!(x.dwa.mover_radius(), x.dwa.collision_radius);
     }
 
     #[test]

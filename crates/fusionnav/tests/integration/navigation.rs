@@ -186,7 +186,8 @@ fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_w
     // across it along y = 10 at 0.6 m/s, met at ten phases of its walk. With the gate on, the
     // robot waits outside the lane only as long as the crossing is not clear: it reaches the
     // goal every time, hits nothing and comes no closer to the patrol than without the gate
-    // (less 5 cm), in at most 1.5 times the time.
+    // (less 5 cm) unless it stays outside the lane (the patrol's 0.5 m plus the 0.24 m the DWA
+    // keeps from movers, `max(r, R - obstacle_inset)`), in at most 1.5 times the time.
     let map = OccupancyGrid::new(20, 20, 1.0).unwrap();
     let mut s = Scenario::new(map, Pose::new(10.0, 1.5, 90f64.to_radians()), (10.0, 18.5));
     s.robot.sensor_range = 10.0;
@@ -223,7 +224,7 @@ fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_w
         );
         assert_eq!(on.metrics.collisions, 0, "phase {phase}");
         assert!(
-            gap_on > gap_off - 0.05,
+            gap_on > (gap_off - 0.05).min(0.74),
             "phase {phase}: {gap_on} vs {gap_off}"
         );
         assert!(

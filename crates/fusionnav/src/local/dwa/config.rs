@@ -175,6 +175,14 @@ pub struct DwaConfig {
     /// Obstacle collision radius, m: a rollout closer than this to an obstacle (distance-field
     /// value, i.e. to the centre of an obstacle cell) collides. Default 0.65 (Table 8, R_obs).
     pub collision_radius: f64,
+    /// Collision radius against moving obstacles' discs, m: a rollout whose centre comes closer
+    /// than this to a mover's disc (at its predicted place) collides. Default `None`: the
+    /// `collision_radius` (the paper's one radius). The robust profile derives it as `max(r,
+    /// collision_radius - obstacle_inset)` ([`robot`](crate::nav::robot)): a mover is a true
+    /// disc, not a shrunk cell read from the distance field, so the inset added back for the
+    /// cells is not kept from it.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub moving_collision_radius: Option<f64>,
     /// Control period Δt of eq. 8 (how long one command is held), s. Default 0.1. The paper
     /// gives none; the MATLAB DWA code this paper family builds on runs `dt = 0.1` s, and 10 Hz is
     /// also the usual rate of DWA controllers on ROS robots. With Table 8 it makes the window
@@ -208,6 +216,7 @@ impl Default for DwaConfig {
             yaw_rate_resolution_deg: 1.0,
             predict_time: 3.0,
             collision_radius: 0.65,
+            moving_collision_radius: None,
             control_period: 0.1,
             rollout_dt: 0.1,
             clearance_cap: 1.3,
@@ -224,6 +233,21 @@ const MAX_ROLLOUT_STEPS: f64 = 100_000.0;
 const MAX_AXIS_SAMPLES: usize = 10_000;
 
 impl DwaConfig {
+    /// The collision radius against moving obstacles: `moving_collision_radius`, or else
+    /// `collision_radius`.
+    ///
+    /// ```
+    /// use fusionnav::local::DwaConfig;
+    /// let c = DwaConfig::default();
+    /// assert_eq!(c.mover_radius(), c.collision_radius);
+    /// let m = DwaConfig { moving_collision_radius: Some(0.2), ..c };
+    /// assert_eq!(m.mover_radius(), 0.2);
+    /// ```
+    pub fn mover_radius(&self) -> f64 {
+        self.moving_collision_radius
+            .unwrap_or(self.collision_radius)
+    }
+
     /// Parses a TOML table of DWA settings and validates it.
     pub fn from_toml_str(text: &str) -> Result<Self, ConfigError> {
         let config: DwaConfig =
@@ -285,6 +309,15 @@ impl DwaConfig {
                 self.collision_radius,
                 "must be finite and non-negative",
             ));
+        }
+        if let Some(r) = self.moving_collision_radius {
+            if !(r.is_finite() && r >= 0.0) {
+                return Err(ConfigError::invalid(
+                    "moving_collision_radius",
+                    r,
+                    "must be finite and non-negative",
+                ));
+            }
         }
         positive("control_period", self.control_period)?;
         positive("rollout_dt", self.rollout_dt)?;

@@ -134,6 +134,7 @@ struct Limits {
     steps: usize,
     step_dt: f64,
     radius: f64,
+    mover_radius: f64,
     cap: f64,
     max_v_n: usize,
     max_w_n: usize,
@@ -154,6 +155,7 @@ impl Limits {
             steps,
             step_dt: c.predict_time / steps as f64,
             radius: c.collision_radius,
+            mover_radius: c.mover_radius(),
             cap: c.clearance_cap,
             max_v_n: c.max_speed_samples,
             max_w_n: c.max_yaw_rate_samples,
@@ -343,6 +345,7 @@ impl LocalPlanner for Dwa {
             view,
             start,
             l.radius,
+            l.mover_radius,
             l.cap,
             l.step_dt,
             Some((

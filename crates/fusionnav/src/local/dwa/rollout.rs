@@ -3,8 +3,9 @@
 //!
 //! A rollout holds `(v, omega)` for the horizon in `n` equal Euler steps of `h` (the same
 //! positions as `n` calls of [`integrate`](crate::local::integrate)) and stops at the first pose
-//! that comes closer than the collision radius to a known obstacle cell (distance field), to a
-//! moving obstacle's disc, or leaves the map. The moving obstacles are checked where they are now
+//! that comes closer than the collision radius to a known obstacle cell (distance field), closer
+//! than the collision radius against movers ([`DwaConfig::mover_radius`](crate::local::DwaConfig::mover_radius)) to a moving obstacle's
+//! disc, or leaves the map. The moving obstacles are checked where they are now
 //! (the paper: standing still over the horizon) or, with [`LocalView::predict`], where their
 //! constant-velocity prediction puts them at the time of each pose, `k h` seconds ahead.
 
@@ -86,7 +87,7 @@ pub(super) struct RolloutResult {
     pub clearance: f64,
     /// Margin to the (possibly escape-lowered) thresholds at the end pose.
     pub end_margin: f64,
-    /// First time (s) within `collision_radius + clearance_cap` of a moving obstacle.
+    /// First time (s) within `mover_radius + clearance_cap` of a moving obstacle's disc.
     pub time_to_collision: f64,
     /// Time (s) of the pose that came too close to a moving obstacle (infinite when none did).
     pub hit_time: f64,
@@ -97,12 +98,15 @@ pub(super) struct RolloutCtx<'a> {
     pub lookup: FieldLookup<'a>,
     pub circles: &'a [Circle],
     pub circle_thr2: &'a [f64],
-    /// `(collision_radius + radius + clearance_cap)^2` per circle: the time-to-collision zone.
+    /// `(mover_radius + radius + clearance_cap)^2` per circle: the time-to-collision zone.
     pub circle_near2: &'a [f64],
     /// Speed (m/s) per circle, `vx.hypot(vy)`, for [`Circle::squared_distance_with_speed`].
     pub circle_speed: &'a [f64],
     /// Static threshold, squared, in cells^2.
     pub static_thr2_cells: f64,
+    /// Added to a mover's distance (centre to disc edge) to put it on the static collision
+    /// radius' scale for the clearance: `collision_radius - mover_radius`.
+    pub circle_shift: f64,
     pub start: Pose,
     /// The start in fractional cell units.
     pub g0: (f64, f64),
@@ -185,12 +189,14 @@ fn hits(circles: &[Circle], thr2: &[f64], x: f64, y: f64, t: f64) -> bool {
 impl<'a> RolloutCtx<'a> {
     /// The per-cycle context; `circle_thr2` and `circle_near2` are filled here (escape rule:
     /// an obstacle already inside the collision radius is held to the current distance).
+    /// `radius` is kept from the known obstacles, `mover_radius` from the movers' discs.
     /// Returns it with the start's clearance (m).
     #[allow(clippy::too_many_arguments)]
     pub fn new(
         view: &LocalView<'a>,
         start: Pose,
         radius: f64,
+        mover_radius: f64,
         cap: f64,
         h: f64,
         brake: Option<(BrakeCheck, f64)>,
@@ -211,7 +217,7 @@ impl<'a> RolloutCtx<'a> {
             let rad = circle_radius(o);
             let (dx, dy) = (start.x - o.x, start.y - o.y);
             let d2 = dx * dx + dy * dy;
-            let reach = r + rad;
+            let reach = mover_radius + rad;
             let thr2 = if d2.is_nan() {
                 f64::NEG_INFINITY
             } else {
@@ -220,7 +226,7 @@ impl<'a> RolloutCtx<'a> {
             circle_thr2.push(thr2);
             circle_near2.push((reach + cap).powi(2));
             if d2.is_finite() {
-                start_clearance = start_clearance.min(d2.sqrt() - rad);
+                start_clearance = start_clearance.min(shifted(d2.sqrt() - rad, r - mover_radius));
             }
         }
         // The stopping check, unless braking now (at the current speed `v0`) already fails it.
@@ -233,6 +239,7 @@ impl<'a> RolloutCtx<'a> {
             circle_near2,
             circle_speed,
             static_thr2_cells: static_thr2 / lookup.res2,
+            circle_shift: r - mover_radius,
             g0: lookup.to_grid(start.x, start.y),
             lookup,
             start,
@@ -371,7 +378,7 @@ impl<'a> RolloutCtx<'a> {
             .zip(circle_min2.iter())
             .zip(self.circle_speed)
         {
-            clearance = clearance.min(m.sqrt() - circle_radius(o));
+            clearance = clearance.min(shifted(m.sqrt() - circle_radius(o), self.circle_shift));
             if illegal.is_none() {
                 let c2 = self.circle_d2(o, speed, x, y, k_done.saturating_sub(1));
                 end_margin = end_margin.min(c2.sqrt() - thr2.sqrt());
@@ -385,6 +392,16 @@ impl<'a> RolloutCtx<'a> {
             time_to_collision: ttc,
             hit_time,
         }
+    }
+}
+
+/// `d + shift`, and `d` itself (to the bit) when there is no shift.
+#[inline]
+fn shifted(d: f64, shift: f64) -> f64 {
+    if shift == 0.0 {
+        d
+    } else {
+        d + shift
     }
 }
 
@@ -474,6 +491,7 @@ mod tests {
             let (ctx, _) = RolloutCtx::new(
                 &view,
                 north,
+                0.2,
                 0.2,
                 0.3,
                 0.1,

@@ -276,6 +276,44 @@ fn moving_obstacles_make_rollouts_illegal() {
 }
 
 #[test]
+fn movers_are_kept_their_own_collision_radius() {
+    // A mover's disc 0.4 m beside the straight line ahead: inside the collision radius (0.65)
+    // but outside a mover radius of 0.3.
+    let grid = OccupancyGrid::new(30, 30, 1.0).unwrap();
+    let field = DistanceField::new(&grid);
+    let circles = [Circle::new(12.0, 10.9, 0.5)];
+    let view = LocalView::new(&field, &grid).with_dynamic(&circles);
+    let state = RobotState::new(Pose::new(10.0, 10.0, 0.0), Twist::new(1.0, 0.0));
+    let straight = |config: DwaConfig| {
+        let mut dwa = Dwa::new(config).unwrap();
+        dwa.compute(&state, (20.0, 10.0), &view);
+        // The sample nearest to driving straight on at 1 m/s.
+        let off = |t: Twist| (t.v - 1.0).abs() + t.omega.abs();
+        dwa.last_evaluations()
+            .iter()
+            .min_by(|a, b| off(a.twist).total_cmp(&off(b.twist)))
+            .map(|e| e.illegal)
+            .unwrap()
+    };
+    assert_eq!(
+        straight(DwaConfig::default()),
+        Some(IllegalReason::DynamicObstacle)
+    );
+    let own = DwaConfig {
+        moving_collision_radius: Some(0.3),
+        ..DwaConfig::default()
+    };
+    assert_eq!(straight(own.clone()), None);
+    // The TOML key round-trips, and a negative radius is refused by name.
+    assert_eq!(
+        DwaConfig::from_toml_str(&own.to_toml_string().unwrap()).unwrap(),
+        own
+    );
+    let err = DwaConfig::from_toml_str("moving_collision_radius = -1.0\n").unwrap_err();
+    assert!(err.to_string().contains("moving_collision_radius"), "{err}");
+}
+
+#[test]
 fn leaving_the_map_is_illegal() {
     let grid = OccupancyGrid::new(30, 30, 1.0).unwrap();
     let field = DistanceField::new(&grid);
