@@ -241,19 +241,26 @@ pub struct LaneRule {
     pub warn_time: f64,
     /// Slowest speed (m/s) of a tracked obstacle that counts as moving.
     pub min_speed: f64,
+    /// The robot's acceleration (m/s^2) and yaw rate (rad/s), for the time it needs to get out.
+    pub max_accel: f64,
+    /// See `max_accel`.
+    pub max_yaw_rate: f64,
 }
 
 /// The yield rule of the robust profile: the point just outside the lane of the most urgent
-/// tracked mover whose lane the robot at `pos` stands in, or `None` when it stands in none (or
-/// no side is reachable in a straight line keeping the collision radius).
+/// tracked mover whose lane the robot at `pose` (x, y, heading) stands in, or `None` when it
+/// stands in none (or has no way out, below).
 ///
-/// A mover's lane is the strip along its velocity, `radius + collision_radius + margin` to
+/// A mover's lane is the strip along its velocity, `radius + mover_radius + margin` to
 /// each side of its line. The robot is in it when it is on that strip ahead of the mover (or
 /// beside its disc) and the mover's disc gets there within `warn_time` at constant velocity.
 /// The exit lies beyond the nearer edge by half the collision radius (at least a cell), or
 /// beyond the other edge when the nearer is not reachable in a straight line (keeping the
 /// collision radius, or the clearance the robot has where it stands); a point in another
-/// mover's lane is no exit.
+/// mover's lane is no exit. When neither side can be reached before the mover (turning toward
+/// it at `max_yaw_rate`, then driving from a standstill at `max_accel`), the robot runs ahead of
+/// the mover along its lane instead, if the mover cannot close the gap while the robot turns and
+/// speeds up to its speed and the way is clear.
 ///
 /// ```
 /// use fusionnav::grid::{DistanceField, OccupancyGrid};
@@ -263,21 +270,28 @@ pub struct LaneRule {
 /// let field = DistanceField::new(&grid);
 /// let rule = LaneRule {
 ///     collision_radius: 0.2, mover_radius: 0.2, margin: 0.1, warn_time: 6.0, min_speed: 0.05,
+///     max_accel: 1.0, max_yaw_rate: 2.0,
 /// };
-/// // A mover 3 m west walking east at 1 m/s; the robot stands 0.1 m north of its line.
+/// // A mover 3 m west walking east at 1 m/s; the robot stands 0.1 m north of its line, facing
+/// // east: turning north (0.8 s) and driving 0.6 m (1.1 s) beats the mover (2.4 s).
 /// let mover = [Circle::new(2.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
-/// let exit = lane_exit(&field, &grid, (5.0, 5.1), &mover, &rule).unwrap();
+/// let exit = lane_exit(&field, &grid, (5.0, 5.1, 0.0), &mover, &rule).unwrap();
 /// assert!((exit.0 - 5.0).abs() < 1e-9 && exit.1 > 5.6); // steps north, out of the lane
+/// // Turning at 1 rad/s it would not be out in time: it runs east, ahead of the mover.
+/// let slow = LaneRule { max_yaw_rate: 1.0, ..rule };
+/// let run = lane_exit(&field, &grid, (5.0, 5.1, 0.0), &mover, &slow).unwrap();
+/// assert!(run.0 > 5.5 && (run.1 - 5.1).abs() < 1e-9);
 /// // Behind a mover that is walking away there is nothing to yield to.
-/// assert_eq!(lane_exit(&field, &grid, (1.0, 5.1), &mover, &rule), None);
+/// assert_eq!(lane_exit(&field, &grid, (1.0, 5.1, 0.0), &mover, &rule), None);
 /// ```
 pub fn lane_exit(
     field: &DistanceField,
     grid: &OccupancyGrid,
-    pos: (f64, f64),
+    pose: (f64, f64, f64),
     circles: &[Circle],
     rule: &LaneRule,
 ) -> Option<(f64, f64)> {
+    let pos = (pose.0, pose.1);
     // (time until the mover is there, circle index, across-track offset, half width, normal)
     let in_lane = |o: &Circle, p: (f64, f64)| -> Option<(f64, f64, f64, (f64, f64))> {
         let speed = o.vx.hypot(o.vy);
@@ -299,9 +313,9 @@ pub fn lane_exit(
         let time = (a - w).max(0.0) / speed;
         (time <= rule.warn_time).then_some((time, l, w, (-uy, ux)))
     };
-    let (_, l, w, n) = circles
+    let (time, l, w, n, o) = circles
         .iter()
-        .filter_map(|o| in_lane(o, pos))
+        .filter_map(|o| in_lane(o, pos).map(|(t, l, w, n)| (t, l, w, n, o)))
         .min_by(|x, y| x.0.total_cmp(&y.0))?;
     // Beyond the edge by half the collision radius (at least a cell), so the robot gets out
     // with room instead of stopping on the edge.
@@ -312,18 +326,75 @@ pub fn lane_exit(
         .at_grid_point(gx, gy)
         .map_or(rule.collision_radius, |d| d.min(rule.collision_radius));
     let side = if l >= 0.0 { 1.0 } else { -1.0 };
-    [side, -side].into_iter().find_map(|sgn| {
-        let off = sgn * (w + step) - l;
-        let p = (pos.0 + off * n.0, pos.1 + off * n.1);
-        let free = circles.iter().all(|o| in_lane(o, p).is_none());
-        (free && segment_is_clear(field, grid, pos, p, room)).then_some(p)
-    })
+    // Time to face `p` from a standstill, then drive there.
+    let accel = rule.max_accel.max(1e-9);
+    let turn_time = |p: (f64, f64)| {
+        let turn = normalize_angle((p.1 - pos.1).atan2(p.0 - pos.0) - pose.2).abs();
+        turn / rule.max_yaw_rate.max(1e-9)
+    };
+    let exits: Vec<((f64, f64), f64)> = [side, -side]
+        .into_iter()
+        .filter_map(|sgn| {
+            let off = sgn * (w + step) - l;
+            let p = (pos.0 + off * n.0, pos.1 + off * n.1);
+            let free = circles.iter().all(|o| in_lane(o, p).is_none());
+            let t = turn_time(p) + (2.0 * off.abs() / accel).sqrt();
+            (free && segment_is_clear(field, grid, pos, p, room)).then_some((p, t))
+        })
+        .collect();
+    if let Some(&(p, _)) = exits.iter().find(|&&(_, t)| t <= time) {
+        return Some(p);
+    }
+    // Ahead of the mover along its lane: far enough to match its speed with room to spare.
+    let speed = o.vx.hypot(o.vy);
+    let u = (o.vx / speed, o.vy / speed);
+    let ahead = (pos.0 - o.x) * u.0 + (pos.1 - o.y) * u.1;
+    let run = speed * speed / (2.0 * accel);
+    let far = run + w + step;
+    let p = (pos.0 + far * u.0, pos.1 + far * u.1);
+    let closing = speed * turn_time(p) + run;
+    if ahead - closing > w && segment_is_clear(field, grid, pos, p, room) {
+        return Some(p);
+    }
+    exits.first().map(|&(p, _)| p)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
     use crate::grid::CellState;
+
+    #[test]
+    fn with_no_way_out_to_the_side_the_robot_runs_ahead_of_the_mover_when_it_can() {
+        // A corridor along y = 5 between walls at y = 4.4 and 5.6 (0.1 m cells); a mover walks
+        // east along it at 0.5 m/s toward the robot.
+        let mut grid = OccupancyGrid::new(100, 100, 0.1).unwrap();
+        for x in 0..100 {
+            grid.set(Cell::new(x, 44), CellState::Occupied);
+            grid.set(Cell::new(x, 56), CellState::Occupied);
+        }
+        let field = DistanceField::new(&grid);
+        let rule = LaneRule {
+            collision_radius: 0.2,
+            mover_radius: 0.2,
+            margin: 0.1,
+            warn_time: 6.0,
+            min_speed: 0.05,
+            max_accel: 1.0,
+            max_yaw_rate: 1.0,
+        };
+        let exit = |mover_x: f64, heading: f64| {
+            let mover = [Circle::new(mover_x, 5.0, 0.3).with_velocity(0.5, 0.0)];
+            lane_exit(&field, &grid, (5.0, 5.0, heading), &mover, &rule)
+        };
+        // Facing east, 3 m ahead of it: run east, far enough to match its speed.
+        let p = exit(2.0, 0.0).expect("runs ahead");
+        assert!(p.0 > 5.5 && (p.1 - 5.0).abs() < 1e-9, "{p:?}");
+        // Facing west, it would close the 1.5 m gap while the robot turns round: no way out.
+        assert_eq!(exit(3.5, std::f64::consts::PI), None);
+        // With 3 m it can turn round and still run.
+        assert!(exit(2.0, std::f64::consts::PI).is_some());
+    }
 
     #[test]
     fn a_wall_blocks_the_line_of_sight() {

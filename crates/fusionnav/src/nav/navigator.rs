@@ -1066,9 +1066,11 @@ impl Navigator {
             margin: p.fine.resolution().max(0.05),
             warn_time: c.predict_time,
             min_speed: 0.05,
+            max_accel: c.max_accel,
+            max_yaw_rate: c.max_yaw_rate_deg.to_radians(),
         };
-        let pos = (state.pose.x, state.pose.y);
-        super::following::lane_exit(p.field, p.fine, pos, self.tracker.circles(), &rule)
+        let pose = (state.pose.x, state.pose.y, state.pose.theta);
+        super::following::lane_exit(p.field, p.fine, pose, self.tracker.circles(), &rule)
     }
 
     /// Whether to switch from the current key node to the next: inside `d_th` (eq. 31); in the

@@ -57,9 +57,9 @@ pub struct TrackerConfig {
     /// Lost moving tracks coast: a walker that comes back into sight on its line keeps its
     /// heading, box and walking speed (so one that comes back the other way is a patrol), and a
     /// patrol lost from sight is still predicted walking its box for one walk there and back
-    /// ([`Patrol::circle_at`]). Default false: on the development sets it cut astar-ga-dwa's
-    /// collisions while moving (14 -> 9 of 248) but reached no more goals (220 -> 217; README,
-    /// "coasting tracks").
+    /// ([`Patrol::circle_at`]). Default false: on the development sets astar-ga-dwa reached
+    /// fewer goals with it (220 -> 217 of 248, and 226 -> 218 once movers were kept their own
+    /// collision radius; README, "coasting tracks").
     pub coast: bool,
 }
 
