@@ -291,7 +291,8 @@ mod tests {
         assert_eq!(p.position_at(2.0), (3.0, 0.0));
         assert_eq!(p.position_at(6.0), (1.0, 0.0));
         assert_eq!(p.position_at(8.0), (3.0, 0.0)); // one period: 2 x 4 m at 1 m/s
-                                                    // As a disc: at 2 s it walks back toward `a` and turns there, 3 m ahead.
+
+        // As a disc: at 2 s it walks back toward `a` and turns there, 3 m ahead.
         let c = p.circle_at(2.0);
         assert_eq!(
             (c.x, c.y, c.vx, c.vy, c.turn_back),

@@ -292,7 +292,7 @@ pub fn lane_exit(
     rule: &LaneRule,
 ) -> Option<(f64, f64)> {
     let pos = (pose.0, pose.1);
-    // (time until the mover is there, circle index, across-track offset, half width, normal)
+    // (time until the mover is there, across-track offset, half width, normal)
     let in_lane = |o: &Circle, p: (f64, f64)| -> Option<(f64, f64, f64, (f64, f64))> {
         let speed = o.vx.hypot(o.vy);
         if !(speed >= rule.min_speed && speed.is_finite()) {

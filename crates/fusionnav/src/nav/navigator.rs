@@ -1376,11 +1376,12 @@ impl Navigator {
     }
 
     /// Marks the path cells ahead (up to two look-ahead distances) that lie in the lane of a
-    /// moving obstacle near the robot (within its radius plus the collision radius against movers of the line
-    /// it walks on, `movement_time_allowance` of walking either way) as cells to plan round for
-    /// the next two `movement_time_allowance`s, so the recovery's plan goes round them; the
-    /// cells next to the robot stay free, so a plan may still cross the lane from where the
-    /// robot stands (what it does in `a_mover_that_keeps_closing_the_way_is_planned_round`).
+    /// moving obstacle near the robot (within its radius plus the collision radius against
+    /// movers of the line it walks on, `movement_time_allowance` of walking either way) as cells
+    /// to plan round for the next two `movement_time_allowance`s, so the recovery's plan goes
+    /// round them; the cells next to the robot stay free, so a plan may still cross the lane
+    /// from where the robot stands (what it does in
+    /// `a_mover_that_keeps_closing_the_way_is_planned_round`).
     fn avoid_mover_lanes(&mut self, time: f64, pose: Pose, p: &Perception) {
         let c = self.dwa.config();
         let (r, r_mover) = (c.collision_radius, c.mover_radius());

@@ -4,9 +4,10 @@
 //! A rollout holds `(v, omega)` for the horizon in `n` equal Euler steps of `h` (the same
 //! positions as `n` calls of [`integrate`](crate::local::integrate)) and stops at the first pose
 //! that comes closer than the collision radius to a known obstacle cell (distance field), closer
-//! than the collision radius against movers ([`DwaConfig::mover_radius`](crate::local::DwaConfig::mover_radius)) to a moving obstacle's
-//! disc, or leaves the map. The moving obstacles are checked where they are now
-//! (the paper: standing still over the horizon) or, with [`LocalView::predict`], where their
+//! than the collision radius against movers
+//! ([`DwaConfig::mover_radius`](crate::local::DwaConfig::mover_radius)) to a moving obstacle's
+//! disc, or leaves the map. The moving obstacles are checked where they are now (the paper:
+//! standing still over the horizon) or, with [`LocalView::predict`], where their
 //! constant-velocity prediction puts them at the time of each pose, `k h` seconds ahead.
 
 use super::super::critics::IllegalReason;
