@@ -52,6 +52,27 @@ pub(super) fn prepare_critics(
 /// twist).
 pub(super) type Escape = Option<(f64, Twist)>;
 
+/// The committed robot's way out at full acceleration, while it is slower than a predicted
+/// mover (then speeding up is how it gets out of the way, which no constant-speed rollout
+/// shows): of the yaw-rate samples, the first whose ramp up to `v_max`
+/// ([`RolloutCtx::ramp_hit_time`]) meets no mover over the horizon, as the next command.
+pub(super) fn ramp_escape(
+    ctx: &RolloutCtx<'_>,
+    limits: &Limits,
+    w_samples: &[f64],
+    v0: f64,
+) -> Option<Twist> {
+    let l = limits;
+    if !ctx.circle_speed.iter().any(|&s| v0 < s) {
+        return None;
+    }
+    let omega = w_samples.iter().find(|&&w| {
+        ctx.ramp_hit_time(v0, w, l.accel, l.v_max, l.steps)
+            .is_some_and(f64::is_infinite)
+    })?;
+    Some(Twist::new((v0 + l.accel * l.dt).min(l.v_max), *omega))
+}
+
 /// Step 3's state: the samples, the buffers a rollout fills and the critics that score it,
 /// borrowed from the [`Dwa`] beside the cycle's [`RolloutCtx`].
 pub(super) struct Samples<'s> {

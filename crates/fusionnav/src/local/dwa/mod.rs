@@ -391,10 +391,13 @@ impl LocalPlanner for Dwa {
         match chosen {
             // Committed (a predicted mover reaches the robot wherever it stops) and nothing is
             // admissible: braking waits for the hit; the rollout that meets the mover latest
-            // gets out of its way, if anything does.
+            // gets out of its way, if anything does, or speeding up does, if it meets none.
             None => {
                 out.twist = match escape {
-                    Some((_, twist)) => twist,
+                    Some((_, twist)) => {
+                        cycle::ramp_escape(&ctx, &l, &self.w_samples, state.twist.v)
+                            .unwrap_or(twist)
+                    }
                     None => self.brake(state.twist),
                 };
                 out.braking = true;

@@ -282,6 +282,46 @@ impl<'a> RolloutCtx<'a> {
         clear && check.is_safe(on, v, t0 + check.hold, circles, thr2)
     }
 
+    /// The time (s) at which driving at full acceleration from `v0` (up to `v_max`) while
+    /// turning at `omega` first comes too close to a predicted mover (infinite when it never
+    /// does over the `steps`), or `None` when it comes too close to a known obstacle or leaves
+    /// the map first: the way out that no constant-speed rollout of a slow robot shows.
+    pub(super) fn ramp_hit_time(
+        &self,
+        v0: f64,
+        omega: f64,
+        accel: f64,
+        v_max: f64,
+        steps: usize,
+    ) -> Option<f64> {
+        let h = self.h;
+        let (mut x, mut y, mut theta) = (self.start.x, self.start.y, self.start.theta);
+        let static_thr2 = self.static_thr2_cells * self.lookup.res2;
+        for k in 0..steps {
+            let v = (v0 + accel * h * (k + 1) as f64).min(v_max);
+            x += v * h * theta.cos();
+            y += v * h * theta.sin();
+            theta += omega * h;
+            if !self
+                .lookup
+                .squared(x, y)
+                .is_some_and(|d2| d2 >= static_thr2)
+            {
+                return None;
+            }
+            let hit = self
+                .circles
+                .iter()
+                .zip(self.circle_thr2)
+                .zip(self.circle_speed)
+                .any(|((o, &thr2), &speed)| self.circle_d2(o, speed, x, y, k) < thr2);
+            if hit {
+                return Some(h * (k + 1) as f64);
+            }
+        }
+        Some(f64::INFINITY)
+    }
+
     /// Squared distance from (`x`, `y`) to circle `o`'s centre at rollout step `k` (0-based:
     /// time `(k + 1) h`): where it stands, or its prediction
     /// ([`Circle::squared_distance_at`]).
@@ -512,5 +552,66 @@ mod tests {
             walled.set(Cell::new(x, 58), CellState::Occupied);
         }
         assert_eq!(safe_way(&walled), (false, true));
+    }
+
+    #[test]
+    fn speeding_up_gets_a_standing_robot_out_of_a_movers_way_where_no_constant_speed_does() {
+        // The robot stands at (5, 5) facing east; a mover 2 m behind it walks east at 1 m/s.
+        // Any speed it can reach in one cycle (0.2 m/s at 2 m/s^2) is overtaken within the 3 s
+        // horizon; speeding up at 2 m/s^2 keeps ahead.
+        let mover = [Circle::new(3.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
+        let grid = OccupancyGrid::new(200, 100, 0.1).unwrap();
+        let field = DistanceField::new(&grid);
+        let view = LocalView::new(&field, &grid)
+            .with_dynamic(&mover)
+            .with_prediction(true);
+        let (mut thr2, mut near2, mut speed) = (Vec::new(), Vec::new(), Vec::new());
+        let (ctx, _) = RolloutCtx::new(
+            &view,
+            Pose::new(5.0, 5.0, 0.0),
+            0.2,
+            0.2,
+            0.3,
+            0.1,
+            None,
+            &mut thr2,
+            &mut near2,
+            &mut speed,
+        );
+        let mut unit = Vec::new();
+        unit_offsets(0.0, 0.0, 0.1, 30, &ctx.lookup, &mut unit);
+        let mut min2 = vec![f64::INFINITY];
+        let constant = ctx.run(0.2, 0.0, &unit, &mut min2);
+        assert_eq!(constant.illegal, Some(IllegalReason::DynamicObstacle));
+        assert_eq!(
+            ctx.ramp_hit_time(0.0, 0.0, 2.0, 3.0, 30),
+            Some(f64::INFINITY)
+        );
+        // At 0.3 m/s^2 (Table 8) it is overtaken too; into a wall 1 m ahead it is no way out.
+        assert!(ctx.ramp_hit_time(0.0, 0.0, 0.3, 3.0, 30).unwrap() < 3.0);
+        let mut walled = grid.clone();
+        for y in 0..100 {
+            walled.set(
+                crate::grid::Cell::new(60, y),
+                crate::grid::CellState::Occupied,
+            );
+        }
+        let field = DistanceField::new(&walled);
+        let view = LocalView::new(&field, &walled)
+            .with_dynamic(&mover)
+            .with_prediction(true);
+        let (ctx, _) = RolloutCtx::new(
+            &view,
+            Pose::new(5.0, 5.0, 0.0),
+            0.2,
+            0.2,
+            0.3,
+            0.1,
+            None,
+            &mut thr2,
+            &mut near2,
+            &mut speed,
+        );
+        assert_eq!(ctx.ramp_hit_time(0.0, 0.0, 2.0, 3.0, 30), None);
     }
 }
