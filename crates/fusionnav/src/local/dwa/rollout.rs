@@ -488,6 +488,26 @@ pub(super) fn unit_offsets(
 mod tests {
     use super::*;
 
+    /// `f` of the rollouts' context on `grid` with predicted `movers`, from `start` (collision
+    /// radius 0.2 m for both, cap 0.3 m, steps of 0.1 s).
+    fn with_ctx<R>(
+        grid: &OccupancyGrid,
+        movers: &[Circle],
+        start: Pose,
+        brake: Option<(BrakeCheck, f64)>,
+        f: impl FnOnce(&RolloutCtx<'_>) -> R,
+    ) -> R {
+        let field = DistanceField::new(grid);
+        let view = LocalView::new(&field, grid)
+            .with_dynamic(movers)
+            .with_prediction(true);
+        let (mut thr2, mut near2, mut speed) = (Vec::new(), Vec::new(), Vec::new());
+        let (ctx, _) = RolloutCtx::new(
+            &view, start, 0.2, 0.2, 0.3, 0.1, brake, &mut thr2, &mut near2, &mut speed,
+        );
+        f(&ctx)
+    }
+
     #[test]
     fn stopping_in_an_approaching_movers_lane_is_unsafe_and_short_of_it_safe() {
         let check = BrakeCheck {
@@ -524,25 +544,10 @@ mod tests {
         let mover = [Circle::new(8.5, 5.0, 0.3).with_velocity(-1.0, 0.0)];
         let north = Pose::new(5.0, 4.0, std::f64::consts::FRAC_PI_2);
         let safe_way = |grid: &OccupancyGrid| {
-            let field = DistanceField::new(grid);
-            let view = LocalView::new(&field, grid)
-                .with_dynamic(&mover)
-                .with_prediction(true);
-            let (mut thr2, mut near2, mut speed) = (Vec::new(), Vec::new(), Vec::new());
-            let (ctx, _) = RolloutCtx::new(
-                &view,
-                north,
-                0.2,
-                0.2,
-                0.3,
-                0.1,
-                Some((check, 1.0)),
-                &mut thr2,
-                &mut near2,
-                &mut speed,
-            );
-            assert!(!check.is_safe(north, 1.0, 0.0, &mover, ctx.circle_thr2));
-            (ctx.has_safe_way(&check, north, 1.0, 0.0), ctx.committed)
+            with_ctx(grid, &mover, north, Some((check, 1.0)), |ctx| {
+                assert!(!check.is_safe(north, 1.0, 0.0, &mover, ctx.circle_thr2));
+                (ctx.has_safe_way(&check, north, 1.0, 0.0), ctx.committed)
+            })
         };
         let open = OccupancyGrid::new(100, 100, 0.1).unwrap();
         assert_eq!(safe_way(&open), (true, false));
@@ -560,58 +565,29 @@ mod tests {
         // Any speed it can reach in one cycle (0.2 m/s at 2 m/s^2) is overtaken within the 3 s
         // horizon; speeding up at 2 m/s^2 keeps ahead.
         let mover = [Circle::new(3.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
-        let grid = OccupancyGrid::new(200, 100, 0.1).unwrap();
-        let field = DistanceField::new(&grid);
-        let view = LocalView::new(&field, &grid)
-            .with_dynamic(&mover)
-            .with_prediction(true);
-        let (mut thr2, mut near2, mut speed) = (Vec::new(), Vec::new(), Vec::new());
-        let (ctx, _) = RolloutCtx::new(
-            &view,
-            Pose::new(5.0, 5.0, 0.0),
-            0.2,
-            0.2,
-            0.3,
-            0.1,
-            None,
-            &mut thr2,
-            &mut near2,
-            &mut speed,
-        );
-        let mut unit = Vec::new();
-        unit_offsets(0.0, 0.0, 0.1, 30, &ctx.lookup, &mut unit);
-        let mut min2 = vec![f64::INFINITY];
-        let constant = ctx.run(0.2, 0.0, &unit, &mut min2);
-        assert_eq!(constant.illegal, Some(IllegalReason::DynamicObstacle));
+        // (the constant 0.2 m/s rollout's verdict, the ramp's hit time at `accel`)
+        let escape = |grid: &OccupancyGrid, accel: f64| {
+            with_ctx(grid, &mover, Pose::new(5.0, 5.0, 0.0), None, |ctx| {
+                let mut unit = Vec::new();
+                unit_offsets(0.0, 0.0, 0.1, 30, &ctx.lookup, &mut unit);
+                let constant = ctx.run(0.2, 0.0, &unit, &mut [f64::INFINITY]).illegal;
+                (constant, ctx.ramp_hit_time(0.0, 0.0, accel, 3.0, 30))
+            })
+        };
+        let open = OccupancyGrid::new(200, 100, 0.1).unwrap();
         assert_eq!(
-            ctx.ramp_hit_time(0.0, 0.0, 2.0, 3.0, 30),
-            Some(f64::INFINITY)
+            escape(&open, 2.0),
+            (Some(IllegalReason::DynamicObstacle), Some(f64::INFINITY))
         );
         // At 0.3 m/s^2 (Table 8) it is overtaken too; into a wall 1 m ahead it is no way out.
-        assert!(ctx.ramp_hit_time(0.0, 0.0, 0.3, 3.0, 30).unwrap() < 3.0);
-        let mut walled = grid.clone();
+        assert!(escape(&open, 0.3).1.unwrap() < 3.0);
+        let mut walled = open.clone();
         for y in 0..100 {
             walled.set(
                 crate::grid::Cell::new(60, y),
                 crate::grid::CellState::Occupied,
             );
         }
-        let field = DistanceField::new(&walled);
-        let view = LocalView::new(&field, &walled)
-            .with_dynamic(&mover)
-            .with_prediction(true);
-        let (ctx, _) = RolloutCtx::new(
-            &view,
-            Pose::new(5.0, 5.0, 0.0),
-            0.2,
-            0.2,
-            0.3,
-            0.1,
-            None,
-            &mut thr2,
-            &mut near2,
-            &mut speed,
-        );
-        assert_eq!(ctx.ramp_hit_time(0.0, 0.0, 2.0, 3.0, 30), None);
+        assert_eq!(escape(&walled, 2.0).1, None);
     }
 }
