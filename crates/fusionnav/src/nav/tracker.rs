@@ -15,7 +15,8 @@
 //!    that box, so the DWA expects it to turn back there as it did before (see
 //!    [`Circle::squared_distance_at`]) instead of walking on at constant velocity. A lost
 //!    patrol's box is remembered for `patrol_memory` seconds and passed to a new track born
-//!    inside it (the obstacle came back into sight).
+//!    inside it (the obstacle came back into sight). With [`TrackerConfig::coast`], lost
+//!    walkers are remembered too, and a lost patrol is still predicted out of sight.
 //!
 //! ```
 //! use fusionnav::local::Circle;
