@@ -102,11 +102,6 @@ impl Patrol {
         c.with_velocity(sign * self.speed * ux, sign * self.speed * uy)
             .with_turn_back(ahead)
     }
-
-    /// Distance (m) from `p` to the segment.
-    pub fn distance_to_segment(&self, p: (f64, f64)) -> f64 {
-        point_segment_distance(p, self.a, self.b)
-    }
 }
 
 /// A tracked mover as the crossing gate predicts it.

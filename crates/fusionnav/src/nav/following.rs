@@ -248,7 +248,7 @@ pub struct LaneRule {
 }
 
 /// The yield rule of the robust profile: the point just outside the lane of the most urgent
-/// tracked mover whose lane the robot at `pose` (x, y, heading) stands in, or `None` when it
+/// tracked mover whose lane the robot at `pose` stands in, or `None` when it
 /// stands in none (or has no way out, below).
 ///
 /// A mover's lane is the strip along its velocity, `radius + mover_radius + margin` to
@@ -265,6 +265,7 @@ pub struct LaneRule {
 /// ```
 /// use fusionnav::grid::{DistanceField, OccupancyGrid};
 /// use fusionnav::local::Circle;
+/// use fusionnav::local::Pose;
 /// use fusionnav::nav::following::{lane_exit, LaneRule};
 /// let grid = OccupancyGrid::new(100, 100, 0.1).unwrap();
 /// let field = DistanceField::new(&grid);
@@ -275,23 +276,23 @@ pub struct LaneRule {
 /// // A mover 3 m west walking east at 1 m/s; the robot stands 0.1 m north of its line, facing
 /// // east: turning north (0.8 s) and driving 0.6 m (1.1 s) beats the mover (2.4 s).
 /// let mover = [Circle::new(2.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
-/// let exit = lane_exit(&field, &grid, (5.0, 5.1, 0.0), &mover, &rule).unwrap();
+/// let exit = lane_exit(&field, &grid, Pose::new(5.0, 5.1, 0.0), &mover, &rule).unwrap();
 /// assert!((exit.0 - 5.0).abs() < 1e-9 && exit.1 > 5.6); // steps north, out of the lane
 /// // Turning at 1 rad/s it would not be out in time: it runs east, ahead of the mover.
 /// let slow = LaneRule { max_yaw_rate: 1.0, ..rule };
-/// let run = lane_exit(&field, &grid, (5.0, 5.1, 0.0), &mover, &slow).unwrap();
+/// let run = lane_exit(&field, &grid, Pose::new(5.0, 5.1, 0.0), &mover, &slow).unwrap();
 /// assert!(run.0 > 5.5 && (run.1 - 5.1).abs() < 1e-9);
 /// // Behind a mover that is walking away there is nothing to yield to.
-/// assert_eq!(lane_exit(&field, &grid, (1.0, 5.1, 0.0), &mover, &rule), None);
+/// assert_eq!(lane_exit(&field, &grid, Pose::new(1.0, 5.1, 0.0), &mover, &rule), None);
 /// ```
 pub fn lane_exit(
     field: &DistanceField,
     grid: &OccupancyGrid,
-    pose: (f64, f64, f64),
+    pose: Pose,
     circles: &[Circle],
     rule: &LaneRule,
 ) -> Option<(f64, f64)> {
-    let pos = (pose.0, pose.1);
+    let pos = (pose.x, pose.y);
     // (time until the mover is there, across-track offset, half width, normal)
     let in_lane = |o: &Circle, p: (f64, f64)| -> Option<(f64, f64, f64, (f64, f64))> {
         let speed = o.vx.hypot(o.vy);
@@ -328,10 +329,7 @@ pub fn lane_exit(
     let side = if l >= 0.0 { 1.0 } else { -1.0 };
     // Time to face `p` from a standstill, then drive there.
     let accel = rule.max_accel.max(1e-9);
-    let turn_time = |p: (f64, f64)| {
-        let turn = normalize_angle((p.1 - pos.1).atan2(p.0 - pos.0) - pose.2).abs();
-        turn / rule.max_yaw_rate.max(1e-9)
-    };
+    let turn_time = |p: (f64, f64)| heading_error(pose, p) / rule.max_yaw_rate.max(1e-9);
     let exits: Vec<((f64, f64), f64)> = [side, -side]
         .into_iter()
         .filter_map(|sgn| {
@@ -385,7 +383,7 @@ mod tests {
         };
         let exit = |mover_x: f64, heading: f64| {
             let mover = [Circle::new(mover_x, 5.0, 0.3).with_velocity(0.5, 0.0)];
-            lane_exit(&field, &grid, (5.0, 5.0, heading), &mover, &rule)
+            lane_exit(&field, &grid, Pose::new(5.0, 5.0, heading), &mover, &rule)
         };
         // Facing east, 3 m ahead of it: run east, far enough to match its speed.
         let p = exit(2.0, 0.0).expect("runs ahead");

@@ -1069,8 +1069,7 @@ impl Navigator {
             max_accel: c.max_accel,
             max_yaw_rate: c.max_yaw_rate_deg.to_radians(),
         };
-        let pose = (state.pose.x, state.pose.y, state.pose.theta);
-        super::following::lane_exit(p.field, p.fine, pose, self.tracker.circles(), &rule)
+        super::following::lane_exit(p.field, p.fine, state.pose, self.tracker.circles(), &rule)
     }
 
     /// Whether to switch from the current key node to the next: inside `d_th` (eq. 31); in the

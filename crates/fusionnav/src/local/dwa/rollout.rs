@@ -2,7 +2,7 @@
 //! distance field and the moving obstacles.
 //!
 //! A rollout holds `(v, omega)` for the horizon in `n` equal Euler steps of `h` (the same
-//! positions as `n` calls of [`integrate`](crate::local::integrate)) and stops at the first pose
+//! positions as `n` calls of [`integrate`]) and stops at the first pose
 //! that comes closer than the collision radius to a known obstacle cell (distance field), closer
 //! than the collision radius against movers
 //! ([`DwaConfig::mover_radius`](crate::local::DwaConfig::mover_radius)) to a moving obstacle's
@@ -11,7 +11,7 @@
 //! constant-velocity prediction puts them at the time of each pose, `k h` seconds ahead.
 
 use super::super::critics::IllegalReason;
-use super::super::kinematics::{normalize_angle, Pose};
+use super::super::kinematics::{integrate, normalize_angle, Pose, Twist};
 use super::super::view::{Circle, LocalView};
 use crate::grid::{DistanceField, OccupancyGrid};
 
@@ -295,13 +295,12 @@ impl<'a> RolloutCtx<'a> {
         steps: usize,
     ) -> Option<f64> {
         let h = self.h;
-        let (mut x, mut y, mut theta) = (self.start.x, self.start.y, self.start.theta);
+        let mut pose = self.start;
         let static_thr2 = self.static_thr2_cells * self.lookup.res2;
         for k in 0..steps {
             let v = (v0 + accel * h * (k + 1) as f64).min(v_max);
-            x += v * h * theta.cos();
-            y += v * h * theta.sin();
-            theta += omega * h;
+            pose = integrate(pose, Twist::new(v, omega), h);
+            let (x, y) = (pose.x, pose.y);
             if !self
                 .lookup
                 .squared(x, y)
