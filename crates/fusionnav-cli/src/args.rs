@@ -199,6 +199,15 @@ pub enum AggregateArg {
     MeanWithPenalties,
 }
 
+/// Which DWA weights the GA tunes.
+#[derive(ValueEnum, Clone, Copy, Debug, PartialEq, Eq)]
+pub enum GenesArg {
+    /// The paper's genome [velocity, heading, clearance] (eq. 29); path and time_to_collision stay at astar-ga-dwa's defaults
+    Paper,
+    /// One gene per critic, in the DWA's critic order: [velocity, heading, clearance, path, time_to_collision]
+    All,
+}
+
 /// `fusionnav tune`.
 #[derive(Args, Debug)]
 pub struct TuneArgs {
@@ -223,6 +232,9 @@ pub struct TuneArgs {
     /// How several scenarios make one value.
     #[arg(long, value_enum, default_value_t = AggregateArg::AnyFailure)]
     pub aggregate: AggregateArg,
+    /// Which weights are genes, each searched in [0, 1]
+    #[arg(long, value_enum, default_value_t = GenesArg::Paper)]
+    pub genes: GenesArg,
     /// Worker threads for the evaluations (default: one per core); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,

@@ -471,6 +471,59 @@ fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
 }
 
 #[test]
+fn tune_with_every_critic_a_gene_tunes_path_and_time_to_collision_too() {
+    let out = fresh("tuned-all.toml");
+    let csv = fresh("convergence-all.csv");
+    let s = scenario("paper-dynamic.toml");
+    let tune = |genes: &str, out: &Path, csv: &Path| {
+        run(&[
+            "tune",
+            "--scenarios",
+            s.to_str().unwrap(),
+            "--population",
+            "4",
+            "--generations",
+            "2",
+            "--genes",
+            genes,
+            "--out",
+            out.to_str().unwrap(),
+            "--csv",
+            csv.to_str().unwrap(),
+            "--force",
+        ])
+    };
+    let o = tune("all", &out, &csv);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let header = text.lines().next().unwrap();
+    assert!(
+        header.ends_with("velocity,heading,clearance,path,time_to_collision"),
+        "{header}"
+    );
+    let weights: toml::Value = toml::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    let w = &weights["weights"];
+    // Random genes in [0, 1]: with every critic a gene, path and time_to_collision are drawn too.
+    assert!(w["path"].as_float().unwrap() > 0.0, "{w}");
+    assert!(w["time_to_collision"].as_float().unwrap() > 0.0, "{w}");
+    // The paper's genome leaves them at astar-ga-dwa's defaults.
+    let o = tune("paper", &out, &csv);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let weights: toml::Value = toml::from_str(&std::fs::read_to_string(&out).unwrap()).unwrap();
+    assert_eq!(weights["weights"]["path"].as_float(), Some(0.0));
+    assert_eq!(
+        weights["weights"]["time_to_collision"].as_float(),
+        Some(0.0)
+    );
+    let header = std::fs::read_to_string(&csv).unwrap();
+    assert!(header
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with("heading,clearance"));
+}
+
+#[test]
 fn compare_prints_table9_rows_for_the_three_methods() {
     let s = scenario("paper-static.toml");
     let o = run(&["compare", "--scenarios", s.to_str().unwrap(), "--json"]);

@@ -1,6 +1,6 @@
 //! `fusionnav tune`: offline GA tuning of the DWA weights (paper eq. 23-29).
 
-use crate::args::{AggregateArg, ObjectiveArg, TuneArgs};
+use crate::args::{AggregateArg, GenesArg, ObjectiveArg, TuneArgs};
 use crate::config::RunConfig;
 use crate::exit::Exit;
 use crate::outputs::{Output, Outputs};
@@ -28,10 +28,20 @@ pub fn weights_file_text(w: &DwaWeights, provenance: &str) -> Result<String> {
     Ok(s)
 }
 
+/// The names of the genes, in genome order ([`DwaWeights::from_slice`]).
+const GENE_NAMES: [&str; 5] = [
+    "velocity",
+    "heading",
+    "clearance",
+    "path",
+    "time_to_collision",
+];
+
 /// One CSV row per generation: best, mean, worst J and the generation's best weights.
-fn history_csv(history: &[GenerationStats]) -> String {
-    let mut s = String::from(
-        "generation,best,mean,worst,best_so_far,failures,evaluations,velocity,heading,clearance\n",
+fn history_csv(history: &[GenerationStats], genes: usize) -> String {
+    let mut s = format!(
+        "generation,best,mean,worst,best_so_far,failures,evaluations,{}\n",
+        GENE_NAMES[..genes].join(",")
     );
     for g in history {
         let _ = write!(
@@ -59,7 +69,13 @@ struct TuneConfig {
 
 impl TuneConfig {
     fn new(args: &TuneArgs, cfg: &RunConfig) -> Result<Self> {
+        let genes = match args.genes {
+            GenesArg::Paper => DwaWeights::GENOME_LEN,
+            GenesArg::All => GENE_NAMES.len(),
+        };
         let ga = GaConfig {
+            lower: vec![0.0; genes],
+            upper: vec![1.0; genes],
             population: args.population,
             generations: args.generations,
             elitism: args.elitism,
@@ -157,10 +173,17 @@ pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
             ""
         }
     );
-    println!(
+    print!(
         "tuned weights      velocity (alpha) {:.4}, heading (beta) {:.4}, clearance (gamma) {:.4}",
         weights.velocity, weights.heading, weights.clearance
     );
+    if args.genes == GenesArg::All {
+        print!(
+            ", path {:.4}, time_to_collision {:.4}",
+            weights.path, weights.time_to_collision
+        );
+    }
+    println!();
     for r in &detail.runs {
         println!(
             "  {:<28} {:<9} length {:>6.2} m  time {:>6.1} s",
@@ -200,8 +223,9 @@ pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
     if let Some(p) = &out {
         let p = p.path();
         let provenance = format!(
-            "DWA weights of astar-ga-dwa, tuned by `fusionnav tune` (paper eq. 23-29)\nscenarios: {}\npopulation {}, generations {}, seed {}, elitism {}, objective {}, aggregate {}\nbest J {}",
+            "DWA weights of astar-ga-dwa, tuned by `fusionnav tune` (paper eq. 23-29)\nscenarios: {}\ngenes {}, population {}, generations {}, seed {}, elitism {}, objective {}, aggregate {}\nbest J {}",
             names.join(", "),
+            GENE_NAMES[..config.lower.len()].join(", "),
             config.population,
             config.generations,
             config.seed,
@@ -213,7 +237,10 @@ pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
         outs.put(out.as_ref(), weights_file_text(&weights, &provenance)?)?;
         println!("weights file       {}", p.display());
     }
-    outs.put(csv.as_ref(), history_csv(&result.history))?;
+    outs.put(
+        csv.as_ref(),
+        history_csv(&result.history, config.lower.len()),
+    )?;
     if plot.is_some() {
         let chart = fusionnav_viz::tuning::convergence_chart(
             &result.history,

@@ -3,7 +3,9 @@
 //!
 //! - The genome is the paper's `x = [alpha, beta, gamma]` = `[velocity, heading, clearance]`
 //!   ([`DwaWeights::to_vec`] order, eq. 11/29); the path weight is not tuned and stays at the
-//!   base weights' value (0 for `astar-ga-dwa`).
+//!   base weights' value (0 for `astar-ga-dwa`). A longer genome is the critic-aligned vector
+//!   ([`DwaWeights::from_slice`]): with five genes (`fusionnav tune --genes all`) every critic's
+//!   weight is tuned, path and time_to_collision too.
 //! - Each scenario is run with [`Method::AStarGaDwa`] (improved A*, key nodes, DWA with the
 //!   weights) by [`run_episode`]. A run **succeeds** when it reaches the goal with no collision;
 //!   a collision, a time-out, being stuck, no global path, or weights the DWA rejects is a
