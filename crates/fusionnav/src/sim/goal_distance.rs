@@ -33,7 +33,11 @@ use crate::grid::{DiagonalRule, Direction, OccupancyGrid};
 /// Distances (m) from every cell of a map to one goal through its free cells.
 #[derive(Clone, Debug)]
 pub struct GoalDistance {
-    map: OccupancyGrid,
+    /// The map's world <-> grid transform: a one-cell grid with its origin and resolution (the
+    /// map itself is not kept).
+    frame: OccupancyGrid,
+    width: u32,
+    height: u32,
     /// Metres per cell index; `f64::INFINITY` for cells that do not reach the goal.
     metres: Vec<f64>,
 }
@@ -70,8 +74,13 @@ impl GoalDistance {
                 }
             }
         }
+        let frame = OccupancyGrid::new(1, 1, map.resolution())
+            .expect("the resolution of a valid map")
+            .with_origin(map.origin());
         Self {
-            map: map.clone(),
+            frame,
+            width: map.width(),
+            height: map.height(),
             metres,
         }
     }
@@ -79,17 +88,17 @@ impl GoalDistance {
     /// The distance (m) to the goal from the point (`x`, `y`) through the free space; `None`
     /// when no free cell around it reaches the goal.
     pub fn at(&self, x: f64, y: f64) -> Option<f64> {
-        let (gx, gy) = self.map.world_to_grid(x, y);
+        let (gx, gy) = self.frame.world_to_grid(x, y);
         let (cx, cy) = (gx.floor() as i64, gy.floor() as i64);
         let mut best = f64::INFINITY;
         for ny in cy - 1..=cy + 1 {
             for nx in cx - 1..=cx + 1 {
-                let Some(c) = self.map.cell(nx, ny) else {
+                if !(0..self.width as i64).contains(&nx) || !(0..self.height as i64).contains(&ny) {
                     continue;
-                };
-                let m = self.metres[self.map.index(c)];
+                }
+                let m = self.metres[ny as usize * self.width as usize + nx as usize];
                 if m.is_finite() {
-                    let (px, py) = self.map.cell_center(c);
+                    let (px, py) = self.frame.grid_to_world(nx as f64 + 0.5, ny as f64 + 0.5);
                     best = best.min(m + (px - x).hypot(py - y));
                 }
             }
