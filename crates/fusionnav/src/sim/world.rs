@@ -155,10 +155,7 @@ impl MovingObstacle {
         let ((x, y), dir, turn_back) = self.motion_at(t);
         let c =
             Circle::new(x, y, self.radius).with_velocity(self.speed * dir.0, self.speed * dir.1);
-        match turn_back {
-            Some(d) => c.with_turn_back(d),
-            None => c,
-        }
+        Circle { turn_back, ..c }
     }
 }
 
