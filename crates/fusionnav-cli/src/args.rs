@@ -150,6 +150,15 @@ pub struct BenchNavArgs {
     /// true`: a walker back in sight keeps its heading, a lost patrol is predicted on).
     #[arg(long)]
     pub coast: bool,
+    /// Let the tracker expect every walker it has not seen turning to turn back within this
+    /// many metres, in every scenario (`[navigator.tracker] walker_turn_back`; 0: at any
+    /// moment), so the robot keeps clear of where it would be if it came back.
+    #[arg(long, value_name = "M")]
+    pub walker_turn_back: Option<f64>,
+    /// Each row then counts scenarios x phases episodes, and a second table gives the goals
+    /// reached per phase, and the scenarios reached at some phase and at every phase.
+    #[command(flatten)]
+    pub phases: MoverPhases,
     /// Print one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -238,6 +247,10 @@ pub struct TuneArgs {
     /// Worker threads for the evaluations (default: one per core); results do not depend on it.
     #[arg(long)]
     pub threads: Option<usize>,
+    /// Each phase counts as a scenario of its own (`NAME@3s`), so that the fitness is not the
+    /// luck of one meeting with the movers.
+    #[command(flatten)]
+    pub phases: MoverPhases,
     /// Behaviour profile, overriding each scenario's `profile`: `paper` (the paper's navigator
     /// and values) or `robust` (following without orbiting, prediction, recovery).
     #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
@@ -310,6 +323,10 @@ pub struct SimulateArgs {
     /// and values) or `robust` (following without orbiting, prediction, recovery).
     #[arg(long, value_name = "paper|robust", value_parser = parse_profile)]
     pub profile: Option<fusionnav::nav::Profile>,
+    /// Every moving obstacle this many seconds further into its walk at the start (added to
+    /// each one's `phase`): a `bench-nav --mover-phases` run of the scenario.
+    #[arg(long, value_name = "S")]
+    pub mover_phase: Option<f64>,
     /// Print one JSON object with the metrics.
     #[arg(long)]
     pub json: bool,
@@ -591,6 +608,27 @@ pub struct PlanArgs {
     /// Figure (map, explored cells, path) and overwrite options.
     #[command(flatten)]
     pub out: FigureArgs,
+}
+
+/// `--mover-phases`, shared by `bench-nav` and `tune`.
+#[derive(Args, Debug, Clone)]
+pub struct MoverPhases {
+    /// Run every scenario once per mover phase (s, comma-separated): every moving obstacle that
+    /// many seconds further into its walk at the start, the same scenario met at another moment.
+    #[arg(
+        long = "mover-phases",
+        value_delimiter = ',',
+        default_value = "0",
+        value_name = "S,S,.."
+    )]
+    pub list: Vec<f64>,
+}
+
+impl MoverPhases {
+    /// Whether more than the scenarios as written (phase 0 alone) is asked for.
+    pub fn given(&self) -> bool {
+        self.list != [0.0]
+    }
 }
 
 /// Where to draw a command's figure.

@@ -1137,6 +1137,67 @@ fn bench_nav_counts_every_episode_once_per_method() {
         .map(|r| 2 - r["reached"]["count"].as_u64().unwrap())
         .sum();
     assert_eq!(failures, failed);
+    // The same set at two mover phases: every episode counted once per phase, and each phase
+    // the same run as `simulate --mover-phase`.
+    let o = run(&[
+        "bench-nav",
+        dir.to_str().unwrap(),
+        "--profiles",
+        "robust",
+        "--mover-phases",
+        "0,7",
+        "--json",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let phased = json(&o);
+    assert_eq!(phased["phases"], serde_json::json!([0.0, 7.0]));
+    let phased_failures: Vec<&str> = phased["failures"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|f| f.as_str().unwrap())
+        .collect();
+    for (r, r0) in phased["rows"].as_array().unwrap().iter().zip(rows) {
+        let per: Vec<u64> = r["reached_per_phase"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| c.as_u64().unwrap())
+            .collect();
+        assert_eq!(r["reached"]["total"], 4, "{r}");
+        assert_eq!(
+            per.iter().sum::<u64>(),
+            r["reached"]["count"].as_u64().unwrap()
+        );
+        assert_eq!(per[0], r0["reached"]["count"].as_u64().unwrap(), "{r}");
+        let (some, every) = (
+            r["reached_at_some_phase"].as_u64().unwrap(),
+            r["reached_at_every_phase"].as_u64().unwrap(),
+        );
+        assert!(every <= per[0].min(per[1]) && some >= per[0].max(per[1]) && some <= 2);
+    }
+    for name in &names {
+        let file = dir.join(format!("{name}.toml"));
+        let o = run(&[
+            "simulate",
+            file.to_str().unwrap(),
+            "--profile",
+            "robust",
+            "--mover-phase",
+            "7",
+            "--json",
+        ]);
+        // (The exit status says how the episode ended.)
+        let v = json(&o);
+        let prefix = format!("astar-ga-dwa/robust {name} (mover phase 7 s): ");
+        let failure = phased_failures.iter().find(|f| f.starts_with(&prefix));
+        if v["outcome"] == "reached" && v["collisions"] == 0 {
+            assert_eq!(failure, None);
+        } else {
+            let reason = v["reason"].as_str().unwrap();
+            assert_eq!(failure, Some(&format!("{prefix}{reason}").as_str()));
+        }
+    }
     // A folder without scenarios is an error, not an empty table.
     let empty = tmp("bench-nav-empty");
     std::fs::create_dir_all(&empty).unwrap();

@@ -511,6 +511,13 @@ pub struct MethodRow {
     /// Mean BARN score over every episode ([`barn::score`](super::barn::score)), when the run
     /// was given reference path lengths for every scenario.
     pub score: Option<f64>,
+    /// Goals reached at each mover phase, in the order of [`BenchReport::phases`].
+    pub reached_per_phase: Vec<usize>,
+    /// Scenarios reached at one mover phase at least: in hindsight, had the robot been free to
+    /// pick the moment it meets the movers.
+    pub reached_at_some_phase: usize,
+    /// Scenarios reached at every mover phase.
+    pub reached_at_every_phase: usize,
 }
 
 /// The benchmark's report.
@@ -518,6 +525,10 @@ pub struct MethodRow {
 pub struct BenchReport {
     /// Scenarios run.
     pub scenarios: Vec<String>,
+    /// The mover phases (s) every scenario was run at
+    /// ([`MovingObstacle::phase`](fusionnav::sim::world::MovingObstacle::phase) added to each
+    /// mover's own); each row counts scenarios x phases episodes.
+    pub phases: Vec<f64>,
     /// The reference of the time ratios (`m-astar-dwa`, robust profile).
     pub reference: String,
     /// One row per (method, profile).
@@ -526,28 +537,38 @@ pub struct BenchReport {
     pub failures: Vec<String>,
 }
 
-/// Runs every scenario with every method in each profile (in parallel; the result does not
-/// depend on the thread count) and summarises. `weights` replaces `astar-ga-dwa`'s own;
-/// `reference_lengths` (m, by scenario name) adds the BARN score when it has every scenario.
+/// Runs every scenario with every method in each profile, once per mover phase (`phases`, s:
+/// every mover that much further into its walk; `[0.0]` runs each scenario as written), in
+/// parallel (the result does not depend on the thread count), and summarises. `weights`
+/// replaces `astar-ga-dwa`'s own; `reference_lengths` (m, by scenario name) adds the BARN score
+/// when it has every scenario.
 pub fn run_benchmark(
     scenarios: &[Scenario],
     profiles: &[Profile],
+    phases: &[f64],
     weights: Option<fusionnav::local::DwaWeights>,
     reference_lengths: Option<&BTreeMap<String, f64>>,
 ) -> Result<BenchReport, fusionnav::sim::SimError> {
+    let phases = if phases.is_empty() {
+        &[0.0][..]
+    } else {
+        phases
+    };
     let lengths: Option<Vec<f64>> =
         reference_lengths.and_then(|r| scenarios.iter().map(|s| r.get(&s.name).copied()).collect());
-    let jobs: Vec<(usize, Method, Profile)> = (0..scenarios.len())
+    let jobs: Vec<(usize, Method, Profile, usize)> = (0..scenarios.len())
         .flat_map(|i| {
-            Method::ALL
-                .into_iter()
-                .flat_map(move |m| profiles.iter().map(move |&p| (i, m, p)))
+            Method::ALL.into_iter().flat_map(move |m| {
+                profiles
+                    .iter()
+                    .flat_map(move |&p| (0..phases.len()).map(move |k| (i, m, p, k)))
+            })
         })
         .collect();
     let episodes: Vec<Episode> = jobs
         .par_iter()
-        .map(|&(i, m, p)| {
-            let mut s = scenarios[i].clone();
+        .map(|&(i, m, p, k)| {
+            let mut s = scenarios[i].clone().with_mover_phase(phases[k]);
             s.profile = p;
             let w = if m == Method::AStarGaDwa {
                 weights
@@ -557,13 +578,14 @@ pub fn run_benchmark(
             run_episode(&s, m, w)
         })
         .collect::<Result<_, _>>()?;
+    let labelled = phases != [0.0];
     let reference = (
         Method::MAStarDwa,
         *profiles.last().unwrap_or(&Profile::Robust),
     );
-    let time_of = |m: Method, p: Profile, i: usize| -> Option<f64> {
-        let k = jobs.iter().position(|&j| j == (i, m, p))?;
-        let e = &episodes[k];
+    let time_of = |m: Method, p: Profile, i: usize, k: usize| -> Option<f64> {
+        let j = jobs.iter().position(|&j| j == (i, m, p, k))?;
+        let e = &episodes[j];
         (e.metrics.outcome == Outcome::Reached && e.metrics.collisions == 0)
             .then_some(e.metrics.nav_time_s)
     };
@@ -577,11 +599,13 @@ pub fn run_benchmark(
             let mut ratios = Vec::new();
             let mut times = Vec::new();
             let mut scores = Vec::new();
-            for (k, &(i, jm, jp)) in jobs.iter().enumerate() {
+            let mut per_phase = vec![0usize; phases.len()];
+            let mut per_scenario = vec![0usize; scenarios.len()];
+            for (j, &(i, jm, jp, k)) in jobs.iter().enumerate() {
                 if (jm, jp) != (m, p) {
                     continue;
                 }
-                let e = &episodes[k];
+                let e = &episodes[j];
                 let slot = match e.metrics.outcome {
                     Outcome::Reached if e.metrics.collisions == 0 => 0,
                     Outcome::Collision | Outcome::Reached => 1,
@@ -591,6 +615,8 @@ pub fn run_benchmark(
                 counts[slot] += 1;
                 if slot == 0 {
                     times.push(e.metrics.nav_time_s);
+                    per_phase[k] += 1;
+                    per_scenario[i] += 1;
                 }
                 if let Some(l) = &lengths {
                     scores.push(super::barn::score(slot == 0, e.metrics.nav_time_s, l[i]));
@@ -600,9 +626,16 @@ pub fn run_benchmark(
                     *recoveries.entry(ev.kind.clone()).or_insert(0) += 1;
                 }
                 if slot != 0 {
-                    failures.push(format!("{m}/{p} {}: {}", scenarios[i].name, e.reason));
+                    let phase = if labelled {
+                        format!(" (mover phase {} s)", phases[k])
+                    } else {
+                        String::new()
+                    };
+                    let name = &scenarios[i].name;
+                    failures.push(format!("{m}/{p} {name}{phase}: {}", e.reason));
                 }
-                if let (Some(a), Some(b)) = (time_of(m, p, i), time_of(reference.0, reference.1, i))
+                if let (Some(a), Some(b)) =
+                    (time_of(m, p, i, k), time_of(reference.0, reference.1, i, k))
                 {
                     if b > 0.0 {
                         ratios.push(a / b);
@@ -623,11 +656,15 @@ pub fn run_benchmark(
                 recoveries,
                 mean_time: stats::mean(&times),
                 score: lengths.as_ref().and_then(|_| stats::mean(&scores)),
+                reached_at_some_phase: per_scenario.iter().filter(|&&n| n > 0).count(),
+                reached_at_every_phase: per_scenario.iter().filter(|&&n| n == phases.len()).count(),
+                reached_per_phase: per_phase,
             });
         }
     }
     Ok(BenchReport {
         scenarios: scenarios.iter().map(|s| s.name.clone()).collect(),
+        phases: phases.to_vec(),
         reference: format!("{}/{}", reference.0, reference.1),
         rows,
         failures,

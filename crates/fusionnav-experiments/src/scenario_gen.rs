@@ -758,6 +758,7 @@ fn scenario_file(d: &Draw, config: &GenConfig, name: &str, seed: u64) -> Scenari
             speed,
             radius: config.moving_radius,
             end: PathEnd::Reverse,
+            phase: None,
         })
         .collect();
     let robot = RobotConfig {

@@ -45,6 +45,8 @@ impl<'a> BenchNavConfig<'a> {
                 ("--crossing-gate", args.crossing_gate),
                 ("--exact-movers", args.exact_movers),
                 ("--coast", args.coast),
+                ("--walker-turn-back", args.walker_turn_back.is_some()),
+                ("--mover-phases", args.phases.given()),
             ] {
                 if given {
                     return Err(usage!(
@@ -83,6 +85,15 @@ impl<'a> BenchNavConfig<'a> {
                     },
                 },
             });
+        }
+        super::check_mover_phases(&args.phases)?;
+        if let Some(d) = args
+            .walker_turn_back
+            .filter(|d| !(d.is_finite() && *d >= 0.0))
+        {
+            return Err(usage!(
+                "--walker-turn-back {d}: expected a distance >= 0 (m)"
+            ));
         }
         let Some(dir) = args.dir.as_deref().or(args.barn.as_deref()) else {
             return Err(usage!("give a folder of scenarios or --barn WORLDS"));
@@ -138,6 +149,9 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
         s.navigator.crossing_gate |= args.crossing_gate;
         s.sim.exact_movers |= args.exact_movers;
         s.navigator.tracker.coast |= args.coast;
+        if let Some(d) = args.walker_turn_back {
+            s.navigator.tracker.walker_turn_back = Some(d);
+        }
     }
     let lengths = reference
         .as_deref()
@@ -154,16 +168,34 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
     }
     let weights = args.weights.as_deref().map(read_weights).transpose()?;
     let pb = super::spinner("running every method in every profile on every scenario");
-    let report = run_benchmark(&scenarios, &args.profiles, weights, lengths.as_ref())?;
+    let report = run_benchmark(
+        &scenarios,
+        &args.profiles,
+        &args.phases.list,
+        weights,
+        lengths.as_ref(),
+    )?;
     pb.finish_and_clear();
     if args.json {
         println!("{}", serde_json::to_string(&report)?);
         return Ok(ExitCode::SUCCESS);
     }
+    let phased = report.phases != [0.0];
+    let phases: Vec<String> = report.phases.iter().map(|t| t.to_string()).collect();
     println!(
-        "{} scenario(s) in {}; time ratio: median over scenarios both reached of time / {}'s",
+        "{} scenario(s) in {}{}; time ratio: median over {} both reached of time / {}'s",
         report.scenarios.len(),
         dir.display(),
+        if phased {
+            format!(
+                ", each at mover phases {} s ({} episodes per row)",
+                phases.join(", "),
+                report.scenarios.len() * report.phases.len()
+            )
+        } else {
+            String::new()
+        },
+        if phased { "episodes" } else { "scenarios" },
         report.reference
     );
     let mut t = Table::new(&[
@@ -205,6 +237,27 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
         ]);
     }
     print!("{t}");
+    if phased {
+        let mut t = Table::new(&[
+            "method",
+            "profile",
+            &format!("reached at phase {} s", phases.join(" / ")),
+            "at some phase (hindsight)",
+            "at every phase",
+        ]);
+        let n = report.scenarios.len();
+        for r in &report.rows {
+            let per: Vec<String> = r.reached_per_phase.iter().map(|c| c.to_string()).collect();
+            t.row(vec![
+                r.method.clone(),
+                r.profile.to_string(),
+                per.join(" / "),
+                format!("{}/{n}", r.reached_at_some_phase),
+                format!("{}/{n}", r.reached_at_every_phase),
+            ]);
+        }
+        print!("{t}");
+    }
     if args.failures {
         for f in &report.failures {
             println!("{f}");

@@ -51,6 +51,16 @@ fn merge(args: &crate::args::MergeArgs) -> Result<ExitCode> {
     }
 }
 
+/// Checks `--mover-phases`: every phase a time >= 0.
+pub fn check_mover_phases(phases: &crate::args::MoverPhases) -> Result<()> {
+    match phases.list.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+        Some(bad) => Err(crate::usage!(
+            "--mover-phases: {bad} is not a time >= 0 (s)"
+        )),
+        None => Ok(()),
+    }
+}
+
 /// The figure files of `--svg` and `--png`, declared in `outs` (checked now).
 pub fn figure_outputs(outs: &mut Outputs, fig: &FigureArgs) -> Result<Vec<Output>> {
     Ok([

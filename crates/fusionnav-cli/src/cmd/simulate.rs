@@ -78,7 +78,13 @@ pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
         episode_json,
         episode_page,
     } = SimulateConfig::new(args)?;
-    let scenario = cfg.load_scenario(&args.scenario, args.profile)?;
+    let mut scenario = cfg.load_scenario(&args.scenario, args.profile)?;
+    if let Some(phase) = args.mover_phase {
+        if !(phase.is_finite() && phase >= 0.0) {
+            return Err(usage!("--mover-phase {phase}: expected a time >= 0 (s)"));
+        }
+        scenario = scenario.with_mover_phase(phase);
+    }
     if args.print_config {
         print_config(args, &scenario)?;
         return Ok(Exit::Success.into());

@@ -89,6 +89,7 @@ impl TuneConfig {
         if args.threads == Some(0) {
             return Err(usage!("--threads 0: expected at least 1"));
         }
+        super::check_mover_phases(&args.phases)?;
         let mut outs = Outputs::new(args.force);
         let out = outs.declare("--out", args.out.as_deref(), &["toml"])?;
         let csv = outs.declare("--csv", args.csv.as_deref(), &["csv"])?;
@@ -111,7 +112,19 @@ pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
         csv,
         plot,
     } = TuneConfig::new(args, cfg)?;
-    let scenarios = cfg.load_scenarios(&args.scenarios, args.profile)?;
+    let mut scenarios = cfg.load_scenarios(&args.scenarios, args.profile)?;
+    if args.phases.given() {
+        scenarios = scenarios
+            .into_iter()
+            .flat_map(|s| {
+                args.phases.list.iter().map(move |&t| {
+                    let mut p = s.clone().with_mover_phase(t);
+                    p.name = format!("{}@{t}s", s.name);
+                    p
+                })
+            })
+            .collect();
+    }
     let names: Vec<String> = scenarios.iter().map(|s| s.name.clone()).collect();
     let objective = DwaObjective::new(scenarios)?
         .with_kind(match args.objective {

@@ -147,6 +147,9 @@ impl NavigatorConfig {
                 "must be a finite number >= 0 (s)",
             ));
         }
+        self.tracker
+            .validate()
+            .map_err(|(field, v, reason)| InvalidField::new(field, v, reason))?;
         self.recovery.validate().map_err(|(field, v)| {
             let reason = if field == "recovery.backup_speed" {
                 "must be a negative finite number (m/s)"
@@ -1095,7 +1098,7 @@ impl Navigator {
         }
         // The robot drives to the node pushed off the obstacles (see `reachable_subgoal`),
         // which may lie more than `d_th` from the node itself.
-        let (margin, shift) = self.push_limits(p);
+        let (margin, shift) = self.push_limits(p, node);
         let pushed = push_clear(p.field, p.fine, node, margin, shift);
         if pose.distance_to(pushed.0, pushed.1) < self.config.d_th {
             return true;
@@ -1120,11 +1123,12 @@ impl Navigator {
     /// collision radius; this keeps the sub-goal one the DWA can reach.
     fn reachable_subgoal(&self, pose: Pose, p: &Perception, chosen: (f64, f64)) -> (f64, f64) {
         let r = self.dwa.config().collision_radius;
-        let (margin, shift) = self.push_limits(p);
         let pos = (pose.x, pose.y);
         let reachable = |raw: (f64, f64), node: bool| {
+            let (margin, shift) = self.push_limits(p, raw);
             reachable_point(p.field, p.fine, pos, raw, r, margin, shift, node)
         };
+        let (margin, shift) = self.push_limits(p, chosen);
         let target = push_clear(p.field, p.fine, chosen, margin, shift);
         if let Some(q) = reachable(chosen, true) {
             return q;
@@ -1154,12 +1158,18 @@ impl Navigator {
             .unwrap_or(target)
     }
 
-    /// The clearance (m) that sub-goals are pushed to and the longest push (m), from the DWA's
-    /// collision radius and the map's resolution.
-    fn push_limits(&self, p: &Perception) -> (f64, f64) {
+    /// The clearance (m) that a sub-goal at `point` is pushed to and the longest push (m), from
+    /// the DWA's collision radius and the map's resolution. The goal itself is pushed only to
+    /// the collision radius and a local cell: the robot has to end within the goal tolerance of
+    /// it, and a goal pushed a map cell further may lie beyond that.
+    fn push_limits(&self, p: &Perception, point: (f64, f64)) -> (f64, f64) {
         let r = self.dwa.config().collision_radius;
-        let margin = r + p.known.resolution().min(4.0 * r).max(p.fine.resolution());
-        (margin, (2.0 * p.known.resolution()).max(4.0 * r))
+        let room = if point == self.goal {
+            p.fine.resolution()
+        } else {
+            p.known.resolution().min(4.0 * r).max(p.fine.resolution())
+        };
+        (r + room, (2.0 * p.known.resolution()).max(4.0 * r))
     }
 
     /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next

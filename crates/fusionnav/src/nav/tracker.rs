@@ -62,6 +62,13 @@ pub struct TrackerConfig {
     /// fewer goals with it (220 -> 217 of 248, and 226 -> 218 once movers were kept their own
     /// collision radius; README, "coasting tracks").
     pub coast: bool,
+    /// How far ahead (m) a walker never seen turning back may still turn back: its circle then
+    /// carries this as [`Circle::turn_back`], so the DWA's rollouts keep clear of everywhere on
+    /// its line it may be by then, walked on or come back ([`Circle::squared_distance_at`]).
+    /// `0`: it may turn back at any moment, the right model when the robot passes behind it.
+    /// Default `None`: it walks on at constant velocity (README, "walkers that may turn back").
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub walker_turn_back: Option<f64>,
 }
 
 impl Default for TrackerConfig {
@@ -75,7 +82,54 @@ impl Default for TrackerConfig {
             patrol_memory: 30.0,
             external: false,
             coast: false,
+            walker_turn_back: None,
         }
+    }
+}
+
+impl TrackerConfig {
+    /// Checks the fields; the error names the first one at fault (dotted as in a scenario's
+    /// `[navigator]` table), its value and what it must be.
+    ///
+    /// ```
+    /// use fusionnav::nav::tracker::TrackerConfig;
+    /// assert!(TrackerConfig::default().validate().is_ok());
+    /// let c = TrackerConfig { alpha: 1.5, ..TrackerConfig::default() };
+    /// assert_eq!(c.validate().unwrap_err().0, "tracker.alpha");
+    /// ```
+    pub fn validate(&self) -> Result<(), (&'static str, f64, &'static str)> {
+        for (field, v) in [
+            ("tracker.gate_speed", self.gate_speed),
+            ("tracker.max_age", self.max_age),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return Err((field, v, "must be a positive finite number"));
+            }
+        }
+        for (field, v) in [
+            ("tracker.gate_margin", self.gate_margin),
+            ("tracker.patrol_memory", self.patrol_memory),
+            (
+                "tracker.walker_turn_back",
+                self.walker_turn_back.unwrap_or(0.0),
+            ),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err((field, v, "must be a finite number >= 0"));
+            }
+        }
+        // Infinite: no heading ever counts, so no patrol is told (patrol detection off).
+        if self.turn_speed.is_nan() || self.turn_speed < 0.0 {
+            return Err((
+                "tracker.turn_speed",
+                self.turn_speed,
+                "must be a number >= 0 (m/s; inf turns patrol detection off)",
+            ));
+        }
+        if !(self.alpha > 0.0 && self.alpha <= 1.0) {
+            return Err(("tracker.alpha", self.alpha, "must be in (0, 1]"));
+        }
+        Ok(())
     }
 }
 
@@ -140,12 +194,17 @@ impl Track {
     }
 
     /// The circle as the DWA gets it: with the distance to the far side of the box along its
-    /// velocity (the support of the box in that direction), when it is a patrol.
-    fn output(&self, turn_speed: f64) -> Circle {
+    /// velocity (the support of the box in that direction), when it is a patrol; with
+    /// `walker_turn_back`, when it walks and has not been seen turning.
+    fn output(&self, turn_speed: f64, walker_turn_back: Option<f64>) -> Circle {
         let c = self.circle;
         let speed = c.vx.hypot(c.vy);
-        if !(self.patrol && speed > turn_speed) {
+        let walking = speed > turn_speed;
+        if !walking {
             return c;
+        }
+        if !self.patrol {
+            return walker_turn_back.map_or(c, |d| c.with_turn_back(d));
         }
         let (ux, uy) = (c.vx / speed, c.vy / speed);
         let ahead = [self.lo.0, self.hi.0]
@@ -319,7 +378,7 @@ impl Tracker {
             self.tracks
                 .iter()
                 .filter(|tr| tr.seen_in_cycle)
-                .map(|tr| tr.output(c.turn_speed)),
+                .map(|tr| tr.output(c.turn_speed, c.walker_turn_back)),
         );
         self.out.extend(self.memories.iter().filter_map(|m| {
             let walk = m.walk.filter(|_| c.coast)?;
@@ -438,6 +497,45 @@ mod tests {
             radius: 0.4,
         };
         assert_eq!(tracker.movers(), vec![walking]);
+    }
+
+    #[test]
+    fn with_walker_turn_back_a_walker_not_seen_turning_may_come_back() {
+        let config = TrackerConfig {
+            walker_turn_back: Some(0.0),
+            ..TrackerConfig::default()
+        };
+        let mut tracker = Tracker::new(config);
+        let mut plain = Tracker::new(TrackerConfig::default());
+        for k in 0..20 {
+            let t = k as f64 * 0.1;
+            let seen = [
+                Circle::new(5.0 + 0.8 * t, 3.0, 0.4),
+                Circle::new(1.0, 8.0, 0.3),
+            ];
+            tracker.update(t, &seen);
+            plain.update(t, &seen);
+        }
+        let (walker, standing) = (tracker.circles()[0], tracker.circles()[1]);
+        assert_eq!(walker.turn_back, Some(0.0));
+        assert_eq!(
+            Circle {
+                turn_back: None,
+                ..walker
+            },
+            plain.circles()[0]
+        );
+        // 2 s on it may be anywhere within 1.6 m of where it is, on its line; standing still
+        // is standing still.
+        let behind = (walker.x - 1.5, walker.y);
+        assert_eq!(walker.squared_distance_at(behind.0, behind.1, 2.0), 0.0);
+        assert!(plain.circles()[0].squared_distance_at(behind.0, behind.1, 2.0) > 9.0);
+        assert_eq!(standing.turn_back, None);
+        let bad = TrackerConfig {
+            walker_turn_back: Some(-1.0),
+            ..config
+        };
+        assert_eq!(bad.validate().unwrap_err().0, "tracker.walker_turn_back");
     }
 
     #[test]

@@ -19,7 +19,7 @@
 //! | `[start]` `yaw_deg` | number, default 0 | start heading, counter-clockwise from +x |
 //! | `[goal]` `x`, `y` | numbers, **required** | goal position |
 //! | `[[unknown_obstacles]]` | array of tables | static obstacles missing from the map: `cell = [x, y]`, or `min = [x, y]` and `max = [x, y]` (an inclusive rectangle of cells) |
-//! | `[[moving_obstacles]]` | array of tables | `path = [[x, y], ...]` (≥ 1 waypoint), `speed` (m/s, ≥ 0), `radius` (m, ≥ 0), `end` = `"reverse"` (default: back and forth), `"loop"` or `"stop"` ([`PathEnd`]) |
+//! | `[[moving_obstacles]]` | array of tables | `path = [[x, y], ...]` (≥ 1 waypoint), `speed` (m/s, ≥ 0), `radius` (m, ≥ 0), `end` = `"reverse"` (default: back and forth), `"loop"` or `"stop"` ([`PathEnd`]), `phase` (s into its walk at time 0, ≥ 0, default 0) |
 //! | `[robot]` | table | [`RobotConfig`]: `radius`, `footprint`, `sensor_range`, `sensor_noise`, and the limits `max_vel_x`, `min_vel_x`, `max_vel_theta` (rad/s), `acc_lim_x`, `acc_lim_theta` (rad/s²), `rotate_in_place`, `can_reverse` (Nav2 DWB names; see [`nav::robot`](crate::nav::robot)) |
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
 //! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead`, `mastar_margin`, ... |
@@ -360,6 +360,9 @@ pub struct FileMoving {
     /// What it does at the last waypoint. Default [`PathEnd::Reverse`].
     #[serde(default)]
     pub end: PathEnd,
+    /// Seconds into its walk at time 0 ([`MovingObstacle::phase`]). Default 0.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub phase: Option<f64>,
 }
 
 /// A settings table of a scenario file: the settings (defaults where the file is silent) and
@@ -704,7 +707,10 @@ impl Scenario {
             for (j, p) in m.path.iter().enumerate() {
                 pts.push(conv.point(&format!("moving_obstacles[{i}].path[{j}]"), p[0], p[1])?);
             }
-            moving.push(MovingObstacle::new(pts, m.speed, m.radius, m.end));
+            moving.push(
+                MovingObstacle::new(pts, m.speed, m.radius, m.end)
+                    .with_phase(m.phase.unwrap_or(0.0)),
+            );
         }
         let name = raw.name.unwrap_or_else(|| {
             path.file_stem()
@@ -734,6 +740,15 @@ impl Scenario {
         };
         scenario.validate()?;
         Ok(scenario)
+    }
+
+    /// The same scenario with every moving obstacle `phase` seconds further into its walk at
+    /// the start ([`MovingObstacle::phase`]): the same obstacles met at another moment.
+    pub fn with_mover_phase(mut self, phase: f64) -> Self {
+        for o in &mut self.moving_obstacles {
+            o.phase += phase;
+        }
+        self
     }
 
     /// Checks everything the module docs list; the error names the field and its value (in the
@@ -820,6 +835,13 @@ impl Scenario {
                     &f("radius"),
                     m.radius.to_string(),
                     "must be a finite radius >= 0 (m)",
+                ));
+            }
+            if !(m.phase.is_finite() && m.phase >= 0.0) {
+                return Err(err(
+                    &f("phase"),
+                    m.phase.to_string(),
+                    "must be a finite time >= 0 (s)",
                 ));
             }
         }

@@ -29,7 +29,8 @@ pub enum PathEnd {
 }
 
 /// A disc of `radius` metres moving along a polyline of waypoints (world metres) at a constant
-/// `speed` (m/s), starting at the first waypoint at time 0. Its position is a closed-form
+/// `speed` (m/s), starting at the first waypoint at time 0 (or [`phase`](Self::phase) seconds
+/// into its walk). Its position is a closed-form
 /// function of time, so it never drifts and every run sees it in the same place.
 ///
 /// ```
@@ -52,6 +53,15 @@ pub struct MovingObstacle {
     pub radius: f64,
     /// What happens at the end of the path.
     pub end: PathEnd,
+    /// How far into its walk it is at time 0, in seconds (`>= 0`; default 0: at the first
+    /// waypoint). The same obstacle met at another moment: `fusionnav bench-nav --mover-phases`
+    /// runs every scenario at several.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub phase: f64,
+}
+
+fn is_zero(x: &f64) -> bool {
+    *x == 0.0
 }
 
 impl MovingObstacle {
@@ -62,7 +72,20 @@ impl MovingObstacle {
             speed,
             radius,
             end,
+            phase: 0.0,
         }
+    }
+
+    /// The same obstacle `phase` seconds into its walk at time 0 (see [`phase`](Self::phase)).
+    ///
+    /// ```
+    /// use fusionnav::sim::world::{MovingObstacle, PathEnd};
+    /// let o = MovingObstacle::new(vec![(0.0, 0.0), (4.0, 0.0)], 1.0, 0.5, PathEnd::Reverse);
+    /// assert_eq!(o.clone().with_phase(5.0).position_at(0.0), o.position_at(5.0));
+    /// ```
+    pub fn with_phase(mut self, phase: f64) -> Self {
+        self.phase = phase;
+        self
     }
 
     /// Length of one pass along the path in metres (the closing segment included for
@@ -93,7 +116,7 @@ impl MovingObstacle {
             return ((0.0, 0.0), (0.0, 0.0), None);
         };
         let len = self.cycle_length();
-        let travelled = self.speed * t.max(0.0);
+        let travelled = self.speed * (t.max(0.0) + self.phase);
         if !(len > 0.0 && travelled.is_finite() && travelled > 0.0) {
             return (first, (0.0, 0.0), None);
         }

@@ -275,3 +275,27 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
         .unwrap();
     assert_ne!(replan.waypoints, before.waypoints);
 }
+
+#[test]
+fn a_goal_closer_to_an_obstacle_corner_than_the_collision_radius_is_still_reached() {
+    // nav-train3's caves-1m-10006, its mover left out: the goal cell's centre lies 0.71 m from
+    // a block's corner, inside the DWA's collision radius (0.74 m: r 0.1 + obstacle_inset 0.5 +
+    // a local cell's diagonal). The robust navigator pushes sub-goals off the obstacles; it
+    // used to push the goal as far as any key node (a map cell beyond the collision radius),
+    // 0.50 m away, just outside the 0.5 m goal tolerance, and two of the methods stood there
+    // until they gave up. The goal is now pushed only to the collision radius.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train3");
+    let mut s = Scenario::load(&dir.join("train3-caves-1m-10006.toml")).unwrap();
+    s.moving_obstacles.clear();
+    s.profile = Profile::Robust;
+    for method in Method::ALL {
+        let e = run_episode(&s, method, None).unwrap();
+        assert_eq!(
+            e.metrics.outcome,
+            Outcome::Reached,
+            "{method}: {}",
+            e.reason
+        );
+        assert_eq!(e.metrics.collisions, 0, "{method}");
+    }
+}

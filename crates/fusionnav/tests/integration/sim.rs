@@ -366,6 +366,11 @@ fn a_good_scenario_parses() {
     assert_eq!((s.start.x, s.start.y, s.start.theta), (0.5, 29.5, 0.0));
     assert_eq!(s.moving_obstacles[0].end, PathEnd::Reverse);
     assert!(s.dwa_weights.is_none());
+    // A mover may start partway into its walk: 2 s in, at 0.3 m/s, it is 0.6 m along.
+    let phased = parse(&GOOD.replace("radius = 0.5", "radius = 0.5\nphase = 2.0")).unwrap();
+    let (m, m0) = (&phased.moving_obstacles[0], &s.moving_obstacles[0]);
+    assert_eq!(m.phase, 2.0);
+    assert_eq!(m.position_at(1.0), m0.position_at(3.0));
 }
 
 #[test]
@@ -410,6 +415,18 @@ fn bad_values_are_named() {
         (
             GOOD.replace("[27, 5]", "[31, 5]"),
             "moving_obstacles[0].path[1]",
+        ),
+        (
+            GOOD.replace("radius = 0.5", "radius = 0.5\nphase = -2.0"),
+            "moving_obstacles[0].phase",
+        ),
+        (
+            format!("{GOOD}\n[navigator.tracker]\nwalker_turn_back = -1.0\n"),
+            "navigator.tracker.walker_turn_back",
+        ),
+        (
+            format!("{GOOD}\n[navigator.tracker]\nalpha = 0\n"),
+            "navigator.tracker.alpha",
         ),
         (
             format!("{GOOD}\n[dwa]\npredict_time = -3.0\n"),
