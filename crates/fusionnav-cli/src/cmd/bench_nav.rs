@@ -86,7 +86,7 @@ impl<'a> BenchNavConfig<'a> {
                 },
             });
         }
-        super::check_mover_phases(&args.phases)?;
+        super::check_mover_phases("--mover-phases", &args.phases.list)?;
         if let Some(d) = args
             .walker_turn_back
             .filter(|d| !(d.is_finite() && *d >= 0.0))

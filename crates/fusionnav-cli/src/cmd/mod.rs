@@ -51,12 +51,10 @@ fn merge(args: &crate::args::MergeArgs) -> Result<ExitCode> {
     }
 }
 
-/// Checks `--mover-phases`: every phase a time >= 0.
-pub fn check_mover_phases(phases: &crate::args::MoverPhases) -> Result<()> {
-    match phases.list.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
-        Some(bad) => Err(crate::usage!(
-            "--mover-phases: {bad} is not a time >= 0 (s)"
-        )),
+/// Checks the mover phases of `flag` (`--mover-phases`, `--mover-phase`): each a time >= 0.
+pub fn check_mover_phases(flag: &str, phases: &[f64]) -> Result<()> {
+    match phases.iter().find(|t| !(t.is_finite() && **t >= 0.0)) {
+        Some(bad) => Err(crate::usage!("{flag}: {bad} is not a time >= 0 (s)")),
         None => Ok(()),
     }
 }

@@ -80,9 +80,7 @@ pub fn run(args: &SimulateArgs, cfg: &RunConfig) -> Result<ExitCode> {
     } = SimulateConfig::new(args)?;
     let mut scenario = cfg.load_scenario(&args.scenario, args.profile)?;
     if let Some(phase) = args.mover_phase {
-        if !(phase.is_finite() && phase >= 0.0) {
-            return Err(usage!("--mover-phase {phase}: expected a time >= 0 (s)"));
-        }
+        super::check_mover_phases("--mover-phase", &[phase])?;
         scenario = scenario.with_mover_phase(phase);
     }
     if args.print_config {

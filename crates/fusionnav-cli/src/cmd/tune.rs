@@ -89,7 +89,7 @@ impl TuneConfig {
         if args.threads == Some(0) {
             return Err(usage!("--threads 0: expected at least 1"));
         }
-        super::check_mover_phases(&args.phases)?;
+        super::check_mover_phases("--mover-phases", &args.phases.list)?;
         let mut outs = Outputs::new(args.force);
         let out = outs.declare("--out", args.out.as_deref(), &["toml"])?;
         let csv = outs.declare("--csv", args.csv.as_deref(), &["csv"])?;
