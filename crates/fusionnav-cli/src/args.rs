@@ -141,6 +141,10 @@ pub struct BenchNavArgs {
     /// crossing_gate = true`: wait outside a mover's lane until it can be crossed).
     #[arg(long)]
     pub crossing_gate: bool,
+    /// Turn on the robust profile's speed plan in every scenario (`[navigator] speed_plan =
+    /// true`: the speed along the path planned around the movers' predicted walks).
+    #[arg(long)]
+    pub speed_plan: bool,
     /// Give the robot a perfect tracker in every scenario (`[sim] exact_movers = true`: each
     /// mover seen with its true velocity and turning point), to measure what better prediction
     /// could give.

@@ -122,15 +122,16 @@ pub enum Mover {
 }
 
 impl Mover {
-    fn radius(&self) -> f64 {
+    /// Its radius (m).
+    pub fn radius(&self) -> f64 {
         match *self {
             Mover::Patrol(p) => p.radius,
             Mover::Walking { radius, .. } => radius,
         }
     }
 
-    /// Where it may be `t` seconds ahead: a segment (a point for a patrol).
-    fn reach(&self, t: f64) -> ((f64, f64), (f64, f64)) {
+    /// Where its centre may be `t` seconds ahead: a segment (a point for a patrol).
+    pub fn reach(&self, t: f64) -> ((f64, f64), (f64, f64)) {
         match *self {
             Mover::Patrol(p) => {
                 let c = p.position_at(t);

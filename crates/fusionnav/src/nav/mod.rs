@@ -59,6 +59,7 @@ pub mod profile;
 pub mod recovery;
 pub mod replanner;
 pub mod robot;
+pub mod speed_plan;
 pub mod tracker;
 
 pub use key_nodes::key_nodes;

@@ -81,6 +81,12 @@ pub struct NavigatorConfig {
     /// held-out sets it cut the collisions while moving but reached no more goals (README,
     /// "the crossing gate").
     pub crossing_gate: bool,
+    /// Robust profile: plan the speed along the path around the tracked movers' predicted walks
+    /// ([`speed_plan`](super::speed_plan)), and cap the DWA's speed by the plan: brake in time
+    /// to pass a mover's lane after it, or stand outside the lane. Default false: on nav-train3
+    /// at seven mover phases it turned as many collisions into arrivals as arrivals into
+    /// collisions or waits (README, "the speed plan").
+    pub speed_plan: bool,
 }
 
 impl Default for NavigatorConfig {
@@ -99,6 +105,7 @@ impl Default for NavigatorConfig {
             replan_asynchronous: true,
             planner_seconds_per_expansion: 1e-6,
             crossing_gate: false,
+            speed_plan: false,
         }
     }
 }
@@ -339,6 +346,7 @@ pub struct Navigator {
     /// mover's lane, and until when the gate is off after a hold that lasted too long.
     holding_since: Option<f64>,
     gate_off_until: f64,
+    speed_planner: super::speed_plan::SpeedPlanner,
     last_illegal: Option<IllegalReason>,
     impassable: Vec<Cell>,
     /// Path cells in the lane of a mover that kept the robot from passing, planned round until
@@ -499,6 +507,7 @@ impl Navigator {
             braking_since: None,
             holding_since: None,
             gate_off_until: f64::NEG_INFINITY,
+            speed_planner: Default::default(),
             last_illegal: None,
             impassable: Vec::new(),
             avoid: Vec::new(),
@@ -932,6 +941,11 @@ impl Navigator {
         } else {
             None
         };
+        let planned = if robust && yield_to.is_none() {
+            self.planned_speed(time, state, p, subgoal)
+        } else {
+            None
+        };
         if robust && yield_to.is_none() {
             let plans_before = self.plans.len();
             let commanded = self.recover(time, state, p, chosen);
@@ -964,7 +978,7 @@ impl Navigator {
             } else if let Some(h) = hold {
                 cap.min(approach_speed(h, 0.0, self.dwa.config().max_accel))
             } else {
-                cap
+                cap.min(planned.unwrap_or(f64::INFINITY))
             })
         } else {
             None
@@ -1005,15 +1019,7 @@ impl Navigator {
     /// than `movement_time_allowance` turns the gate off for as long.
     fn crossing_hold(&mut self, time: f64, state: &RobotState) -> Option<f64> {
         let pose = state.pose;
-        if !self.config.crossing_gate || time < self.gate_off_until {
-            self.holding_since = None;
-            return None;
-        }
-        let movers = self.tracker.movers();
-        if movers.is_empty() {
-            self.holding_since = None;
-            return None;
-        }
+        let movers = self.movers_to_hold_for(self.config.crossing_gate, time)?;
         let c = self.dwa.config();
         let v0 = state.twist.v.max(0.0);
         let fast = c.max_speed;
@@ -1030,29 +1036,115 @@ impl Navigator {
             horizon: 2.0 * self.config.lookahead + v0 * v0 / (2.0 * c.max_accel.max(1e-9)),
             reach_time: c.predict_time,
         };
+        let path = self.path_from(pose);
+        let hold = super::crossing::hold_distance(&path, v0, &movers, &rule);
+        self.path_buf = path;
+        if self.hold_expired(time, pose, hold.is_some()) {
+            return None;
+        }
+        hold
+    }
+
+    /// The tracked movers the crossing gate or the speed plan (`on`: switched on) holds the
+    /// robot for; `None` while it is off, after a hold that lasted too long, or with no mover.
+    fn movers_to_hold_for(&mut self, on: bool, time: f64) -> Option<Vec<super::crossing::Mover>> {
+        if !on {
+            return None;
+        }
+        let movers = self.tracker.movers();
+        if time < self.gate_off_until || movers.is_empty() {
+            self.holding_since = None;
+            return None;
+        }
+        Some(movers)
+    }
+
+    /// The remaining global path from the robot's position, in `path_buf`'s storage (to be put
+    /// back there).
+    fn path_from(&mut self, pose: Pose) -> Vec<(f64, f64)> {
         let mut path = std::mem::take(&mut self.path_buf);
         self.polyline
             .remaining_from(self.segment, self.arc, &mut path);
         path.insert(0, (pose.x, pose.y));
-        let hold = super::crossing::hold_distance(&path, v0, &movers, &rule);
-        self.path_buf = path;
-        match hold {
-            Some(_) => {
-                let since = *self.holding_since.get_or_insert(time);
-                let max_hold = self.config.recovery.movement_time_allowance;
-                if time - since > max_hold {
-                    self.holding_since = None;
-                    self.gate_off_until = time + max_hold;
-                    return None;
-                }
-                let goal_dist = pose.distance_to(self.goal.0, self.goal.1);
-                self.recovery
-                    .checker
-                    .reset(time, (pose.x, pose.y), goal_dist);
-            }
-            None => self.holding_since = None,
+        path
+    }
+
+    /// The book-keeping of a hold (the crossing gate's or the speed plan's) in this cycle: while
+    /// `holding`, the progress checker waits with the robot. True once the hold has lasted longer
+    /// than `movement_time_allowance`, which turns the gate and the plan off for as long.
+    fn hold_expired(&mut self, time: f64, pose: Pose, holding: bool) -> bool {
+        if !holding {
+            self.holding_since = None;
+            return false;
         }
-        hold
+        let since = *self.holding_since.get_or_insert(time);
+        let max_hold = self.config.recovery.movement_time_allowance;
+        if time - since > max_hold {
+            self.holding_since = None;
+            self.gate_off_until = time + max_hold;
+            return true;
+        }
+        let goal_dist = pose.distance_to(self.goal.0, self.goal.1);
+        self.recovery
+            .checker
+            .reset(time, (pose.x, pose.y), goal_dist);
+        false
+    }
+
+    /// The speed plan's limit ([`speed_plan`](super::speed_plan)), when
+    /// [`NavigatorConfig::speed_plan`] is on. While it keeps the robot standing, the progress
+    /// checker waits with it, for at most `movement_time_allowance` (then the plan is off for
+    /// as long, as the crossing gate is).
+    fn planned_speed(
+        &mut self,
+        time: f64,
+        state: &RobotState,
+        p: &Perception,
+        subgoal: (f64, f64),
+    ) -> Option<f64> {
+        let movers = self.movers_to_hold_for(self.config.speed_plan, time)?;
+        let c = self.dwa.config();
+        let pose = state.pose;
+        let v0 = state.twist.v.max(0.0);
+        // Wider than the yield rule's lane (`lane_exit`), so that where the plan holds the
+        // robot the yield rule does not send it away.
+        let margin = p.fine.resolution().max(0.05);
+        let rule = super::speed_plan::SpeedRule {
+            clearance: c.mover_radius() + 2.0 * margin,
+            max_speed: c.max_speed,
+            max_accel: c.max_accel,
+            max_yaw_rate: c.max_yaw_rate_deg.to_radians(),
+            swing: self.config.regulated_linear_scaling_min_radius,
+            min_speed: self.config.min_approach_linear_velocity,
+            dt: 0.25,
+            horizon_time: 15.0,
+            horizon_distance: 3.0 * self.config.lookahead + v0 * v0 / (2.0 * c.max_accel.max(1e-9)),
+            time_margin: 0.5,
+        };
+        let path = self.path_from(pose);
+        // Rotating in place first (see `speed_limit`), the robot stands until it faces the
+        // sub-goal.
+        let turn = if self.config.rotate_in_place {
+            let err = heading_error(pose, subgoal);
+            let thr = self.config.angular_dist_threshold_deg.to_radians();
+            if self.rotating || err > thr {
+                (err - thr / 3.0).max(0.0) / rule.max_yaw_rate.max(1e-9)
+            } else {
+                0.0
+            }
+        } else {
+            0.0
+        };
+        let limit = self
+            .speed_planner
+            .plan(&path, v0, turn, true, &movers, &rule);
+        self.path_buf = path;
+        let standing =
+            limit.is_some_and(|v| v < 0.05 * rule.max_speed) && v0 < 0.05 * rule.max_speed;
+        if self.hold_expired(time, pose, standing) {
+            return None;
+        }
+        limit
     }
 
     /// The yield rule's way out of a tracked mover's lane

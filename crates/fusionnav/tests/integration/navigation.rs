@@ -180,58 +180,87 @@ fn a_robot_in_a_patrols_lane_drives_out_of_it_instead_of_standing_there() {
     assert!(out < 34.5, "{out}");
 }
 
-#[test]
-fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_walk() {
-    // An open 20 x 20 m floor; the route runs north along x = 10 and an obstacle patrols 5 m
-    // across it along y = 10 at 0.6 m/s, met at ten phases of its walk. With the gate on, the
-    // robot waits outside the lane only as long as the crossing is not clear: it reaches the
-    // goal every time, hits nothing and comes no closer to the patrol than without the gate
-    // (less 5 cm) unless it stays outside the lane (the patrol's 0.5 m plus the 0.24 m the DWA
-    // keeps from movers, `max(r, R - obstacle_inset)`), in at most 1.5 times the time.
+/// The crossing tests' floor: an open 20 x 20 m floor, the route north along x = 10, and an
+/// obstacle patrolling 5 m across it along y = 10 at 0.6 m/s, `phase` (0-9) tenths of its walk
+/// on. Run with `switch(scenario, on)` for `on` true and false: each episode with the closest
+/// the robot came to the patrol.
+fn cross_a_patrol(phase: usize, switch: impl Fn(&mut Scenario, bool)) -> [(Episode, f64); 2] {
     let map = OccupancyGrid::new(20, 20, 1.0).unwrap();
     let mut s = Scenario::new(map, Pose::new(10.0, 1.5, 90f64.to_radians()), (10.0, 18.5));
     s.robot.sensor_range = 10.0;
     s.sim.obstacle_inset = 0.5;
-    for phase in 0..10 {
-        let x0 = 7.5 + 0.5 * phase as f64;
+    let x0 = 7.5 + 0.5 * phase as f64;
+    s.moving_obstacles = vec![MovingObstacle::new(
+        vec![(x0, 10.0), (12.5, 10.0), (7.5, 10.0), (x0, 10.0)],
+        0.6,
+        0.5,
+        PathEnd::Loop,
+    )];
+    [true, false].map(|on| {
         let mut s = s.clone();
-        s.moving_obstacles = vec![MovingObstacle::new(
-            vec![(x0, 10.0), (12.5, 10.0), (7.5, 10.0), (x0, 10.0)],
-            0.6,
-            0.5,
-            PathEnd::Loop,
-        )];
-        let [(on, gap_on), (off, gap_off)] = [true, false].map(|gate| {
-            let mut s = s.clone();
-            s.navigator.crossing_gate = gate;
-            let e = run(&s, Profile::Robust);
-            let m = &s.moving_obstacles[0];
-            let gap = e
-                .trace
-                .iter()
-                .map(|r| {
-                    let (x, y) = m.position_at(r.time);
-                    (r.pose.x - x).hypot(r.pose.y - y)
-                })
-                .fold(f64::INFINITY, f64::min);
-            (e, gap)
-        });
-        assert_eq!(
-            on.metrics.outcome,
-            Outcome::Reached,
-            "phase {phase}: {}",
-            on.reason
-        );
-        assert_eq!(on.metrics.collisions, 0, "phase {phase}");
+        switch(&mut s, on);
+        let e = run(&s, Profile::Robust);
+        let m = &s.moving_obstacles[0];
+        let gap = e
+            .trace
+            .iter()
+            .map(|r| {
+                let (x, y) = m.position_at(r.time);
+                (r.pose.x - x).hypot(r.pose.y - y)
+            })
+            .fold(f64::INFINITY, f64::min);
+        (e, gap)
+    })
+}
+
+/// Reached, without a collision, in at most 1.5 times the time without the switch.
+fn assert_crossed(phase: usize, on: &Episode, off: &Episode) {
+    assert_eq!(
+        on.metrics.outcome,
+        Outcome::Reached,
+        "phase {phase}: {}",
+        on.reason
+    );
+    assert_eq!(on.metrics.collisions, 0, "phase {phase}");
+    assert!(
+        on.metrics.nav_time_s <= 1.5 * off.metrics.nav_time_s,
+        "phase {phase}: {} s vs {} s",
+        on.metrics.nav_time_s,
+        off.metrics.nav_time_s
+    );
+}
+
+#[test]
+fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_walk() {
+    // Met at ten phases of its walk (`cross_a_patrol`). With the gate on, the robot waits
+    // outside the lane only as long as the crossing is not clear: it reaches the goal every
+    // time, hits nothing and comes no closer to the patrol than without the gate (less 5 cm)
+    // unless it stays outside the lane (the patrol's 0.5 m plus the 0.24 m the DWA keeps from
+    // movers, `max(r, R - obstacle_inset)`), in at most 1.5 times the time.
+    for phase in 0..10 {
+        let [(on, gap_on), (off, gap_off)] =
+            cross_a_patrol(phase, |s, on| s.navigator.crossing_gate = on);
+        assert_crossed(phase, &on, &off);
         assert!(
             gap_on > (gap_off - 0.05).min(0.74),
             "phase {phase}: {gap_on} vs {gap_off}"
         );
+    }
+}
+
+#[test]
+fn the_speed_plan_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_walk() {
+    // Met at ten phases of its walk (`cross_a_patrol`). With the speed plan on, the robot
+    // reaches the goal every time, hits nothing, never comes within the plan's lane of the
+    // patrol (its 0.5 m, the 0.24 m the DWA keeps from movers and two 0.1 m cells) and takes
+    // at most 1.5 times the time it takes without.
+    for phase in 0..10 {
+        let [(on, gap_on), (off, gap_off)] =
+            cross_a_patrol(phase, |s, on| s.navigator.speed_plan = on);
+        assert_crossed(phase, &on, &off);
         assert!(
-            on.metrics.nav_time_s <= 1.5 * off.metrics.nav_time_s,
-            "phase {phase}: {} s vs {} s",
-            on.metrics.nav_time_s,
-            off.metrics.nav_time_s
+            gap_on > 0.94,
+            "phase {phase}: {gap_on} (without: {gap_off})"
         );
     }
 }
