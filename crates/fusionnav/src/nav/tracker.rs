@@ -393,7 +393,10 @@ impl Tracker {
     }
 
     /// The moving tracks seen in the last update as the crossing gate predicts them: patrols
-    /// (seen turning back) and walkers faster than `turn_speed`.
+    /// (seen turning back) and walkers faster than `turn_speed`. With `external` detections, a
+    /// walker whose circle says where it turns back ([`Circle::turn_back`], as the simulator's
+    /// perfect tracker gives it) is a patrol that turns there and then walks back without
+    /// turning again (the far end of its walk is not known).
     pub fn movers(&self) -> Vec<Mover> {
         let turn_speed = self.config.turn_speed;
         let walking = |c: &Circle| {
@@ -404,7 +407,11 @@ impl Tracker {
             })
         };
         if self.config.external {
-            return self.out.iter().filter_map(walking).collect();
+            return self
+                .out
+                .iter()
+                .filter_map(|c| walking(c).map(|w| exact_turn(c).unwrap_or(w)))
+                .collect();
         }
         self.tracks
             .iter()
@@ -420,6 +427,27 @@ impl Tracker {
             })
             .collect()
     }
+}
+
+/// A detection that says where it turns back as a patrol walking to there and back (see
+/// [`Tracker::movers`]).
+fn exact_turn(c: &Circle) -> Option<Mover> {
+    let d = c.turn_back?;
+    let speed = c.vx.hypot(c.vy);
+    if !(speed > 0.0 && d.is_finite() && d >= 0.0) {
+        return None;
+    }
+    let (ux, uy) = (c.vx / speed, c.vy / speed);
+    // Far enough back that it does not turn again within any plan's horizon.
+    let back = 1e3;
+    Some(Mover::Patrol(Patrol {
+        a: (c.x - ux * back, c.y - uy * back),
+        b: (c.x + ux * d, c.y + uy * d),
+        at: back,
+        toward_b: true,
+        speed,
+        radius: c.radius,
+    }))
 }
 
 #[cfg(test)]
@@ -475,7 +503,7 @@ mod tests {
     }
 
     #[test]
-    fn an_external_tracker_s_obstacles_are_passed_on_as_they_are() {
+    fn an_external_tracker_s_obstacles_are_passed_on_as_they_are_and_turn_where_they_say() {
         let config = TrackerConfig {
             external: true,
             ..TrackerConfig::default()
@@ -497,6 +525,18 @@ mod tests {
             radius: 0.4,
         };
         assert_eq!(tracker.movers(), vec![walking]);
+        // One that says where it turns back (the perfect tracker's) walks there and back.
+        tracker.update(0.8, &[patrol]);
+        let [Mover::Patrol(p)] = tracker.movers()[..] else {
+            panic!("{:?}", tracker.movers());
+        };
+        let (x, y) = p.position_at(2.5); // 1.5 m south in 2.5 s, then 0 m back
+        assert!((x - 2.0).abs() < 1e-9 && (y - 1.5).abs() < 1e-9, "{x}, {y}");
+        let (_, y) = p.position_at(5.0); // and 1.5 m north again
+        assert!(
+            (y - 3.0).abs() < 1e-9 && (p.speed - 0.6).abs() < 1e-12,
+            "{y}"
+        );
     }
 
     #[test]
