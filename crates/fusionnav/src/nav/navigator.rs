@@ -83,9 +83,10 @@ pub struct NavigatorConfig {
     pub crossing_gate: bool,
     /// Robust profile: plan the speed along the path around the tracked movers' predicted walks
     /// ([`speed_plan`](super::speed_plan)), and cap the DWA's speed by the plan: brake in time
-    /// to pass a mover's lane after it, or stand outside the lane. Default false: on nav-train3
-    /// at seven mover phases it turned as many collisions into arrivals as arrivals into
-    /// collisions or waits (README, "the speed plan").
+    /// to pass a mover's lane after it, or stand outside the lane (with the crossing gate on
+    /// too, the gate's hold comes first). Default false: at seven mover phases it cut the
+    /// collisions while moving, but left more robots stuck and reached fewer goals on nav-train3
+    /// and on the held-out sets (README, "Session 14: the speed plan").
     pub speed_plan: bool,
 }
 

@@ -530,7 +530,7 @@ mod tests {
         let [Mover::Patrol(p)] = tracker.movers()[..] else {
             panic!("{:?}", tracker.movers());
         };
-        let (x, y) = p.position_at(2.5); // 1.5 m south in 2.5 s, then 0 m back
+        let (x, y) = p.position_at(2.5); // at its turn, 1.5 m south, after 2.5 s
         assert!((x - 2.0).abs() < 1e-9 && (y - 1.5).abs() < 1e-9, "{x}, {y}");
         let (_, y) = p.position_at(5.0); // and 1.5 m north again
         assert!(
