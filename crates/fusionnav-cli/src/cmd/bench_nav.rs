@@ -6,6 +6,7 @@ use crate::output::Table;
 use crate::usage;
 use anyhow::Result;
 use fusionnav::nav::read_weights;
+use fusionnav::nav::tracker::TrackerConfig;
 use fusionnav_experiments::barn;
 use fusionnav_experiments::nav_bench::{make_set, run_benchmark, Movers, Proportion, SetSpec};
 use std::path::{Path, PathBuf};
@@ -88,13 +89,15 @@ impl<'a> BenchNavConfig<'a> {
             });
         }
         super::check_mover_phases("--mover-phases", &args.phases.list)?;
-        if let Some(d) = args
-            .walker_turn_back
-            .filter(|d| !(d.is_finite() && *d >= 0.0))
-        {
-            return Err(usage!(
-                "--walker-turn-back {d}: expected a distance >= 0 (m)"
-            ));
+        if let Some(d) = args.walker_turn_back {
+            // The tracker's own rule for the field, named by the flag.
+            let tracker = TrackerConfig {
+                walker_turn_back: Some(d),
+                ..TrackerConfig::default()
+            };
+            if let Err((_, _, rule)) = tracker.validate() {
+                return Err(usage!("--walker-turn-back {d}: {rule} (m)"));
+            }
         }
         let Some(dir) = args.dir.as_deref().or(args.barn.as_deref()) else {
             return Err(usage!("give a folder of scenarios or --barn WORLDS"));

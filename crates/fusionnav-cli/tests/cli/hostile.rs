@@ -705,3 +705,21 @@ fn bad_flags_fail_before_any_work() {
         assert!(names(&bag).is_empty(), "{args:?}");
     }
 }
+
+#[test]
+fn navigation_benchmark_settings_out_of_range_are_refused_with_the_flag_named() {
+    let dir = folder("nav-flags");
+    let set = dir.to_str().unwrap();
+    for (args, needles) in [
+        (
+            vec!["bench-nav", set, "--walker-turn-back", "inf"],
+            vec!["--walker-turn-back inf", "must be a finite number >= 0"],
+        ),
+        (
+            vec!["bench-nav", set, "--mover-phases", "0,NaN"],
+            vec!["--mover-phases: NaN is not a time >= 0"],
+        ),
+    ] {
+        expect(&run(&args), 2, &needles);
+    }
+}
