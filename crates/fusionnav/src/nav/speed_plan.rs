@@ -78,6 +78,8 @@ pub struct SpeedRule {
 const MAX_LEVELS: usize = 48;
 /// Fewest speed levels; a robot with fewer is planned speeding up more slowly than it can.
 const MIN_LEVELS: usize = 8;
+/// Most arc units along the path (at most 20 MB of search state).
+const MAX_UNITS: usize = 50_000;
 
 /// The search's reusable buffers (see the [module docs](self)).
 #[derive(Clone, Debug, Default)]
@@ -122,7 +124,8 @@ impl SpeedPlanner {
         // Arc units: what one level covers in half a step, so every move is a whole number.
         let unit = dv * dt / 2.0;
         let units = (length / unit).floor() as usize;
-        if units == 0 || units > 200_000 {
+        // A path this finely resolved would cost too much memory per cycle: not planned.
+        if units == 0 || units > MAX_UNITS {
             return None;
         }
         // Occupancy on bins of `bin` m, at every half step.
