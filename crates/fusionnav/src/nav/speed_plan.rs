@@ -167,8 +167,11 @@ impl SpeedPlanner {
         // Past every touched bin, or at the end of what is looked at.
         let goal_units = (((last_touched + 1) as f64 * bin) / unit).ceil() as u32;
         let goal_units = goal_units.min(units as u32);
-        // The speed schedule: the corners ahead and, at the goal, a stop.
+        // The speed schedule: the corners ahead and, at the goal, a stop. A corner farther than
+        // braking from `max_speed` beyond what is looked at never caps it.
+        let binding = length + rule.max_speed * rule.max_speed / (2.0 * rule.max_accel);
         let vertices: Vec<(f64, f64)> = (1..path.len() - 1)
+            .take_while(|&i| line.arc_at_vertex(i) < binding)
             .map(|i| {
                 let v = corner_speed(
                     turn_angle(path[i - 1], path[i], path[i + 1]),
