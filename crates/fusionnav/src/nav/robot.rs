@@ -28,7 +28,7 @@
 //! |---|---|---|
 //! | `sim.local_resolution` | `min(res, max(r / 4, res / 10))` | four local cells across the robot's radius, never coarser than the map nor finer than a tenth of its cell (the cost of the local map) |
 //! | `dwa.collision_radius` | `r + obstacle_inset + sqrt(2) l` | the distance field reads cell centres: up to a cell diagonal of error |
-//! | `dwa.moving_collision_radius` | `max(r, R - obstacle_inset)` | a mover is a true disc: the inset added back for the shrunk cells is not kept from it (on 1 m cells with the paper's inset, 0.24 m instead of 0.74 m for the 0.1 m robot) |
+//! | `dwa.moving_collision_radius` | `r + l` (`R` derived), `max(r, R - obstacle_inset)` (`R` given) | a mover is a true disc whose distance is exact: neither the inset added back for the shrunk cells nor the distance field's cell-centre term is kept from it, one local cell is, for the tracker's lag (on 1 m cells with the paper's inset, 0.2 m instead of 0.74 m for the 0.1 m robot); a given `R` is kept, less the inset |
 //! | `dwa.clearance_cap` | `2 R` | Table 8's ratio (1.3 = 2 x 0.65), the MATLAB code's cap |
 //! | `dwa.speed_resolution` | `min(2 a dt, v - v_min) / 10` | ten steps across the dynamic window |
 //! | `dwa.yaw_rate_resolution_deg` | `min(2 alpha dt, 2 w) / 20` | twenty steps across it (Table 8's 1 deg/s for Table 8's robot) |
@@ -492,7 +492,8 @@ pub mod formula {
     /// `dwa.collision_radius`.
     pub const COLLISION_RADIUS: &str = "r + obstacle_inset + sqrt(2) l";
     /// `dwa.moving_collision_radius`.
-    pub const MOVING_COLLISION_RADIUS: &str = "max(r, R - obstacle_inset)";
+    pub const MOVING_COLLISION_RADIUS: &str =
+        "r + l (R derived), max(r, R - obstacle_inset) (R given)";
     /// `dwa.clearance_cap`.
     pub const CLEARANCE_CAP: &str = "2 R";
     /// `dwa.speed_resolution`.
@@ -912,13 +913,20 @@ fn local_map_and_dwa(book: &mut Book, inp: &Inputs, dwa: &mut DwaConfig, body: B
         formula::COLLISION_RADIUS,
         || r + inset + std::f64::consts::SQRT_2 * l,
     );
+    // Whether `R` is this derivation's own (and so its cell-centre term is known).
+    let own_r = book.derive
+        && book.plain(
+            "dwa.collision_radius",
+            dwa.collision_radius,
+            dd.collision_radius,
+        ) == Source::Default;
     dwa.collision_radius = big_r;
     let key = "dwa.moving_collision_radius";
     let (mover, source) = match dwa.moving_collision_radius {
         Some(m) if book.given.contains(key) => (Some(m), Source::File(key)),
         Some(m) => (Some(m), Source::Set),
         None if book.derive => (
-            Some(r.max(big_r - inset)),
+            Some(if own_r { r + l } else { r.max(big_r - inset) }),
             Source::Derived(formula::MOVING_COLLISION_RADIUS),
         ),
         None => (None, Source::Default),
@@ -1170,8 +1178,8 @@ mod tests {
         let big_r = r + 0.0 + 2f64.sqrt() * l;
         assert!(close(x.dwa.collision_radius, big_r));
         derived(&x, "dwa.collision_radius", formula::COLLISION_RADIUS);
-        // No inset: movers are kept the same collision radius.
-        assert_eq!(x.dwa.moving_collision_radius, Some(x.dwa.collision_radius));
+        // No inset: movers are kept the robot's radius and one local cell.
+        assert!(close(x.dwa.mover_radius(), r + l));
         derived(
             &x,
             "dwa.moving_collision_radius",
@@ -1374,7 +1382,7 @@ mod tests {
         let x = resolved(&DwaConfig::default(), Profile::Robust);
         let l = 0.1; // r / 4 = 0.025 asked, a tenth of the cell at least
         assert!(close(x.dwa.collision_radius, 0.1 + 0.5 + 2f64.sqrt() * l));
-        assert!(close(x.dwa.mover_radius(), 0.1 + 2f64.sqrt() * l));
+        assert!(close(x.dwa.mover_radius(), 0.1 + l));
         // Set in code, it is kept; the paper profile keeps one radius for both.
         let set = DwaConfig {
             moving_collision_radius: Some(0.3),

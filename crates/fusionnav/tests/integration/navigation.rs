@@ -235,14 +235,14 @@ fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_w
     // Met at ten phases of its walk (`cross_a_patrol`). With the gate on, the robot waits
     // outside the lane only as long as the crossing is not clear: it reaches the goal every
     // time, hits nothing and comes no closer to the patrol than without the gate (less 5 cm)
-    // unless it stays outside the lane (the patrol's 0.5 m plus the 0.24 m the DWA keeps from
-    // movers, `max(r, R - obstacle_inset)`), in at most 1.5 times the time.
+    // unless it stays outside the lane (the patrol's 0.5 m plus the 0.2 m the DWA keeps from
+    // movers, `r + l`), in at most 1.5 times the time.
     for phase in 0..10 {
         let [(on, gap_on), (off, gap_off)] =
             cross_a_patrol(phase, |s, on| s.navigator.crossing_gate = on);
         assert_crossed(phase, &on, &off);
         assert!(
-            gap_on > (gap_off - 0.05).min(0.74),
+            gap_on > (gap_off - 0.05).min(0.7),
             "phase {phase}: {gap_on} vs {gap_off}"
         );
     }
@@ -252,16 +252,13 @@ fn the_crossing_gate_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_w
 fn the_speed_plan_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_walk() {
     // Met at ten phases of its walk (`cross_a_patrol`). With the speed plan on, the robot
     // reaches the goal every time, hits nothing, never comes within the plan's lane of the
-    // patrol (its 0.5 m, the 0.24 m the DWA keeps from movers and two 0.1 m cells) and takes
+    // patrol (its 0.5 m, the 0.2 m the DWA keeps from movers and two 0.1 m cells) and takes
     // at most 1.5 times the time it takes without.
     for phase in 0..10 {
         let [(on, gap_on), (off, gap_off)] =
             cross_a_patrol(phase, |s, on| s.navigator.speed_plan = on);
         assert_crossed(phase, &on, &off);
-        assert!(
-            gap_on > 0.94,
-            "phase {phase}: {gap_on} (without: {gap_off})"
-        );
+        assert!(gap_on > 0.9, "phase {phase}: {gap_on} (without: {gap_off})");
     }
 }
 

@@ -177,10 +177,12 @@ pub struct DwaConfig {
     pub collision_radius: f64,
     /// Collision radius against moving obstacles' discs, m: a rollout whose centre comes closer
     /// than this to a mover's disc (at its predicted place) collides. Default `None`: the
-    /// `collision_radius` (the paper's one radius). The robust profile derives it as `max(r,
-    /// collision_radius - obstacle_inset)` ([`robot`](crate::nav::robot)): a mover is a true
-    /// disc, not a shrunk cell read from the distance field, so the inset added back for the
-    /// cells is not kept from it.
+    /// `collision_radius` (the paper's one radius). The robust profile derives it
+    /// ([`robot`](crate::nav::robot)) as the robot's radius plus one local cell when it derives
+    /// `collision_radius` too, else as `max(r, collision_radius - obstacle_inset)`: a mover is a
+    /// true disc whose distance is exact, not a shrunk cell read from the distance field, so
+    /// neither the inset added back for the cells nor the field's cell-centre term is kept from
+    /// it.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub moving_collision_radius: Option<f64>,
     /// Control period Δt of eq. 8 (how long one command is held), s. Default 0.1. The paper
