@@ -631,7 +631,7 @@ pub struct MoverPhases {
 impl MoverPhases {
     /// Whether more than the scenarios as written (phase 0 alone) is asked for.
     pub fn given(&self) -> bool {
-        self.list != [0.0]
+        fusionnav::sim::Scenario::is_phased(&self.list)
     }
 }
 

@@ -471,6 +471,36 @@ fn tune_writes_weights_that_simulate_reads_and_never_overwrites() {
 }
 
 #[test]
+fn tune_at_mover_phases_names_each_run_as_bench_nav_does() {
+    let out = fresh("tuned-phases.toml");
+    let s = scenario("paper-dynamic.toml");
+    let o = run(&[
+        "tune",
+        "--scenarios",
+        s.to_str().unwrap(),
+        "--population",
+        "2",
+        "--generations",
+        "1",
+        "--mover-phases",
+        "0,2.5",
+        "--out",
+        out.to_str().unwrap(),
+        "--force",
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let text = std::fs::read_to_string(&out).unwrap();
+    let line = text
+        .lines()
+        .find(|l| l.starts_with("# scenarios: "))
+        .unwrap_or_else(|| panic!("{text}"));
+    assert_eq!(
+        line,
+        "# scenarios: paper-dynamic (mover phase 0 s), paper-dynamic (mover phase 2.5 s)"
+    );
+}
+
+#[test]
 fn tune_with_every_critic_a_gene_tunes_path_and_time_to_collision_too() {
     let out = fresh("tuned-all.toml");
     let csv = fresh("convergence-all.csv");

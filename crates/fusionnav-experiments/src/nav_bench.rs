@@ -578,7 +578,7 @@ pub fn run_benchmark(
             run_episode(&s, m, w)
         })
         .collect::<Result<_, _>>()?;
-    let labelled = phases != [0.0];
+    let labelled = Scenario::is_phased(phases);
     let reference = (
         Method::MAStarDwa,
         *profiles.last().unwrap_or(&Profile::Robust),
@@ -627,7 +627,7 @@ pub fn run_benchmark(
                 }
                 if slot != 0 {
                     let phase = if labelled {
-                        format!(" (mover phase {} s)", phases[k])
+                        Scenario::phase_label(phases[k])
                     } else {
                         String::new()
                     };

@@ -185,7 +185,7 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
         println!("{}", serde_json::to_string(&report)?);
         return Ok(ExitCode::SUCCESS);
     }
-    let phased = report.phases != [0.0];
+    let phased = fusionnav::sim::Scenario::is_phased(&report.phases);
     let phases: Vec<String> = report.phases.iter().map(|t| t.to_string()).collect();
     println!(
         "{} scenario(s) in {}{}; time ratio: median over {} both reached of time / {}'s",

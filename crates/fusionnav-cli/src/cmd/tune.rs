@@ -7,6 +7,7 @@ use crate::outputs::{Output, Outputs};
 use crate::usage;
 use anyhow::{Context, Result};
 use fusionnav::local::DwaWeights;
+use fusionnav::sim::Scenario;
 use fusionnav::tune::{
     minimise, DwaObjective, GaConfig, GenerationStats, ObjectiveKind, SetAggregate,
 };
@@ -119,7 +120,7 @@ pub fn run(args: &TuneArgs, cfg: &RunConfig) -> Result<ExitCode> {
             .flat_map(|s| {
                 args.phases.list.iter().map(move |&t| {
                     let mut p = s.clone().with_mover_phase(t);
-                    p.name = format!("{}@{t}s", s.name);
+                    p.name = format!("{}{}", s.name, Scenario::phase_label(t));
                     p
                 })
             })

@@ -751,6 +751,24 @@ impl Scenario {
         self
     }
 
+    /// How a run at mover phase `phase` (s) is named after its scenario's name, in every
+    /// report: `" (mover phase 3 s)"`.
+    ///
+    /// ```
+    /// use fusionnav::sim::Scenario;
+    /// assert_eq!(Scenario::phase_label(3.0), " (mover phase 3 s)");
+    /// assert!(Scenario::is_phased(&[0.0, 3.0]) && !Scenario::is_phased(&[0.0]));
+    /// ```
+    pub fn phase_label(phase: f64) -> String {
+        format!(" (mover phase {phase} s)")
+    }
+
+    /// Whether the mover phases `phases` (s) ask for more than the scenarios as written (phase 0
+    /// alone, or none): runs then carry [`phase_label`](Self::phase_label).
+    pub fn is_phased(phases: &[f64]) -> bool {
+        !(phases.is_empty() || phases == [0.0])
+    }
+
     /// Checks everything the module docs list; the error names the field and its value (in the
     /// scenario's coordinates).
     pub fn validate(&self) -> Result<(), ScenarioError> {
