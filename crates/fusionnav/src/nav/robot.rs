@@ -1383,6 +1383,13 @@ mod tests {
         let l = 0.1; // r / 4 = 0.025 asked, a tenth of the cell at least
         assert!(close(x.dwa.collision_radius, 0.1 + 0.5 + 2f64.sqrt() * l));
         assert!(close(x.dwa.mover_radius(), 0.1 + l));
+        // With a collision radius given, movers are kept that radius less the inset.
+        let given_r = DwaConfig {
+            collision_radius: 0.9,
+            ..DwaConfig::default()
+        };
+        let x = resolved(&given_r, Profile::Robust);
+        assert!(close(x.dwa.mover_radius(), 0.9 - 0.5));
         // Set in code, it is kept; the paper profile keeps one radius for both.
         let set = DwaConfig {
             moving_collision_radius: Some(0.3),
