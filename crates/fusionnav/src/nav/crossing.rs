@@ -29,6 +29,7 @@
 //! assert_eq!(hold_distance(&path, 0.5, &[Mover::Patrol(leaving)], &rule), None);
 //! ```
 
+use super::following::braking_distance;
 use crate::geom::point_segment_distance;
 use crate::local::Circle;
 
@@ -259,7 +260,7 @@ pub fn hold_distance(
         }
         // Stop a step before the edge; too fast for that, the robot is committed.
         let stop = (s_in - step).max(0.0);
-        let braking = v0 * v0 / (2.0 * rule.max_accel.max(1e-9));
+        let braking = braking_distance(v0, rule.max_accel);
         if braking > stop + step {
             continue;
         }

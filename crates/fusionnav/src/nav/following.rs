@@ -195,6 +195,17 @@ pub fn approach_speed(distance: f64, v_target: f64, accel: f64) -> f64 {
     (v_target * v_target + 2.0 * accel * distance.max(0.0)).sqrt()
 }
 
+/// The distance (m) braking at `accel` takes to stop from `v`: `v^2 / (2 accel)`, the inverse of
+/// [`approach_speed`] to a standstill.
+///
+/// ```
+/// use fusionnav::nav::following::{approach_speed, braking_distance};
+/// assert!((braking_distance(approach_speed(2.0, 0.0, 0.3), 0.3) - 2.0).abs() < 1e-12);
+/// ```
+pub fn braking_distance(v: f64, accel: f64) -> f64 {
+    v * v / (2.0 * accel.max(1e-9))
+}
+
 /// The speed (m/s) at which turning by `angle` (rad) at `max_yaw_rate` (rad/s) swings out at most
 /// `swing` metres: the arc of radius `v / max_yaw_rate` leaves the line by `r (1 - cos angle)`.
 /// Unbounded (`f64::INFINITY`) for a straight continuation.

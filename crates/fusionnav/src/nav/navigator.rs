@@ -4,8 +4,8 @@
 //! of [`recovery`](super::recovery).
 
 use super::following::{
-    approach_speed, cell_clearance, corner_speed, heading_error, passed_node, push_clear,
-    reachable_point, segment_is_clear, turn_angle,
+    approach_speed, braking_distance, cell_clearance, corner_speed, heading_error, passed_node,
+    push_clear, reachable_point, segment_is_clear, turn_angle,
 };
 use super::key_nodes::key_nodes;
 use super::polyline::Polyline;
@@ -1034,7 +1034,7 @@ impl Navigator {
             max_speed: fast,
             min_crossing_speed: typical,
             max_accel: c.max_accel,
-            horizon: 2.0 * self.config.lookahead + v0 * v0 / (2.0 * c.max_accel.max(1e-9)),
+            horizon: 2.0 * self.config.lookahead + braking_distance(v0, c.max_accel),
             reach_time: c.predict_time,
         };
         let path = self.path_from(pose);
@@ -1119,22 +1119,22 @@ impl Navigator {
             min_speed: self.config.min_approach_linear_velocity,
             dt: 0.25,
             horizon_time: 15.0,
-            horizon_distance: 3.0 * self.config.lookahead + v0 * v0 / (2.0 * c.max_accel.max(1e-9)),
+            horizon_distance: 3.0 * self.config.lookahead + braking_distance(v0, c.max_accel),
             time_margin: 0.5,
         };
         let path = self.path_from(pose);
         // Rotating in place first (see `speed_limit`), the robot stands until it faces the
         // sub-goal.
-        let turn = if self.config.rotate_in_place {
-            let err = heading_error(pose, subgoal);
-            let thr = self.config.angular_dist_threshold_deg.to_radians();
-            if self.rotating || err > thr {
-                (err - thr / 3.0).max(0.0) / rule.max_yaw_rate.max(1e-9)
-            } else {
-                0.0
+        let turn = match self.rotation_band() {
+            Some((start, stop)) => {
+                let err = heading_error(pose, subgoal);
+                if self.rotating || err > start {
+                    (err - stop).max(0.0) / rule.max_yaw_rate.max(1e-9)
+                } else {
+                    0.0
+                }
             }
-        } else {
-            0.0
+            None => 0.0,
         };
         let limit = self
             .speed_planner
@@ -1286,12 +1286,11 @@ impl Navigator {
             cap = cap.min(approach_speed(pose.distance_to(b.0, b.1), v_turn, accel));
         }
         let cap = cap.max(floor);
-        if self.config.rotate_in_place {
+        if let Some((start, stop)) = self.rotation_band() {
             let err = heading_error(pose, subgoal);
-            let thr = self.config.angular_dist_threshold_deg.to_radians();
-            if err > thr {
+            if err > start {
                 self.rotating = true;
-            } else if err < thr / 3.0 {
+            } else if err < stop {
                 self.rotating = false;
             }
             if self.rotating {
@@ -1299,6 +1298,13 @@ impl Navigator {
             }
         }
         cap
+    }
+
+    /// With `rotate_in_place`, the heading errors (rad) between which the robot rotates in
+    /// place: it starts beyond `angular_dist_threshold_deg` and stops below a third of it.
+    fn rotation_band(&self) -> Option<(f64, f64)> {
+        let thr = self.config.angular_dist_threshold_deg.to_radians();
+        self.config.rotate_in_place.then_some((thr, thr / 3.0))
     }
 
     /// Why the robot is not getting on, in words (for events and the episode's outcome).

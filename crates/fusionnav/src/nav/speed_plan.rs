@@ -41,7 +41,7 @@
 //! ```
 
 use super::crossing::Mover;
-use super::following::{approach_speed, corner_speed, turn_angle};
+use super::following::{approach_speed, braking_distance, corner_speed, turn_angle};
 use crate::geom::{point_segment_distance, Polyline};
 
 /// Settings of [`SpeedPlanner::plan`], from the robot's and the DWA's.
@@ -169,7 +169,7 @@ impl SpeedPlanner {
         let goal_units = goal_units.min(units as u32);
         // The speed schedule: the corners ahead and, at the goal, a stop. A corner farther than
         // braking from `max_speed` beyond what is looked at never caps it.
-        let binding = length + rule.max_speed * rule.max_speed / (2.0 * rule.max_accel);
+        let binding = length + braking_distance(rule.max_speed, rule.max_accel);
         let vertices: Vec<(f64, f64)> = (1..path.len() - 1)
             .take_while(|&i| line.arc_at_vertex(i) < binding)
             .map(|i| {
