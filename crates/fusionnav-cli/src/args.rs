@@ -9,6 +9,11 @@ fn parse_profile(s: &str) -> Result<fusionnav::nav::Profile, String> {
     s.parse()
 }
 
+/// A `--mover-visibility` value.
+fn parse_mover_visibility(s: &str) -> Result<fusionnav::sim::sensor::MoverVisibility, String> {
+    s.parse()
+}
+
 /// Navigation for mobile robots on occupancy-grid maps: the paper's improved A*, DWA and their
 /// fusion, with the baselines, on ROS map_server maps, Moving AI maps and text grids.
 #[derive(Parser, Debug)]
@@ -155,10 +160,17 @@ pub struct BenchNavArgs {
     #[arg(long)]
     pub coast: bool,
     /// Let the tracker expect every walker it has not seen turning to turn back within this
-    /// many metres, in every scenario (`[navigator.tracker] walker_turn_back`; 0: at any
-    /// moment), so the robot keeps clear of where it would be if it came back.
+    /// many metres, in every scenario (`[navigator.tracker] walker_turn_back`; 0, the default:
+    /// at any moment, so the robot keeps clear of where it would be if it came back; inf: it
+    /// walks on at constant velocity).
     #[arg(long, value_name = "M")]
     pub walker_turn_back: Option<f64>,
+    /// How the simulated sensor tells a mover in line of sight, in every scenario (`[sim]
+    /// mover_visibility`): `silhouette` (part of its disc faces the robot; the robust
+    /// profile's default) or `centre` (its centre; the paper profile's, and the sensor of the
+    /// benchmarks before session 16).
+    #[arg(long, value_name = "centre|silhouette", value_parser = parse_mover_visibility)]
+    pub mover_visibility: Option<fusionnav::sim::sensor::MoverVisibility>,
     /// Each row then counts scenarios x phases episodes, and a second table gives the goals
     /// reached per phase, and the scenarios reached at some phase and at every phase.
     #[command(flatten)]

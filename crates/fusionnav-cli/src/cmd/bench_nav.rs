@@ -48,6 +48,7 @@ impl<'a> BenchNavConfig<'a> {
                 ("--exact-movers", args.exact_movers),
                 ("--coast", args.coast),
                 ("--walker-turn-back", args.walker_turn_back.is_some()),
+                ("--mover-visibility", args.mover_visibility.is_some()),
                 ("--mover-phases", args.phases.given()),
             ] {
                 if given {
@@ -92,7 +93,7 @@ impl<'a> BenchNavConfig<'a> {
         if let Some(d) = args.walker_turn_back {
             // The tracker's own rule for the field, named by the flag.
             let tracker = TrackerConfig {
-                walker_turn_back: Some(d),
+                walker_turn_back: d,
                 ..TrackerConfig::default()
             };
             if let Err((_, _, rule)) = tracker.validate() {
@@ -154,8 +155,9 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
         s.navigator.speed_plan |= args.speed_plan;
         s.sim.exact_movers |= args.exact_movers;
         s.navigator.tracker.coast |= args.coast;
+        s.sim.mover_visibility = args.mover_visibility.or(s.sim.mover_visibility);
         if let Some(d) = args.walker_turn_back {
-            s.navigator.tracker.walker_turn_back = Some(d);
+            s.navigator.tracker.walker_turn_back = d;
         }
     }
     let lengths = reference

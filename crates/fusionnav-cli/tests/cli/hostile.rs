@@ -712,8 +712,16 @@ fn navigation_benchmark_settings_out_of_range_are_refused_with_the_flag_named() 
     let set = dir.to_str().unwrap();
     for (args, needles) in [
         (
-            vec!["bench-nav", set, "--walker-turn-back", "inf"],
-            vec!["--walker-turn-back inf", "must be a finite number >= 0"],
+            vec!["bench-nav", set, "--walker-turn-back=-1"],
+            vec!["--walker-turn-back -1", "must be a number >= 0"],
+        ),
+        (
+            vec!["bench-nav", set, "--walker-turn-back", "NaN"],
+            vec!["--walker-turn-back NaN", "must be a number >= 0"],
+        ),
+        (
+            vec!["bench-nav", set, "--mover-visibility", "x-ray"],
+            vec!["unknown mover visibility `x-ray`: expected centre or silhouette"],
         ),
         (
             vec!["bench-nav", set, "--mover-phases", "0,NaN"],

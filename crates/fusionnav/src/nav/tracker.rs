@@ -7,8 +7,9 @@
 //!    taken) is its new measurement. Pairs are taken greedily, nearest first, ties by index.
 //! 2. **Update.** The measured velocity `(z - last) / (t - t_last)` is blended into the estimate
 //!    with weight `alpha` (an alpha filter); the position is the measurement.
-//! 3. **Birth and death.** Unmatched detections start tracks at zero velocity; tracks unseen for
-//!    `max_age` seconds are dropped.
+//! 3. **Birth and death.** Unmatched detections start tracks at zero velocity; a track unseen
+//!    (hidden behind a wall, say) walks on at its velocity for up to `max_age` seconds, then it
+//!    is dropped.
 //! 4. **Patrols.** Each track keeps the box of the centres it was seen at. Once its heading
 //!    (while faster than `turn_speed`) has turned back (by more than 120 degrees), it is a
 //!    patrol: its circle carries [`Circle::turn_back`], the distance ahead to the far side of
@@ -62,13 +63,13 @@ pub struct TrackerConfig {
     /// fewer goals with it (220 -> 217 of 248, and 226 -> 218 once movers were kept their own
     /// collision radius; README, "coasting tracks").
     pub coast: bool,
-    /// How far ahead (m) a walker never seen turning back may still turn back: its circle then
+    /// How far ahead (m) a walker never seen turning back may still turn back: its circle
     /// carries this as [`Circle::turn_back`], so the DWA's rollouts keep clear of everywhere on
     /// its line it may be by then, walked on or come back ([`Circle::squared_distance_at`]).
-    /// `0`: it may turn back at any moment, the right model when the robot passes behind it.
-    /// Default `None`: it walks on at constant velocity (README, "walkers that may turn back").
-    #[serde(skip_serializing_if = "Option::is_none")]
-    pub walker_turn_back: Option<f64>,
+    /// Default `0`: it may turn back at any moment, the right model when the robot passes
+    /// behind it (the default since session 16, with the silhouette sensor; README, "walkers
+    /// that may turn back"). `inf`: it walks on at constant velocity.
+    pub walker_turn_back: f64,
 }
 
 impl Default for TrackerConfig {
@@ -82,7 +83,7 @@ impl Default for TrackerConfig {
             patrol_memory: 30.0,
             external: false,
             coast: false,
-            walker_turn_back: None,
+            walker_turn_back: 0.0,
         }
     }
 }
@@ -109,14 +110,18 @@ impl TrackerConfig {
         for (field, v) in [
             ("tracker.gate_margin", self.gate_margin),
             ("tracker.patrol_memory", self.patrol_memory),
-            (
-                "tracker.walker_turn_back",
-                self.walker_turn_back.unwrap_or(0.0),
-            ),
         ] {
             if !(v.is_finite() && v >= 0.0) {
                 return Err((field, v, "must be a finite number >= 0"));
             }
+        }
+        // Infinite: a walker walks on at constant velocity.
+        if self.walker_turn_back.is_nan() || self.walker_turn_back < 0.0 {
+            return Err((
+                "tracker.walker_turn_back",
+                self.walker_turn_back,
+                "must be a number >= 0 (m; inf: walkers walk on)",
+            ));
         }
         // Infinite: no heading ever counts, so no patrol is told (patrol detection off).
         if self.turn_speed.is_nan() || self.turn_speed < 0.0 {
@@ -196,7 +201,7 @@ impl Track {
     /// The circle as the DWA gets it: with the distance to the far side of the box along its
     /// velocity (the support of the box in that direction), when it is a patrol; with
     /// `walker_turn_back`, when it walks and has not been seen turning.
-    fn output(&self, turn_speed: f64, walker_turn_back: Option<f64>) -> Circle {
+    fn output(&self, turn_speed: f64, walker_turn_back: f64) -> Circle {
         let c = self.circle;
         let speed = c.vx.hypot(c.vy);
         let walking = speed > turn_speed;
@@ -204,7 +209,11 @@ impl Track {
             return c;
         }
         if !self.patrol {
-            return walker_turn_back.map_or(c, |d| c.with_turn_back(d));
+            return if walker_turn_back.is_finite() {
+                c.with_turn_back(walker_turn_back)
+            } else {
+                c
+            };
         }
         let (ux, uy) = (c.vx / speed, c.vy / speed);
         let ahead = [self.lo.0, self.hi.0]
@@ -212,6 +221,27 @@ impl Track {
             .flat_map(|x| [self.lo.1, self.hi.1].map(|y| (x - c.x) * ux + (y - c.y) * uy))
             .fold(0.0, f64::max);
         c.with_turn_back(ahead)
+    }
+}
+
+impl Track {
+    /// [`output`](Self::output) at time `t`: a track not seen in this cycle (for at most
+    /// `max_age`) walks on from where it was last seen at its estimated velocity, and its
+    /// turn-back distance shrinks by what it has walked since.
+    fn output_at(&self, t: f64, turn_speed: f64, walker_turn_back: f64) -> Circle {
+        let c = self.output(turn_speed, walker_turn_back);
+        if self.seen_in_cycle {
+            return c;
+        }
+        let since = (t - self.last_seen).max(0.0);
+        let (x, y) = c.at(since);
+        let walked = c.vx.hypot(c.vy) * since;
+        Circle {
+            x,
+            y,
+            turn_back: c.turn_back.map(|d| (d - walked).max(0.0)),
+            ..c
+        }
     }
 }
 
@@ -276,7 +306,8 @@ impl Tracker {
     }
 
     /// Feeds the detections of time `t` (s); afterwards [`circles`](Self::circles) holds the
-    /// tracks seen now, with their velocities.
+    /// tracks, with their velocities: those seen now where they were seen, those unseen for at
+    /// most `max_age` where they have walked to since.
     pub fn update(&mut self, t: f64, detections: &[Circle]) {
         let c = self.config;
         if c.external {
@@ -377,8 +408,7 @@ impl Tracker {
         self.out.extend(
             self.tracks
                 .iter()
-                .filter(|tr| tr.seen_in_cycle)
-                .map(|tr| tr.output(c.turn_speed, c.walker_turn_back)),
+                .map(|tr| tr.output_at(t, c.turn_speed, c.walker_turn_back)),
         );
         self.out.extend(self.memories.iter().filter_map(|m| {
             let walk = m.walk.filter(|_| c.coast)?;
@@ -387,7 +417,8 @@ impl Tracker {
         }));
     }
 
-    /// The obstacles seen in the last update, with their estimated velocities.
+    /// The tracked obstacles at the last update, with their estimated velocities (a track not
+    /// seen in it predicted on from where it was last seen, for at most `max_age`).
     pub fn circles(&self) -> &[Circle] {
         &self.out
     }
@@ -540,13 +571,13 @@ mod tests {
     }
 
     #[test]
-    fn with_walker_turn_back_a_walker_not_seen_turning_may_come_back() {
-        let config = TrackerConfig {
-            walker_turn_back: Some(0.0),
-            ..TrackerConfig::default()
-        };
+    fn a_walker_not_seen_turning_may_come_back_unless_walker_turn_back_is_inf() {
+        let config = TrackerConfig::default();
         let mut tracker = Tracker::new(config);
-        let mut plain = Tracker::new(TrackerConfig::default());
+        let mut plain = Tracker::new(TrackerConfig {
+            walker_turn_back: f64::INFINITY,
+            ..config
+        });
         for k in 0..20 {
             let t = k as f64 * 0.1;
             let seen = [
@@ -571,8 +602,9 @@ mod tests {
         assert_eq!(walker.squared_distance_at(behind.0, behind.1, 2.0), 0.0);
         assert!(plain.circles()[0].squared_distance_at(behind.0, behind.1, 2.0) > 9.0);
         assert_eq!(standing.turn_back, None);
+        assert!(plain.config.validate().is_ok());
         let bad = TrackerConfig {
-            walker_turn_back: Some(-1.0),
+            walker_turn_back: -1.0,
             ..config
         };
         assert_eq!(bad.validate().unwrap_err().0, "tracker.walker_turn_back");
@@ -580,7 +612,8 @@ mod tests {
 
     #[test]
     fn a_patrol_seen_turning_back_is_expected_to_turn_back_at_the_end_it_was_seen_at() {
-        let mut tracker = Tracker::new(TrackerConfig::default());
+        // Walkers walk on (so that only a patrol carries a turn-back distance).
+        let mut tracker = Tracker::new(walkers_walk_on());
         // Back and forth along y = 3 between x = 2 and x = 6 at 1 m/s.
         let at = |t: f64| {
             let s = t % 8.0;
@@ -608,6 +641,14 @@ mod tests {
         assert!(tracker.circles()[0].turn_back.is_some());
     }
 
+    /// The default tracker, but a walker not seen turning walks on at constant velocity.
+    fn walkers_walk_on() -> TrackerConfig {
+        TrackerConfig {
+            walker_turn_back: f64::INFINITY,
+            ..TrackerConfig::default()
+        }
+    }
+
     /// Back and forth along y = 3 between x = 2 and x = 6 at 1 m/s, seen while `seen(t)`.
     fn patrol_seen_while(tracker: &mut Tracker, until: f64, seen: impl Fn(f64) -> bool) {
         let at = |t: f64| {
@@ -629,7 +670,7 @@ mod tests {
         for coast in [false, true] {
             let mut tracker = Tracker::new(TrackerConfig {
                 coast,
-                ..TrackerConfig::default()
+                ..walkers_walk_on()
             });
             patrol_seen_while(&mut tracker, 6.0, |t| !hidden(t));
             let c = tracker.circles()[0];
@@ -663,12 +704,33 @@ mod tests {
     }
 
     #[test]
+    fn a_walker_hidden_from_sight_is_predicted_on_for_max_age() {
+        let mut tracker = Tracker::new(TrackerConfig::default());
+        for k in 0..10 {
+            let t = k as f64 * 0.1;
+            tracker.update(t, &[Circle::new(2.0 + 0.5 * t, 3.0, 0.4)]);
+        }
+        // Behind a wall from 1.0 s on: 0.6 s later it has walked 0.3 m further.
+        tracker.update(1.5, &[]);
+        let c = tracker.circles()[0];
+        assert!(
+            (c.x - 2.75).abs() < 1e-9 && (c.vx - 0.5).abs() < 1e-9,
+            "{c:?}"
+        );
+        tracker.update(2.0, &[]);
+        assert!(tracker.circles().is_empty());
+    }
+
+    #[test]
     fn a_standing_obstacle_has_no_velocity_and_lost_tracks_die() {
         let mut tracker = Tracker::new(TrackerConfig::default());
         tracker.update(0.0, &[Circle::new(1.0, 1.0, 0.5)]);
         tracker.update(0.1, &[Circle::new(1.0, 1.0, 0.5)]);
         assert_eq!(tracker.circles()[0].vx, 0.0);
+        // Unseen for up to max_age (1 s), it is still there; then it is dropped.
         tracker.update(0.2, &[]);
+        assert_eq!(tracker.circles(), &[Circle::new(1.0, 1.0, 0.5)]);
+        tracker.update(1.2, &[]);
         assert!(tracker.circles().is_empty());
         tracker.update(2.0, &[Circle::new(9.0, 9.0, 0.5)]);
         assert_eq!(tracker.circles().len(), 1);

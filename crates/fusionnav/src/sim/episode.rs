@@ -33,7 +33,7 @@
 
 use super::goal_distance::GoalDistance;
 use super::scenario::{Scenario, SimConfig};
-use super::sensor::{enclosed, is_visible};
+use super::sensor::{enclosed, is_visible, MoverVisibility};
 use super::world::World;
 use crate::grid::{Cell, OccupancyGrid};
 use crate::local::{
@@ -429,6 +429,8 @@ struct Sensor {
     rng: ChaCha8Rng,
     /// Report the true velocities and turning points (`[sim] exact_movers`).
     exact: bool,
+    /// The line-of-sight test for moving obstacles (`[sim] mover_visibility`).
+    visibility: MoverVisibility,
 }
 
 impl Sensor {
@@ -443,6 +445,7 @@ impl Sensor {
             circles: Vec::new(),
             range: scenario.robot.sensor_range,
             exact: scenario.sim.exact_movers,
+            visibility: scenario.sim.mover_visibility(scenario.profile),
             noise: scenario.robot.sensor_noise,
             rng: ChaCha8Rng::seed_from_u64(scenario.seed),
         }
@@ -494,8 +497,8 @@ impl Sensor {
         });
     }
 
-    /// The moving obstacles at `t` whose disc comes within range of `pos` and whose centre is
-    /// in line of sight, each centre shifted by uniform noise in `[-noise, noise]` per axis.
+    /// The moving obstacles at `t` whose disc comes within range of `pos` and is in line of
+    /// sight (`visibility`), each centre shifted by uniform noise in `[-noise, noise]` per axis.
     fn see_moving(&mut self, world: &World, pos: (f64, f64), t: f64) {
         self.circles.clear();
         for o in world.moving() {
@@ -505,7 +508,11 @@ impl Sensor {
                 o.circle_at(t)
             };
             let d = (c.x - pos.0).hypot(c.y - pos.1) - c.radius;
-            if d <= self.range && is_visible(world.truth(), pos, (c.x, c.y), None) {
+            if d <= self.range
+                && self
+                    .visibility
+                    .sees(world.truth(), pos, (c.x, c.y), c.radius)
+            {
                 let mut seen = c;
                 if self.noise > 0.0 {
                     seen.x += self.rng.random_range(-self.noise..=self.noise);

@@ -24,7 +24,7 @@
 //! | `[dwa]` | table | [`DwaConfig`] overrides (Table 8 defaults); `[dwa.weights]` are the weights `astar-ga-dwa` uses when no weights file is given |
 //! | `[navigator]` | table | [`NavigatorConfig`]: `d_th`, `replan`, `lookahead`, `mastar_margin`, ... |
 //! | `[costmap]` | table | [`CostmapConfig`] (Nav2 names): `enabled` (default: robust profile yes, paper no), `inflation_radius`, `cost_scaling_factor`, `inscribed_radius` (default the robot's radius), `allow_unknown` (`true`: the map's unknown cells are free space, so a goal beyond the known map is accepted and reached through them), `cost_travel_multiplier` |
-//! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision`, `exact_movers` |
+//! | `[sim]` | table | [`SimConfig`]: `time_limit`, `goal_tolerance`, `stuck_time`, `stuck_distance`, `local_resolution`, `obstacle_inset`, `stop_on_collision`, `exact_movers`, `mover_visibility` |
 //!
 //! **Coordinates.** `"paper"`: the paper's 1-based cells, (1, 1) the bottom-left cell, y up; a
 //! position is a cell centre (fractions allowed: `x = 1.25` is a quarter cell right of the
@@ -117,6 +117,7 @@
 //! assert!(err.contains("room.toml") && err.contains("dth"), "{err}");
 //! ```
 
+use super::sensor::MoverVisibility;
 use super::world::{MovingObstacle, PathEnd, World};
 use crate::config::{FileError, InvalidField};
 use crate::grid::{Cell, CostmapConfig, OccupancyGrid};
@@ -178,9 +179,33 @@ pub struct SimConfig {
     /// measure what better prediction could give. Default false.
     #[serde(skip_serializing_if = "std::ops::Not::not")]
     pub exact_movers: bool,
+    /// How the sensor tells a moving obstacle in line of sight: `"silhouette"` (part of its disc
+    /// faces the robot) or `"centre"` (its centre). Default: `silhouette` in the robust profile,
+    /// `centre` in the paper profile (see [`mover_visibility`](Self::mover_visibility)).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub mover_visibility: Option<MoverVisibility>,
 }
 
 impl SimConfig {
+    /// The sensor's test for moving obstacles in `profile`: the one given, else
+    /// [`MoverVisibility::Silhouette`] in the robust profile and [`MoverVisibility::Centre`] in
+    /// the paper profile (whose pinned traces were made with it).
+    ///
+    /// ```
+    /// use fusionnav::nav::Profile;
+    /// use fusionnav::sim::scenario::SimConfig;
+    /// use fusionnav::sim::sensor::MoverVisibility;
+    /// let sim = SimConfig::default();
+    /// assert_eq!(sim.mover_visibility(Profile::Robust), MoverVisibility::Silhouette);
+    /// assert_eq!(sim.mover_visibility(Profile::Paper), MoverVisibility::Centre);
+    /// ```
+    pub fn mover_visibility(&self, profile: Profile) -> MoverVisibility {
+        self.mover_visibility.unwrap_or(match profile {
+            Profile::Robust => MoverVisibility::Silhouette,
+            Profile::Paper => MoverVisibility::Centre,
+        })
+    }
+
     /// The settings [`nav::robot::resolve`](crate::nav::robot::resolve) may derive.
     pub fn settings(&self) -> SimSettings {
         SimSettings {
@@ -214,6 +239,7 @@ impl Default for SimConfig {
             obstacle_inset: 0.0,
             stop_on_collision: true,
             exact_movers: false,
+            mover_visibility: None,
         }
     }
 }

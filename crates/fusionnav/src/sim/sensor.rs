@@ -2,9 +2,11 @@
 //!
 //! The sensor sees, from the robot's centre, every cell whose centre lies within
 //! [`RobotConfig::sensor_range`](super::scenario::RobotConfig::sensor_range) metres and in line of
-//! sight, and every moving obstacle whose nearest point is within range and whose centre is in line
-//! of sight. Lines of sight are cast on the *true* static world ([`is_visible`]); moving
-//! obstacles do not hide anything.
+//! sight, and every moving obstacle whose nearest point is within range and which is in line of
+//! sight ([`MoverVisibility`]: by default in the robust profile, any of its centre and the two
+//! points `0.9 r` to either side of it across the line of sight, a laser scanner's view of a disc;
+//! in the paper profile, its centre). Lines of sight are cast on the *true* static world
+//! ([`is_visible`]); moving obstacles do not hide anything.
 //!
 //! The given map is trusted: seeing a cell can only add an obstacle the map lacked (the unknown
 //! static obstacles); it never clears one. So sensing only ever needs to look at the unknown
@@ -16,6 +18,7 @@
 
 use crate::geom::{GridRay, Point};
 use crate::grid::{Cell, OccupancyGrid};
+use serde::{Deserialize, Serialize};
 
 /// Whether the straight segment from world point `from` to world point `to` crosses no blocked
 /// cell of `grid` other than `target` (the cell being looked at) and the cell `from` lies in.
@@ -74,6 +77,65 @@ pub fn is_visible(grid: &OccupancyGrid, from: Point, to: Point, target: Option<C
         }
     }
     ray.cell() == end
+}
+
+/// How the sensor tells whether a moving obstacle (a disc) is in line of sight, the `[sim]`
+/// table's `mover_visibility`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum MoverVisibility {
+    /// Its centre is in line of sight (the paper profile's default, and fusionnav's sensor
+    /// before session 16).
+    Centre,
+    /// Its centre, or a point `0.9 r` to either side of it across the line of sight, is: part of
+    /// the disc faces the robot, as a laser scanner sees it (the robust profile's default).
+    Silhouette,
+}
+
+impl std::str::FromStr for MoverVisibility {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Self, Self::Err> {
+        match s {
+            "centre" => Ok(Self::Centre),
+            "silhouette" => Ok(Self::Silhouette),
+            _ => Err(format!(
+                "unknown mover visibility `{s}`: expected centre or silhouette"
+            )),
+        }
+    }
+}
+
+impl MoverVisibility {
+    /// Whether the disc at `centre` with `radius` is seen from `from` on `grid`.
+    ///
+    /// ```
+    /// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+    /// use fusionnav::sim::sensor::MoverVisibility;
+    /// let mut grid = OccupancyGrid::new(6, 6, 1.0).unwrap();
+    /// grid.set(Cell::new(3, 2), CellState::Occupied);
+    /// // Its centre is hidden behind the wall cell, its upper side is not.
+    /// let (from, centre) = ((0.5, 2.5), (4.5, 2.9));
+    /// assert!(!MoverVisibility::Centre.sees(&grid, from, centre, 0.5));
+    /// assert!(MoverVisibility::Silhouette.sees(&grid, from, centre, 0.5));
+    /// ```
+    pub fn sees(self, grid: &OccupancyGrid, from: Point, centre: Point, radius: f64) -> bool {
+        if is_visible(grid, from, centre, None) {
+            return true;
+        }
+        if self == Self::Centre {
+            return false;
+        }
+        let (dx, dy) = (centre.0 - from.0, centre.1 - from.1);
+        let d = dx.hypot(dy);
+        if d <= 1e-12 {
+            return false;
+        }
+        let (px, py) = (-dy / d * 0.9 * radius, dx / d * 0.9 * radius);
+        [1.0, -1.0]
+            .into_iter()
+            .any(|k| is_visible(grid, from, (centre.0 + k * px, centre.1 + k * py), None))
+    }
 }
 
 /// Whether every edge neighbour of `cell` is blocked on `grid` or off it. A line of sight

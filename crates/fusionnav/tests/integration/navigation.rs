@@ -4,6 +4,7 @@
 use fusionnav::grid::{Cell, CellState, OccupancyGrid};
 use fusionnav::local::Pose;
 use fusionnav::nav::{Method, Profile};
+use fusionnav::sim::sensor::MoverVisibility;
 use fusionnav::sim::{run_episode, Episode, MovingObstacle, Outcome, PathEnd, Scenario};
 
 /// A `w` x `h` map of 1 m cells, every cell occupied except those `free` says.
@@ -142,10 +143,14 @@ fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
     // robot is run into while moving; expecting the turn back where the tracker saw it turn
     // before, it waits and reaches the goal. (Since the yield rule and the pass check of the
     // DWA, the blind robot also gets through train2-open-5cm-105; the contrast is kept on the
-    // maze one.)
+    // maze one.) The sensor is the one these runs were made with, which sees a mover's centre
+    // only: with the silhouette sensor (the robust default since session 16) the robot sees the
+    // patrol at the maze's junction sooner, waits there for it until it gives up, and is hit at
+    // 135.5 s (README, "Session 16").
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
     for name in ["train2-maze-5cm-102", "train2-open-5cm-105"] {
-        let s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
+        let mut s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
+        s.sim.mover_visibility = Some(MoverVisibility::Centre);
         if name == "train2-maze-5cm-102" {
             let mut blind = s.clone();
             blind.navigator.tracker.turn_speed = f64::INFINITY;
@@ -170,14 +175,16 @@ fn a_robot_in_a_patrols_lane_drives_out_of_it_instead_of_standing_there() {
     let e = run(&s, Profile::Robust);
     assert_eq!(e.metrics.collisions, 0, "{}", e.reason);
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
-    // It was past the lane's east end (x > 29.5 + 0.3 + 0.22) by 34 s.
+    // It was past the lane's east end (x > 29.5 + 0.3 + 0.22) by 34 s; since walkers may turn
+    // back by default (`tracker.walker_turn_back = 0`) it follows the patrol farther behind,
+    // and is out by 35 s.
     let out = e
         .trace
         .iter()
         .find(|r| r.pose.x > 30.02)
         .map(|r| r.time)
         .unwrap();
-    assert!(out < 34.5, "{out}");
+    assert!(out < 35.5, "{out}");
 }
 
 /// The crossing tests' floor: an open 20 x 20 m floor, the route north along x = 10, and an
@@ -270,12 +277,20 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     // clear-and-replan recovery then plans round the lane's cells ahead (all but those next to
     // the robot), so the new path crosses the lane straight from where the robot stands rather
     // than along it, and the robot crosses between two passes. Before the lane was planned
-    // round, the robot kept waiting and gave up after 6 recoveries.
+    // round, the robot kept waiting and gave up after 6 recoveries. That is with walkers
+    // walking on at constant velocity: expecting them to turn back at any moment (the default
+    // since session 16), the robot crosses behind the mover without waiting, at 75 s instead of
+    // 126 s.
     let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../experiments/nav-dev3/dev3-city-5cm-7001.toml");
-    let s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
+    let mut s = Scenario::load(&path).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.profile, Profile::Robust);
+    let by_default = run_episode(&s, Method::AStarDwa, None).unwrap();
+    assert_eq!(by_default.metrics.outcome, Outcome::Reached);
+    assert_eq!(by_default.metrics.recoveries, 0);
+    s.navigator.tracker.walker_turn_back = f64::INFINITY;
     let e = run_episode(&s, Method::AStarDwa, None).unwrap();
+    assert!(by_default.metrics.nav_time_s < e.metrics.nav_time_s);
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
     let recovery = e
         .events
