@@ -343,6 +343,9 @@ pub struct Navigator {
     events: Vec<NavEvent>,
     rotating: bool,
     braking_since: Option<f64>,
+    /// The yield rule drove out of a mover's lane in the last cycle: it goes on doing so at
+    /// any speed until the robot is out (no toggling between yielding and the DWA's sub-goal).
+    yielding: bool,
     /// The crossing gate ([`crossing`](super::crossing)): since when the robot holds before a
     /// mover's lane, and until when the gate is off after a hold that lasted too long.
     holding_since: Option<f64>,
@@ -506,6 +509,7 @@ impl Navigator {
             events: Vec::new(),
             rotating: false,
             braking_since: None,
+            yielding: false,
             holding_since: None,
             gate_off_until: f64::NEG_INFINITY,
             speed_planner: Default::default(),
@@ -625,6 +629,7 @@ impl Navigator {
         let goal_cell = cell_at(known, goal.0, goal.1).map_err(PlanError::GoalOutside)?;
         self.goal_cell = goal_cell;
         self.recovery = Recovery::default();
+        self.yielding = false;
         self.holding_since = None;
         self.gate_off_until = f64::NEG_INFINITY;
         // A mover's lane marked for the last goal says nothing about this one.
@@ -936,6 +941,7 @@ impl Navigator {
         } else {
             None
         };
+        self.yielding = yield_to.is_some();
         let subgoal = yield_to.unwrap_or(subgoal);
         let hold = if robust && yield_to.is_none() {
             self.crossing_hold(time, state)
@@ -1150,10 +1156,13 @@ impl Navigator {
 
     /// The yield rule's way out of a tracked mover's lane
     /// ([`lane_exit`](super::following::lane_exit)), while the robot is
-    /// standing (below 5% of `max_speed`) or braked in the last cycle.
+    /// standing (below 5% of `max_speed`) or braked in the last cycle, or already yielding.
     fn lane_exit(&self, state: &RobotState, p: &Perception) -> Option<(f64, f64)> {
         let c = self.dwa.config();
-        if state.twist.v.abs() > 0.05 * c.max_speed && self.braking_since.is_none() {
+        if state.twist.v.abs() > 0.05 * c.max_speed
+            && self.braking_since.is_none()
+            && !self.yielding
+        {
             return None;
         }
         let rule = super::following::LaneRule {
