@@ -222,9 +222,7 @@ impl Track {
             .fold(0.0, f64::max);
         c.with_turn_back(ahead)
     }
-}
 
-impl Track {
     /// [`output`](Self::output) at time `t`: a track not seen in this cycle (for at most
     /// `max_age`) walks on from where it was last seen at its estimated velocity, and its
     /// turn-back distance shrinks by what it has walked since.
