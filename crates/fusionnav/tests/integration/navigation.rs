@@ -144,9 +144,10 @@ fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
     // before, it waits and reaches the goal. (Since the yield rule and the pass check of the
     // DWA, the blind robot also gets through train2-open-5cm-105; the contrast is kept on the
     // maze one.) The sensor is the one these runs were made with, which sees a mover's centre
-    // only: with the silhouette sensor (the robust default since session 16) the robot sees the
-    // patrol at the maze's junction sooner, waits there for it until it gives up, and is hit at
-    // 135.5 s (README, "Session 16").
+    // only. With the silhouette sensor (the robust default since session 16) the robot saw the
+    // patrol at the maze's junction sooner, waited there for it and was hit at 135.5 s; since
+    // the yield rule holds on (also session 16) it reaches the goal at 94.3 s with it too
+    // (README, "Session 16").
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
     for name in ["train2-maze-5cm-102", "train2-open-5cm-105"] {
         let mut s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
