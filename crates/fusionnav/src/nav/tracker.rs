@@ -18,6 +18,10 @@
 //!    patrol's box is remembered for `patrol_memory` seconds and passed to a new track born
 //!    inside it (the obstacle came back into sight). With [`TrackerConfig::coast`], lost
 //!    walkers are remembered too, and a lost patrol is still predicted out of sight.
+//! 5. **Turns.** In a turn the filtered velocity passes through zero. A track that may turn
+//!    back and walked less than `max_age` seconds ago keeps its walking speed along its last
+//!    heading meanwhile, so a patrol coming back from the end of its lane is never taken for
+//!    a standing obstacle.
 //!
 //! ```
 //! use fusionnav::local::Circle;
@@ -154,6 +158,8 @@ struct Track {
     patrol: bool,
     /// Its walking speed: the speed estimate outside its turns (m/s).
     cruise: f64,
+    /// Time (s) of its last update faster than `turn_speed`.
+    walked_at: f64,
 }
 
 impl Track {
@@ -168,6 +174,7 @@ impl Track {
             heading: None,
             patrol: false,
             cruise: 0.0,
+            walked_at: f64::NEG_INFINITY,
         }
     }
 
@@ -198,36 +205,50 @@ impl Track {
         })
     }
 
-    /// The circle as the DWA gets it: with the distance to the far side of the box along its
-    /// velocity (the support of the box in that direction), when it is a patrol; with
+    /// The circle as the DWA gets it at time `t`: with the distance to the far side of the box
+    /// along its velocity (the support of the box in that direction), when it is a patrol; with
     /// `walker_turn_back`, when it walks and has not been seen turning.
-    fn output(&self, turn_speed: f64, walker_turn_back: f64) -> Circle {
-        let c = self.circle;
-        let speed = c.vx.hypot(c.vy);
-        let walking = speed > turn_speed;
-        if !walking {
-            return c;
+    ///
+    /// A track that may turn back (a patrol, or a walker with a finite `walker_turn_back`) and
+    /// walked within the last `max_age` seconds keeps its walking speed along its last heading
+    /// while its estimate is slower: in a turn the filtered velocity passes through zero, and a
+    /// patrol at the end of its lane would otherwise look like a standing obstacle for the
+    /// cycles in which it comes back (the swept prediction of [`Circle::squared_distance_at`]
+    /// then covers both ways).
+    fn output(&self, t: f64, c: &TrackerConfig) -> Circle {
+        let mut circle = self.circle;
+        let may_turn = self.patrol || c.walker_turn_back.is_finite();
+        let mut speed = circle.vx.hypot(circle.vy);
+        if let Some(h) = self
+            .heading
+            .filter(|_| may_turn && speed < self.cruise && t - self.walked_at <= c.max_age)
+        {
+            (circle.vx, circle.vy) = (h.0 * self.cruise, h.1 * self.cruise);
+            speed = self.cruise;
+        }
+        if speed <= c.turn_speed {
+            return circle;
         }
         if !self.patrol {
-            return if walker_turn_back.is_finite() {
-                c.with_turn_back(walker_turn_back)
+            return if c.walker_turn_back.is_finite() {
+                circle.with_turn_back(c.walker_turn_back)
             } else {
-                c
+                circle
             };
         }
-        let (ux, uy) = (c.vx / speed, c.vy / speed);
+        let (ux, uy) = (circle.vx / speed, circle.vy / speed);
         let ahead = [self.lo.0, self.hi.0]
             .into_iter()
-            .flat_map(|x| [self.lo.1, self.hi.1].map(|y| (x - c.x) * ux + (y - c.y) * uy))
+            .flat_map(|x| [self.lo.1, self.hi.1].map(|y| (x - circle.x) * ux + (y - circle.y) * uy))
             .fold(0.0, f64::max);
-        c.with_turn_back(ahead)
+        circle.with_turn_back(ahead)
     }
 
     /// [`output`](Self::output) at time `t`: a track not seen in this cycle (for at most
     /// `max_age`) walks on from where it was last seen at its estimated velocity, and its
     /// turn-back distance shrinks by what it has walked since.
-    fn output_at(&self, t: f64, turn_speed: f64, walker_turn_back: f64) -> Circle {
-        let c = self.output(turn_speed, walker_turn_back);
+    fn output_at(&self, t: f64, config: &TrackerConfig) -> Circle {
+        let c = self.output(t, config);
         if self.seen_in_cycle {
             return c;
         }
@@ -354,6 +375,7 @@ impl Tracker {
                         tr.patrol |= u.0 * h.0 + u.1 * h.1 < -0.5;
                     }
                     tr.heading = Some(u);
+                    tr.walked_at = t;
                     if speed > 0.8 * tr.cruise {
                         tr.cruise = speed;
                     }
@@ -403,11 +425,8 @@ impl Tracker {
         }
         self.tracks.retain(|tr| t - tr.last_seen <= c.max_age);
         self.out.clear();
-        self.out.extend(
-            self.tracks
-                .iter()
-                .map(|tr| tr.output_at(t, c.turn_speed, c.walker_turn_back)),
-        );
+        self.out
+            .extend(self.tracks.iter().map(|tr| tr.output_at(t, &c)));
         self.out.extend(self.memories.iter().filter_map(|m| {
             let walk = m.walk.filter(|_| c.coast)?;
             let since = t - m.lost_at;
@@ -637,6 +656,41 @@ mod tests {
         tracker.update(9.1, &[Circle::new(at(9.1), 3.0, 0.3)]);
         tracker.update(9.2, &[Circle::new(at(9.2), 3.0, 0.3)]);
         assert!(tracker.circles()[0].turn_back.is_some());
+    }
+
+    #[test]
+    fn a_patrol_slowed_in_its_turn_is_still_predicted_coming_back_at_its_walking_speed() {
+        // The patrol of the test above, seen throughout; it turns at x = 2 at t = 8. Its
+        // filtered velocity passes through zero there; without the walking speed the robot
+        // saw a standing obstacle in the cycles in which it came back.
+        for (walker_turn_back, until) in [(f64::INFINITY, 8.1), (0.0, 4.1)] {
+            let mut tracker = Tracker::new(TrackerConfig {
+                walker_turn_back,
+                ..TrackerConfig::default()
+            });
+            patrol_seen_while(&mut tracker, until, |_| true);
+            let c = tracker.circles()[0];
+            assert!((c.vx.hypot(c.vy) - 1.0).abs() < 0.05, "{c:?}");
+            // 1 s on it is expected anywhere from where it walks on to where it came back to
+            // (within the 0.2 m it has come back already at t = 8.1).
+            let d = c.turn_back.expect("may turn back");
+            assert!(d < 0.2, "{d}");
+            let back = if until > 8.0 { c.x + 1.0 } else { c.x - 1.0 };
+            assert!(
+                c.squared_distance_at(back, 3.0, 1.0) < 0.25f64.powi(2),
+                "{c:?}"
+            );
+        }
+        // A walker that stops stands once it has been slow for longer than `max_age`.
+        let mut tracker = Tracker::new(TrackerConfig::default());
+        for k in 0..=40 {
+            let t = k as f64 * 0.1;
+            let x = 2.0 + t.min(2.0);
+            tracker.update(t, &[Circle::new(x, 3.0, 0.3)]);
+        }
+        let c = tracker.circles()[0];
+        assert!(!c.is_moving() || c.vx.hypot(c.vy) < 0.1, "{c:?}");
+        assert_eq!(c.turn_back, None);
     }
 
     /// The default tracker, but a walker not seen turning walks on at constant velocity.

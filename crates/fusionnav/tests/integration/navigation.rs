@@ -296,7 +296,9 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     // the robot stood rather than along it, and the robot crossed between two passes. Before the
     // lane was planned round, the robot kept waiting and gave up after 6 recoveries. Since
     // session 16 it crosses behind the mover without waiting (75 s instead of 126 s); the
-    // recovery is now seen in maze-1m-7004, where the robot waits at a patrol's lane.
+    // recovery was then seen in maze-1m-7004, where the robot waited at a patrol's lane. Since
+    // session 17 (a patrol slowed in its turn is still predicted coming back) it crosses there
+    // too, and the recovery is seen in maze-1m-7005.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
     let s = Scenario::load(&dir.join("dev3-city-5cm-7001.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.profile, Profile::Robust);
@@ -304,7 +306,7 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     assert_eq!(by_default.metrics.outcome, Outcome::Reached);
     assert_eq!(by_default.metrics.recoveries, 0);
     assert!(by_default.metrics.nav_time_s < 80.0);
-    let s = Scenario::load(&dir.join("dev3-maze-1m-7004.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml")).unwrap_or_else(|e| panic!("{e}"));
     let e = run_episode(&s, Method::AStarDwa, None).unwrap();
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
     let recovery = e

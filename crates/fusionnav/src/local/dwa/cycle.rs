@@ -49,28 +49,53 @@ pub(super) fn prepare_critics(
 }
 
 /// The rollout that meets a predicted mover latest when the robot is committed: (hit time,
-/// twist).
-pub(super) type Escape = Option<(f64, Twist)>;
+/// speed, [`goal_gap`] of its end, twist). Of rollouts that meet it at the same time the
+/// slowest is kept, and of those (a standing robot's turns in place, say) the one ending
+/// nearest the goal, facing it, so the robot turns toward its way out rather than by the
+/// samples' order.
+pub(super) type Escape = Option<(f64, f64, f64, Twist)>;
+
+/// Whether a committed rollout at `twist` meeting a mover at `hit` and ending `gap` from the
+/// goal ([`goal_gap`]) is a better escape than `best`.
+pub(super) fn better_escape(best: Escape, hit: f64, twist: Twist, gap: f64) -> bool {
+    let v = twist.v.abs();
+    best.is_none_or(|(t, bv, bgap, _)| hit > t || (hit == t && (v < bv || (v == bv && gap < bgap))))
+}
+
+/// Squared distance (m^2) to `goal` from the point `reach` metres ahead of `end`: nearer
+/// the goal and facing it is less.
+pub(super) fn goal_gap(end: Pose, reach: f64, goal: (f64, f64)) -> f64 {
+    let (s, c) = end.theta.sin_cos();
+    (end.x + reach * c - goal.0).powi(2) + (end.y + reach * s - goal.1).powi(2)
+}
 
 /// The committed robot's way out at full acceleration, while it is slower than a predicted
 /// mover (then speeding up is how it gets out of the way, which no constant-speed rollout
-/// shows): of the yaw-rate samples, the first whose ramp up to `v_max`
-/// ([`RolloutCtx::ramp_hit_time`]) meets no mover over the horizon, as the next command.
+/// shows): of the yaw-rate samples whose ramp up to `v_max`
+/// ([`RolloutCtx::ramp_hit_time`]) meets no mover over the horizon, the one ending nearest
+/// the goal, as the next command.
 pub(super) fn ramp_escape(
     ctx: &RolloutCtx<'_>,
     limits: &Limits,
     w_samples: &[f64],
     v0: f64,
+    goal: (f64, f64),
 ) -> Option<Twist> {
     let l = limits;
     if !ctx.circle_speed.iter().any(|&s| v0 < s) {
         return None;
     }
-    let omega = w_samples.iter().find(|&&w| {
-        ctx.ramp_hit_time(v0, w, l.accel, l.v_max, l.steps)
-            .is_some_and(f64::is_infinite)
-    })?;
-    Some(Twist::new((v0 + l.accel * l.dt).min(l.v_max), *omega))
+    let mut best: Escape = None;
+    for &w in w_samples {
+        if let Some((t, end)) = ctx.ramp_hit_time(v0, w, l.accel, l.v_max, l.steps) {
+            let twist = Twist::new((v0 + l.accel * l.dt).min(l.v_max), w);
+            let gap = goal_gap(end, l.radius, goal);
+            if t.is_infinite() && better_escape(best, t, twist, gap) {
+                best = Some((t, twist.v.abs(), gap, twist));
+            }
+        }
+    }
+    best.map(|(_, _, _, twist)| twist)
 }
 
 /// Step 3's state: the samples, the buffers a rollout fills and the critics that score it,
@@ -78,6 +103,8 @@ pub(super) fn ramp_escape(
 pub(super) struct Samples<'s> {
     pub(super) limits: Limits,
     pub(super) start: Pose,
+    /// The sub-goal (world metres), for the committed escape's tie-break.
+    pub(super) goal: (f64, f64),
     pub(super) horizon: f64,
     pub(super) v_samples: &'s [f64],
     pub(super) w_samples: &'s [f64],
@@ -156,8 +183,12 @@ impl Samples<'_> {
         let l = self.limits;
         let stop = stopping_distance(v, l.accel, l.dt);
         let ro = ctx.run(v, omega, self.unit, self.circle_min2);
-        if ctx.committed && ro.hit_time.is_finite() && escape.is_none_or(|(t, _)| ro.hit_time > t) {
-            *escape = Some((ro.hit_time, Twist::new(v, omega)));
+        if ctx.committed && ro.hit_time.is_finite() {
+            let twist = Twist::new(v, omega);
+            let gap = goal_gap(ro.end, self.limits.radius, self.goal);
+            if better_escape(*escape, ro.hit_time, twist, gap) {
+                *escape = Some((ro.hit_time, v.abs(), gap, twist));
+            }
         }
         let free_distance = if ro.illegal.is_none() {
             v.abs() * self.horizon + ro.end_margin

@@ -44,7 +44,8 @@
 //!    mover's lane and out of it first); when that already fails from the current pose (the
 //!    robot stands in a mover's way), or no rollout passes it, the check is off for the cycle
 //!    (the rollouts are checked again without it) and, with no admissible sample, the rollout
-//!    that meets a mover latest is taken instead of braking.
+//!    that meets a mover latest is taken instead of braking (of those that meet it as late,
+//!    the slowest, and of those the one that ends nearest the sub-goal and faces it).
 //!
 //! The parts: [`window`] (V_s, V_d, samples, stopping distance), [`rollout`]
 //! (the trajectory generator's rollouts and their checks), [`evaluate`] (eq. 11) and the critics.
@@ -377,6 +378,7 @@ impl LocalPlanner for Dwa {
         let (chosen, escape) = cycle::Samples {
             limits: l,
             start,
+            goal,
             horizon,
             v_samples: &self.v_samples,
             w_samples: &self.w_samples,
@@ -394,8 +396,8 @@ impl LocalPlanner for Dwa {
             // gets out of its way, if anything does, or speeding up does, if it meets none.
             None => {
                 out.twist = match escape {
-                    Some((_, twist)) => {
-                        cycle::ramp_escape(&ctx, &l, &self.w_samples, state.twist.v)
+                    Some((_, _, _, twist)) => {
+                        cycle::ramp_escape(&ctx, &l, &self.w_samples, state.twist.v, goal)
                             .unwrap_or(twist)
                     }
                     None => self.brake(state.twist),

@@ -284,8 +284,9 @@ impl<'a> RolloutCtx<'a> {
 
     /// The time (s) at which driving at full acceleration from `v0` (up to `v_max`) while
     /// turning at `omega` first comes too close to a predicted mover (infinite when it never
-    /// does over the `steps`), or `None` when it comes too close to a known obstacle or leaves
-    /// the map first: the way out that no constant-speed rollout of a slow robot shows.
+    /// does over the `steps`), with the pose it has reached then, or `None` when it comes too
+    /// close to a known obstacle or leaves the map first: the way out that no constant-speed
+    /// rollout of a slow robot shows.
     pub(super) fn ramp_hit_time(
         &self,
         v0: f64,
@@ -293,7 +294,7 @@ impl<'a> RolloutCtx<'a> {
         accel: f64,
         v_max: f64,
         steps: usize,
-    ) -> Option<f64> {
+    ) -> Option<(f64, Pose)> {
         let h = self.h;
         let mut pose = self.start;
         let static_thr2 = self.static_thr2_cells * self.lookup.res2;
@@ -315,10 +316,10 @@ impl<'a> RolloutCtx<'a> {
                 .zip(self.circle_speed)
                 .any(|((o, &thr2), &speed)| self.circle_d2(o, speed, x, y, k) < thr2);
             if hit {
-                return Some(h * (k + 1) as f64);
+                return Some((h * (k + 1) as f64, pose));
             }
         }
-        Some(f64::INFINITY)
+        Some((f64::INFINITY, pose))
     }
 
     /// Squared distance from (`x`, `y`) to circle `o`'s centre at rollout step `k` (0-based:
@@ -570,7 +571,10 @@ mod tests {
                 let mut unit = Vec::new();
                 unit_offsets(0.0, 0.0, 0.1, 30, &ctx.lookup, &mut unit);
                 let constant = ctx.run(0.2, 0.0, &unit, &mut [f64::INFINITY]).illegal;
-                (constant, ctx.ramp_hit_time(0.0, 0.0, accel, 3.0, 30))
+                (
+                    constant,
+                    ctx.ramp_hit_time(0.0, 0.0, accel, 3.0, 30).map(|(t, _)| t),
+                )
             })
         };
         let open = OccupancyGrid::new(200, 100, 0.1).unwrap();

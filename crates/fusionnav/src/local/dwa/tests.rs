@@ -7,6 +7,7 @@ use crate::grid::{Cell, CellState, DistanceField, OccupancyGrid};
 use crate::local::integrate;
 use crate::local::Circle;
 use proptest::prelude::*;
+use std::f64::consts::FRAC_PI_2;
 
 const EPS: f64 = 1e-9;
 
@@ -564,5 +565,25 @@ proptest! {
             prop_assert_eq!(out.braking, out.admissible == 0);
             state = RobotState::new(integrate(state.pose, t, 0.1), t);
         }
+    }
+}
+
+#[test]
+fn a_committed_robot_turns_toward_its_goal_when_every_escape_meets_the_mover_as_late() {
+    // Standing at (10, 10) facing north, a mover 2.5 m ahead walks south at it at 1 m/s: no
+    // stop is safe and no way gets clear in time, so every turn in place meets it at the same
+    // moment. The robot turns toward its sub-goal, not the way the samples are ordered.
+    let grid = OccupancyGrid::new(30, 30, 1.0).unwrap();
+    let field = DistanceField::new(&grid);
+    let circles = [Circle::new(10.0, 12.5, 0.5).with_velocity(0.0, -1.0)];
+    let view = LocalView::new(&field, &grid)
+        .with_dynamic(&circles)
+        .with_prediction(true);
+    let state = RobotState::new(Pose::new(10.0, 10.0, FRAC_PI_2), Twist::ZERO);
+    for (goal, turn) in [((5.0, 10.0), 1.0), ((15.0, 10.0), -1.0)] {
+        let mut dwa = Dwa::new(DwaConfig::default()).unwrap();
+        let out = dwa.compute(&state, goal, &view);
+        assert!(out.braking, "{out:?}");
+        assert!(out.twist.omega * turn > 0.0, "goal {goal:?}: {out:?}");
     }
 }
