@@ -39,7 +39,8 @@ pub struct RecoveryConfig {
     /// Default 10.
     pub movement_time_allowance: f64,
     /// Most recoveries in an episode before the navigator gives up (Nav2's recovery node
-    /// `number_of_retries`). Default 6.
+    /// `number_of_retries`). Default 12, twice Nav2's 6: a robot waiting at a door into a
+    /// patrol's lane gets through more often when it goes on trying (README, session 17).
     pub number_of_retries: usize,
     /// Turn of the spin recovery, deg (Nav2 Spin `spin_dist`, 1.57 rad). Default 90.
     pub spin_dist_deg: f64,
@@ -61,7 +62,7 @@ impl Default for RecoveryConfig {
         Self {
             required_movement_radius: 0.5,
             movement_time_allowance: 10.0,
-            number_of_retries: 6,
+            number_of_retries: 12,
             spin_dist_deg: 90.0,
             spin_time: 10.0,
             backup_dist: 0.3,
