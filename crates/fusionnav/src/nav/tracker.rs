@@ -660,9 +660,10 @@ mod tests {
 
     #[test]
     fn a_patrol_slowed_in_its_turn_is_still_predicted_coming_back_at_its_walking_speed() {
-        // The patrol of the test above, seen throughout; it turns at x = 2 at t = 8. Its
-        // filtered velocity passes through zero there; without the walking speed the robot
-        // saw a standing obstacle in the cycles in which it came back.
+        // The patrol of the test above, seen throughout, just after a turn: at x = 2 at t = 8
+        // (a patrol by then, walkers walking on) and at x = 6 at t = 4 (its first turn, a
+        // walker that may turn back). Its filtered velocity passes through zero in the turn;
+        // without the walking speed the robot saw a standing obstacle as it came back.
         for (walker_turn_back, until) in [(f64::INFINITY, 8.1), (0.0, 4.1)] {
             let mut tracker = Tracker::new(TrackerConfig {
                 walker_turn_back,
