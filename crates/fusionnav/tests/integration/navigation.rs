@@ -146,8 +146,8 @@ fn a_patrol_that_turns_back_behind_the_crossing_robot_is_foreseen() {
     // maze one.) The sensor is the one these runs were made with, which sees a mover's centre
     // only. With the silhouette sensor (the robust default since session 16) the robot saw the
     // patrol at the maze's junction sooner, waited there for it and was hit at 135.5 s; since
-    // the yield rule holds on (also session 16) it reaches the goal at 94.3 s with it too
-    // (README, "Session 16").
+    // the yield rule holds on (also session 16) it reaches the goal at 94.3 s with it too, and
+    // at 108.8 s since session 17 (README, "Session 16" and "Session 17").
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
     for name in ["train2-maze-5cm-102", "train2-open-5cm-105"] {
         let mut s = Scenario::load(&dir.join(format!("{name}.toml"))).unwrap();
@@ -173,7 +173,8 @@ fn a_robot_in_a_patrols_lane_drives_out_of_it_instead_of_standing_there() {
     // check), and reaches the goal. That is with walkers walking on at constant velocity. With
     // the defaults of session 16 (they may turn back at any moment, and the yield rule, once it
     // drives the robot out of a lane, goes on doing so while it moves) the robot, yielding
-    // north, loses its way out as it turns and is hit standing at 32.0 s (README, "Session 16").
+    // north, loses its way out as it turns and is hit standing at 32.0 s (README, "Session 16");
+    // since session 17 it reaches the goal with the defaults too, at 78.3 s.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train");
     let mut s = Scenario::load(&dir.join("train-rooms-5cm-001.toml")).unwrap();
     s.navigator.tracker.walker_turn_back = f64::INFINITY;
