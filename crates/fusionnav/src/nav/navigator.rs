@@ -1395,6 +1395,10 @@ impl Navigator {
         if behaviour == Behaviour::BackUp && !self.backup_is_clear(pose, p) {
             behaviour = Behaviour::Wait;
         }
+        let near = self.mover_near(pos);
+        if near && behaviour != Behaviour::ClearAndReplan {
+            behaviour = Behaviour::WaitForMover;
+        }
         self.recovery.fired += 1;
         self.events.push(NavEvent {
             time,
@@ -1403,10 +1407,13 @@ impl Navigator {
             reason,
         });
         self.recovery.checker.reset(time, pos, goal_dist);
+        if behaviour == Behaviour::WaitForMover {
+            return None;
+        }
         if behaviour == Behaviour::ClearAndReplan {
             // Tracked movers are forgotten unless one is what stops the robot: its velocity
             // and patrol box are then what the robot needs to wait for it and pass.
-            if !self.mover_near(pos) {
+            if !near {
                 self.tracker = Tracker::new(self.config.tracker);
             } else {
                 self.avoid_mover_lanes(time, pose, p);
@@ -1578,7 +1585,7 @@ impl Navigator {
         let pose = state.pose;
         let elapsed = time - a.started;
         match a.behaviour {
-            Behaviour::ClearAndReplan => (state.twist, true),
+            Behaviour::ClearAndReplan | Behaviour::WaitForMover => (state.twist, true),
             Behaviour::Spin => {
                 a.turned += normalize_angle(pose.theta - a.heading).abs();
                 a.heading = pose.theta;

@@ -14,6 +14,11 @@
 //! | spin | `v = 0`, `omega` toward the remaining path (or counter-clockwise), ramped at the yaw acceleration | after `spin_dist_deg` of turning or `spin_time` s |
 //! | back up | `v = backup_speed < 0` straight back, while the known map behind stays clear | after `backup_dist` m or `backup_time` s |
 //! | wait | `v = omega = 0` | after `wait_duration` s |
+//! | wait for mover | nothing: the local planner drives on, predicting the mover, and waits for it on its own | at once |
+//!
+//! A blind behaviour (spin, back up, wait) near a tracked moving obstacle turns or holds the
+//! robot without watching it; there the navigator runs *wait for mover* instead, which only
+//! restarts the progress check and counts a try.
 //!
 //! Every recovery is recorded as a [`NavEvent`] with its time, place and reason.
 //!
@@ -114,6 +119,10 @@ pub enum Behaviour {
     BackUp,
     /// Stand still.
     Wait,
+    /// Leave the command to the local planner, which predicts the moving obstacle in the way
+    /// and waits for it; only the progress check restarts. What runs instead of a blind
+    /// behaviour near a mover.
+    WaitForMover,
 }
 
 impl Behaviour {
@@ -132,6 +141,7 @@ impl Behaviour {
             Behaviour::Spin => "spin",
             Behaviour::BackUp => "back-up",
             Behaviour::Wait => "wait",
+            Behaviour::WaitForMover => "wait-for-mover",
         }
     }
 }

@@ -336,6 +336,29 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
 }
 
 #[test]
+fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
+    // Development scenario dev3-maze-1m-7000 at mover phase 6 s (experiments/nav-dev3): a patrol
+    // walks the lower half of the corridor the robot must enter and follow. The robot waits
+    // at the corridor's door; every 10 s the progress checker fires. Up to session 17 the
+    // second recovery was a spin, which turned the robot a quarter turn away from its way in,
+    // and the fifth spun it on the lane's edge just as it set off: the patrol came back and hit
+    // it standing (146.1 s). Near a tracked mover, spin and wait now leave the command to the
+    // DWA (`wait-for-mover`), which watches the patrol and goes when the way is clear.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
+    let s = Scenario::load(&dir.join("dev3-maze-1m-7000.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_mover_phase(6.0);
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    let kinds: Vec<&str> = e.events.iter().map(|ev| ev.kind.as_str()).collect();
+    assert!(kinds.contains(&"wait-for-mover"), "{kinds:?}");
+    assert!(
+        !kinds.contains(&"spin") && !kinds.contains(&"wait"),
+        "{kinds:?}"
+    );
+}
+
+#[test]
 fn a_goal_closer_to_an_obstacle_corner_than_the_collision_radius_is_still_reached() {
     // nav-train3's caves-1m-10006, its mover left out: the goal cell's centre lies 0.71 m from
     // a block's corner, inside the DWA's collision radius (0.74 m: r 0.1 + obstacle_inset 0.5 +
