@@ -263,9 +263,12 @@ pub struct LaneRule {
 /// stands in none (or has no way out, below).
 ///
 /// A mover's lane is the strip along its velocity, `radius + mover_radius + margin` to
-/// each side of its line. The robot is in it when it is on that strip ahead of the mover (or
-/// beside its disc) and the mover's disc gets there within `warn_time` at constant velocity.
-/// The exit lies beyond the nearer edge by half the collision radius (at least a cell), or
+/// each side of its line. The robot yields when it stands inside the narrower strip the DWA
+/// keeps clear of the mover (`radius + mover_radius`, no margin) ahead of the mover (or beside
+/// its disc) and the mover's disc gets there within `warn_time` at constant velocity; on the
+/// margin it stays put (the mover passes it by), so that a robot waiting at a lane's edge is not
+/// sent back and forth. The exit lies beyond the lane's nearer edge by half the collision
+/// radius (at least a cell), or
 /// beyond the other edge when the nearer is not reachable in a straight line (keeping the
 /// collision radius, or the clearance the robot has where it stands); a point in another
 /// mover's lane is no exit. When neither side can be reached before the mover (turning toward
@@ -304,30 +307,35 @@ pub fn lane_exit(
     rule: &LaneRule,
 ) -> Option<(f64, f64)> {
     let pos = (pose.x, pose.y);
-    // (time until the mover is there, across-track offset, half width, normal)
-    let in_lane = |o: &Circle, p: (f64, f64)| -> Option<(f64, f64, f64, (f64, f64))> {
-        let speed = o.vx.hypot(o.vy);
-        if !(speed >= rule.min_speed && speed.is_finite()) {
-            return None;
-        }
-        let (ux, uy) = (o.vx / speed, o.vy / speed);
-        let (qx, qy) = (p.0 - o.x, p.1 - o.y);
-        let a = qx * ux + qy * uy;
-        let l = qx * (-uy) + qy * ux;
-        let w = o.radius.max(0.0) + rule.mover_radius + rule.margin;
-        if l.abs() >= w {
-            return None;
-        }
-        // Ahead of the mover (or beside its disc): the time until its disc gets there.
-        if a <= -w {
-            return None;
-        }
-        let time = (a - w).max(0.0) / speed;
-        (time <= rule.warn_time).then_some((time, l, w, (-uy, ux)))
-    };
+    // (time until the mover is there, across-track offset, half width, normal) of a point within
+    // `margin` of the mover's strip; the half width returned is the lane's, with `rule.margin`.
+    let in_strip =
+        |o: &Circle, p: (f64, f64), margin: f64| -> Option<(f64, f64, f64, (f64, f64))> {
+            let speed = o.vx.hypot(o.vy);
+            if !(speed >= rule.min_speed && speed.is_finite()) {
+                return None;
+            }
+            let (ux, uy) = (o.vx / speed, o.vy / speed);
+            let (qx, qy) = (p.0 - o.x, p.1 - o.y);
+            let a = qx * ux + qy * uy;
+            let l = qx * (-uy) + qy * ux;
+            let w = o.radius.max(0.0) + rule.mover_radius + rule.margin;
+            if l.abs() >= w - rule.margin + margin {
+                return None;
+            }
+            // Ahead of the mover (or beside its disc): the time until its disc gets there.
+            if a <= -w {
+                return None;
+            }
+            let time = (a - w).max(0.0) / speed;
+            (time <= rule.warn_time).then_some((time, l, w, (-uy, ux)))
+        };
+    let in_lane = |o: &Circle, p: (f64, f64)| in_strip(o, p, rule.margin);
+    // The robot yields once it stands inside the strip the DWA keeps clear of the mover (no
+    // margin), and leaves it by the margin: standing on the lane's margin, it stays put.
     let (time, l, w, n, o) = circles
         .iter()
-        .filter_map(|o| in_lane(o, pos).map(|(t, l, w, n)| (t, l, w, n, o)))
+        .filter_map(|o| in_strip(o, pos, 0.0).map(|(t, l, w, n)| (t, l, w, n, o)))
         .min_by(|x, y| x.0.total_cmp(&y.0))?;
     // Beyond the edge by half the collision radius (at least a cell), so the robot gets out
     // with room instead of stopping on the edge.
@@ -403,6 +411,32 @@ mod tests {
         assert_eq!(exit(3.5, std::f64::consts::PI), None);
         // With 3 m it can turn round and still run.
         assert!(exit(2.0, std::f64::consts::PI).is_some());
+    }
+
+    #[test]
+    fn a_robot_on_the_lanes_margin_stays_put_and_one_inside_the_strip_steps_out() {
+        // A mover 3 m west walking east at 1 m/s along y = 5: the DWA keeps its centre 0.5 m
+        // from the robot's (0.3 + 0.2), the lane adds the 0.1 m margin.
+        let grid = OccupancyGrid::new(100, 100, 0.1).unwrap();
+        let field = DistanceField::new(&grid);
+        let rule = LaneRule {
+            collision_radius: 0.2,
+            mover_radius: 0.2,
+            margin: 0.1,
+            warn_time: 6.0,
+            min_speed: 0.05,
+            max_accel: 1.0,
+            max_yaw_rate: 2.0,
+        };
+        let mover = [Circle::new(2.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
+        let north = std::f64::consts::FRAC_PI_2;
+        // 0.55 m off the line: on the margin, where the mover passes it by; it stays put.
+        let margin = Pose::new(5.0, 5.55, north);
+        assert_eq!(lane_exit(&field, &grid, margin, &mover, &rule), None);
+        // 0.45 m off: inside the strip; it steps out beyond the margin.
+        let inside = Pose::new(5.0, 5.45, north);
+        let exit = lane_exit(&field, &grid, inside, &mover, &rule).expect("steps out");
+        assert!((exit.0 - 5.0).abs() < 1e-9 && exit.1 > 5.6, "{exit:?}");
     }
 
     #[test]

@@ -299,7 +299,9 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     // session 16 it crosses behind the mover without waiting (75 s instead of 126 s); the
     // recovery was then seen in maze-1m-7004, where the robot waited at a patrol's lane. Since
     // session 17 (a patrol slowed in its turn is still predicted coming back) it crosses there
-    // too, and the recovery is seen in maze-1m-7005.
+    // too, and the recovery was seen in maze-1m-7005; since session 18 (a robot on a lane's
+    // margin is not sent back from it) it crosses there too, and the recovery is seen in
+    // city-1m-7002, where the robot waits at a patrol's lane across a street.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
     let s = Scenario::load(&dir.join("dev3-city-5cm-7001.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.profile, Profile::Robust);
@@ -307,7 +309,7 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     assert_eq!(by_default.metrics.outcome, Outcome::Reached);
     assert_eq!(by_default.metrics.recoveries, 0);
     assert!(by_default.metrics.nav_time_s < 80.0);
-    let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let s = Scenario::load(&dir.join("dev3-city-1m-7002.toml")).unwrap_or_else(|e| panic!("{e}"));
     let e = run_episode(&s, Method::AStarDwa, None).unwrap();
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
     let recovery = e
@@ -337,19 +339,20 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
 
 #[test]
 fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
-    // Development scenario dev3-maze-1m-7000 at mover phase 6 s (experiments/nav-dev3): a patrol
-    // walks the lower half of the corridor the robot must enter and follow. The robot waits
-    // at the corridor's door; every 10 s the progress checker fires. Up to session 17 the
-    // second recovery was a spin, which turned the robot a quarter turn away from its way in,
-    // and the fifth spun it on the lane's edge just as it set off: the patrol came back and hit
-    // it standing (146.1 s). Near a tracked mover, spin and wait now leave the command to the
-    // DWA (`wait-for-mover`), which watches the patrol and goes when the way is clear.
+    // Development scenario dev3-maze-1m-7005 at mover phase 6 s (experiments/nav-dev3): the robot
+    // waits at a patrol's lane and the progress checker fires. Up to session 17 the recoveries
+    // after the first clear-and-replan were a spin and a wait, which turned the robot away from
+    // its way in or held it while the way was clear (reached at 132.5 s). In nav-dev3's
+    // maze-1m-7000 at phase 6 such a spin turned the robot on the lane's edge just as it set off
+    // and the patrol hit it. Near a tracked mover, spin and wait now leave the command to the DWA
+    // (`wait-for-mover`), which watches the patrol and goes when the way is clear (91.5 s).
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
-    let s = Scenario::load(&dir.join("dev3-maze-1m-7000.toml"))
+    let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml"))
         .unwrap_or_else(|e| panic!("{e}"))
         .with_mover_phase(6.0);
     let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    assert!(e.metrics.nav_time_s < 120.0, "{}", e.metrics.nav_time_s);
     let kinds: Vec<&str> = e.events.iter().map(|ev| ev.kind.as_str()).collect();
     assert!(kinds.contains(&"wait-for-mover"), "{kinds:?}");
     assert!(
