@@ -201,6 +201,49 @@ fn samples(path: &[(f64, f64)], step: f64, limit: f64) -> Vec<(f64, (f64, f64))>
     out
 }
 
+/// Whether `path` (starting at the robot) runs along the lane of half width `w` round the patrol
+/// segment `a`-`b` into one of its ends: inside the lane it covers at least `max(2 w, L / 2)`
+/// along the segment (of length `L`) and comes within `w` of an end. There the patrol turns
+/// back, so a robot following it down the lane meets it coming back, and one coming the other
+/// way meets it head on; only a path that crosses the lane, or leaves it from its side before
+/// an end, can be timed against the patrol. A path that starts in the lane is not judged.
+///
+/// ```
+/// use fusionnav::nav::crossing::runs_along;
+/// // A patrol walks x = 0..4 along y = 0; the lane is 0.8 m to each side.
+/// let (a, b, w) = ((0.0, 0.0), (4.0, 0.0), 0.8);
+/// assert!(runs_along(&[(2.0, 3.0), (2.0, 0.0), (6.0, 0.0)], a, b, w)); // down its lane, out at the end
+/// assert!(!runs_along(&[(2.0, 3.0), (2.0, -3.0)], a, b, w)); // straight across
+/// ```
+pub fn runs_along(path: &[(f64, f64)], a: (f64, f64), b: (f64, f64), w: f64) -> bool {
+    let len = (b.0 - a.0).hypot(b.1 - a.1);
+    let Some(&start) = path.first() else {
+        return false;
+    };
+    if len <= 1e-9 || point_segment_distance(start, a, b) < w {
+        return false;
+    }
+    let u = ((b.0 - a.0) / len, (b.1 - a.1) / len);
+    let step = (0.25 * w).clamp(0.02, 0.25);
+    let pts = samples(path, step, f64::INFINITY);
+    let Some(i_in) = pts
+        .iter()
+        .position(|&(_, q)| point_segment_distance(q, a, b) < w)
+    else {
+        return false;
+    };
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(_, q) in pts[i_in..]
+        .iter()
+        .take_while(|&&(_, q)| point_segment_distance(q, a, b) < w)
+    {
+        let t = (q.0 - a.0) * u.0 + (q.1 - a.1) * u.1;
+        lo = lo.min(t);
+        hi = hi.max(t);
+    }
+    hi - lo >= (2.0 * w).max(0.5 * len) && (lo <= w || hi >= len - w)
+}
+
 /// Time (s) to drive `s` metres from speed `v0`, accelerating at `accel` up to `v_max`.
 fn time_to(s: f64, v0: f64, v_max: f64, accel: f64) -> f64 {
     let v0 = v0.clamp(0.0, v_max);

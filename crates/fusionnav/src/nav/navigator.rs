@@ -937,6 +937,9 @@ impl Navigator {
                 self.tracked_at = Some(seen);
                 self.tracker.update(seen, p.dynamic);
             }
+            if self.config.replan && !self.replanner.is_pending() {
+                replanned |= self.plan_round_patrol_lanes(time, pose, p);
+            }
             self.lane_exit(state, p)
         } else {
             None
@@ -1512,8 +1515,6 @@ impl Navigator {
         let keep = r + p.known.resolution();
         let reach = 2.0 * self.config.lookahead;
         let allowance = self.config.recovery.movement_time_allowance;
-        // Each mover's lane: its walk's two ends and the half width.
-        type Lane = ((f64, f64), (f64, f64), f64);
         let lanes: Vec<Lane> = self
             .tracker
             .circles()
@@ -1524,6 +1525,21 @@ impl Navigator {
         if lanes.is_empty() {
             return;
         }
+        self.avoid_lane_cells(&lanes, pose, p, reach, keep);
+        self.avoid_until = time + 2.0 * allowance;
+    }
+
+    /// Marks the path cells ahead (centres within `reach` of the robot) that lie in one of
+    /// `lanes` (two ends and a half width) as cells to plan round, but those within `keep` of
+    /// the robot or the goal.
+    fn avoid_lane_cells(
+        &mut self,
+        lanes: &[Lane],
+        pose: Pose,
+        p: &Perception,
+        reach: f64,
+        keep: f64,
+    ) {
         let first = self.cell_index.min(self.cells.len());
         for &c in &self.cells[first..] {
             let centre = p.known.cell_center(c);
@@ -1541,7 +1557,44 @@ impl Navigator {
                 self.avoid.push(c);
             }
         }
-        self.avoid_until = time + 2.0 * allowance;
+    }
+
+    /// A patrol's lane the remaining path runs along (see
+    /// [`crossing::runs_along`](super::crossing::runs_along)) is planned round before the robot
+    /// gets there: following a patrol down its lane, the robot meets it coming back. Returns
+    /// whether a replan was asked for.
+    fn plan_round_patrol_lanes(&mut self, time: f64, pose: Pose, p: &Perception) -> bool {
+        if time <= self.avoid_until {
+            return false;
+        }
+        let c = self.dwa.config();
+        let (r, r_mover) = (c.collision_radius, c.mover_radius());
+        let margin = p.fine.resolution().max(0.05);
+        let patrols: Vec<Lane> = self
+            .tracker
+            .movers()
+            .into_iter()
+            .filter_map(|m| match m {
+                super::crossing::Mover::Patrol(q) => Some((q.a, q.b, q.radius + r_mover + margin)),
+                super::crossing::Mover::Walking { .. } => None,
+            })
+            .collect();
+        if patrols.is_empty() {
+            return false;
+        }
+        let path = self.path_from(pose);
+        let lanes: Vec<_> = patrols
+            .into_iter()
+            .filter(|&(a, b, w)| super::crossing::runs_along(&path, a, b, w))
+            .collect();
+        self.path_buf = path;
+        if lanes.is_empty() {
+            return false;
+        }
+        let reach = f64::INFINITY;
+        self.avoid_lane_cells(&lanes, pose, p, reach, r + p.known.resolution());
+        self.avoid_until = time + 2.0 * self.config.recovery.movement_time_allowance;
+        self.replan(p.known, pose, time, "patrol-lane")
     }
 
     /// Counter-clockwise (+1) when the remaining path lies to the left of the heading, else -1.
@@ -1679,6 +1732,9 @@ impl Navigator {
         &self.spec
     }
 }
+
+/// A mover's lane: the two ends of its walk (world m) and the half width (m).
+type Lane = ((f64, f64), (f64, f64), f64);
 
 /// The cell of a world point, or the (clamped) cell it would be for the error.
 fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {

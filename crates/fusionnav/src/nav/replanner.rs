@@ -68,7 +68,9 @@ pub enum ReplanClock {
 /// One replan of an episode (deterministic under [`ReplanClock::Simulated`]).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ReplanRecord {
-    /// Why: `blocked` (a newly seen obstacle on the path) or `recovery` (clear and replan).
+    /// Why: `blocked` (a newly seen obstacle on the path), `recovery` (clear and replan),
+    /// `too-narrow` (path cells narrower than the collision radius) or `patrol-lane` (the path
+    /// runs along a patrol's lane).
     pub reason: &'static str,
     /// Simulated time of the request, s.
     pub requested: f64,

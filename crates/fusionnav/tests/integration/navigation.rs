@@ -337,6 +337,18 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     assert_ne!(replan.waypoints, before.waypoints);
 }
 
+/// astar-ga-dwa's episode of the development scenario `name` (experiments/nav-dev3) at mover
+/// phase `phase` s, which must reach the goal.
+fn reached_in_dev3(name: &str, phase: f64) -> Episode {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
+    let s = Scenario::load(&dir.join(format!("{name}.toml")))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_mover_phase(phase);
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    e
+}
+
 #[test]
 fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
     // Development scenario dev3-maze-1m-7005 at mover phase 6 s (experiments/nav-dev3): the robot
@@ -346,18 +358,30 @@ fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
     // maze-1m-7000 at phase 6 such a spin turned the robot on the lane's edge just as it set off
     // and the patrol hit it. Near a tracked mover, spin and wait now leave the command to the DWA
     // (`wait-for-mover`), which watches the patrol and goes when the way is clear (91.5 s).
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
-    let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml"))
-        .unwrap_or_else(|e| panic!("{e}"))
-        .with_mover_phase(6.0);
-    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
-    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    let e = reached_in_dev3("dev3-maze-1m-7005", 6.0);
     assert!(e.metrics.nav_time_s < 120.0, "{}", e.metrics.nav_time_s);
     let kinds: Vec<&str> = e.events.iter().map(|ev| ev.kind.as_str()).collect();
     assert!(kinds.contains(&"wait-for-mover"), "{kinds:?}");
     assert!(
         !kinds.contains(&"spin") && !kinds.contains(&"wait"),
         "{kinds:?}"
+    );
+}
+
+#[test]
+fn a_path_along_a_patrols_lane_into_its_end_is_planned_round() {
+    // Development scenario dev3-rooms-5cm-7000 at mover phase 9 s (experiments/nav-dev3): after
+    // the unknown block is seen, the path runs south down a corridor that a patrol walks
+    // from end to end, and on past its far end. Up to session 18 the robot followed the patrol
+    // down and was hit standing when it came back (52.0 s). Once the tracker has seen the
+    // patrol turn, the lane's cells on the path are planned round (`patrol-lane`).
+    let e = reached_in_dev3("dev3-rooms-5cm-7000", 9.0);
+    assert!(
+        e.replan_log
+            .iter()
+            .any(|r| r.reason == "patrol-lane" && r.found),
+        "{:?}",
+        e.replan_log.iter().map(|r| r.reason).collect::<Vec<_>>()
     );
 }
 
