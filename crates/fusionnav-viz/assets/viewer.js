@@ -5,11 +5,12 @@
 (function () {
   const data = JSON.parse(document.getElementById("episode-data").textContent);
   const frames = data.frames;
+  const recoveries = data.recoveries || [];
   const map = data.map;
   const COLORS = {
     free: "#ffffff", occupied: "#000000", unknown: "#96afdc", unknownObstacle: "#6e6e6e",
     path: "#dc1e1e", keyNode: "#f07800", subgoal: "#00b9cd", start: "#1e50dc", goal: "#14aa3c",
-    moving: "#e6be00", robot: "#8c28b4", rollout: "#14aa3c", event: "#783c00", alert: "#c80000",
+    moving: "#e6be00", robot: "#8c28b4", rollout: "#14aa3c", event: "#783c00", alert: "#c80000", recovery: "#0a64a0",
     slow: [30, 30, 120], medium: [0, 150, 150], fast: [150, 220, 0], costLow: [255, 228, 242], costHigh: [196, 48, 150],
   };
   const CRITIC_COLORS = ["#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd"];
@@ -121,6 +122,8 @@
       if (e.time > t + 1e-9 || e.kind === "reached") continue;
       marker(e.at, e.kind === "replan" ? "diamond" : "cross", e.kind === "replan" ? COLORS.event : COLORS.alert, 11);
     }
+    // Recoveries so far (episodes recorded before they were kept have none).
+    for (const r of recoveries) if (r.time <= t + 1e-9) marker(r.at, "circle", COLORS.recovery, 9);
     // The chosen rollout and the sub-goal.
     line(f.rollout, COLORS.rollout, Math.max(1.5, lw * 0.8));
     if (f.sub) marker(f.sub, "diamond", COLORS.subgoal, 12);
@@ -210,6 +213,7 @@
     ["max speed", speedColor(data.robot.max_speed)], ["start", COLORS.start], ["goal", COLORS.goal]);
   if (data.movers.length) entries.push(["moving obstacle", COLORS.moving]);
   if (data.events.some((e) => e.kind === "replan")) entries.push(["replan", COLORS.event]);
+  if (recoveries.length) entries.push(["recovery", COLORS.recovery]);
   if (data.events.some((e) => e.kind !== "replan" && e.kind !== "reached")) entries.push([data.outcome, COLORS.alert]);
   for (const [name, color] of entries) {
     const s = document.createElement("span");
@@ -233,9 +237,13 @@
     drawMap(current);
     for (const p of plots) p(current);
     const crit = f.critics ? data.critic_names.map((n, j) => n + " " + f.critics[j].toFixed(3)).join(", ") : "";
+    const done = recoveries.filter((r) => r.time <= f.t + 1e-9);
+    const last = done.length ? done[done.length - 1] : null;
     status.textContent = "frame " + current + " of " + (frames.length - 1) + "; v " + f.v.toFixed(2) + " m/s, omega " +
       f.w.toFixed(2) + " rad/s" + (f.clearance !== null ? ", clearance " + f.clearance.toFixed(2) + " m" : "") +
-      (f.braking ? ", braking" : "") + (crit ? "; " + crit : "") + "; episode: " + data.outcome + " at " + data.nav_time_s.toFixed(1) + " s";
+      (f.braking ? ", braking" : "") + (crit ? "; " + crit : "") +
+      (last ? "; last recovery: " + last.kind + " at " + last.time.toFixed(1) + " s (" + last.reason + ")" : "") +
+      "; episode: " + data.outcome + " at " + data.nav_time_s.toFixed(1) + " s";
   }
   slider.addEventListener("input", () => show(Number(slider.value)));
   let timer = null;

@@ -2,8 +2,9 @@
 //! `assets/viewer.js`, the episode as inline JSON; no network, no external file) that plays an
 //! episode with a time slider: the map (free, unknown, occupied, the inflation ramp), every
 //! global plan, the key nodes, the robot, the DWA's chosen rollout, the sub-goal, the moving
-//! obstacles, the unknown obstacles as they are seen, the events, and plots of speed, clearance
-//! and the critics' parts of the score over time.
+//! obstacles, the unknown obstacles as they are seen, the events, the navigator's recoveries
+//! with their reasons, and plots of speed, clearance and the critics' parts of the score over
+//! time.
 //!
 //! [`episode_data`] is the JSON the page reads (also written as `episode.json` by `fusionnav
 //! simulate --episode DIR`); every position in it is in grid units (cells from the lower-left,
@@ -151,6 +152,12 @@ pub fn episode_data(scenario: &Scenario, episode: &Episode) -> Value {
         .iter()
         .map(|e| json!({ "kind": e.kind.name(), "time": r3(e.time), "at": g(e.at) }))
         .collect();
+    // The navigator's recoveries (and its giving up), with their reasons.
+    let recoveries: Vec<Value> = episode
+        .events
+        .iter()
+        .map(|e| json!({ "kind": e.kind, "time": r3(e.time), "at": g(e.at), "reason": e.reason }))
+        .collect();
     let (x0, y0, x1, y1) = crate::known_view(map);
     let o = map.origin();
     json!({
@@ -180,6 +187,7 @@ pub fn episode_data(scenario: &Scenario, episode: &Episode) -> Value {
         "movers": movers,
         "unknown_obstacles": unknown,
         "events": events,
+        "recoveries": recoveries,
     })
 }
 

@@ -403,3 +403,23 @@ fn paired_ratio_chart_has_one_group_per_scenario_and_a_series_per_ratio() {
         assert!(svg.contains(text), "{text} missing");
     }
 }
+
+#[test]
+fn the_viewer_data_carries_the_recoveries_with_their_reasons() {
+    // Development scenario dev3-maze-1m-7005 at mover phase 6 s (experiments/nav-dev3): the
+    // robot waits at a patrol's lane and the progress checker fires twice.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
+    let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_mover_phase(6.0);
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    let data = fusionnav_viz::viewer::episode_data(&s, &e);
+    let recoveries = data["recoveries"].as_array().expect("a recoveries array");
+    assert_eq!(recoveries.len(), e.events.len());
+    assert!(!recoveries.is_empty());
+    for (r, ev) in recoveries.iter().zip(&e.events) {
+        assert_eq!(r["kind"], ev.kind.as_str());
+        assert_eq!(r["reason"], ev.reason.as_str());
+        assert!(r["time"].as_f64().is_some() && r["at"].as_array().is_some_and(|a| a.len() == 2));
+    }
+}
