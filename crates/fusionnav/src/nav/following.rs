@@ -307,8 +307,8 @@ pub fn lane_exit(
     rule: &LaneRule,
 ) -> Option<(f64, f64)> {
     let pos = (pose.x, pose.y);
-    // (time until the mover is there, across-track offset, half width, normal) of a point within
-    // `margin` of the mover's strip; the half width returned is the lane's, with `rule.margin`.
+    // (time until the mover is there, across-track offset, the lane's half width, normal) of a
+    // point within `margin` of the strip the DWA keeps clear of the mover.
     let in_strip =
         |o: &Circle, p: (f64, f64), margin: f64| -> Option<(f64, f64, f64, (f64, f64))> {
             let speed = o.vx.hypot(o.vy);
@@ -319,8 +319,9 @@ pub fn lane_exit(
             let (qx, qy) = (p.0 - o.x, p.1 - o.y);
             let a = qx * ux + qy * uy;
             let l = qx * (-uy) + qy * ux;
-            let w = o.radius.max(0.0) + rule.mover_radius + rule.margin;
-            if l.abs() >= w - rule.margin + margin {
+            let strip = o.radius.max(0.0) + rule.mover_radius;
+            let w = strip + rule.margin;
+            if l.abs() >= strip + margin {
                 return None;
             }
             // Ahead of the mover (or beside its disc): the time until its disc gets there.
@@ -381,6 +382,20 @@ mod tests {
     use super::*;
     use crate::grid::CellState;
 
+    /// The yield rule of a 0.2 m robot (collision radius 0.2 m against movers too, a 0.1 m
+    /// margin, warned 6 s ahead, 1 m/s^2) turning at `max_yaw_rate` rad/s.
+    fn test_rule(max_yaw_rate: f64) -> LaneRule {
+        LaneRule {
+            collision_radius: 0.2,
+            mover_radius: 0.2,
+            margin: 0.1,
+            warn_time: 6.0,
+            min_speed: 0.05,
+            max_accel: 1.0,
+            max_yaw_rate,
+        }
+    }
+
     #[test]
     fn with_no_way_out_to_the_side_the_robot_runs_ahead_of_the_mover_when_it_can() {
         // A corridor along y = 5 between walls at y = 4.4 and 5.6 (0.1 m cells); a mover walks
@@ -391,15 +406,7 @@ mod tests {
             grid.set(Cell::new(x, 56), CellState::Occupied);
         }
         let field = DistanceField::new(&grid);
-        let rule = LaneRule {
-            collision_radius: 0.2,
-            mover_radius: 0.2,
-            margin: 0.1,
-            warn_time: 6.0,
-            min_speed: 0.05,
-            max_accel: 1.0,
-            max_yaw_rate: 1.0,
-        };
+        let rule = test_rule(1.0);
         let exit = |mover_x: f64, heading: f64| {
             let mover = [Circle::new(mover_x, 5.0, 0.3).with_velocity(0.5, 0.0)];
             lane_exit(&field, &grid, Pose::new(5.0, 5.0, heading), &mover, &rule)
@@ -419,15 +426,7 @@ mod tests {
         // from the robot's (0.3 + 0.2), the lane adds the 0.1 m margin.
         let grid = OccupancyGrid::new(100, 100, 0.1).unwrap();
         let field = DistanceField::new(&grid);
-        let rule = LaneRule {
-            collision_radius: 0.2,
-            mover_radius: 0.2,
-            margin: 0.1,
-            warn_time: 6.0,
-            min_speed: 0.05,
-            max_accel: 1.0,
-            max_yaw_rate: 2.0,
-        };
+        let rule = test_rule(2.0);
         let mover = [Circle::new(2.0, 5.0, 0.3).with_velocity(1.0, 0.0)];
         let north = std::f64::consts::FRAC_PI_2;
         // 0.55 m off the line: on the margin, where the mover passes it by; it stays put.

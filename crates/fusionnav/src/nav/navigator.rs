@@ -1591,8 +1591,8 @@ impl Navigator {
         if lanes.is_empty() {
             return false;
         }
-        let reach = f64::INFINITY;
-        self.avoid_lane_cells(&lanes, pose, p, reach, r + p.known.resolution());
+        // The whole remaining path: the lane may lie farther on than a look-ahead.
+        self.avoid_lane_cells(&lanes, pose, p, f64::INFINITY, r + p.known.resolution());
         self.avoid_until = time + 2.0 * self.config.recovery.movement_time_allowance;
         self.replan(p.known, pose, time, "patrol-lane")
     }
