@@ -351,15 +351,15 @@ fn reached_in_dev3(name: &str, phase: f64) -> Episode {
 
 #[test]
 fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
-    // Development scenario dev3-maze-1m-7005 at mover phase 6 s (experiments/nav-dev3): the robot
-    // waits at a patrol's lane and the progress checker fires. Up to session 17 the recoveries
-    // after the first clear-and-replan were a spin and a wait, which turned the robot away from
-    // its way in or held it while the way was clear (reached at 132.5 s). In nav-dev3's
-    // maze-1m-7000 at phase 6 such a spin turned the robot on the lane's edge just as it set off
-    // and the patrol hit it. Near a tracked mover, spin and wait now leave the command to the DWA
-    // (`wait-for-mover`), which watches the patrol and goes when the way is clear (91.5 s).
-    let e = reached_in_dev3("dev3-maze-1m-7005", 6.0);
-    assert!(e.metrics.nav_time_s < 120.0, "{}", e.metrics.nav_time_s);
+    // Development scenario dev3-maze-1m-7004 at mover phase 6 s (experiments/nav-dev3): the robot
+    // waits at a patrol's lane and the progress checker fires twice. With session 17's recoveries
+    // the second is a spin, which turns the robot on the lane's edge, where the patrol hits it
+    // standing (53.2 s). Near a tracked mover, spin and wait now leave the command to the DWA
+    // (`wait-for-mover`), which watches the patrol and goes when the way is clear (70.4 s).
+    // (Until session 19 this test ran maze-1m-7005, where the robot now gets through with one
+    // clear-and-replan and no second recovery.)
+    let e = reached_in_dev3("dev3-maze-1m-7004", 6.0);
+    assert!(e.metrics.nav_time_s < 100.0, "{}", e.metrics.nav_time_s);
     let kinds: Vec<&str> = e.events.iter().map(|ev| ev.kind.as_str()).collect();
     assert!(kinds.contains(&"wait-for-mover"), "{kinds:?}");
     assert!(

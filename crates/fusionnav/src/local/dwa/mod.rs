@@ -41,11 +41,14 @@
 //!    toward 0 by `max_yaw_accel * control_period` — and report `braking = true`. With
 //!    prediction on, a rollout must also leave a safe way on (braking straight on from its
 //!    end, then standing, clear of every mover's prediction; or driving straight on through a
-//!    mover's lane and out of it first); when that already fails from the current pose (the
-//!    robot stands in a mover's way), or no rollout passes it, the check is off for the cycle
-//!    (the rollouts are checked again without it) and, with no admissible sample, the rollout
-//!    that meets a mover latest is taken instead of braking (of those that meet it as late,
-//!    the slowest, and of those the one that ends nearest the sub-goal and faces it).
+//!    mover's lane and out of it first). When that already fails from the current pose the
+//!    robot is *committed* (it stands in a mover's way), and a rollout that passes the check
+//!    (one that leads out of the way) still comes first. When no rollout passes it, the check
+//!    is off for the cycle: the rollouts are checked again without it, each committed one
+//!    followed on straight for the check's hold (one that a mover then reaches, say running
+//!    ahead of a faster one along its lane, is no way out), and with no admissible sample the
+//!    rollout that meets a mover latest is taken instead of braking (of those that meet it as
+//!    late, the slowest, and of those the one that ends nearest the sub-goal and faces it).
 //!
 //! The parts: [`window`] (V_s, V_d, samples, stopping distance), [`rollout`]
 //! (the trajectory generator's rollouts and their checks), [`evaluate`] (eq. 11) and the critics.

@@ -116,6 +116,9 @@ pub(super) struct RolloutCtx<'a> {
     pub predict: bool,
     /// The stopping check of the predicted movers (see [`BrakeCheck`]); `None` when off.
     pub brake: Option<BrakeCheck>,
+    /// The stopping check's times, kept when the check itself is off: a committed rollout is
+    /// also followed on straight for `hold` seconds ([`Self::continuation_hit`]).
+    pub extension: Option<BrakeCheck>,
     /// Braking now fails the stopping check: a predicted mover reaches the robot wherever it
     /// stops.
     pub committed: bool,
@@ -131,9 +134,13 @@ pub(super) struct RolloutCtx<'a> {
 ///   ahead of it when it gets out on the far side in time, where stopping in the lane is unsafe.
 ///
 /// Without it the robot, waiting for a mover, stops where the mover is about to pass (in its
-/// lane) and is run into. The check is dropped for the whole cycle when neither way is safe from
-/// the current pose and speed (the robot is committed: the rollouts' own checks and the escape
-/// rule then decide).
+/// lane) and is run into. When neither way is safe from the current pose and speed the robot is
+/// committed, and a rollout that passes the check (one that leads out of the way) still wins;
+/// when none passes, the check is dropped for the cycle and the rollouts' own checks, each
+/// committed rollout's straight continuation ([`RolloutCtx::continuation_hit`]) and the escape
+/// rule decide. (Dropping the check as soon as the robot was committed, as before, left a robot
+/// standing on a lane's edge free to creep into the lane: on the development sets it reached
+/// fewer goals, with all three methods.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub(super) struct BrakeCheck {
     /// Deceleration, m/s^2 (positive).
@@ -234,6 +241,7 @@ impl<'a> RolloutCtx<'a> {
         let brake = brake.filter(|_| view.predict && view.dynamic.iter().any(Circle::is_moving));
         let mut ctx = RolloutCtx {
             brake: brake.map(|(check, _)| check),
+            extension: brake.map(|(check, _)| check),
             committed: false,
             circles: view.dynamic,
             circle_thr2,
@@ -250,7 +258,6 @@ impl<'a> RolloutCtx<'a> {
         if let (Some(check), Some((_, v0))) = (ctx.brake, brake) {
             if !ctx.has_safe_way(&check, start, v0, 0.0) {
                 ctx.committed = true;
-                ctx.brake = None;
             }
         }
         (ctx, start_clearance)
@@ -282,9 +289,46 @@ impl<'a> RolloutCtx<'a> {
         clear && check.is_safe(on, v, t0 + check.hold, circles, thr2)
     }
 
+    /// The time (s) at which the robot, going on straight from `end` (reached `t_end` s from
+    /// now) at speed `v` for the [`extension`](Self::extension)'s hold, and standing where a
+    /// known obstacle stops it, first comes too close to a mover's constant-velocity
+    /// prediction; infinite when it does not (or without the extension). A committed rollout
+    /// that keeps clear over its own horizon only because a faster mover has not caught it up
+    /// yet is no way out.
+    pub(super) fn continuation_hit(&self, end: Pose, v: f64, t_end: f64) -> f64 {
+        let Some(check) = self.extension else {
+            return f64::INFINITY;
+        };
+        let (s, c) = end.theta.sin_cos();
+        let static_thr2 = self.static_thr2_cells * self.lookup.res2;
+        let n = (check.hold / check.step).ceil().max(1.0) as usize;
+        let mut at = (end.x, end.y);
+        let mut driving = true;
+        for i in 1..=n {
+            let tau = (i as f64 * check.step).min(check.hold);
+            if driving {
+                let next = (end.x + v * tau * c, end.y + v * tau * s);
+                if self
+                    .lookup
+                    .squared(next.0, next.1)
+                    .is_some_and(|d2| d2 >= static_thr2)
+                {
+                    at = next;
+                } else {
+                    driving = false;
+                }
+            }
+            if hits(self.circles, self.circle_thr2, at.0, at.1, t_end + tau) {
+                return t_end + tau;
+            }
+        }
+        f64::INFINITY
+    }
+
     /// The time (s) at which driving at full acceleration from `v0` (up to `v_max`) while
     /// turning at `omega` first comes too close to a predicted mover (infinite when it never
-    /// does over the `steps`), with the pose it has reached then, or `None` when it comes too
+    /// does over the `steps`, nor on straight at the last speed after them:
+    /// [`continuation_hit`](Self::continuation_hit)), with the pose it has reached then, or `None` when it comes too
     /// close to a known obstacle or leaves the map first: the way out that no constant-speed
     /// rollout of a slow robot shows.
     pub(super) fn ramp_hit_time(
@@ -319,7 +363,8 @@ impl<'a> RolloutCtx<'a> {
                 return Some((h * (k + 1) as f64, pose));
             }
         }
-        Some((f64::INFINITY, pose))
+        let v_end = (v0 + accel * h * steps as f64).min(v_max);
+        Some((self.continuation_hit(pose, v_end, h * steps as f64), pose))
     }
 
     /// Squared distance from (`x`, `y`) to circle `o`'s centre at rollout step `k` (0-based:
@@ -406,6 +451,11 @@ impl<'a> RolloutCtx<'a> {
         if let (None, Some(check)) = (illegal, &self.brake) {
             let t_end = self.h * k_done as f64;
             if !self.has_safe_way(check, end, v, t_end) {
+                illegal = Some(IllegalReason::DynamicObstacle);
+            }
+        } else if illegal.is_none() && self.committed {
+            hit_time = self.continuation_hit(end, v, self.h * k_done as f64);
+            if hit_time.is_finite() {
                 illegal = Some(IllegalReason::DynamicObstacle);
             }
         }
@@ -495,17 +545,17 @@ mod tests {
         movers: &[Circle],
         start: Pose,
         brake: Option<(BrakeCheck, f64)>,
-        f: impl FnOnce(&RolloutCtx<'_>) -> R,
+        f: impl FnOnce(&mut RolloutCtx<'_>) -> R,
     ) -> R {
         let field = DistanceField::new(grid);
         let view = LocalView::new(&field, grid)
             .with_dynamic(movers)
             .with_prediction(true);
         let (mut thr2, mut near2, mut speed) = (Vec::new(), Vec::new(), Vec::new());
-        let (ctx, _) = RolloutCtx::new(
+        let (mut ctx, _) = RolloutCtx::new(
             &view, start, 0.2, 0.2, 0.3, 0.1, brake, &mut thr2, &mut near2, &mut speed,
         );
-        f(&ctx)
+        f(&mut ctx)
     }
 
     #[test]
@@ -557,6 +607,45 @@ mod tests {
             walled.set(Cell::new(x, 58), CellState::Occupied);
         }
         assert_eq!(safe_way(&walled), (false, true));
+    }
+
+    #[test]
+    fn a_committed_robot_is_let_out_of_a_faster_movers_lane_not_ahead_along_it() {
+        // The robot at (5, 5) drives east at 0.5 m/s; a mover 1.8 m behind it walks east at
+        // 1 m/s along y = 5. Braking and driving on both end in its way: the robot is committed.
+        let check = BrakeCheck {
+            accel: 0.5,
+            hold: 2.0,
+            step: 0.1,
+        };
+        let mover = [Circle::new(3.2, 5.0, 0.3).with_velocity(1.0, 0.0)];
+        let east = Pose::new(5.0, 5.0, 0.0);
+        let open = OccupancyGrid::new(200, 100, 0.1).unwrap();
+        with_ctx(&open, &mover, east, Some((check, 0.5)), |ctx| {
+            assert!(ctx.committed);
+            // 1 s rollouts: on at 0.5 m/s along the lane, and turning north out of it.
+            let roll = |ctx: &RolloutCtx<'_>, omega: f64| {
+                let mut unit = Vec::new();
+                unit_offsets(0.0, omega, 0.1, 10, &ctx.lookup, &mut unit);
+                ctx.run(0.5, omega, &unit, &mut [f64::INFINITY])
+            };
+            let turn = std::f64::consts::FRAC_PI_2;
+            // With the stopping check kept, the way out of the lane passes it and the way along
+            // does not.
+            assert_eq!(roll(ctx, 0.0).illegal, Some(IllegalReason::DynamicObstacle));
+            assert_eq!(roll(ctx, turn).illegal, None);
+            // Without it, the way along keeps clear over its own second, but the mover catches
+            // it up on straight (0.5 m closer every second, within 0.5 m after 2.6 s): no way
+            // out.
+            ctx.brake = None;
+            let along = roll(ctx, 0.0);
+            assert_eq!(along.illegal, Some(IllegalReason::DynamicObstacle));
+            assert!((along.hit_time - 2.7).abs() < 0.15, "{}", along.hit_time);
+            assert_eq!(roll(ctx, turn).illegal, None);
+            // Speeding up is no way out either when the robot is already at its top speed.
+            let (t, _) = ctx.ramp_hit_time(0.5, 0.0, 0.5, 0.5, 10).unwrap();
+            assert!(t.is_finite() && t > 1.0, "{t}");
+        });
     }
 
     #[test]
