@@ -73,8 +73,7 @@ pub(super) fn goal_gap(end: Pose, reach: f64, goal: (f64, f64)) -> f64 {
 /// mover (then speeding up is how it gets out of the way, which no constant-speed rollout
 /// shows): of the yaw-rate samples whose ramp up to `v_max`
 /// ([`RolloutCtx::ramp_hit_time`]) meets no mover over the horizon and on straight after it,
-/// the one ending nearest
-/// the goal, as the next command.
+/// the one ending nearest the goal, as the next command.
 pub(super) fn ramp_escape(
     ctx: &RolloutCtx<'_>,
     limits: &Limits,
@@ -119,9 +118,9 @@ pub(super) struct Samples<'s> {
 impl Samples<'_> {
     /// Step 3: roll out, check and score every sample, and choose by eq. 11; a second time
     /// without the stopping check when that left nothing admissible (no rollout can stop
-    /// safely: the robot is committed after all, and its rollouts are followed on straight). Returns the chosen sample (index into the
-    /// evaluations, score) and the escape: the committed rollout that meets a predicted mover
-    /// latest (hit time, twist).
+    /// safely: the robot is committed after all, and its rollouts are followed on straight).
+    /// Returns the chosen sample (index into the evaluations, score) and the escape: the
+    /// committed rollout that meets a predicted mover latest (hit time, twist).
     pub(super) fn choose(
         &mut self,
         ctx: &mut RolloutCtx<'_>,

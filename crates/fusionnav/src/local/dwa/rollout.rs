@@ -328,9 +328,9 @@ impl<'a> RolloutCtx<'a> {
     /// The time (s) at which driving at full acceleration from `v0` (up to `v_max`) while
     /// turning at `omega` first comes too close to a predicted mover (infinite when it never
     /// does over the `steps`, nor on straight at the last speed after them:
-    /// [`continuation_hit`](Self::continuation_hit)), with the pose it has reached then, or `None` when it comes too
-    /// close to a known obstacle or leaves the map first: the way out that no constant-speed
-    /// rollout of a slow robot shows.
+    /// [`continuation_hit`](Self::continuation_hit)), with the pose it has reached then, or
+    /// `None` when it comes too close to a known obstacle or leaves the map first: the way out
+    /// that no constant-speed rollout of a slow robot shows.
     pub(super) fn ramp_hit_time(
         &self,
         v0: f64,
