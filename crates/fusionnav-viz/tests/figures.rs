@@ -407,7 +407,7 @@ fn paired_ratio_chart_has_one_group_per_scenario_and_a_series_per_ratio() {
 #[test]
 fn the_viewer_data_carries_the_recoveries_with_their_reasons() {
     // Development scenario dev3-maze-1m-7005 at mover phase 6 s (experiments/nav-dev3): the
-    // robot waits at a patrol's lane and the progress checker fires twice.
+    // robot waits at a patrol's lane and the progress checker fires (a clear-and-replan).
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
     let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml"))
         .unwrap_or_else(|e| panic!("{e}"))

@@ -1510,9 +1510,7 @@ impl Navigator {
     /// from where the robot stands (what it does in
     /// `a_mover_that_keeps_closing_the_way_is_planned_round`).
     fn avoid_mover_lanes(&mut self, time: f64, pose: Pose, p: &Perception) {
-        let c = self.dwa.config();
-        let (r, r_mover) = (c.collision_radius, c.mover_radius());
-        let keep = r + p.known.resolution();
+        let r_mover = self.dwa.config().mover_radius();
         let reach = 2.0 * self.config.lookahead;
         let allowance = self.config.recovery.movement_time_allowance;
         let lanes: Vec<Lane> = self
@@ -1525,21 +1523,22 @@ impl Navigator {
         if lanes.is_empty() {
             return;
         }
-        self.avoid_lane_cells(&lanes, pose, p, reach, keep);
-        self.avoid_until = time + 2.0 * allowance;
+        self.avoid_lane_cells(&lanes, time, pose, p, reach);
     }
 
     /// Marks the path cells ahead (centres within `reach` of the robot) that lie in one of
-    /// `lanes` (two ends and a half width) as cells to plan round, but those within `keep` of
-    /// the robot or the goal.
+    /// `lanes` (two ends and a half width) as cells to plan round for the next two
+    /// `movement_time_allowance`s from `time`, but those within the collision radius and a cell
+    /// of the robot or the goal.
     fn avoid_lane_cells(
         &mut self,
         lanes: &[Lane],
+        time: f64,
         pose: Pose,
         p: &Perception,
         reach: f64,
-        keep: f64,
     ) {
+        let keep = self.dwa.config().collision_radius + p.known.resolution();
         let first = self.cell_index.min(self.cells.len());
         for &c in &self.cells[first..] {
             let centre = p.known.cell_center(c);
@@ -1557,6 +1556,7 @@ impl Navigator {
                 self.avoid.push(c);
             }
         }
+        self.avoid_until = time + 2.0 * self.config.recovery.movement_time_allowance;
     }
 
     /// A patrol's lane the remaining path runs along (see
@@ -1567,8 +1567,7 @@ impl Navigator {
         if time <= self.avoid_until {
             return false;
         }
-        let c = self.dwa.config();
-        let (r, r_mover) = (c.collision_radius, c.mover_radius());
+        let r_mover = self.dwa.config().mover_radius();
         let margin = p.fine.resolution().max(0.05);
         let patrols: Vec<Lane> = self
             .tracker
@@ -1592,8 +1591,7 @@ impl Navigator {
             return false;
         }
         // The whole remaining path: the lane may lie farther on than a look-ahead.
-        self.avoid_lane_cells(&lanes, pose, p, f64::INFINITY, r + p.known.resolution());
-        self.avoid_until = time + 2.0 * self.config.recovery.movement_time_allowance;
+        self.avoid_lane_cells(&lanes, time, pose, p, f64::INFINITY);
         self.replan(p.known, pose, time, "patrol-lane")
     }
 

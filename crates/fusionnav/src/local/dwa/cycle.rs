@@ -131,10 +131,10 @@ impl Samples<'_> {
         for _pass in 0..2 {
             self.pass(ctx, out, &mut escape);
             chosen = evaluate(self.evals, &CriticScores(*self.weights));
-            if chosen.is_some() || ctx.brake.is_none() {
+            if chosen.is_some() || !ctx.stop_check {
                 break;
             }
-            ctx.brake = None;
+            ctx.stop_check = false;
             ctx.committed = true;
         }
         (chosen, escape)

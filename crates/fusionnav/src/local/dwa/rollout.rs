@@ -114,11 +114,12 @@ pub(super) struct RolloutCtx<'a> {
     pub h: f64,
     /// Move the circles along their velocities over the horizon.
     pub predict: bool,
-    /// The stopping check of the predicted movers (see [`BrakeCheck`]); `None` when off.
-    pub brake: Option<BrakeCheck>,
-    /// The stopping check's times, kept when the check itself is off: a committed rollout is
-    /// also followed on straight for `hold` seconds ([`Self::continuation_hit`]).
-    pub extension: Option<BrakeCheck>,
+    /// The stopping check of the predicted movers (see [`BrakeCheck`]); `None` without
+    /// prediction or without a moving obstacle. Its times also follow a committed rollout on
+    /// ([`Self::continuation_hit`]).
+    pub check: Option<BrakeCheck>,
+    /// Whether this pass applies the stopping check (off in the committed second pass).
+    pub stop_check: bool,
     /// Braking now fails the stopping check: a predicted mover reaches the robot wherever it
     /// stops.
     pub committed: bool,
@@ -240,8 +241,8 @@ impl<'a> RolloutCtx<'a> {
         // The stopping check, unless braking now (at the current speed `v0`) already fails it.
         let brake = brake.filter(|_| view.predict && view.dynamic.iter().any(Circle::is_moving));
         let mut ctx = RolloutCtx {
-            brake: brake.map(|(check, _)| check),
-            extension: brake.map(|(check, _)| check),
+            check: brake.map(|(check, _)| check),
+            stop_check: brake.is_some(),
             committed: false,
             circles: view.dynamic,
             circle_thr2,
@@ -255,7 +256,7 @@ impl<'a> RolloutCtx<'a> {
             h,
             predict: view.predict,
         };
-        if let (Some(check), Some((_, v0))) = (ctx.brake, brake) {
+        if let (Some(check), Some((_, v0))) = (ctx.check, brake) {
             if !ctx.has_safe_way(&check, start, v0, 0.0) {
                 ctx.committed = true;
             }
@@ -290,13 +291,13 @@ impl<'a> RolloutCtx<'a> {
     }
 
     /// The time (s) at which the robot, going on straight from `end` (reached `t_end` s from
-    /// now) at speed `v` for the [`extension`](Self::extension)'s hold, and standing where a
+    /// now) at speed `v` for the stopping [`check`](Self::check)'s hold, and standing where a
     /// known obstacle stops it, first comes too close to a mover's constant-velocity
-    /// prediction; infinite when it does not (or without the extension). A committed rollout
+    /// prediction; infinite when it does not (or without the check). A committed rollout
     /// that keeps clear over its own horizon only because a faster mover has not caught it up
     /// yet is no way out.
     pub(super) fn continuation_hit(&self, end: Pose, v: f64, t_end: f64) -> f64 {
-        let Some(check) = self.extension else {
+        let Some(check) = self.check else {
             return f64::INFINITY;
         };
         let (s, c) = end.theta.sin_cos();
@@ -448,7 +449,7 @@ impl<'a> RolloutCtx<'a> {
             y,
             normalize_angle(self.start.theta + omega * self.h * k_done as f64),
         );
-        if let (None, Some(check)) = (illegal, &self.brake) {
+        if let (None, Some(check), true) = (illegal, &self.check, self.stop_check) {
             let t_end = self.h * k_done as f64;
             if !self.has_safe_way(check, end, v, t_end) {
                 illegal = Some(IllegalReason::DynamicObstacle);
@@ -637,7 +638,7 @@ mod tests {
             // Without it, the way along keeps clear over its own second, but the mover catches
             // it up on straight (0.5 m closer every second, within 0.5 m after 2.6 s): no way
             // out.
-            ctx.brake = None;
+            ctx.stop_check = false;
             let along = roll(ctx, 0.0);
             assert_eq!(along.illegal, Some(IllegalReason::DynamicObstacle));
             assert!((along.hit_time - 2.7).abs() < 0.15, "{}", along.hit_time);
