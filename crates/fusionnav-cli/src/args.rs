@@ -143,9 +143,13 @@ pub struct BenchNavArgs {
     #[arg(long)]
     pub failures: bool,
     /// Turn on the robust profile's crossing gate in every scenario (`[navigator]
-    /// crossing_gate = true`: wait outside a mover's lane until it can be crossed).
-    #[arg(long)]
+    /// crossing_gate = true`, the default: wait outside a mover's lane until it can be crossed).
+    #[arg(long, conflicts_with = "no_crossing_gate")]
     pub crossing_gate: bool,
+    /// Turn the robust profile's crossing gate off in every scenario (`[navigator]
+    /// crossing_gate = false`: the navigator before session 20).
+    #[arg(long)]
+    pub no_crossing_gate: bool,
     /// Turn on the robust profile's speed plan in every scenario (`[navigator] speed_plan =
     /// true`: the speed along the path planned around the movers' predicted walks).
     #[arg(long)]

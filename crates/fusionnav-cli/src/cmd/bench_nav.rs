@@ -44,6 +44,7 @@ impl<'a> BenchNavConfig<'a> {
                 ("--reference-paths", args.reference_paths.is_some()),
                 ("--weights", args.weights.is_some()),
                 ("--crossing-gate", args.crossing_gate),
+                ("--no-crossing-gate", args.no_crossing_gate),
                 ("--speed-plan", args.speed_plan),
                 ("--exact-movers", args.exact_movers),
                 ("--coast", args.coast),
@@ -151,7 +152,8 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
     }
     let mut scenarios = scenarios;
     for s in &mut scenarios {
-        s.navigator.crossing_gate |= args.crossing_gate;
+        s.navigator.crossing_gate =
+            (s.navigator.crossing_gate || args.crossing_gate) && !args.no_crossing_gate;
         s.navigator.speed_plan |= args.speed_plan;
         s.sim.exact_movers |= args.exact_movers;
         s.navigator.tracker.coast |= args.coast;

@@ -9,9 +9,11 @@
 //! `min_crossing_speed` at worst), the patrol goes on bouncing between the ends of its segment,
 //! and the crossing is clear when at no time between entering and leaving the lane does the
 //! robot come within the lane's half width of the patrol, whichever of the two speeds it drives
-//! at. Otherwise the robot holds: it stops before the lane's edge and asks again in the next
-//! cycle. Standing outside the lane it cannot be hit by the patrol; inside it, nothing changes
-//! (the DWA's prediction and the yield rule take over).
+//! at. Otherwise the robot holds: it stops before the lane's edge, or where it stands on the
+//! lane's margin, and asks again in the next cycle. Standing outside the strip the DWA keeps
+//! clear of the patrol it cannot be hit by it; inside the strip the gate does not hold (the
+//! DWA's prediction and the yield rule take over, and the navigator keeps the robot going at
+//! the crossing speed at least, without rotating in place).
 //!
 //! ```
 //! use fusionnav::nav::crossing::{hold_distance, CrossingRule, Mover, Patrol};
@@ -152,6 +154,13 @@ impl Mover {
             Mover::Walking { .. } => self.reach(t_max),
         }
     }
+
+    /// Whether `q` lies in the strip the DWA keeps clear of it: within its radius plus
+    /// `collision_radius` of everywhere it may be within `reach_time` seconds.
+    pub fn strip_contains(&self, q: (f64, f64), collision_radius: f64, reach_time: f64) -> bool {
+        let (a, b) = self.extent(reach_time);
+        point_segment_distance(q, a, b) < self.radius() + collision_radius
+    }
 }
 
 /// Settings of [`hold_distance`], from the robot's.
@@ -278,7 +287,9 @@ pub fn hold_distance(
         let w = m.radius() + rule.collision_radius + rule.margin;
         let (ea, eb) = m.extent(rule.reach_time);
         let in_lane = |q: (f64, f64)| point_segment_distance(q, ea, eb) < w;
-        if in_lane(start) {
+        // Inside the strip the DWA keeps clear of the mover the robot is in its way already;
+        // on the margin it can still stand and wait.
+        if m.strip_contains(start, rule.collision_radius, rule.reach_time) {
             continue;
         }
         let Some(i_in) = pts.iter().position(|&(_, q)| in_lane(q)) else {
@@ -315,6 +326,31 @@ pub fn hold_distance(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The module example's rule: a 0.2 m robot at up to 0.5 m/s, holding 10 s ahead.
+    fn example_rule() -> CrossingRule {
+        CrossingRule {
+            collision_radius: 0.2,
+            margin: 0.1,
+            max_speed: 0.5,
+            min_crossing_speed: 0.25,
+            max_accel: 0.5,
+            horizon: 10.0,
+            reach_time: 6.0,
+        }
+    }
+
+    /// A 0.3 m patrol at 1 m/s on y = 3 from x = 0 to 4, at x = 0.5 and walking toward x = 4.
+    fn coming_along_y3() -> Patrol {
+        Patrol {
+            a: (0.0, 3.0),
+            b: (4.0, 3.0),
+            at: 0.5,
+            toward_b: true,
+            speed: 1.0,
+            radius: 0.3,
+        }
+    }
 
     #[test]
     fn a_patrol_bounces_between_its_ends() {
@@ -355,24 +391,24 @@ mod tests {
     }
 
     #[test]
+    fn a_robot_standing_on_the_lanes_margin_is_held_there() {
+        // The lane is 0.6 m to each side of y = 3 (0.3 + 0.2 + 0.1), the strip the DWA keeps
+        // clear 0.5 m. Standing 0.55 m south of the line, on the margin, with the patrol 1.5 m
+        // off and coming at 1 m/s, the robot cannot cross before it: held where it stands.
+        // Inside the strip, 0.45 m off, it is in the patrol's way already: not held.
+        let rule = example_rule();
+        let coming = Mover::Patrol(coming_along_y3());
+        let hold = |y: f64| hold_distance(&[(2.0, y), (2.0, 6.0)], 0.0, &[coming], &rule);
+        assert_eq!(hold(2.45), Some(0.0));
+        assert_eq!(hold(2.55), None);
+        assert!(coming.strip_contains((2.0, 2.55), 0.2, 6.0));
+        assert!(!coming.strip_contains((2.0, 2.45), 0.2, 6.0));
+    }
+
+    #[test]
     fn a_robot_in_the_lane_or_too_fast_to_stop_is_not_held() {
-        let rule = CrossingRule {
-            collision_radius: 0.2,
-            margin: 0.1,
-            max_speed: 0.5,
-            min_crossing_speed: 0.25,
-            max_accel: 0.5,
-            horizon: 10.0,
-            reach_time: 6.0,
-        };
-        let coming = Patrol {
-            a: (0.0, 3.0),
-            b: (4.0, 3.0),
-            at: 0.5,
-            toward_b: true,
-            speed: 1.0,
-            radius: 0.3,
-        };
+        let rule = example_rule();
+        let coming = coming_along_y3();
         assert_eq!(
             hold_distance(
                 &[(2.0, 2.8), (2.0, 6.0)],

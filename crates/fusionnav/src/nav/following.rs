@@ -16,6 +16,8 @@
 //! - **Rotate in place** ([`heading_error`]): while the sub-goal lies more than
 //!   `angular_dist_threshold_deg` off the robot's heading, the speed cap is 0, so the DWA brakes
 //!   and turns on the spot; it drives again once the error is below a third of the threshold.
+//!   Not in a tracked mover's lane, where a patrol would come back to it: there the navigator
+//!   keeps it going (see [`crossing`](super::crossing)).
 //! - **Yield outside a mover's lane** ([`lane_exit`]): a robot that stands (or the DWA braked)
 //!   on the line a tracked mover walks along, ahead of it, drives to the nearer clear side of
 //!   that lane first (by any arc, no rotating in place), instead of waiting inside it.

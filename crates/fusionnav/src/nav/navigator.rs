@@ -77,9 +77,11 @@ pub struct NavigatorConfig {
     /// `cargo bench -p fusionnav --bench navigation`). Must be finite and `>= 0`.
     pub planner_seconds_per_expansion: f64,
     /// Robust profile: wait outside a tracked mover's lane until the robot can cross it before
-    /// the mover comes ([`crossing`](super::crossing)). Default false: on the development and
-    /// held-out sets it cut the collisions while moving but reached no more goals (README,
-    /// "the crossing gate").
+    /// the mover comes ([`crossing`](super::crossing)). Default true since session 20, once the
+    /// navigator keeps a robot it let into a lane going at the crossing speed: on the
+    /// development sets astar-ga-dwa then reached more goals with fewer collisions while moving
+    /// than without it; on the held-out sets as many, with fewer collisions in all but more while
+    /// moving (README, "Session 20").
     pub crossing_gate: bool,
     /// Robust profile: plan the speed along the path around the tracked movers' predicted walks
     /// ([`speed_plan`](super::speed_plan)), and cap the DWA's speed by the plan: brake in time
@@ -105,7 +107,7 @@ impl Default for NavigatorConfig {
             tracker: TrackerConfig::default(),
             replan_asynchronous: true,
             planner_seconds_per_expansion: 1e-6,
-            crossing_gate: false,
+            crossing_gate: true,
             speed_plan: false,
         }
     }
@@ -994,6 +996,11 @@ impl Navigator {
             None
         };
         self.dwa.set_speed_limit(limit);
+        // In a tracked mover's lane the robot keeps going at the speed the crossing gate times
+        // a crossing at, at least: creeping, or stopping to turn, a patrol comes back to it.
+        let floor = (robust && yield_to.is_none() && self.in_mover_lane(pose))
+            .then(|| self.crossing_speed());
+        self.dwa.set_speed_floor(floor);
         let dynamic: &[Circle] = if robust {
             self.tracker.circles()
         } else {
@@ -1033,10 +1040,7 @@ impl Navigator {
         let c = self.dwa.config();
         let v0 = state.twist.v.max(0.0);
         let fast = c.max_speed;
-        // The speed the robot crosses at, at worst: what covers a look-ahead in the horizon.
-        let typical = fast
-            .min(self.config.lookahead / c.predict_time.max(1e-9))
-            .max(v0);
+        let typical = self.crossing_speed().max(v0);
         let rule = super::crossing::CrossingRule {
             collision_radius: c.mover_radius(),
             margin: c.mover_radius().max(0.05) * 0.25,
@@ -1053,6 +1057,14 @@ impl Navigator {
             return None;
         }
         hold
+    }
+
+    /// The speed (m/s) the robot crosses a mover's lane at, at worst: what covers a look-ahead
+    /// in the DWA's horizon, at most `max_speed`.
+    fn crossing_speed(&self) -> f64 {
+        let c = self.dwa.config();
+        c.max_speed
+            .min(self.config.lookahead / c.predict_time.max(1e-9))
     }
 
     /// The tracked movers the crossing gate or the speed plan (`on`: switched on) holds the
@@ -1278,7 +1290,8 @@ impl Navigator {
     }
 
     /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next
-    /// corner of the path, and 0 while rotating in place toward the sub-goal.
+    /// corner of the path, and 0 while rotating in place toward the sub-goal (never in a tracked
+    /// mover's lane).
     fn speed_limit(&mut self, pose: Pose, subgoal: (f64, f64)) -> f64 {
         let c = self.dwa.config();
         let (accel, w_max) = (c.max_accel, c.max_yaw_rate_deg.to_radians());
@@ -1303,6 +1316,10 @@ impl Navigator {
             if err > start {
                 self.rotating = true;
             } else if err < stop {
+                self.rotating = false;
+            }
+            // Not in a tracked mover's lane: a patrol comes back to a robot turning there.
+            if self.rotating && self.in_mover_lane(pose) {
                 self.rotating = false;
             }
             if self.rotating {
@@ -1339,6 +1356,16 @@ impl Navigator {
             s.push_str("; the way is narrower than the collision radius");
         }
         s
+    }
+
+    /// Whether the robot stands in the strip the DWA keeps clear of a tracked mover
+    /// ([`Mover::strip_contains`](super::crossing::Mover::strip_contains)).
+    fn in_mover_lane(&self, pose: Pose) -> bool {
+        let c = self.dwa.config();
+        self.tracker
+            .movers()
+            .iter()
+            .any(|m| m.strip_contains((pose.x, pose.y), c.mover_radius(), c.predict_time))
     }
 
     /// A tracked mover within two look-ahead distances of `pos` (its disc's edge).

@@ -288,6 +288,25 @@ fn the_speed_plan_lets_the_robot_cross_a_patrols_lane_at_every_phase_of_its_walk
 }
 
 #[test]
+fn a_robot_let_across_a_patrols_lane_keeps_going_at_the_crossing_speed() {
+    // nav-train3's rooms-5cm-10005 at mover phase 9 s, with the crossing gate on (opt-in then,
+    // the default since session 20): a patrol walks 4 m to and fro across the route at 0.98
+    // m/s. The gate let the robot into the lane timing the crossing at 0.4 m/s (the look-ahead
+    // over the DWA's horizon), but the DWA's critics then crept through it at 0.18 m/s and the
+    // patrol came back: hit while moving at 34.6 s. In a tracked mover's lane the navigator now
+    // keeps V_s at or above the crossing speed and does not rotate in place
+    // (`Dwa::set_speed_floor`).
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train3");
+    let s = Scenario::load(&dir.join("train3-rooms-5cm-10005.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_mover_phase(9.0);
+    assert!(s.navigator.crossing_gate);
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.collisions, 0, "{}", e.reason);
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+}
+
+#[test]
 fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     // Development scenarios (experiments/nav-dev3, made by `bench-nav --make`; nothing was
     // tuned on them). In city-5cm-7001 (open ground at 0.05 m cells, a mover walking 4 m to and
@@ -301,15 +320,19 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     // session 17 (a patrol slowed in its turn is still predicted coming back) it crosses there
     // too, and the recovery was seen in maze-1m-7005; since session 18 (a robot on a lane's
     // margin is not sent back from it) it crosses there too, and the recovery is seen in
-    // city-1m-7002, where the robot waits at a patrol's lane across a street.
+    // city-1m-7002, where the robot waits at a patrol's lane across a street. Since session 20
+    // the crossing gate is on by default and holds city-5cm-7001's robot at the lane's edge for
+    // one pass of the mover (80.8 s; 75.0 s with `crossing_gate = false`), city-1m-7002's robot
+    // crosses without a recovery, and the recovery is seen in maze-1m-7001, where the robot
+    // waits at a patrol's lane down a maze corridor.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
     let s = Scenario::load(&dir.join("dev3-city-5cm-7001.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.profile, Profile::Robust);
     let by_default = run_episode(&s, Method::AStarDwa, None).unwrap();
     assert_eq!(by_default.metrics.outcome, Outcome::Reached);
     assert_eq!(by_default.metrics.recoveries, 0);
-    assert!(by_default.metrics.nav_time_s < 80.0);
-    let s = Scenario::load(&dir.join("dev3-city-1m-7002.toml")).unwrap_or_else(|e| panic!("{e}"));
+    assert!(by_default.metrics.nav_time_s < 85.0);
+    let s = Scenario::load(&dir.join("dev3-maze-1m-7001.toml")).unwrap_or_else(|e| panic!("{e}"));
     let e = run_episode(&s, Method::AStarDwa, None).unwrap();
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
     let recovery = e
@@ -351,15 +374,24 @@ fn reached_in_dev3(name: &str, phase: f64) -> Episode {
 
 #[test]
 fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
-    // Development scenario dev3-maze-1m-7004 at mover phase 6 s (experiments/nav-dev3): the robot
-    // waits at a patrol's lane and the progress checker fires twice. With session 17's recoveries
-    // the second is a spin, which turns the robot on the lane's edge, where the patrol hits it
-    // standing (53.2 s). Near a tracked mover, spin and wait now leave the command to the DWA
-    // (`wait-for-mover`), which watches the patrol and goes when the way is clear (70.4 s).
-    // (Until session 19 this test ran maze-1m-7005, where the robot now gets through with one
-    // clear-and-replan and no second recovery.)
-    let e = reached_in_dev3("dev3-maze-1m-7004", 6.0);
-    assert!(e.metrics.nav_time_s < 100.0, "{}", e.metrics.nav_time_s);
+    // Development scenario dev3-maze-5cm-7005 (experiments/nav-dev3), with the crossing gate
+    // off: after a clear-and-replan the robot waits at a patrol's lane again and the progress
+    // checker fires a second time. Near a tracked mover, spin and wait leave the command to the
+    // DWA (`wait-for-mover`), which watches the patrol and goes when the way is clear (111.2 s).
+    // History: in session 18 the test ran maze-1m-7005, in session 19 maze-1m-7004 at phase 6
+    // s, where with session 17's recoveries the second was a spin that turned the robot on the
+    // lane's edge and the patrol hit it standing (53.2 s). Since session 20 the robot on a lane's
+    // margin keeps going at the crossing speed and gets through there after one recovery, and
+    // the crossing gate (on by default) holds robots outside a lane before the progress checker
+    // fires: with it, no nav-dev3 scenario at any of the seven phases waits for a mover in a
+    // recovery. This scenario was found by running all of them with the gate off.
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
+    let mut s =
+        Scenario::load(&dir.join("dev3-maze-5cm-7005.toml")).unwrap_or_else(|e| panic!("{e}"));
+    s.navigator.crossing_gate = false;
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+    assert!(e.metrics.nav_time_s < 120.0, "{}", e.metrics.nav_time_s);
     let kinds: Vec<&str> = e.events.iter().map(|ev| ev.kind.as_str()).collect();
     assert!(kinds.contains(&"wait-for-mover"), "{kinds:?}");
     assert!(

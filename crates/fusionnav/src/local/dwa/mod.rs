@@ -196,6 +196,7 @@ pub struct Dwa {
     critics: Vec<Box<dyn Critic>>,
     weights: [f64; CRITIC_COUNT],
     speed_limit: Option<f64>,
+    speed_floor: Option<f64>,
 }
 
 impl Dwa {
@@ -216,6 +217,7 @@ impl Dwa {
             critics: standard_critics(),
             weights: config.weights.to_critic_vector(),
             speed_limit: None,
+            speed_floor: None,
             config,
         })
     }
@@ -254,6 +256,24 @@ impl Dwa {
         self.speed_limit = limit.filter(|v| v.is_finite());
     }
 
+    /// Raises the slowest linear speed of V_s for the next cycles (m/s, at most the cap of
+    /// [`Self::set_speed_limit`]; `None` lifts it): the navigator keeps the robot going while it
+    /// crosses a mover's lane. Below it the window holds the fastest reachable speed, so the
+    /// robot speeds up as hard as it may; braking when nothing is admissible is not affected.
+    ///
+    /// ```
+    /// use fusionnav::local::{Dwa, DwaConfig, Twist};
+    /// let mut dwa = Dwa::new(DwaConfig::default()).unwrap();
+    /// dwa.set_speed_floor(Some(0.5));
+    /// let ((lo, hi), _) = dwa.window(Twist::new(0.4, 0.0));
+    /// assert!((lo - 0.43).abs() < 1e-12 && lo == hi);
+    /// let ((lo, hi), _) = dwa.window(Twist::new(0.5, 0.0));
+    /// assert!((lo - 0.5).abs() < 1e-12 && (hi - 0.53).abs() < 1e-12);
+    /// ```
+    pub fn set_speed_floor(&mut self, floor: Option<f64>) {
+        self.speed_floor = floor.filter(|v| v.is_finite());
+    }
+
     /// The critics, in the order of the weight vector.
     pub fn critics(&self) -> &[Box<dyn Critic>] {
         &self.critics
@@ -283,14 +303,14 @@ impl Dwa {
     /// ```
     pub fn window(&self, current: Twist) -> ((f64, f64), (f64, f64)) {
         let l = &self.limits;
+        let v_max = self
+            .speed_limit
+            .map_or(l.v_max, |cap| cap.clamp(l.v_min.max(0.0), l.v_max));
+        let v_min = self
+            .speed_floor
+            .map_or(l.v_min, |floor| floor.clamp(l.v_min, v_max));
         (
-            window(
-                current.v,
-                l.v_min,
-                self.speed_limit
-                    .map_or(l.v_max, |cap| cap.clamp(l.v_min.max(0.0), l.v_max)),
-                l.accel * l.dt,
-            ),
+            window(current.v, v_min, v_max, l.accel * l.dt),
             window(current.omega, -l.w_max, l.w_max, l.yaw_accel * l.dt),
         )
     }
