@@ -324,7 +324,7 @@ fn a_mover_that_keeps_closing_the_way_is_planned_round() {
     // the crossing gate is on by default and holds city-5cm-7001's robot at the lane's edge for
     // one pass of the mover (80.8 s; 75.0 s with `crossing_gate = false`), city-1m-7002's robot
     // crosses without a recovery, and the recovery is seen in maze-1m-7001, where the robot
-    // waits at a patrol's lane down a maze corridor.
+    // waits at a patrol's lane in the maze.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
     let s = Scenario::load(&dir.join("dev3-city-5cm-7001.toml")).unwrap_or_else(|e| panic!("{e}"));
     assert_eq!(s.profile, Profile::Robust);
