@@ -13,7 +13,8 @@
 //! lane's margin, and asks again in the next cycle. Standing outside the strip the DWA keeps
 //! clear of the patrol it cannot be hit by it; inside the strip the gate does not hold (the
 //! DWA's prediction and the yield rule take over, and the navigator keeps the robot going at
-//! the crossing speed at least, without rotating in place).
+//! the crossing speed at least while a way at that speed is admissible, without rotating in
+//! place).
 //!
 //! ```
 //! use fusionnav::nav::crossing::{hold_distance, CrossingRule, Mover, Patrol};

@@ -997,7 +997,8 @@ impl Navigator {
         };
         self.dwa.set_speed_limit(limit);
         // In a tracked mover's lane the robot keeps going at the speed the crossing gate times
-        // a crossing at, at least: creeping, or stopping to turn, a patrol comes back to it.
+        // a crossing at, at least: creeping, or stopping to turn, a patrol comes back to it
+        // (unless no way at that speed is admissible, below).
         let floor = (robust && yield_to.is_none() && self.in_mover_lane(pose))
             .then(|| self.crossing_speed());
         self.dwa.set_speed_floor(floor);
@@ -1014,7 +1015,12 @@ impl Navigator {
                 .remaining_from(self.segment, self.arc, &mut self.path_buf);
             view = view.with_path(&self.path_buf);
         }
-        let out = self.dwa.compute(state, subgoal, &view);
+        let mut out = self.dwa.compute(state, subgoal, &view);
+        if out.braking && floor.is_some() {
+            // Nothing admissible at the crossing speed or faster: slower, after all.
+            self.dwa.set_speed_floor(None);
+            out = self.dwa.compute(state, subgoal, &view);
+        }
         if out.braking {
             self.braking_since.get_or_insert(time);
             self.last_illegal = out.illegal.dominant();

@@ -296,14 +296,29 @@ fn a_robot_let_across_a_patrols_lane_keeps_going_at_the_crossing_speed() {
     // patrol came back: hit while moving at 34.6 s. In a tracked mover's lane the navigator now
     // keeps V_s at or above the crossing speed and does not rotate in place
     // (`Dwa::set_speed_floor`).
+    reached_without_collision_in_train3("train3-rooms-5cm-10005", 9.0, Method::AStarGaDwa);
+}
+
+/// `method`'s episode of the training scenario `name` (experiments/nav-train3) at mover phase
+/// `phase` s, with the defaults (the crossing gate on), which must reach the goal unhit.
+fn reached_without_collision_in_train3(name: &str, phase: f64, method: Method) {
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train3");
-    let s = Scenario::load(&dir.join("train3-rooms-5cm-10005.toml"))
+    let s = Scenario::load(&dir.join(format!("{name}.toml")))
         .unwrap_or_else(|e| panic!("{e}"))
-        .with_mover_phase(9.0);
+        .with_mover_phase(phase);
     assert!(s.navigator.crossing_gate);
-    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    let e = run_episode(&s, method, None).unwrap();
     assert_eq!(e.metrics.collisions, 0, "{}", e.reason);
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+}
+
+#[test]
+fn a_robot_in_a_lane_slows_down_when_nothing_at_the_crossing_speed_is_admissible() {
+    // nav-train3's caves-5cm-10005 at mover phase 9 s, m-astar-dwa: in a tracked mover's lane
+    // the DWA's speeds start at the crossing speed (`Dwa::set_speed_floor`). When none of them
+    // is admissible the cycle is run again without that floor, so that slower ways are weighed
+    // too; with the floor kept the robot was hit moving at 32.5 s.
+    reached_without_collision_in_train3("train3-caves-5cm-10005", 9.0, Method::MAStarDwa);
 }
 
 #[test]
@@ -374,24 +389,24 @@ fn reached_in_dev3(name: &str, phase: f64) -> Episode {
 
 #[test]
 fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
-    // Development scenario dev3-maze-5cm-7005 (experiments/nav-dev3), with the crossing gate
-    // off: after a clear-and-replan the robot waits at a patrol's lane again and the progress
-    // checker fires a second time. Near a tracked mover, spin and wait leave the command to the
-    // DWA (`wait-for-mover`), which watches the patrol and goes when the way is clear (111.2 s).
-    // History: in session 18 the test ran maze-1m-7005, in session 19 maze-1m-7004 at phase 6
-    // s, where with session 17's recoveries the second was a spin that turned the robot on the
-    // lane's edge and the patrol hit it standing (53.2 s). Since session 20 the robot on a lane's
-    // margin keeps going at the crossing speed and gets through there after one recovery, and
-    // the crossing gate (on by default) holds robots outside a lane before the progress checker
-    // fires: with it, no nav-dev3 scenario at any of the seven phases waits for a mover in a
-    // recovery. This scenario was found by running all of them with the gate off.
+    // Development scenario dev3-maze-1m-7004 at mover phase 6 s (experiments/nav-dev3), with
+    // the crossing gate off: the robot waits at a patrol's lane and the progress checker fires
+    // twice. With session 17's recoveries the second was a spin, which turned the robot on the
+    // lane's edge, where the patrol hit it standing (53.2 s). Near a tracked mover, spin and
+    // wait leave the command to the DWA (`wait-for-mover`), which watches the patrol and goes
+    // when the way is clear (62.1 s). (Until session 19 this test ran maze-1m-7005, where the
+    // robot then got through with one clear-and-replan.) The crossing gate, on by default since
+    // session 20, holds robots outside a lane before the progress checker fires; with it, no
+    // nav-dev3 run at any of the seven phases waited for a mover in a recovery when that was
+    // looked at in session 20.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
-    let mut s =
-        Scenario::load(&dir.join("dev3-maze-5cm-7005.toml")).unwrap_or_else(|e| panic!("{e}"));
+    let mut s = Scenario::load(&dir.join("dev3-maze-1m-7004.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_mover_phase(6.0);
     s.navigator.crossing_gate = false;
     let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
-    assert!(e.metrics.nav_time_s < 120.0, "{}", e.metrics.nav_time_s);
+    assert!(e.metrics.nav_time_s < 100.0, "{}", e.metrics.nav_time_s);
     let kinds: Vec<&str> = e.events.iter().map(|ev| ev.kind.as_str()).collect();
     assert!(kinds.contains(&"wait-for-mover"), "{kinds:?}");
     assert!(
