@@ -79,9 +79,8 @@ pub struct NavigatorConfig {
     /// Robust profile: wait outside a tracked mover's lane until the robot can cross it before
     /// the mover comes ([`crossing`](super::crossing)). Default true since session 20, once the
     /// navigator keeps a robot it let into a lane going at the crossing speed: on the
-    /// development sets astar-ga-dwa then reached more goals with fewer collisions while moving
-    /// than without it; on the held-out sets as many, with fewer collisions in all but more while
-    /// moving (README, "Session 20").
+    /// development and the held-out sets astar-ga-dwa then reached more goals, with fewer
+    /// collisions while moving, than session 19's navigator without it (README, "Session 20").
     pub crossing_gate: bool,
     /// Robust profile: plan the speed along the path around the tracked movers' predicted walks
     /// ([`speed_plan`](super::speed_plan)), and cap the DWA's speed by the plan: brake in time
