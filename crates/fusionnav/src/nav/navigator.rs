@@ -981,9 +981,11 @@ impl Navigator {
             // Valid by construction: a non-negative weight times a factor >= 1.
             let _ = self.dwa.set_weights(w);
         }
+        // Whether the robot stands in a tracked mover's lane, once per cycle.
+        let in_lane = robust && self.in_mover_lane(pose);
         let limit = if robust {
             // Yielding, the DWA drives out of the lane by any arc (no rotating in place first).
-            let cap = self.speed_limit(pose, subgoal);
+            let cap = self.speed_limit(pose, subgoal, in_lane);
             Some(if yield_to.is_some() {
                 self.dwa.config().max_speed
             } else if let Some(h) = hold {
@@ -998,8 +1000,7 @@ impl Navigator {
         // In a tracked mover's lane the robot keeps going at the speed the crossing gate times
         // a crossing at, at least: creeping, or stopping to turn, a patrol comes back to it
         // (unless no way at that speed is admissible, below).
-        let floor = (robust && yield_to.is_none() && self.in_mover_lane(pose))
-            .then(|| self.crossing_speed());
+        let floor = (in_lane && yield_to.is_none()).then(|| self.crossing_speed());
         self.dwa.set_speed_floor(floor);
         let dynamic: &[Circle] = if robust {
             self.tracker.circles()
@@ -1295,9 +1296,9 @@ impl Navigator {
     }
 
     /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next
-    /// corner of the path, and 0 while rotating in place toward the sub-goal (never in a tracked
-    /// mover's lane).
-    fn speed_limit(&mut self, pose: Pose, subgoal: (f64, f64)) -> f64 {
+    /// corner of the path, and 0 while rotating in place toward the sub-goal (never `in_lane`, a
+    /// tracked mover's).
+    fn speed_limit(&mut self, pose: Pose, subgoal: (f64, f64), in_lane: bool) -> f64 {
         let c = self.dwa.config();
         let (accel, w_max) = (c.max_accel, c.max_yaw_rate_deg.to_radians());
         let floor = self.config.min_approach_linear_velocity;
@@ -1324,7 +1325,7 @@ impl Navigator {
                 self.rotating = false;
             }
             // Not in a tracked mover's lane: a patrol comes back to a robot turning there.
-            if self.rotating && self.in_mover_lane(pose) {
+            if self.rotating && in_lane {
                 self.rotating = false;
             }
             if self.rotating {
