@@ -855,9 +855,14 @@ impl Navigator {
             })
     }
 
+    /// How far (m) past the last projection the robot's projection onto the path is looked for.
+    fn track_window(&self, known: &OccupancyGrid) -> f64 {
+        2.0 * self.config.lookahead + 2.0 * known.resolution() + 1.0
+    }
+
     /// Moves the path progress (segment, arc length, cell index) to the robot's position.
     fn track(&mut self, known: &OccupancyGrid, x: f64, y: f64) {
-        let window = 2.0 * self.config.lookahead + 2.0 * known.resolution() + 1.0;
+        let window = self.track_window(known);
         let (segment, arc) = self
             .polyline
             .project((x, y), self.segment, self.arc + window);
@@ -1241,15 +1246,29 @@ impl Navigator {
     /// (or as it is), when the straight way to it keeps the DWA's collision radius; otherwise the
     /// farthest point along the remaining path (sampled every half map cell, up to the chosen
     /// sub-goal or three look-ahead distances; as it is, or pushed: [`reachable_point`]) that the
-    /// robot can drive to in a straight line, unless that is within two local cells of the robot
-    /// (then the pushed chosen sub-goal). The grid path hugs obstacle corners closer than the
-    /// collision radius; this keeps the sub-goal one the DWA can reach.
+    /// robot can drive to in a straight line. A pushed point must lie ahead of the robot along
+    /// the path. When that point is nearer than `d_th`, the farthest such point among the grid
+    /// path's cell centres ahead (within three look-ahead distances) is taken if it is farther:
+    /// the smoothed path cuts corners that the cell centres keep clear of. A point within two
+    /// local cells of the robot is no sub-goal (then the pushed chosen one). The grid path hugs
+    /// obstacle corners closer than the collision radius; this keeps the sub-goal one the DWA
+    /// can reach.
     fn reachable_subgoal(&self, pose: Pose, p: &Perception, chosen: (f64, f64)) -> (f64, f64) {
         let r = self.dwa.config().collision_radius;
         let pos = (pose.x, pose.y);
+        // Pushed off a corner into the room behind it, a point may end up behind the robot
+        // along the path: then the point as it is, or nothing.
+        let window = self.track_window(p.known);
+        let ahead =
+            |q: (f64, f64)| self.polyline.project(q, self.segment, self.arc + window).1 > self.arc;
         let reachable = |raw: (f64, f64), node: bool| {
             let (margin, shift) = self.push_limits(p, raw);
-            reachable_point(p.field, p.fine, pos, raw, r, margin, shift, node)
+            let q = reachable_point(p.field, p.fine, pos, raw, r, margin, shift, node)?;
+            if q == raw || ahead(q) {
+                Some(q)
+            } else {
+                segment_is_clear(p.field, p.fine, pos, raw, r).then_some(raw)
+            }
         };
         let (margin, shift) = self.push_limits(p, chosen);
         let target = push_clear(p.field, p.fine, chosen, margin, shift);
@@ -1261,23 +1280,36 @@ impl Navigator {
             .polyline
             .length()
             .min(self.arc + 3.0 * self.config.lookahead);
-        let mut best = None;
-        let mut s = self.arc + step;
-        while s <= end + 1e-9 {
-            let raw = self.polyline.point_at(s);
-            if let Some(q) = reachable(raw, false) {
-                best = Some(q);
-            } else if best.is_some() {
-                break;
-            }
-            if (raw.0 - chosen.0).hypot(raw.1 - chosen.1) < step {
-                break;
-            }
-            s += step;
+        // Up to the chosen sub-goal (the first point within a step of it the last).
+        let mut at_chosen = false;
+        let along = std::iter::successors(Some(self.arc + step), |s| Some(s + step))
+            .take_while(|&s| s <= end + 1e-9)
+            .map(|s| self.polyline.point_at(s))
+            .take_while(|&q| {
+                let last = at_chosen;
+                at_chosen = (q.0 - chosen.0).hypot(q.1 - chosen.1) < step;
+                !last
+            });
+        let dist = |q: &(f64, f64)| (q.0 - pos.0).hypot(q.1 - pos.1);
+        let on_path = farthest_reachable(along, |q| reachable(q, false));
+        if let Some(q) = on_path.filter(|q| dist(q) >= self.config.d_th) {
+            return q;
         }
+        // The smoothed path may cut a corner closer than the collision radius where the grid
+        // path, through the cells' centres, keeps it: the farther of the two.
+        let first = self.cell_index.min(self.cells.len());
+        let cells = self.cells[first..]
+            .iter()
+            .map(|&c| p.known.cell_center(c))
+            .take_while(|q| dist(q) <= 3.0 * self.config.lookahead);
+        let on_cells = farthest_reachable(cells, |q| reachable(q, false));
         // A point the robot is already at is no sub-goal: then the DWA tries the chosen one. A
         // reachable point nearer than `d_th` still beats a sub-goal behind an obstacle.
-        best.filter(|q| (q.0 - pos.0).hypot(q.1 - pos.1) >= 2.0 * p.fine.resolution())
+        [on_path, on_cells]
+            .into_iter()
+            .flatten()
+            .filter(|q| dist(q) >= 2.0 * p.fine.resolution())
+            .max_by(|a, b| dist(a).total_cmp(&dist(b)))
             .unwrap_or(target)
     }
 
@@ -1766,6 +1798,23 @@ impl Navigator {
 
 /// A mover's lane: the two ends of its walk (world m) and the half width (m).
 type Lane = ((f64, f64), (f64, f64), f64);
+
+/// Of the `points` in order along a path, the sub-goal `reachable` makes of the last one in the
+/// first run of points it makes one of (the run ends at the first point it makes none of).
+fn farthest_reachable(
+    points: impl Iterator<Item = (f64, f64)>,
+    reachable: impl Fn((f64, f64)) -> Option<(f64, f64)>,
+) -> Option<(f64, f64)> {
+    let mut best = None;
+    for raw in points {
+        match reachable(raw) {
+            Some(q) => best = Some(q),
+            None if best.is_some() => break,
+            None => {}
+        }
+    }
+    best
+}
 
 /// The cell of a world point, or the (clamped) cell it would be for the error.
 fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {

@@ -296,13 +296,20 @@ fn a_robot_let_across_a_patrols_lane_keeps_going_at_the_crossing_speed() {
     // patrol came back: hit while moving at 34.6 s. In a tracked mover's lane the navigator now
     // keeps V_s at or above the crossing speed and does not rotate in place
     // (`Dwa::set_speed_floor`).
-    reached_without_collision_in_train3("train3-rooms-5cm-10005", 9.0, Method::AStarGaDwa);
+    reached_without_collision(
+        "nav-train3",
+        "train3-rooms-5cm-10005",
+        9.0,
+        Method::AStarGaDwa,
+    );
 }
 
-/// `method`'s episode of the training scenario `name` (experiments/nav-train3) at mover phase
+/// `method`'s episode of the development scenario `name` of `experiments/{set}` at mover phase
 /// `phase` s, with the defaults (the crossing gate on), which must reach the goal unhit.
-fn reached_without_collision_in_train3(name: &str, phase: f64, method: Method) {
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-train3");
+fn reached_without_collision(set: &str, name: &str, phase: f64, method: Method) {
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../../experiments")
+        .join(set);
     let s = Scenario::load(&dir.join(format!("{name}.toml")))
         .unwrap_or_else(|e| panic!("{e}"))
         .with_mover_phase(phase);
@@ -313,12 +320,29 @@ fn reached_without_collision_in_train3(name: &str, phase: f64, method: Method) {
 }
 
 #[test]
+fn a_sub_goal_pushed_off_a_corner_behind_the_robot_is_not_taken() {
+    // nav-train's rooms-1m-001 at mover phase 9 s, astar-ga-dwa: the robot waits for a patrol
+    // walking along y = 17.5 beside a corner of the path. A path point ahead of it, pushed off
+    // the corner to the DWA's collision radius and a map cell, landed behind the robot; it
+    // turned to face that point and back, and the judge's progress rule ended the run (stuck
+    // at 59.9 s). A pushed point is now taken only when it lies ahead along the path; when the
+    // nearest reachable path point is nearer than `d_th`, the grid path's cell centres are
+    // looked at too (reached at 133.6 s).
+    reached_without_collision("nav-train", "train-rooms-1m-001", 9.0, Method::AStarGaDwa);
+}
+
+#[test]
 fn a_robot_in_a_lane_slows_down_when_nothing_at_the_crossing_speed_is_admissible() {
     // nav-train3's caves-5cm-10005 at mover phase 9 s, m-astar-dwa: in a tracked mover's lane
     // the DWA's speeds start at the crossing speed (`Dwa::set_speed_floor`). When none of them
     // is admissible the cycle is run again without that floor, so that slower ways are weighed
     // too; with the floor kept the robot was hit moving at 32.5 s.
-    reached_without_collision_in_train3("train3-caves-5cm-10005", 9.0, Method::MAStarDwa);
+    reached_without_collision(
+        "nav-train3",
+        "train3-caves-5cm-10005",
+        9.0,
+        Method::MAStarDwa,
+    );
 }
 
 #[test]
