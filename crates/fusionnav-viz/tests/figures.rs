@@ -406,10 +406,12 @@ fn paired_ratio_chart_has_one_group_per_scenario_and_a_series_per_ratio() {
 
 #[test]
 fn the_viewer_data_carries_the_recoveries_with_their_reasons() {
-    // Development scenario dev3-maze-1m-7005 at mover phase 6 s (experiments/nav-dev3): the
-    // robot waits at a patrol's lane and the progress checker fires (a clear-and-replan).
+    // Development scenario dev3-maze-1m-7000 at mover phase 6 s (experiments/nav-dev3): the
+    // robot waits near a patrol and the progress checker fires (a clear-and-replan). (Until
+    // session 22 this was maze-1m-7005, where the crossing gate now times the robot's wait at
+    // a lane's edge from when it gets there, and no recovery is needed.)
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
-    let s = Scenario::load(&dir.join("dev3-maze-1m-7005.toml"))
+    let s = Scenario::load(&dir.join("dev3-maze-1m-7000.toml"))
         .unwrap_or_else(|e| panic!("{e}"))
         .with_mover_phase(6.0);
     let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();

@@ -1043,8 +1043,9 @@ impl Navigator {
 
     /// The crossing gate ([`crossing::hold_distance`](super::crossing::hold_distance)), when
     /// [`NavigatorConfig::crossing_gate`] is on: how far the robot may drive before a mover's lane
-    /// it cannot cross yet. While it holds, the progress checker waits with it; a hold longer
-    /// than `movement_time_allowance` turns the gate off for as long.
+    /// it cannot cross yet. While the robot waits at the hold point (within a quarter of `d_th`
+    /// of it, or standing), the progress checker waits with it; a wait longer than
+    /// `movement_time_allowance` turns the gate off for as long.
     fn crossing_hold(&mut self, time: f64, state: &RobotState) -> Option<f64> {
         let pose = state.pose;
         let movers = self.movers_to_hold_for(self.config.crossing_gate, time)?;
@@ -1064,7 +1065,12 @@ impl Navigator {
         let path = self.path_from(pose);
         let hold = super::crossing::hold_distance(&path, v0, &movers, &rule);
         self.path_buf = path;
-        if self.hold_expired(time, pose, hold.is_some()) {
+        // Waiting, not still on its way to the hold point (which moves on with a robot driving
+        // along a lane's edge): come to it, or standing.
+        let waiting = hold.is_some_and(|h| {
+            h <= 0.25 * self.config.d_th || v0 <= 0.05 * self.dwa.config().max_speed
+        });
+        if self.hold_expired(time, pose, waiting) {
             return None;
         }
         hold

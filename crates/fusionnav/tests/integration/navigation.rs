@@ -332,6 +332,17 @@ fn a_sub_goal_pushed_off_a_corner_behind_the_robot_is_not_taken() {
 }
 
 #[test]
+fn the_crossing_gate_times_a_wait_from_when_the_robot_reaches_the_hold_point() {
+    // nav-dev2's rooms-1m-4002 at mover phase 15 s, astar-ga-dwa: the path runs along the edge
+    // of a patrol's lane before it crosses it, so the gate's hold point moved on with the robot
+    // for 10 s while it drove toward it; that counted as a hold longer than
+    // `movement_time_allowance`, the gate went off, and the robot drove into the lane as the
+    // patrol turned back (hit while moving at 65.6 s). A wait is now timed from when the robot
+    // comes to the hold point or stands.
+    reached_without_collision("nav-dev2", "dev2-rooms-1m-4002", 15.0, Method::AStarGaDwa);
+}
+
+#[test]
 fn a_robot_in_a_lane_slows_down_when_nothing_at_the_crossing_speed_is_admissible() {
     // nav-train3's caves-5cm-10005 at mover phase 9 s, m-astar-dwa: in a tracked mover's lane
     // the DWA's speeds start at the crossing speed (`Dwa::set_speed_floor`). When none of them
