@@ -1256,9 +1256,9 @@ impl Navigator {
     /// the path. When that point is nearer than `d_th`, the farthest such point among the grid
     /// path's cell centres ahead (within three look-ahead distances) is taken if it is farther:
     /// the smoothed path cuts corners that the cell centres keep clear of. A point within two
-    /// local cells of the robot is no sub-goal (then the pushed chosen one). The grid path hugs
-    /// obstacle corners closer than the collision radius; this keeps the sub-goal one the DWA
-    /// can reach.
+    /// local cells of the robot is no sub-goal (then the pushed chosen one). Path points on
+    /// obstacle corners lie closer to them than the collision radius; this keeps the sub-goal
+    /// one the DWA can reach.
     fn reachable_subgoal(&self, pose: Pose, p: &Perception, chosen: (f64, f64)) -> (f64, f64) {
         let r = self.dwa.config().collision_radius;
         let pos = (pose.x, pose.y);
