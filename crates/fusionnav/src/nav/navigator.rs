@@ -1067,9 +1067,7 @@ impl Navigator {
         self.path_buf = path;
         // Waiting, not still on its way to the hold point (which moves on with a robot driving
         // along a lane's edge): come to it, or standing.
-        let waiting = hold.is_some_and(|h| {
-            h <= 0.25 * self.config.d_th || v0 <= 0.05 * self.dwa.config().max_speed
-        });
+        let waiting = hold.is_some_and(|h| h <= 0.25 * self.config.d_th || self.standing(v0));
         if self.hold_expired(time, pose, waiting) {
             return None;
         }
@@ -1186,17 +1184,19 @@ impl Navigator {
         limit
     }
 
+    /// Whether the robot counts as standing at speed `v` (m/s): below 5% of `max_speed`.
+    fn standing(&self, v: f64) -> bool {
+        v.abs() <= 0.05 * self.dwa.config().max_speed
+    }
+
     /// The yield rule's way out of a tracked mover's lane
     /// ([`lane_exit`](super::following::lane_exit)), while the robot is
     /// standing (below 5% of `max_speed`) or braked in the last cycle, or already yielding.
     fn lane_exit(&self, state: &RobotState, p: &Perception) -> Option<(f64, f64)> {
-        let c = self.dwa.config();
-        if state.twist.v.abs() > 0.05 * c.max_speed
-            && self.braking_since.is_none()
-            && !self.yielding
-        {
+        if !self.standing(state.twist.v) && self.braking_since.is_none() && !self.yielding {
             return None;
         }
+        let c = self.dwa.config();
         let rule = super::following::LaneRule {
             collision_radius: c.collision_radius,
             mover_radius: c.mover_radius(),
@@ -1272,8 +1272,11 @@ impl Navigator {
             let q = reachable_point(p.field, p.fine, pos, raw, r, margin, shift, node)?;
             if q == raw || ahead(q) {
                 Some(q)
-            } else {
+            } else if node {
+                // The raw point was not tried first (it was, and failed, when not a node).
                 segment_is_clear(p.field, p.fine, pos, raw, r).then_some(raw)
+            } else {
+                None
             }
         };
         let (margin, shift) = self.push_limits(p, chosen);
