@@ -1048,7 +1048,9 @@ impl Navigator {
     /// `movement_time_allowance` turns the gate off for as long.
     fn crossing_hold(&mut self, time: f64, state: &RobotState) -> Option<f64> {
         let pose = state.pose;
-        let movers = self.movers_to_hold_for(self.config.crossing_gate, time)?;
+        if !self.holds_for_movers(self.config.crossing_gate, time) {
+            return None;
+        }
         let c = self.dwa.config();
         let v0 = state.twist.v.max(0.0);
         let fast = c.max_speed;
@@ -1063,7 +1065,7 @@ impl Navigator {
             reach_time: c.predict_time,
         };
         let path = self.path_from(pose);
-        let hold = super::crossing::hold_distance(&path, v0, &movers, &rule);
+        let hold = super::crossing::hold_distance(&path, v0, self.tracker.movers(), &rule);
         self.path_buf = path;
         // Waiting, not still on its way to the hold point (which moves on with a robot driving
         // along a lane's edge): come to it, or standing.
@@ -1082,18 +1084,18 @@ impl Navigator {
             .min(self.config.lookahead / c.predict_time.max(1e-9))
     }
 
-    /// The tracked movers the crossing gate or the speed plan (`on`: switched on) holds the
-    /// robot for; `None` while it is off, after a hold that lasted too long, or with no mover.
-    fn movers_to_hold_for(&mut self, on: bool, time: f64) -> Option<Vec<super::crossing::Mover>> {
+    /// Whether the crossing gate or the speed plan (`on`: switched on) holds the robot for the
+    /// tracked movers ([`Tracker::movers`]) in this cycle: not while it is off, after a hold
+    /// that lasted too long, or with no mover.
+    fn holds_for_movers(&mut self, on: bool, time: f64) -> bool {
         if !on {
-            return None;
+            return false;
         }
-        let movers = self.tracker.movers();
-        if time < self.gate_off_until || movers.is_empty() {
+        if time < self.gate_off_until || self.tracker.movers().is_empty() {
             self.holding_since = None;
-            return None;
+            return false;
         }
-        Some(movers)
+        true
     }
 
     /// The remaining global path from the robot's position, in `path_buf`'s storage (to be put
@@ -1139,7 +1141,9 @@ impl Navigator {
         p: &Perception,
         subgoal: (f64, f64),
     ) -> Option<f64> {
-        let movers = self.movers_to_hold_for(self.config.speed_plan, time)?;
+        if !self.holds_for_movers(self.config.speed_plan, time) {
+            return None;
+        }
         let c = self.dwa.config();
         let pose = state.pose;
         let v0 = state.twist.v.max(0.0);
@@ -1174,7 +1178,7 @@ impl Navigator {
         };
         let limit = self
             .speed_planner
-            .plan(&path, v0, turn, true, &movers, &rule);
+            .plan(&path, v0, turn, true, self.tracker.movers(), &rule);
         self.path_buf = path;
         let standing =
             limit.is_some_and(|v| v < 0.05 * rule.max_speed) && v0 < 0.05 * rule.max_speed;
@@ -1646,8 +1650,8 @@ impl Navigator {
         let patrols: Vec<Lane> = self
             .tracker
             .movers()
-            .into_iter()
-            .filter_map(|m| match m {
+            .iter()
+            .filter_map(|m| match *m {
                 super::crossing::Mover::Patrol(q) => Some((q.a, q.b, q.radius + r_mover + margin)),
                 super::crossing::Mover::Walking { .. } => None,
             })

@@ -313,6 +313,8 @@ pub struct Tracker {
     pairs: Vec<(f64, usize, usize)>,
     taken: Vec<bool>,
     memories: Vec<LostTrack>,
+    /// [`movers`](Self::movers), built at each update.
+    moving: Vec<Mover>,
 }
 
 impl Tracker {
@@ -332,6 +334,7 @@ impl Tracker {
         if c.external {
             self.out.clear();
             self.out.extend_from_slice(detections);
+            self.moving = self.build_movers();
             return;
         }
         self.pairs.clear();
@@ -432,6 +435,7 @@ impl Tracker {
             let since = t - m.lost_at;
             (since <= 2.0 * walk.length() / walk.speed).then(|| walk.circle_at(since))
         }));
+        self.moving = self.build_movers();
     }
 
     /// The tracked obstacles at the last update, with their estimated velocities (a track not
@@ -445,7 +449,12 @@ impl Tracker {
     /// walker whose circle says where it turns back ([`Circle::turn_back`], as the simulator's
     /// perfect tracker gives it) is a patrol that turns there and then walks back without
     /// turning again (the far end of its walk is not known).
-    pub fn movers(&self) -> Vec<Mover> {
+    pub fn movers(&self) -> &[Mover] {
+        &self.moving
+    }
+
+    /// [`movers`](Self::movers) from the tracks and detections of the last update.
+    fn build_movers(&self) -> Vec<Mover> {
         let turn_speed = self.config.turn_speed;
         let walking = |c: &Circle| {
             (c.vx.hypot(c.vy) > turn_speed).then_some(Mover::Walking {
@@ -572,7 +581,7 @@ mod tests {
             velocity: (0.0, -0.6),
             radius: 0.4,
         };
-        assert_eq!(tracker.movers(), vec![walking]);
+        assert_eq!(tracker.movers(), [walking]);
         // One that says where it turns back (the perfect tracker's) walks there and back.
         tracker.update(0.8, &[patrol]);
         let [Mover::Patrol(p)] = tracker.movers()[..] else {

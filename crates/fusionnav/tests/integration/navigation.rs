@@ -424,20 +424,22 @@ fn reached_in_dev3(name: &str, phase: f64) -> Episode {
 
 #[test]
 fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
-    // Development scenario dev3-maze-1m-7004 at mover phase 6 s (experiments/nav-dev3), with
-    // the crossing gate off: the robot waits at a patrol's lane and the progress checker fires
-    // twice. With session 17's recoveries the second was a spin, which turned the robot on the
-    // lane's edge, where the patrol hit it standing (53.2 s). Near a tracked mover, spin and
-    // wait leave the command to the DWA (`wait-for-mover`), which watches the patrol and goes
-    // when the way is clear (62.1 s). (Until session 19 this test ran maze-1m-7005, where the
-    // robot then got through with one clear-and-replan.) The crossing gate, on by default since
+    // Development scenario dev2-open-1m-4003 at mover phase 0 s (experiments/nav-dev2), with
+    // the crossing gate off: the robot waits for a mover and the progress checker fires twice
+    // (29.7 s, 39.7 s). Near a tracked mover, spin and wait leave the command to the DWA
+    // (`wait-for-mover`), which watches the mover and goes when the way is clear (59.1 s).
+    // With session 17's recoveries the second was a spin, which on dev3-maze-1m-7004 turned
+    // the robot on a lane's edge, where the patrol hit it standing; that scenario ran this
+    // test until session 23, when the DWA braked instead of taking an escape it did not need
+    // and the robot got through there with one clear-and-replan (before session 19 the same
+    // happened on maze-1m-7005). The crossing gate, on by default since
     // session 20, holds robots outside a lane before the progress checker fires; with it, no
     // nav-dev3 run at any of the seven phases waited for a mover in a recovery when that was
     // looked at in session 20.
-    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
-    let mut s = Scenario::load(&dir.join("dev3-maze-1m-7004.toml"))
+    let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev2");
+    let mut s = Scenario::load(&dir.join("dev2-open-1m-4003.toml"))
         .unwrap_or_else(|e| panic!("{e}"))
-        .with_mover_phase(6.0);
+        .with_mover_phase(0.0);
     s.navigator.crossing_gate = false;
     let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
     assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);

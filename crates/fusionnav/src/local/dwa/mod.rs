@@ -48,7 +48,10 @@
 //!    followed on straight for the check's hold (one that a mover then reaches, say running
 //!    ahead of a faster one along its lane, is no way out), and with no admissible sample the
 //!    rollout that meets a mover latest is taken instead of braking (of those that meet it as
-//!    late, the slowest, and of those the one that ends nearest the sub-goal and faces it).
+//!    late, the slowest, and of those the one that ends nearest the sub-goal and faces it),
+//!    unless braking now stops the robot clear of every mover as the rollouts predict them (a
+//!    patrol may turn back): then it brakes. (Taking the escape then, as before, drove robots
+//!    that could have stopped beside a lane into it as the patrol came.)
 //!
 //! The parts: [`window`] (V_s, V_d, samples, stopping distance), [`rollout`]
 //! (the trajectory generator's rollouts and their checks), [`evaluate`] (eq. 11) and the critics.
@@ -190,6 +193,8 @@ pub struct Dwa {
     circle_thr2: Vec<f64>,
     circle_min2: Vec<f64>,
     circle_near2: Vec<f64>,
+    /// Per-circle thresholds of the braking check when nothing is admissible (scratch).
+    circle_stand2: Vec<f64>,
     circle_speed: Vec<f64>,
     evals: Vec<Evaluation>,
     best: Vec<Pose>,
@@ -211,6 +216,7 @@ impl Dwa {
             circle_thr2: Vec::new(),
             circle_min2: Vec::new(),
             circle_near2: Vec::new(),
+            circle_stand2: Vec::new(),
             circle_speed: Vec::new(),
             evals: Vec::new(),
             best: Vec::new(),
@@ -377,6 +383,7 @@ impl LocalPlanner for Dwa {
                     accel: l.accel,
                     hold: l.step_dt * l.steps as f64,
                     step: (2.0 * l.step_dt).max(0.1),
+                    swept: false,
                 },
                 state.twist.v,
             )),
@@ -414,17 +421,20 @@ impl LocalPlanner for Dwa {
         .choose(&mut ctx, &mut out);
         // 4. The command.
         match chosen {
-            // Committed (a predicted mover reaches the robot wherever it stops) and nothing is
-            // admissible: braking waits for the hit; the rollout that meets the mover latest
-            // gets out of its way, if anything does, or speeding up does, if it meets none.
+            // Nothing is admissible. Braking now stops clear of every mover as the rollouts
+            // predict them: brake. Otherwise (committed: a mover reaches the robot wherever it
+            // stops) braking waits for the hit; the rollout that meets the mover latest gets
+            // out of its way, if anything does, or speeding up does, if it meets none.
             None => {
-                out.twist = match escape {
-                    Some((_, _, _, twist)) => {
-                        cycle::ramp_escape(&ctx, &l, &self.w_samples, state.twist.v, goal)
-                            .unwrap_or(twist)
-                    }
-                    None => self.brake(state.twist),
-                };
+                let stand2 = &mut self.circle_stand2;
+                out.twist =
+                    match escape.filter(|_| !ctx.brakes_safely(start, state.twist.v, stand2)) {
+                        Some((_, _, _, twist)) => {
+                            cycle::ramp_escape(&ctx, &l, &self.w_samples, state.twist.v, goal)
+                                .unwrap_or(twist)
+                        }
+                        None => self.brake(state.twist),
+                    };
                 out.braking = true;
                 out.clearance = start_clearance;
             }

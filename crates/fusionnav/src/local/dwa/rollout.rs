@@ -150,6 +150,9 @@ pub(super) struct BrakeCheck {
     pub hold: f64,
     /// Check interval, s (positive).
     pub step: f64,
+    /// Check against the rollouts' prediction ([`Circle::squared_distance_at`]: a patrol may
+    /// turn back) instead of the constant-velocity centre.
+    pub swept: bool,
 }
 
 impl BrakeCheck {
@@ -179,19 +182,25 @@ impl BrakeCheck {
                 s_stop
             } * dir;
             let (x, y) = (pose.x + dist * c, pose.y + dist * s);
-            !hits(circles, thr2, x, y, t0 + tau)
+            !hits(circles, thr2, x, y, t0 + tau, self.swept)
         })
     }
 }
 
 /// Whether a pose at (`x`, `y`) at time `t` comes closer than `thr2` to any circle's prediction
-/// (as the rollouts' own check: a hit is a squared distance below the threshold).
+/// (as the rollouts' own check: a hit is a squared distance below the threshold): its
+/// constant-velocity centre, or with `swept` the rollouts' prediction.
 #[inline]
-fn hits(circles: &[Circle], thr2: &[f64], x: f64, y: f64, t: f64) -> bool {
+fn hits(circles: &[Circle], thr2: &[f64], x: f64, y: f64, t: f64, swept: bool) -> bool {
     circles.iter().zip(thr2).any(|(o, &t2)| {
-        let (ox, oy) = o.at(t);
-        let (dx, dy) = (x - ox, y - oy);
-        dx * dx + dy * dy < t2
+        let d2 = if swept {
+            o.squared_distance_at(x, y, t)
+        } else {
+            let (ox, oy) = o.at(t);
+            let (dx, dy) = (x - ox, y - oy);
+            dx * dx + dy * dy
+        };
+        d2 < t2
     })
 }
 
@@ -264,6 +273,41 @@ impl<'a> RolloutCtx<'a> {
         (ctx, start_clearance)
     }
 
+    /// Whether braking now from `pose` at speed `v` (m/s) straight on and standing keeps the
+    /// collision radius from the known obstacles and from every mover as the rollouts predict
+    /// it (a patrol may turn back: [`BrakeCheck::swept`]; a mover seen as a point, the clearance
+    /// cap more); true without the stopping check. `thr2` is scratch.
+    pub(super) fn brakes_safely(&self, pose: Pose, v: f64, thr2: &mut Vec<f64>) -> bool {
+        let Some(check) = self.check else {
+            return true;
+        };
+        let (s, c) = pose.theta.sin_cos();
+        let stop = 0.5 * v * v.abs() / check.accel;
+        let static_thr2 = self.static_thr2_cells * self.lookup.res2;
+        // Every half cell along the way.
+        let n = (2.0 * stop.abs() / self.lookup.res2.sqrt()).ceil() as usize;
+        let clear = (1..=n).all(|i| {
+            let d = stop * i as f64 / n as f64;
+            self.lookup
+                .squared(pose.x + d * c, pose.y + d * s)
+                .is_some_and(|d2| d2 >= static_thr2)
+        });
+        let swept = BrakeCheck {
+            swept: true,
+            ..check
+        };
+        // A point (radius 0: a scan return on a body of unknown size, as the ROS nodes hand
+        // them on) is held to its time-to-collision zone, a clearance cap farther.
+        thr2.clear();
+        thr2.extend(
+            self.circles
+                .iter()
+                .zip(self.circle_thr2.iter().zip(self.circle_near2))
+                .map(|(o, (&t2, &near2))| if circle_radius(o) > 0.0 { t2 } else { near2 }),
+        );
+        clear && swept.is_safe(pose, v, 0.0, self.circles, thr2)
+    }
+
     /// Whether the robot at `pose` moving at `v` (m/s), `t0` s from now, can stop or pass safely
     /// (see [`BrakeCheck`]).
     pub(super) fn has_safe_way(&self, check: &BrakeCheck, pose: Pose, v: f64, t0: f64) -> bool {
@@ -283,7 +327,7 @@ impl<'a> RolloutCtx<'a> {
             self.lookup
                 .squared(x, y)
                 .is_some_and(|d2| d2 >= static_thr2)
-                && !hits(circles, thr2, x, y, t0 + tau)
+                && !hits(circles, thr2, x, y, t0 + tau, check.swept)
         });
         let d = v * check.hold;
         let on = Pose::new(pose.x + d * c, pose.y + d * s, pose.theta);
@@ -319,7 +363,14 @@ impl<'a> RolloutCtx<'a> {
                     driving = false;
                 }
             }
-            if hits(self.circles, self.circle_thr2, at.0, at.1, t_end + tau) {
+            if hits(
+                self.circles,
+                self.circle_thr2,
+                at.0,
+                at.1,
+                t_end + tau,
+                check.swept,
+            ) {
                 return t_end + tau;
             }
         }
@@ -565,6 +616,7 @@ mod tests {
             accel: 0.5,
             hold: 2.0,
             step: 0.1,
+            swept: false,
         };
         // A mover 3 m to the east of the crossing at (0, 2), walking west at 1 m/s along y = 2.
         let mover = [Circle::new(3.0, 2.0, 0.3).with_velocity(-1.0, 0.0)];
@@ -588,6 +640,7 @@ mod tests {
             accel: 0.5,
             hold: 2.0,
             step: 0.1,
+            swept: false,
         };
         // The robot at (5, 4) drives north at 1 m/s; a mover walks west along y = 5 at 1 m/s
         // and reaches x = 5 after 3.5 s: braking stops the robot at y = 5, in its way, while
@@ -618,6 +671,7 @@ mod tests {
             accel: 0.5,
             hold: 2.0,
             step: 0.1,
+            swept: false,
         };
         let mover = [Circle::new(3.2, 5.0, 0.3).with_velocity(1.0, 0.0)];
         let east = Pose::new(5.0, 5.0, 0.0);

@@ -587,3 +587,35 @@ fn a_committed_robot_turns_toward_its_goal_when_every_escape_meets_the_mover_as_
         assert!(out.twist.omega * turn > 0.0, "goal {goal:?}: {out:?}");
     }
 }
+
+#[test]
+fn a_robot_that_can_stop_clear_of_a_patrol_brakes_rather_than_drive_into_its_lane() {
+    // Driving west at 0.3 m/s, 1.5 m east of a patrol's lane (x = 8.5) that the patrol walks
+    // north along toward the robot's line, and may turn back on at any moment: every rollout
+    // (3 s, 0.8 m or more) ends in the lane as the patrol comes, while braking stops the robot
+    // 1.35 m from the lane, clear of it (1.15 m). Before, nothing admissible meant the
+    // committed escape, and the robot drove on into the lane; now it brakes until a way at
+    // its lower speed is admissible.
+    let grid = OccupancyGrid::new(30, 30, 1.0).unwrap();
+    let field = DistanceField::new(&grid);
+    let mut dwa = Dwa::new(DwaConfig::default()).unwrap();
+    let west = std::f64::consts::PI;
+    let mut state = RobotState::new(Pose::new(10.0, 10.0, west), Twist::new(0.3, 0.0));
+    for k in 0.. {
+        let t = k as f64 * 0.1;
+        let patrol = [Circle::new(8.5, 8.0 + 0.5 * t, 0.5)
+            .with_velocity(0.0, 0.5)
+            .with_turn_back(0.0)];
+        let view = LocalView::new(&field, &grid)
+            .with_dynamic(&patrol)
+            .with_prediction(true);
+        let out = dwa.compute(&state, (2.0, 10.0), &view);
+        if !out.braking {
+            break;
+        }
+        assert_eq!(out.twist, dwa.brake(state.twist), "cycle {k}");
+        state = RobotState::new(integrate(state.pose, out.twist, 0.1), out.twist);
+    }
+    assert!(state.twist.v < 0.1, "{state:?}");
+    assert!(state.pose.x - 8.5 > 1.15, "{state:?}");
+}
