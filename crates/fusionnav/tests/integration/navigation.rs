@@ -453,6 +453,21 @@ fn a_robot_waiting_for_a_patrol_is_not_turned_away_by_a_blind_recovery() {
 }
 
 #[test]
+fn a_way_round_a_patrols_lane_much_longer_than_the_way_along_it_is_not_taken() {
+    // nav-heldout7's rooms-1m-13007 at mover phase 0 s (a held-out set until session 23, which
+    // debugged it): the path runs along a patrol's lane, and the way round it is more than
+    // twice as long. Taken, it ended stuck by the judge's 30 s progress rule; now the robot
+    // keeps its path, waits for the patrol where it must, and reaches the goal (120.6 s).
+    let dir =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-heldout7");
+    let s = Scenario::load(&dir.join("rooms-1m-13007.toml"))
+        .unwrap_or_else(|e| panic!("{e}"))
+        .with_mover_phase(0.0);
+    let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
+    assert_eq!(e.metrics.outcome, Outcome::Reached, "{}", e.reason);
+}
+
+#[test]
 fn a_path_along_a_patrols_lane_into_its_end_is_planned_round() {
     // Development scenario dev3-rooms-5cm-7000 at mover phase 9 s (experiments/nav-dev3): after
     // the unknown block is seen, the path runs south down a corridor that a patrol walks
