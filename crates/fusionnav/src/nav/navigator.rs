@@ -775,7 +775,7 @@ impl Navigator {
     ) -> bool {
         let limit = self.detour_limit.take();
         match result {
-            Ok(plan) if limit.is_some_and(|l| plan_length(known, &plan) > l) => {
+            Ok(plan) if limit.is_some_and(|l| plan.metrics(known.resolution()).length > l) => {
                 // A detour round a patrol's lane much longer than the way along it: waiting
                 // for the patrol is quicker.
                 self.avoid.clear();
@@ -1677,14 +1677,15 @@ impl Navigator {
             .into_iter()
             .filter(|&(a, b, w)| super::crossing::runs_along(&path, a, b, w))
             .collect();
+        if lanes.is_empty() {
+            self.path_buf = path;
+            return false;
+        }
         let length: f64 = path
             .windows(2)
             .map(|w| (w[1].0 - w[0].0).hypot(w[1].1 - w[0].1))
             .sum();
         self.path_buf = path;
-        if lanes.is_empty() {
-            return false;
-        }
         // The whole remaining path: the lane may lie farther on than a look-ahead.
         self.avoid_lane_cells(&lanes, time, pose, p, f64::INFINITY);
         self.detour_limit = Some(DETOUR_FACTOR * length);
@@ -1870,17 +1871,6 @@ fn cell_at(grid: &OccupancyGrid, x: f64, y: f64) -> Result<Cell, Cell> {
 /// A patrol-lane replan is adopted only when its path is at most this many times as long as
 /// the remaining path it replaces.
 const DETOUR_FACTOR: f64 = 1.5;
-
-/// The length (m) of `plan`'s waypoints' cell centres on `known`.
-fn plan_length(known: &OccupancyGrid, plan: &Plan) -> f64 {
-    plan.waypoints
-        .windows(2)
-        .map(|w| {
-            let (a, b) = (known.cell_center(w[0]), known.cell_center(w[1]));
-            (b.0 - a.0).hypot(b.1 - a.1)
-        })
-        .sum()
-}
 
 #[cfg(test)]
 mod tests {

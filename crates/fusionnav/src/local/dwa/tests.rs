@@ -601,7 +601,8 @@ fn a_robot_that_can_stop_clear_of_a_patrol_brakes_rather_than_drive_into_its_lan
     let mut dwa = Dwa::new(DwaConfig::default()).unwrap();
     let west = std::f64::consts::PI;
     let mut state = RobotState::new(Pose::new(10.0, 10.0, west), Twist::new(0.3, 0.0));
-    for k in 0.. {
+    let mut stopped_braking = false;
+    for k in 0..100 {
         let t = k as f64 * 0.1;
         let patrol = [Circle::new(8.5, 8.0 + 0.5 * t, 0.5)
             .with_velocity(0.0, 0.5)
@@ -611,11 +612,13 @@ fn a_robot_that_can_stop_clear_of_a_patrol_brakes_rather_than_drive_into_its_lan
             .with_prediction(true);
         let out = dwa.compute(&state, (2.0, 10.0), &view);
         if !out.braking {
+            stopped_braking = true;
             break;
         }
         assert_eq!(out.twist, dwa.brake(state.twist), "cycle {k}");
         state = RobotState::new(integrate(state.pose, out.twist, 0.1), out.twist);
     }
+    assert!(stopped_braking, "still braking after 10 s: {state:?}");
     assert!(state.twist.v < 0.1, "{state:?}");
     assert!(state.pose.x - 8.5 > 1.15, "{state:?}");
 }
