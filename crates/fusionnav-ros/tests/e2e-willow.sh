@@ -12,5 +12,7 @@ export GOAL_X=45.0 GOAL_Y=17.5 GOAL_TOLERANCE=0.25 MAX_SPEED=0.6 CONTROL_RATE=10
 export NAV_PARAMS="_robot/radius:=0.2 _robot/sensor_range:=4.0 _dwa/max_speed:=0.6 \
 _dwa/collision_radius:=0.28 _dwa/clearance_cap:=0.5 _navigator/d_th:=0.4 _navigator/lookahead:=1.0 \
 _goal_tolerance:=0.25 _local_resolution:=0.05"
-export E2E_TIMEOUT="${E2E_TIMEOUT:-240}"
+# 400 s: the robot drives the corridor in 152-156 s of simulated time (76 s before session
+# 24, when it began to slow for what may come out of the doors along it).
+export E2E_TIMEOUT="${E2E_TIMEOUT:-400}"
 exec bash "$HERE/e2e.sh" "$REPO/experiments/robot-scale/willow-corridor.toml"

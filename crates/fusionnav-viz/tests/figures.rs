@@ -409,11 +409,14 @@ fn the_viewer_data_carries_the_recoveries_with_their_reasons() {
     // Development scenario dev3-maze-1m-7000 at mover phase 6 s (experiments/nav-dev3): the
     // robot waits near a patrol and the progress checker fires (a clear-and-replan). (Until
     // session 22 this was maze-1m-7005, where the crossing gate now times the robot's wait at
-    // a lane's edge from when it gets there, and no recovery is needed.)
+    // a lane's edge from when it gets there, and no recovery is needed.) With session 24's cap
+    // for movers hidden behind corners (off here) the robot meets the patrol at another moment
+    // of its walk and needs no recovery there either.
     let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../experiments/nav-dev3");
-    let s = Scenario::load(&dir.join("dev3-maze-1m-7000.toml"))
+    let mut s = Scenario::load(&dir.join("dev3-maze-1m-7000.toml"))
         .unwrap_or_else(|e| panic!("{e}"))
         .with_mover_phase(6.0);
+    s.navigator.hidden_mover_speed = 0.0;
     let e = run_episode(&s, Method::AStarGaDwa, None).unwrap();
     let data = fusionnav_viz::viewer::episode_data(&s, &e);
     let recoveries = data["recoveries"].as_array().expect("a recoveries array");

@@ -49,6 +49,7 @@ impl<'a> BenchNavConfig<'a> {
                 ("--exact-movers", args.exact_movers),
                 ("--coast", args.coast),
                 ("--walker-turn-back", args.walker_turn_back.is_some()),
+                ("--hidden-mover-speed", args.hidden_mover_speed.is_some()),
                 ("--mover-visibility", args.mover_visibility.is_some()),
                 ("--mover-phases", args.phases.given()),
             ] {
@@ -99,6 +100,16 @@ impl<'a> BenchNavConfig<'a> {
             };
             if let Err((_, _, rule)) = tracker.validate() {
                 return Err(usage!("--walker-turn-back {d}: {rule} (m)"));
+            }
+        }
+        if let Some(u) = args.hidden_mover_speed {
+            // The navigator's own rule for the field, named by the flag.
+            let nav = fusionnav::nav::NavigatorConfig {
+                hidden_mover_speed: u,
+                ..Default::default()
+            };
+            if let Err(e) = nav.validate() {
+                return Err(usage!("--hidden-mover-speed {u}: {}", e.reason));
             }
         }
         let Some(dir) = args.dir.as_deref().or(args.barn.as_deref()) else {
@@ -160,6 +171,9 @@ pub fn run(args: &BenchNavArgs, cfg: &RunConfig) -> Result<ExitCode> {
         s.sim.mover_visibility = args.mover_visibility.or(s.sim.mover_visibility);
         if let Some(d) = args.walker_turn_back {
             s.navigator.tracker.walker_turn_back = d;
+        }
+        if let Some(u) = args.hidden_mover_speed {
+            s.navigator.hidden_mover_speed = u;
         }
     }
     let lengths = reference

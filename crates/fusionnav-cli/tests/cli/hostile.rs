@@ -720,6 +720,20 @@ fn navigation_benchmark_settings_out_of_range_are_refused_with_the_flag_named() 
             vec!["--walker-turn-back NaN", "must be a number >= 0"],
         ),
         (
+            vec!["bench-nav", set, "--hidden-mover-speed=-0.5"],
+            vec![
+                "--hidden-mover-speed -0.5",
+                "must be a finite number >= 0 (m/s)",
+            ],
+        ),
+        (
+            vec!["bench-nav", set, "--hidden-mover-speed", "inf"],
+            vec![
+                "--hidden-mover-speed inf",
+                "must be a finite number >= 0 (m/s)",
+            ],
+        ),
+        (
             vec!["bench-nav", set, "--mover-visibility", "x-ray"],
             vec!["unknown mover visibility `x-ray`: expected centre or silhouette"],
         ),

@@ -20,7 +20,7 @@
 pub mod polyline;
 pub mod raycast;
 
-pub use polyline::Polyline;
+pub use polyline::{samples_along, Polyline};
 pub use raycast::GridRay;
 
 use std::f64::consts::{PI, TAU};

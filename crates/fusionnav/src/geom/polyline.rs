@@ -109,6 +109,39 @@ impl Polyline {
     }
 }
 
+/// Points along the polyline `path` every `step` metres (each segment split evenly, its end the
+/// next one's start) up to `limit`, and its last point: (arc length, point).
+///
+/// ```
+/// use fusionnav::geom::samples_along;
+/// let pts = samples_along(&[(0.0, 0.0), (1.0, 0.0)], 0.5, f64::INFINITY);
+/// assert_eq!(pts, vec![(0.0, (0.0, 0.0)), (0.5, (0.5, 0.0)), (1.0, (1.0, 0.0))]);
+/// ```
+pub fn samples_along(path: &[(f64, f64)], step: f64, limit: f64) -> Vec<(f64, (f64, f64))> {
+    let mut out = Vec::new();
+    let mut base = 0.0;
+    for w in path.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let len = (b.0 - a.0).hypot(b.1 - a.1);
+        let n = (len / step).ceil().max(1.0) as usize;
+        for k in 0..n {
+            let u = k as f64 / n as f64;
+            out.push((
+                base + u * len,
+                (a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1)),
+            ));
+        }
+        base += len;
+        if base > limit {
+            return out;
+        }
+    }
+    if let Some(&last) = path.last() {
+        out.push((base, last));
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

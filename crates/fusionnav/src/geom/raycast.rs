@@ -4,7 +4,7 @@
 //! A [`GridRay`] starts in the cell holding its start point and steps into the next cell across
 //! the edge the ray crosses first; its parameter `t` advances by `1 / |d|` per cell boundary on
 //! each axis (`d` the direction in cells). Callers decide what a step means: the simulated
-//! sensor's line of sight ([`is_visible`](crate::sim::sensor::is_visible)) takes corner crossings
+//! sensor's line of sight ([`is_visible`]) takes corner crossings
 //! diagonally ([`GridRay::at_corner`], [`GridRay::step_corner`]); the laser scan
 //! ([`cast_static`](crate::sim::scan::cast_static), the marking and clearing of
 //! [`ScanMarks`](crate::sim::scan::ScanMarks)) always steps across an edge.
@@ -26,6 +26,9 @@
 //! assert_eq!(cells, vec![(0, 0), (1, 0), (2, 0), (2, 1), (3, 1)]);
 //! assert_eq!(ray.exit(), 3.5); // it leaves (3, 1) across x = 4, at t = 3.5
 //! ```
+
+use super::Point;
+use crate::grid::{Cell, OccupancyGrid};
 
 /// The state of a ray walking a grid cell by cell (see the [module docs](self)). Cells may lie
 /// off any grid; the caller checks them.
@@ -87,10 +90,12 @@ impl GridRay {
     }
 
     /// Whether the ray leaves the current cell through a corner: both boundaries are crossed at
-    /// the same parameter, to within a relative `1e-12`.
+    /// the same parameter, to within a relative `1e-12` (never along an axis, where one of them
+    /// is never crossed).
     #[inline]
     pub fn at_corner(&self) -> bool {
-        (self.t_max_x - self.t_max_y).abs() <= 1e-12 * (1.0 + self.t_max_x.abs())
+        let (x, y) = (self.t_max_x, self.t_max_y);
+        x.is_finite() && y.is_finite() && (x - y).abs() <= 1e-12 * (1.0 + x.abs())
     }
 
     /// The two cells beside the corner the ray leaves through: the next cell along x, then the
@@ -126,6 +131,66 @@ impl GridRay {
     }
 }
 
+/// Whether the straight segment from world point `from` to world point `to` crosses no blocked
+/// cell of `grid` other than `target` (the cell being looked at) and the cell `from` lies in.
+///
+/// The segment is traced cell by cell ([`GridRay`], Amanatides-Woo). Where it passes exactly through a cell
+/// corner it is blocked only if both cells beside the corner are blocked. Segments leaving the
+/// grid are blocked.
+///
+/// ```
+/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
+/// use fusionnav::geom::raycast::is_visible;
+/// let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
+/// grid.set(Cell::new(2, 2), CellState::Occupied);
+/// grid.set(Cell::new(4, 2), CellState::Occupied);
+/// assert!(!is_visible(&grid, (0.5, 2.5), (4.5, 2.5), Some(Cell::new(4, 2)))); // hidden
+/// assert!(is_visible(&grid, (0.5, 2.5), (2.5, 2.5), Some(Cell::new(2, 2)))); // the wall
+/// assert!(is_visible(&grid, (0.5, 0.5), (4.5, 0.5), None));
+/// assert!(is_visible(&grid, (0.5, 0.5), (0.5, 4.5), None)); // along a column too
+/// ```
+pub fn is_visible(grid: &OccupancyGrid, from: Point, to: Point, target: Option<Cell>) -> bool {
+    let (ax, ay) = grid.world_to_grid(from.0, from.1);
+    let (bx, by) = grid.world_to_grid(to.0, to.1);
+    if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
+        return false;
+    }
+    let inside = |(x, y): (i64, i64)| grid.contains(x, y);
+    let end = (bx.floor() as i64, by.floor() as i64);
+    let mut ray = GridRay::new((ax, ay), (bx - ax, by - ay));
+    if !inside(ray.cell()) || !inside(end) {
+        return false;
+    }
+    let blocked = |(x, y): (i64, i64)| -> bool {
+        if !inside((x, y)) {
+            return true;
+        }
+        let c = Cell::new(x as u32, y as u32);
+        Some(c) != target && grid.is_blocked(c)
+    };
+    // At most |dx| + |dy| steps in cells; the bound guards against rounding.
+    let (x, y) = ray.cell();
+    let budget = (end.0 - x).abs() + (end.1 - y).abs() + 2;
+    for _ in 0..budget {
+        if ray.cell() == end {
+            return true;
+        }
+        if ray.at_corner() {
+            let [side_x, side_y] = ray.corner_sides();
+            if blocked(side_x) && blocked(side_y) {
+                return false;
+            }
+            ray.step_corner();
+        } else {
+            ray.step();
+        }
+        if ray.cell() != end && blocked(ray.cell()) {
+            return false;
+        }
+    }
+    ray.cell() == end
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -141,6 +206,14 @@ mod tests {
             assert_eq!(east.cell(), (k, 0));
             assert_eq!(west.cell(), (-k, 0));
             assert!(!east.at_corner());
+        }
+        // Along a column, the x boundary is never crossed: no corner (it once looked like one,
+        // both parameters infinite apart by an infinite tolerance).
+        let mut north = GridRay::new((0.5, 0.5), (0.0, 1.0));
+        for k in 1..=5 {
+            assert!(!north.at_corner());
+            north.step();
+            assert_eq!(north.cell(), (0, k));
         }
     }
 

@@ -33,7 +33,7 @@
 //! ```
 
 use super::following::braking_distance;
-use crate::geom::point_segment_distance;
+use crate::geom::{point_segment_distance, samples_along};
 use crate::local::Circle;
 
 /// A patrol as the tracker sees it: walking to and fro between `a` and `b`.
@@ -185,32 +185,6 @@ pub struct CrossingRule {
     pub reach_time: f64,
 }
 
-/// Points along `path` every `step` metres up to `limit`: (arc length, point).
-fn samples(path: &[(f64, f64)], step: f64, limit: f64) -> Vec<(f64, (f64, f64))> {
-    let mut out = Vec::new();
-    let mut base = 0.0;
-    for w in path.windows(2) {
-        let (a, b) = (w[0], w[1]);
-        let len = (b.0 - a.0).hypot(b.1 - a.1);
-        let n = (len / step).ceil().max(1.0) as usize;
-        for k in 0..n {
-            let u = k as f64 / n as f64;
-            out.push((
-                base + u * len,
-                (a.0 + u * (b.0 - a.0), a.1 + u * (b.1 - a.1)),
-            ));
-        }
-        base += len;
-        if base > limit {
-            return out;
-        }
-    }
-    if let Some(&last) = path.last() {
-        out.push((base, last));
-    }
-    out
-}
-
 /// Whether `path` (starting at the robot) runs along the lane of half width `w` round the patrol
 /// segment `a`-`b` into one of its ends: inside the lane it covers at least `max(2 w, L / 2)`
 /// along the segment (of length `L`) and comes within `w` of an end. There the patrol turns
@@ -235,7 +209,7 @@ pub fn runs_along(path: &[(f64, f64)], a: (f64, f64), b: (f64, f64), w: f64) -> 
     }
     let u = ((b.0 - a.0) / len, (b.1 - a.1) / len);
     let step = (0.25 * w).clamp(0.02, 0.25);
-    let pts = samples(path, step, f64::INFINITY);
+    let pts = samples_along(path, step, f64::INFINITY);
     let Some(i_in) = pts
         .iter()
         .position(|&(_, q)| point_segment_distance(q, a, b) < w)
@@ -280,7 +254,7 @@ pub fn hold_distance(
 ) -> Option<f64> {
     let start = *path.first()?;
     let step = (0.25 * rule.collision_radius).clamp(0.02, 0.1);
-    let pts = samples(path, step, rule.horizon);
+    let pts = samples_along(path, step, rule.horizon);
     let v_slow = rule.min_crossing_speed.min(rule.max_speed).max(1e-3);
     let dt = 0.1;
     let mut hold: Option<f64> = None;

@@ -53,6 +53,7 @@ pub mod key_nodes;
 pub mod knowledge;
 pub mod methods;
 pub mod navigator;
+pub mod occlusion;
 /// The path polyline, in [`geom`](crate::geom) (re-exported here, where it used to be).
 pub use crate::geom::polyline;
 pub mod profile;

@@ -8,6 +8,7 @@ use super::following::{
     push_clear, reachable_point, segment_is_clear, turn_angle,
 };
 use super::key_nodes::key_nodes;
+use super::occlusion::{occlusion_speed, OcclusionRule};
 use super::polyline::Polyline;
 use super::profile::Profile;
 use super::recovery::{Active, Behaviour, NavEvent, Recovery, RecoveryConfig};
@@ -89,6 +90,12 @@ pub struct NavigatorConfig {
     /// collisions while moving, but left more robots stuck and reached fewer goals on nav-train3
     /// and on the held-out sets (README, "Session 14: the speed plan").
     pub speed_plan: bool,
+    /// Robust profile: how fast (m/s) a moving obstacle hidden behind a corner of the known map
+    /// may walk out toward the robot. The robot drives slowly enough to stop before one could
+    /// reach it ([`occlusion`](super::occlusion)); 0 turns the cap off. Default 1.0 (a person
+    /// walking slowly; the held-out benchmarks' movers walk at 0.3-1.0 m/s). Must be finite and
+    /// `>= 0`.
+    pub hidden_mover_speed: f64,
 }
 
 impl Default for NavigatorConfig {
@@ -108,6 +115,7 @@ impl Default for NavigatorConfig {
             planner_seconds_per_expansion: 1e-6,
             crossing_gate: true,
             speed_plan: false,
+            hidden_mover_speed: 1.0,
         }
     }
 }
@@ -148,13 +156,21 @@ impl NavigatorConfig {
                 ));
             }
         }
-        let spe = self.planner_seconds_per_expansion;
-        if !(spe.is_finite() && spe >= 0.0) {
-            return Err(InvalidField::new(
+        for (field, v, unit) in [
+            (
                 "planner_seconds_per_expansion",
-                spe,
-                "must be a finite number >= 0 (s)",
-            ));
+                self.planner_seconds_per_expansion,
+                "s",
+            ),
+            ("hidden_mover_speed", self.hidden_mover_speed, "m/s"),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(InvalidField::new(
+                    field,
+                    v,
+                    format!("must be a finite number >= 0 ({unit})"),
+                ));
+            }
         }
         self.tracker
             .validate()
@@ -1000,7 +1016,7 @@ impl Navigator {
         let in_lane = robust && self.in_mover_lane(pose);
         let limit = if robust {
             // Yielding, the DWA drives out of the lane by any arc (no rotating in place first).
-            let cap = self.speed_limit(pose, subgoal, in_lane);
+            let cap = self.speed_limit(pose, subgoal, in_lane, state.twist.v, p);
             Some(if yield_to.is_some() {
                 self.dwa.config().max_speed
             } else if let Some(h) = hold {
@@ -1350,14 +1366,41 @@ impl Navigator {
         (r + room, (2.0 * p.known.resolution()).max(4.0 * r))
     }
 
-    /// The robust profile's speed cap (m/s): able to stop at the goal, slow enough at the next
-    /// corner of the path, and 0 while rotating in place toward the sub-goal (never `in_lane`, a
-    /// tracked mover's).
-    fn speed_limit(&mut self, pose: Pose, subgoal: (f64, f64), in_lane: bool) -> f64 {
+    /// The robust profile's speed cap (m/s): able to stop at the goal, and for a mover that
+    /// comes out from where the robot cannot see ([`occlusion_speed`]; in a tracked mover's
+    /// lane, `in_lane`, no slower than the crossing speed), slow enough at the next corner of
+    /// the path, and 0 while rotating in place toward the sub-goal (never `in_lane`).
+    fn speed_limit(
+        &mut self,
+        pose: Pose,
+        subgoal: (f64, f64),
+        in_lane: bool,
+        speed: f64,
+        p: &Perception,
+    ) -> f64 {
         let c = self.dwa.config();
         let (accel, w_max) = (c.max_accel, c.max_yaw_rate_deg.to_radians());
         let floor = self.config.min_approach_linear_velocity;
         let mut cap = approach_speed(pose.distance_to(self.goal.0, self.goal.1), 0.0, accel);
+        if self.config.hidden_mover_speed > 0.0 {
+            let rule = OcclusionRule {
+                hidden_speed: self.config.hidden_mover_speed,
+                max_speed: c.max_speed,
+                reachable: speed.abs() + accel * c.control_period,
+                max_accel: accel,
+                contact: c.mover_radius(),
+            };
+            let path = self.path_from(pose);
+            let hidden = occlusion_speed(p.known, p.known_field, &path, &rule);
+            self.path_buf = path;
+            // In a tracked mover's lane, the mover in sight comes first: the robot crosses at
+            // the speed the crossing gate timed it at.
+            cap = cap.min(if in_lane {
+                hidden.max(self.crossing_speed())
+            } else {
+                hidden
+            });
+        }
         let pts = self.polyline.points();
         if let (Some(&a), Some(&b), Some(&n)) = (
             pts.get(self.segment),

@@ -16,68 +16,11 @@
 //! What the robot makes of what it sees is its [`Knowledge`](crate::nav::Knowledge), beside the
 //! navigator that reads it.
 
-use crate::geom::{GridRay, Point};
+use crate::geom::Point;
 use crate::grid::{Cell, OccupancyGrid};
 use serde::{Deserialize, Serialize};
 
-/// Whether the straight segment from world point `from` to world point `to` crosses no blocked
-/// cell of `grid` other than `target` (the cell being looked at) and the cell `from` lies in.
-///
-/// The segment is traced cell by cell ([`GridRay`], Amanatides-Woo). Where it passes exactly through a cell
-/// corner it is blocked only if both cells beside the corner are blocked. Segments leaving the
-/// grid are blocked.
-///
-/// ```
-/// use fusionnav::grid::{Cell, CellState, OccupancyGrid};
-/// use fusionnav::sim::sensor::is_visible;
-/// let mut grid = OccupancyGrid::new(5, 5, 1.0).unwrap();
-/// grid.set(Cell::new(2, 2), CellState::Occupied);
-/// grid.set(Cell::new(4, 2), CellState::Occupied);
-/// assert!(!is_visible(&grid, (0.5, 2.5), (4.5, 2.5), Some(Cell::new(4, 2)))); // hidden
-/// assert!(is_visible(&grid, (0.5, 2.5), (2.5, 2.5), Some(Cell::new(2, 2)))); // the wall
-/// assert!(is_visible(&grid, (0.5, 0.5), (4.5, 0.5), None));
-/// ```
-pub fn is_visible(grid: &OccupancyGrid, from: Point, to: Point, target: Option<Cell>) -> bool {
-    let (ax, ay) = grid.world_to_grid(from.0, from.1);
-    let (bx, by) = grid.world_to_grid(to.0, to.1);
-    if !(ax.is_finite() && ay.is_finite() && bx.is_finite() && by.is_finite()) {
-        return false;
-    }
-    let inside = |(x, y): (i64, i64)| grid.contains(x, y);
-    let end = (bx.floor() as i64, by.floor() as i64);
-    let mut ray = GridRay::new((ax, ay), (bx - ax, by - ay));
-    if !inside(ray.cell()) || !inside(end) {
-        return false;
-    }
-    let blocked = |(x, y): (i64, i64)| -> bool {
-        if !inside((x, y)) {
-            return true;
-        }
-        let c = Cell::new(x as u32, y as u32);
-        Some(c) != target && grid.is_blocked(c)
-    };
-    // At most |dx| + |dy| steps in cells; the bound guards against rounding.
-    let (x, y) = ray.cell();
-    let budget = (end.0 - x).abs() + (end.1 - y).abs() + 2;
-    for _ in 0..budget {
-        if ray.cell() == end {
-            return true;
-        }
-        if ray.at_corner() {
-            let [side_x, side_y] = ray.corner_sides();
-            if blocked(side_x) && blocked(side_y) {
-                return false;
-            }
-            ray.step_corner();
-        } else {
-            ray.step();
-        }
-        if ray.cell() != end && blocked(ray.cell()) {
-            return false;
-        }
-    }
-    ray.cell() == end
-}
+pub use crate::geom::raycast::is_visible;
 
 /// How the sensor tells whether a moving obstacle (a disc) is in line of sight, the `[sim]`
 /// table's `mover_visibility`.

@@ -111,8 +111,9 @@ fn willow_corridor() -> Scenario {
 #[test]
 fn the_node_pipeline_drives_past_the_boxes_on_the_willow_corridor() {
     match drive(&willow_corridor(), WILLOW_PARAMS, 240.0, false) {
-        // `fusionnav simulate` arrives after 75-87 s with the three methods.
-        Ok((t, _)) => assert!(t < 120.0, "reached, but only after {t:.1} s"),
+        // `fusionnav simulate` arrives after 152-156 s with the three methods (75-87 s before
+        // session 24's cap for movers hidden behind the corridor's doors; here 178.8 s).
+        Ok((t, _)) => assert!(t < 200.0, "reached, but only after {t:.1} s"),
         Err((d, why)) => panic!("stopped {d:.1} m short of the goal: {why}"),
     }
 }
@@ -127,7 +128,7 @@ fn the_node_pipeline_drives_past_the_boxes_on_the_willow_corridor() {
 fn scans_placed_a_little_off_are_not_taken_for_people_on_the_willow_corridor() {
     match drive(&willow_corridor(), WILLOW_PARAMS, 240.0, true) {
         Ok((t, recoveries)) => {
-            assert!(t < 120.0, "reached, but only after {t:.1} s");
+            assert!(t < 200.0, "reached, but only after {t:.1} s");
             assert_eq!(recoveries, 0, "reached after {t:.1} s");
         }
         Err((d, why)) => panic!("stopped {d:.1} m short of the goal: {why}"),
