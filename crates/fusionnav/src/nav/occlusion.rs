@@ -53,6 +53,11 @@ pub struct OcclusionRule {
     pub contact: f64,
 }
 
+/// Hidden cells farther than this (m) from the path are not looked at, whatever the speeds: it
+/// bounds the work of a cycle (the paper's robot, 3 m/s braking at 0.3 m/s^2, looks up to
+/// 11.2 m out for a 1 m/s mover).
+const MAX_REACH: f64 = 12.0;
+
 /// A hidden cell closer than this (m, from its centre to the nearest obstacle cell's centre; or
 /// one map cell, if more) to an obstacle holds no mover: a thin pocket behind clutter.
 const MIN_HIDING_CLEARANCE: f64 = 0.1;
@@ -80,7 +85,7 @@ pub fn occlusion_speed(
     let res = known.resolution();
     // The stretch of path the robot may brake over, and how far from it a hidden mover matters.
     let stretch = braking_distance(v_top, a);
-    let reach = u * v_top / a + rule.contact + res;
+    let reach = (u * v_top / a + rule.contact + res).min(MAX_REACH);
     // The path up to the stretch's end, as points every half cell: the first at or past it ends
     // them.
     let mut samples = samples_along(path, 0.5 * res, stretch);
