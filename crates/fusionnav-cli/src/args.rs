@@ -171,7 +171,7 @@ pub struct BenchNavArgs {
     pub walker_turn_back: Option<f64>,
     /// Set how fast (m/s) a mover hidden behind a corner may come out, in every scenario
     /// (`[navigator] hidden_mover_speed`; default 1.0: the robot drives slowly enough to stop
-    /// for one; 0: the navigator before session 24, blind to what it cannot see).
+    /// for one; 0: no such cap, as before session 24).
     #[arg(long, value_name = "M/S")]
     pub hidden_mover_speed: Option<f64>,
     /// How the simulated sensor tells a mover in line of sight, in every scenario (`[sim]
